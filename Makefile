@@ -1,0 +1,32 @@
+# Thin wrappers over the CMake presets. `make demo` and `make test` set up everything they need.
+.PHONY: deps demo test test-host-release test-host-debug test-m4 clean
+
+JOBS ?= 2
+
+deps:
+	@bash cmake/install-deps.sh
+
+demo: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS)
+	bash cmake/demo.sh build/host-release
+
+test-host-release: deps
+	cmake --preset host-release
+	cmake --build --preset host-release -j $(JOBS)
+	ctest --preset host-release
+
+test-host-debug: deps
+	cmake --preset host-debug
+	cmake --build --preset host-debug -j $(JOBS)
+	ctest --preset host-debug
+
+test-m4: deps
+	cmake --preset cortex-m4f
+	cmake --build --preset cortex-m4f -j $(JOBS)
+	ctest --preset cortex-m4f
+
+test: test-host-release test-host-debug test-m4
+
+clean:
+	rm -rf build

@@ -1,0 +1,1 @@
+add_executable(eta_bench_milp bench_milp.cpp)

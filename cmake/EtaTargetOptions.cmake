@@ -1,0 +1,24 @@
+# Options applied to eta's own targets only (never exported to consumers).
+
+# -Wfloat-equal is left out: the simplex tests exact zeros on purpose (sparsity, bound sides).
+set(ETA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion
+  -Wnull-dereference -Wextra-semi -Wvla -Wold-style-cast -Wcast-align -Wdouble-promotion
+  -Wundef -Wimplicit-fallthrough)
+
+# Strict warnings (+ -Werror with ETA_WERROR) on one of our targets.
+function(eta_strict_warnings target)
+  target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${ETA_WARNINGS}>)
+  if(ETA_WERROR)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+  endif()
+endfunction()
+
+# The embedded profile of lib/ and port/: no exceptions, no RTTI, no thread-safe statics.
+function(eta_embedded_profile target)
+  eta_strict_warnings(${target})
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>)
+  if(CMAKE_CROSSCOMPILING)
+    target_compile_options(${target} PRIVATE -fstack-usage -fcallgraph-info=su)
+  endif()
+endfunction()

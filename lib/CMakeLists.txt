@@ -1,0 +1,12 @@
+add_library(eta_core STATIC
+  src/core.cpp
+  src/milp/simplex.cpp
+  src/milp/branch_and_bound.cpp
+)
+add_library(eta::core ALIAS eta_core)
+target_include_directories(eta_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_compile_features(eta_core PUBLIC cxx_std_17)
+target_compile_definitions(eta_core PUBLIC ${ETA_CONFIG_DEFINES})
+target_link_libraries(eta_core PUBLIC Eigen3::Eigen)
+eta_embedded_profile(eta_core)

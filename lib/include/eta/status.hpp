@@ -1,0 +1,26 @@
+// Expected outcomes of library calls. Contract violations go to ETA_ASSERT (assert.hpp) instead.
+#pragma once
+#include <cstdint>
+
+namespace eta {
+
+enum class [[nodiscard]] Status : std::int8_t {
+  Ok = 0,
+  Full = -1,             ///< a fixed-capacity container or queue has no room
+  Empty = -2,            ///< nothing to pop / read
+  Timeout = -3,          ///< a deadline passed
+  OutOfRange = -4,       ///< an index or value outside its documented range
+  InvalidArgument = -5,  ///< NaN/inf or otherwise malformed input
+  NotSupported = -6,     ///< the operation is not provided (e.g. by a port)
+  NoBufs = -7,           ///< the caller's buffer is too small
+  CapacityExceeded = -8, ///< the instance is larger than the compile-time capacity
+  Corrupt = -9,          ///< a frame or file failed its integrity check
+  kCount = 10            ///< number of statuses (sentinel, not a status)
+};
+
+/// Static name of a status ("ok", "full", ...); "unknown" for values outside the enum.
+const char* to_string(Status s) noexcept;
+
+constexpr bool ok(Status s) noexcept { return s == Status::Ok; }
+
+}  // namespace eta

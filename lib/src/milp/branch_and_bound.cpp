@@ -1,0 +1,536 @@
+// Branch and bound over LpEngine: fixed node pool, iterative loop, best-bound selection with
+// depth-first plunging, pseudocost branching (most-fractional until pseudocosts exist),
+// warm-started dual simplex at every node, reduced-cost tightening from the incumbent, and a
+// rounding heuristic.
+#include "eta/milp/solver.hpp"
+#include "lp_engine.hpp"
+
+namespace eta::milp {
+
+const char* to_string(MilpStatus s) noexcept {
+  switch (s) {
+    case MilpStatus::Optimal: return "optimal";
+    case MilpStatus::GapLimit: return "gap_limit";
+    case MilpStatus::NodeLimitFeasible: return "node_limit_feasible";
+    case MilpStatus::NodeLimitNoIncumbent: return "node_limit_no_incumbent";
+    case MilpStatus::IterationLimitFeasible: return "iteration_limit_feasible";
+    case MilpStatus::IterationLimitNoIncumbent: return "iteration_limit_no_incumbent";
+    case MilpStatus::TimeLimitFeasible: return "time_limit_feasible";
+    case MilpStatus::TimeLimitNoIncumbent: return "time_limit_no_incumbent";
+    case MilpStatus::Infeasible: return "infeasible";
+    case MilpStatus::Unbounded: return "unbounded";
+    case MilpStatus::Numerical: return "numerical";
+    case MilpStatus::CapacityExceeded: return "capacity_exceeded";
+    case MilpStatus::InvalidInput: return "invalid_input";
+    case MilpStatus::kCount: break;
+  }
+  return "unknown";
+}
+
+namespace {
+
+using detail::LpEngine;
+using detail::LpStatus;
+
+enum NodeState : std::uint8_t { kFree = 0, kOpen = 1, kBranched = 2 };
+
+template <typename T>
+T abs_of(T v) noexcept {
+  return v < 0 ? -v : v;
+}
+template <typename T>
+T floor_of(T v) noexcept {
+  if (!(v < T(1e15) && v > T(-1e15))) return v;  // integral already (or not finite)
+  const T t = static_cast<T>(static_cast<long long>(v));
+  return t > v ? t - T(1) : t;
+}
+template <typename T>
+bool finite(T v) noexcept {
+  return v - v == T(0);
+}
+template <typename T>
+T max_of(T a, T b) noexcept {
+  return a > b ? a : b;
+}
+
+/// Feasibility of x (ncols values) for p, with tolerance tol scaled by each bound's magnitude.
+template <typename T>
+bool is_feasible(const ProblemView<T>& p, const T* x, T tol, T int_tol) noexcept {
+  for (Index j = 0; j < p.cols(); ++j) {
+    const T v = x[j];
+    if (!finite(v)) return false;
+    if (v < p.col_lb(j) - tol * max_of(T(1), abs_of(p.col_lb(j)))) return false;
+    if (v > p.col_ub(j) + tol * max_of(T(1), abs_of(p.col_ub(j)))) return false;
+    if (p.is_integer(j) && abs_of(v - floor_of(v + T(0.5))) > int_tol) return false;
+  }
+  for (Index i = 0; i < p.rows(); ++i) {
+    T act = T(0);
+    T mag = T(1);
+    for (std::uint32_t k = p.row_begin(i); k < p.row_end(i); ++k) {
+      const T term = p.entry_value(k) * x[p.entry_col(k)];
+      act += term;
+      mag = max_of(mag, abs_of(term));
+    }
+    if (act < p.row_lo(i) - tol * max_of(mag, abs_of(p.row_lo(i)))) return false;
+    if (act > p.row_hi(i) + tol * max_of(mag, abs_of(p.row_hi(i)))) return false;
+  }
+  return true;
+}
+
+template <typename T>
+bool valid_settings(const Settings<T>& s) noexcept {
+  const auto pos = [](T v) { return v > T(0) && finite(v); };
+  const auto nonneg = [](T v) { return v >= T(0) && finite(v); };
+  return pos(s.int_tol) && s.int_tol < T(0.5) && pos(s.primal_tol) && pos(s.dual_tol) &&
+         pos(s.pivot_tol) && pos(s.opt_tol) && nonneg(s.abs_gap) && nonneg(s.rel_gap) &&
+         s.refactor_period >= 1 && s.max_nodes >= 1;
+}
+
+template <typename T>
+class BranchAndBound {
+ public:
+  BranchAndBound(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& s) noexcept
+      : p_(p), w_(ws), s_(s), n_(p.cols()), m_(p.rows()),
+        lp_(ws, s, p.rows(), p.cols(), &res_.iterations, &res_.refactorizations) {}
+
+  Result<T> run() noexcept;
+
+ private:
+  // Objective of the internal (minimising) problem <-> the caller's sense.
+  T external(T z) const noexcept {
+    return (p_.sense() == Sense::Maximize ? -z : z) + p_.objective_offset();
+  }
+  T internal_objective(const T* x) const noexcept {
+    T z = T(0);
+    for (Index j = 0; j < n_; ++j) z += w_.c[j] * x[j];
+    return z;
+  }
+  /// Objective distance below the incumbent that a node must reach to be worth exploring
+  /// (optimality tolerance; for an integral objective, anything less than 1 is no improvement).
+  T proof_tol() const noexcept {
+    const T scale = max_of(T(1), abs_of(incumbent_z_));
+    const T tol = max_of(s_.opt_tol * scale, T(10) * s_.primal_tol);
+    return integral_objective_ ? max_of(tol, T(1) - tol) : tol;
+  }
+  /// Cut-off for node LPs: a node whose bound reaches it cannot improve the incumbent enough.
+  T cutoff() const noexcept {
+    if (!has_incumbent_) return infinity<T>();
+    const T scale = max_of(T(1), abs_of(incumbent_z_));
+    return incumbent_z_ - max_of(proof_tol(), max_of(s_.abs_gap, s_.rel_gap * scale));
+  }
+  bool prunable(T bound) const noexcept { return has_incumbent_ && bound >= cutoff(); }
+  /// True when a prunable bound was pruned by the caller's gap, not by the proof tolerance.
+  bool user_gap_prune(T bound) const noexcept { return bound < incumbent_z_ - proof_tol(); }
+
+  bool try_incumbent(const T* x) noexcept;
+  void tighten_from_root() noexcept;
+  std::int32_t alloc_node() noexcept;
+  void release(std::int32_t i) noexcept;
+  void apply_bounds(std::int32_t i) noexcept;
+  LpStatus solve_node_lp() noexcept;
+  Index choose_branch(T* frac_out) const noexcept;
+  std::int32_t select_open() noexcept;
+  T best_open_bound() const noexcept;
+  bool out_of_time() const noexcept {
+    return s_.clock != nullptr && s_.time_limit_us != 0 &&
+           s_.clock(s_.clock_ctx) - start_us_ >= s_.time_limit_us;
+  }
+  MilpStatus limit_status(MilpStatus feasible, MilpStatus none) const noexcept {
+    return has_incumbent_ ? feasible : none;
+  }
+  Result<T> finish(MilpStatus st, T bound) noexcept;
+
+  const ProblemView<T>& p_;
+  WorkspaceView<T> w_;
+  const Settings<T>& s_;
+  Index n_;
+  Index m_;
+  Result<T> res_{};
+  LpEngine<T> lp_;
+  bool has_incumbent_ = false;
+  bool integral_objective_ = false;
+  bool gap_pruned_ = false;
+  bool root_solved_ = false;
+  bool lost_nodes_ = false;  ///< a node was dropped for numerical reasons: no optimality proof
+  T incumbent_z_ = T(0);
+  T root_z_ = T(0);
+  std::int32_t free_head_ = -1;
+  std::uint32_t open_ = 0;
+  std::uint32_t used_ = 0;  ///< pool slots ever handed out (scans stop here)
+  std::uint64_t start_us_ = 0;
+};
+
+/// Rounds the integer columns of x and keeps it if feasible and better. @return feasible.
+template <typename T>
+bool BranchAndBound<T>::try_incumbent(const T* x) noexcept {
+  for (Index j = 0; j < n_; ++j) {
+    w_.trial[j] = p_.is_integer(j) ? floor_of(x[j] + T(0.5)) : x[j];
+  }
+  const T tol = T(10) * s_.primal_tol;
+  if (!is_feasible(p_, w_.trial, tol, s_.int_tol)) return false;
+  const T z = internal_objective(w_.trial);
+  if (has_incumbent_ && !(z < incumbent_z_)) return true;
+  for (Index j = 0; j < n_; ++j) w_.incumbent[j] = w_.trial[j];
+  incumbent_z_ = z;
+  has_incumbent_ = true;
+  ++res_.incumbent_updates;
+  if (root_solved_) tighten_from_root();
+  return true;
+}
+
+template <typename T>
+void BranchAndBound<T>::tighten_from_root() noexcept {
+  // Reduced-cost tightening: moving a column nonbasic at the root by t costs at least d_j * t.
+  const T slack = cutoff() - root_z_;
+  if (!(slack >= T(0)) || !finite(slack)) return;
+  for (Index j = 0; j < n_; ++j) {
+    if (!p_.is_integer(j)) continue;
+    const T dj = w_.root_d[j];
+    if (dj > s_.dual_tol && finite(w_.root_lb[j])) {
+      const T ub = w_.root_lb[j] + floor_of(slack / dj + s_.int_tol);
+      if (ub < w_.root_ub[j]) w_.root_ub[j] = ub;
+    } else if (dj < -s_.dual_tol && finite(w_.root_ub[j])) {
+      const T lb = w_.root_ub[j] - floor_of(slack / -dj + s_.int_tol);
+      if (lb > w_.root_lb[j]) w_.root_lb[j] = lb;
+    }
+  }
+}
+
+template <typename T>
+std::int32_t BranchAndBound<T>::alloc_node() noexcept {
+  if (free_head_ < 0) return -1;
+  const std::int32_t i = free_head_;
+  free_head_ = w_.nodes[i].parent;
+  w_.nodes[i] = Node<T>{};
+  w_.nodes[i].state = kOpen;
+  if (static_cast<std::uint32_t>(i) >= used_) used_ = static_cast<std::uint32_t>(i) + 1;
+  ++open_;
+  if (open_ > res_.max_open_nodes) res_.max_open_nodes = open_;
+  return i;
+}
+
+template <typename T>
+void BranchAndBound<T>::release(std::int32_t i) noexcept {
+  // A finished node is freed; a parent whose last child went is freed too (iteratively).
+  if (w_.nodes[i].state == kOpen) --open_;
+  while (i >= 0) {
+    const std::int32_t parent = w_.nodes[i].parent;
+    w_.nodes[i].state = kFree;
+    w_.nodes[i].parent = free_head_;
+    free_head_ = i;
+    if (parent < 0) break;
+    Node<T>& up = w_.nodes[parent];
+    if (--up.live_children != 0) break;
+    i = parent;
+  }
+}
+
+template <typename T>
+void BranchAndBound<T>::apply_bounds(std::int32_t i) noexcept {
+  for (Index j = 0; j < n_; ++j) {
+    w_.lb[j] = w_.root_lb[j];
+    w_.ub[j] = w_.root_ub[j];
+  }
+  for (std::int32_t k = i; k >= 0; k = w_.nodes[k].parent) {
+    const Node<T>& nd = w_.nodes[k];
+    if (nd.var == kNoIndex) continue;
+    if (nd.up != 0) {
+      if (nd.value > w_.lb[nd.var]) w_.lb[nd.var] = nd.value;
+    } else {
+      if (nd.value < w_.ub[nd.var]) w_.ub[nd.var] = nd.value;
+    }
+  }
+}
+
+template <typename T>
+LpStatus BranchAndBound<T>::solve_node_lp() noexcept {
+  for (Index j = 0; j < n_; ++j) {
+    if (w_.lb[j] > w_.ub[j]) return LpStatus::Infeasible;
+  }
+  lp_.sync_nonbasic();
+  LpStatus st = lp_.solve_dual(cutoff());
+  if (st == LpStatus::NeedPrimal || st == LpStatus::Numerical) {
+    lp_.set_slack_basis();
+    st = lp_.solve_primal();
+    if (st == LpStatus::Optimal && prunable(lp_.objective())) st = LpStatus::Cutoff;
+  }
+  return st;
+}
+
+template <typename T>
+Index BranchAndBound<T>::choose_branch(T* frac_out) const noexcept {
+  // Mean pseudocost per direction, for columns never branched on yet.
+  T mean[2] = {T(0), T(0)};
+  std::uint32_t known[2] = {0, 0};
+  for (Index j = 0; j < n_; ++j) {
+    for (std::uint32_t dir = 0; dir < 2; ++dir) {
+      const std::uint16_t cnt = w_.pc_count[2u * j + dir];
+      if (cnt == 0) continue;
+      mean[dir] += w_.pc_sum[2u * j + dir] / static_cast<T>(cnt);
+      ++known[dir];
+    }
+  }
+  const bool use_pc = known[0] > 0 && known[1] > 0;
+  for (std::uint32_t dir = 0; dir < 2; ++dir) {
+    if (known[dir] > 0) mean[dir] /= static_cast<T>(known[dir]);
+  }
+  Index best = kNoIndex;
+  T best_score = T(-1);
+  for (Index j = 0; j < n_; ++j) {
+    if (!p_.is_integer(j)) continue;
+    const T v = w_.x[j];
+    const T f = v - floor_of(v);
+    if (f <= s_.int_tol || f >= T(1) - s_.int_tol) continue;
+    T score;
+    if (use_pc) {
+      const std::uint16_t cd = w_.pc_count[2u * j];
+      const std::uint16_t cu = w_.pc_count[2u * j + 1];
+      const T pd = cd > 0 ? w_.pc_sum[2u * j] / static_cast<T>(cd) : mean[0];
+      const T pu = cu > 0 ? w_.pc_sum[2u * j + 1] / static_cast<T>(cu) : mean[1];
+      const T down = max_of(pd * f, T(1e-6));
+      const T up = max_of(pu * (T(1) - f), T(1e-6));
+      score = down * up;
+    } else {
+      score = f < T(0.5) ? f : T(1) - f;
+    }
+    if (score > best_score) {
+      best_score = score;
+      best = j;
+      *frac_out = f;
+    }
+  }
+  return best;
+}
+
+template <typename T>
+T BranchAndBound<T>::best_open_bound() const noexcept {
+  T b = infinity<T>();
+  for (std::uint32_t i = 0; i < used_; ++i) {
+    if (w_.nodes[i].state == kOpen && w_.nodes[i].bound < b) b = w_.nodes[i].bound;
+  }
+  return b;
+}
+
+template <typename T>
+std::int32_t BranchAndBound<T>::select_open() noexcept {
+  std::int32_t best = -1;
+  for (std::uint32_t u = 0; u < used_; ++u) {
+    const auto i = static_cast<std::int32_t>(u);
+    if (w_.nodes[i].state != kOpen) continue;
+    if (prunable(w_.nodes[i].bound)) {
+      if (user_gap_prune(w_.nodes[i].bound)) gap_pruned_ = true;
+      release(i);
+      continue;
+    }
+    if (best < 0 || w_.nodes[i].bound < w_.nodes[best].bound) best = i;
+  }
+  return best;
+}
+
+template <typename T>
+Result<T> BranchAndBound<T>::finish(MilpStatus st, T bound) noexcept {
+  res_.status = st;
+  if (has_incumbent_) {
+    res_.x = w_.incumbent;
+    res_.objective = external(incumbent_z_);
+    if (bound > incumbent_z_) bound = incumbent_z_;
+  } else {
+    res_.objective = p_.sense() == Sense::Maximize ? -infinity<T>() : infinity<T>();
+  }
+  res_.best_bound = external(bound);
+  res_.gap = has_incumbent_ ? abs_of(res_.objective - res_.best_bound) : infinity<T>();
+  return res_;
+}
+
+template <typename T>
+Result<T> BranchAndBound<T>::run() noexcept {
+  if (s_.clock != nullptr) start_us_ = s_.clock(s_.clock_ctx);
+  // Working bounds: columns (integers rounded inwards), then rows.
+  integral_objective_ = true;
+  for (Index j = 0; j < n_; ++j) {
+    T lb = p_.col_lb(j);
+    T ub = p_.col_ub(j);
+    if (p_.is_integer(j)) {
+      if (finite(lb)) lb = -floor_of(-lb + s_.int_tol);
+      if (finite(ub)) ub = floor_of(ub + s_.int_tol);
+    }
+    if (lb > ub) return finish(MilpStatus::Infeasible, infinity<T>());
+    w_.root_lb[j] = w_.lb[j] = lb;
+    w_.root_ub[j] = w_.ub[j] = ub;
+    w_.c[j] = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
+    const T cj = w_.c[j];
+    if (cj != T(0) && (!p_.is_integer(j) || floor_of(cj) != cj)) integral_objective_ = false;
+    w_.pc_sum[2u * j] = w_.pc_sum[2u * j + 1] = T(0);
+  }
+  for (Index i = 0; i < m_; ++i) {
+    w_.lb[n_ + i] = p_.row_lo(i);
+    w_.ub[n_ + i] = p_.row_hi(i);
+    w_.c[n_ + i] = T(0);
+  }
+  lp_.load_matrix(p_);  // also clears pc_count
+  for (std::uint32_t i = 0; i < w_.max_nodes; ++i) {
+    w_.nodes[i].state = kFree;
+    w_.nodes[i].parent = i + 1 < w_.max_nodes ? static_cast<std::int32_t>(i + 1) : -1;
+  }
+  free_head_ = 0;
+  if (s_.initial_solution != nullptr) try_incumbent(s_.initial_solution);
+
+  // Root.
+  lp_.set_slack_basis();
+  LpStatus st = lp_.solve_primal();
+  res_.nodes = 1;
+  switch (st) {
+    case LpStatus::Optimal: break;
+    case LpStatus::Infeasible: return finish(MilpStatus::Infeasible, infinity<T>());
+    case LpStatus::Unbounded: return finish(MilpStatus::Unbounded, -infinity<T>());
+    case LpStatus::IterationLimit:
+      return finish(limit_status(MilpStatus::IterationLimitFeasible, MilpStatus::IterationLimitNoIncumbent),
+                    -infinity<T>());
+    default: return finish(MilpStatus::Numerical, -infinity<T>());
+  }
+  root_z_ = lp_.objective();
+  root_solved_ = true;
+  for (Index j = 0; j < n_; ++j) w_.root_d[j] = w_.var_state[j] == detail::kBasic ? T(0) : w_.d[j];
+  tighten_from_root();
+
+  std::int32_t current = alloc_node();
+  w_.nodes[current].parent = -1;
+  w_.nodes[current].var = kNoIndex;
+  w_.nodes[current].bound = root_z_;
+  bool have_lp = true;  // the LP of `current` is solved, status st
+
+  for (;;) {
+    if (current >= 0 && !have_lp) {
+      // Limits are checked before each new node LP.
+      if (res_.nodes >= s_.max_nodes) {
+        return finish(limit_status(MilpStatus::NodeLimitFeasible, MilpStatus::NodeLimitNoIncumbent),
+                      best_open_bound());
+      }
+      if (out_of_time()) {
+        const T b = best_open_bound();
+        return finish(limit_status(MilpStatus::TimeLimitFeasible, MilpStatus::TimeLimitNoIncumbent), b);
+      }
+      apply_bounds(current);
+      st = solve_node_lp();
+      ++res_.nodes;
+      have_lp = true;
+    }
+    if (current >= 0) {
+      Node<T>& nd = w_.nodes[current];
+      if (st == LpStatus::IterationLimit) {
+        return finish(limit_status(MilpStatus::IterationLimitFeasible, MilpStatus::IterationLimitNoIncumbent),
+                      best_open_bound());
+      }
+      const T z = st == LpStatus::Optimal ? lp_.objective() : infinity<T>();
+      if (st == LpStatus::Optimal && nd.var != kNoIndex && nd.frac > T(0)) {
+        const std::uint32_t slot = 2u * nd.var + nd.up;
+        if (w_.pc_count[slot] < 0xFFFF) {
+          w_.pc_sum[slot] += max_of(z - nd.bound, T(0)) / nd.frac;
+          ++w_.pc_count[slot];
+        }
+      }
+      std::int32_t next = -1;
+      if (st == LpStatus::Numerical || st == LpStatus::Unbounded || st == LpStatus::NeedPrimal) {
+        lost_nodes_ = true;
+        release(current);
+      } else if (st != LpStatus::Optimal || prunable(z)) {
+        if (st == LpStatus::Optimal && user_gap_prune(z)) gap_pruned_ = true;
+        release(current);
+      } else {
+        T frac = T(0);
+        const Index j = choose_branch(&frac);
+        if (j == kNoIndex) {
+          if (!try_incumbent(w_.x)) lost_nodes_ = true;  // integral LP point that fails the check
+          release(current);
+        } else {
+          if (s_.use_rounding_heuristic) try_incumbent(w_.x);
+          const std::int32_t down = alloc_node();
+          const std::int32_t up = down >= 0 ? alloc_node() : -1;
+          if (up < 0) {
+            if (down >= 0) release(down);
+            return finish(limit_status(MilpStatus::NodeLimitFeasible, MilpStatus::NodeLimitNoIncumbent),
+                          best_open_bound());
+          }
+          const T v = w_.x[j];
+          Node<T>& nref = w_.nodes[current];
+          nref.state = kBranched;
+          nref.live_children = 2;
+          --open_;
+          const auto depth = static_cast<std::uint16_t>(nref.depth + 1u);
+          Node<T>& dn = w_.nodes[down];
+          dn.parent = current;
+          dn.var = j;
+          dn.up = 0;
+          dn.value = floor_of(v);
+          dn.frac = frac;
+          dn.bound = z;
+          dn.depth = depth;
+          Node<T>& un = w_.nodes[up];
+          un.parent = current;
+          un.var = j;
+          un.up = 1;
+          un.value = floor_of(v) + T(1);
+          un.frac = T(1) - frac;
+          un.bound = z;
+          un.depth = depth;
+          next = frac >= T(0.5) ? up : down;  // plunge towards the nearer integer
+        }
+      }
+      current = next;
+      have_lp = false;
+    }
+    if (current < 0) {
+      current = select_open();
+      have_lp = false;
+      if (current < 0) break;
+    }
+    if (has_incumbent_) {  // gap check against every open node
+      const T b = best_open_bound();
+      const T gap = incumbent_z_ - b;
+      const T scale = max_of(T(1), abs_of(incumbent_z_));
+      if (gap <= s_.abs_gap || gap <= s_.rel_gap * scale) {
+        const bool proven = gap <= proof_tol();
+        return finish(proven && !lost_nodes_ ? MilpStatus::Optimal : MilpStatus::GapLimit, b);
+      }
+    }
+  }
+  if (!has_incumbent_) return finish(lost_nodes_ ? MilpStatus::Numerical : MilpStatus::Infeasible, infinity<T>());
+  if (lost_nodes_) return finish(MilpStatus::Numerical, incumbent_z_);
+  return finish(gap_pruned_ ? MilpStatus::GapLimit : MilpStatus::Optimal, incumbent_z_);
+}
+
+template <typename T>
+bool fits(const ProblemView<T>& p, const WorkspaceView<T>& ws) noexcept {
+  return p.rows() <= ws.max_rows && p.cols() <= ws.max_cols && p.nnz() <= ws.max_nnz;
+}
+
+}  // namespace
+
+template <typename T>
+Result<T> solve(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& settings) noexcept {
+  Result<T> r{};
+  if (p.build_status() == Status::CapacityExceeded || !fits(p, ws)) {
+    r.status = MilpStatus::CapacityExceeded;
+    return r;
+  }
+  if (p.build_status() != Status::Ok || !valid_settings(settings) || !finite(p.objective_offset())) {
+    r.status = MilpStatus::InvalidInput;
+    return r;
+  }
+  for (Index j = 0; j < p.cols(); ++j) {
+    const T lb = p.col_lb(j);
+    const T ub = p.col_ub(j);
+    if (lb != lb || ub != ub || !(lb <= ub) || !finite(p.cost(j))) {
+      r.status = MilpStatus::InvalidInput;
+      return r;
+    }
+  }
+  BranchAndBound<T> bb(p, ws, settings);
+  return bb.run();
+}
+
+template Result<float> solve(const ProblemView<float>&, const WorkspaceView<float>&, const Settings<float>&) noexcept;
+template Result<double> solve(const ProblemView<double>&, const WorkspaceView<double>&,
+                              const Settings<double>&) noexcept;
+
+}  // namespace eta::milp

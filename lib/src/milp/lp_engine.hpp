@@ -1,0 +1,76 @@
+// Bounded-variable simplex on an explicit dense basis inverse (private to lib/src/milp).
+//
+// Variables 0..n-1 are the problem's columns, n..n+m-1 the logicals r_i = (A x)_i, so that the
+// constraints read [A | -I] (x, r) = 0 with every restriction expressed as a variable bound.
+// The slack basis (all logicals) is always nonsingular. Costs are minimised.
+#pragma once
+#include <cstdint>
+
+#include "eta/milp/solver.hpp"
+
+namespace eta::milp::detail {
+
+enum VarState : std::uint8_t { kBasic = 0, kAtLower = 1, kAtUpper = 2, kAtZero = 3 };
+
+enum class LpStatus : std::uint8_t {
+  Optimal,
+  Infeasible,
+  Unbounded,
+  IterationLimit,
+  Numerical,
+  Cutoff,      ///< dual simplex: the objective passed the cutoff (the node can be pruned)
+  NeedPrimal,  ///< dual simplex: the basis is not dual feasible and cannot be made so by flips
+};
+
+template <typename T>
+class LpEngine {
+ public:
+  LpEngine(const WorkspaceView<T>& ws, const Settings<T>& settings, Index rows, Index cols,
+           std::uint32_t* iterations, std::uint32_t* refactorizations) noexcept;
+
+  /// Copies A column-wise from p into the workspace. @pre p fits the workspace.
+  void load_matrix(const ProblemView<T>& p) noexcept;
+  /// All logicals basic, columns nonbasic at a finite bound (or at zero when free).
+  void set_slack_basis() noexcept;
+  /// Puts every nonbasic variable at a bound that exists after a change of lb/ub.
+  void sync_nonbasic() noexcept;
+
+  /// Primal simplex (composite phase 1 + phase 2) from the current basis.
+  LpStatus solve_primal() noexcept;
+  /// Dual simplex from the current basis; stops early (Cutoff) once the objective exceeds cutoff.
+  LpStatus solve_dual(T cutoff) noexcept;
+
+  /// c'x over the columns (internal minimising costs).
+  T objective() const noexcept;
+
+  Index rows() const noexcept { return m_; }
+  Index cols() const noexcept { return n_; }
+
+ private:
+  std::uint32_t nvars() const noexcept { return std::uint32_t{n_} + m_; }
+  bool refactor() noexcept;
+  void compute_primal() noexcept;
+  void compute_duals(bool phase1) noexcept;
+  void ftran(std::uint32_t q, T* out) const noexcept;
+  void pivot_row(std::uint32_t r) noexcept;
+  void update_inverse(std::uint32_t r, const T* alpha) noexcept;
+  bool make_dual_feasible() noexcept;
+  T nonbasic_value(std::uint32_t j) const noexcept;
+  void set_nonbasic_at_bound(std::uint32_t j) noexcept;
+  T infeasibility(std::uint32_t j) const noexcept;  ///< >0 below lb, <0 above ub, 0 inside
+  bool budget_left() const noexcept { return *iterations_ < iteration_limit_; }
+
+  WorkspaceView<T> w_;
+  const Settings<T>& s_;
+  Index m_;
+  Index n_;
+  std::uint32_t* iterations_;
+  std::uint32_t* refactorizations_;
+  std::uint32_t iteration_limit_;
+  std::uint32_t updates_ = 0;  ///< basis updates since the last inversion
+};
+
+extern template class LpEngine<float>;
+extern template class LpEngine<double>;
+
+}  // namespace eta::milp::detail

@@ -1,0 +1,565 @@
+#include "lp_engine.hpp"
+
+namespace eta::milp::detail {
+namespace {
+template <typename T>
+T abs_of(T v) noexcept {
+  return v < 0 ? -v : v;
+}
+template <typename T>
+bool finite(T v) noexcept {
+  return v - v == T(0);
+}
+}  // namespace
+
+template <typename T>
+LpEngine<T>::LpEngine(const WorkspaceView<T>& ws, const Settings<T>& settings, Index rows, Index cols,
+                      std::uint32_t* iterations, std::uint32_t* refactorizations) noexcept
+    : w_(ws), s_(settings), m_(rows), n_(cols), iterations_(iterations),
+      refactorizations_(refactorizations), iteration_limit_(settings.max_iterations) {}
+
+template <typename T>
+void LpEngine<T>::load_matrix(const ProblemView<T>& p) noexcept {
+  for (std::uint32_t j = 0; j <= n_; ++j) w_.col_start[j] = 0;
+  for (std::uint32_t k = 0; k < p.nnz(); ++k) ++w_.col_start[p.entry_col(k) + 1u];
+  for (std::uint32_t j = 0; j < n_; ++j) w_.col_start[j + 1] += w_.col_start[j];
+  // Fill by rows in order; pc_count (unused until branching starts) is the per-column cursor.
+  for (std::uint32_t j = 0; j < n_; ++j) w_.pc_count[j] = 0;
+  for (Index i = 0; i < m_; ++i) {
+    for (std::uint32_t k = p.row_begin(i); k < p.row_end(i); ++k) {
+      const Index j = p.entry_col(k);
+      const std::uint32_t slot = w_.col_start[j] + w_.pc_count[j];
+      w_.col_row[slot] = i;
+      w_.col_val[slot] = p.entry_value(k);
+      ++w_.pc_count[j];
+    }
+  }
+  for (std::uint32_t j = 0; j < n_; ++j) w_.pc_count[j] = 0;
+}
+
+template <typename T>
+T LpEngine<T>::nonbasic_value(std::uint32_t j) const noexcept {
+  switch (w_.var_state[j]) {
+    case kAtLower: return w_.lb[j];
+    case kAtUpper: return w_.ub[j];
+    default: return T(0);
+  }
+}
+
+template <typename T>
+void LpEngine<T>::set_nonbasic_at_bound(std::uint32_t j) noexcept {
+  if (finite(w_.lb[j])) {
+    w_.var_state[j] = kAtLower;
+  } else if (finite(w_.ub[j])) {
+    w_.var_state[j] = kAtUpper;
+  } else {
+    w_.var_state[j] = kAtZero;
+  }
+  w_.x[j] = nonbasic_value(j);
+}
+
+template <typename T>
+void LpEngine<T>::set_slack_basis() noexcept {
+  for (std::uint32_t j = 0; j < n_; ++j) set_nonbasic_at_bound(j);
+  for (Index i = 0; i < m_; ++i) {
+    w_.head[i] = static_cast<Index>(n_ + i);
+    w_.var_state[n_ + i] = kBasic;
+  }
+  updates_ = 0xFFFF;  // force an inversion before use
+}
+
+template <typename T>
+void LpEngine<T>::sync_nonbasic() noexcept {
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    const std::uint8_t st = w_.var_state[j];
+    if (st == kBasic) continue;
+    const bool keep = (st == kAtLower && finite(w_.lb[j])) || (st == kAtUpper && finite(w_.ub[j])) ||
+                      (st == kAtZero && !finite(w_.lb[j]) && !finite(w_.ub[j]));
+    if (keep) {
+      w_.x[j] = nonbasic_value(j);
+    } else if (st == kAtUpper && finite(w_.lb[j]) && !finite(w_.ub[j])) {
+      w_.var_state[j] = kAtLower;
+      w_.x[j] = w_.lb[j];
+    } else {
+      set_nonbasic_at_bound(j);
+    }
+  }
+}
+
+template <typename T>
+T LpEngine<T>::infeasibility(std::uint32_t j) const noexcept {
+  const T v = w_.x[j];
+  if (v < w_.lb[j] - s_.primal_tol) return w_.lb[j] - v;
+  if (v > w_.ub[j] + s_.primal_tol) return w_.ub[j] - v;
+  return T(0);
+}
+
+template <typename T>
+bool LpEngine<T>::refactor() noexcept {
+  const std::uint32_t m = m_;
+  T* b = w_.binv;
+  for (std::uint32_t k = 0; k < m * m; ++k) b[k] = T(0);
+  // B[i][k] = column head[k] of [A | -I], stored row-major.
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const std::uint32_t j = w_.head[k];
+    if (j < n_) {
+      for (std::uint32_t q = w_.col_start[j]; q < w_.col_start[j + 1]; ++q) {
+        b[w_.col_row[q] * m + k] = w_.col_val[q];
+      }
+    } else {
+      b[(j - n_) * m + k] = T(-1);
+    }
+  }
+  // In-place Gauss-Jordan inversion with partial (row) pivoting.
+  for (std::uint32_t col = 0; col < m; ++col) {
+    std::uint32_t p = col;
+    T best = abs_of(b[col * m + col]);
+    for (std::uint32_t i = col + 1; i < m; ++i) {
+      const T v = abs_of(b[i * m + col]);
+      if (v > best) {
+        best = v;
+        p = i;
+      }
+    }
+    if (!(best > s_.pivot_tol)) return false;
+    w_.perm[col] = static_cast<Index>(p);
+    if (p != col) {
+      for (std::uint32_t j = 0; j < m; ++j) {
+        const T t = b[p * m + j];
+        b[p * m + j] = b[col * m + j];
+        b[col * m + j] = t;
+      }
+    }
+    const T inv = T(1) / b[col * m + col];
+    b[col * m + col] = T(1);
+    for (std::uint32_t j = 0; j < m; ++j) b[col * m + j] *= inv;
+    for (std::uint32_t i = 0; i < m; ++i) {
+      if (i == col) continue;
+      const T f = b[i * m + col];
+      if (f == T(0)) continue;
+      b[i * m + col] = T(0);
+      for (std::uint32_t j = 0; j < m; ++j) b[i * m + j] -= f * b[col * m + j];
+    }
+  }
+  for (std::uint32_t col = m; col-- > 0;) {
+    const std::uint32_t p = w_.perm[col];
+    if (p == col) continue;
+    for (std::uint32_t i = 0; i < m; ++i) {
+      const T t = b[i * m + p];
+      b[i * m + p] = b[i * m + col];
+      b[i * m + col] = t;
+    }
+  }
+  updates_ = 0;
+  ++*refactorizations_;
+  return true;
+}
+
+template <typename T>
+void LpEngine<T>::compute_primal() noexcept {
+  const std::uint32_t m = m_;
+  T* rhs = w_.work_col;
+  for (std::uint32_t i = 0; i < m; ++i) rhs[i] = T(0);
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    if (w_.var_state[j] == kBasic) continue;
+    const T v = w_.x[j];
+    if (v == T(0)) continue;
+    if (j < n_) {
+      for (std::uint32_t q = w_.col_start[j]; q < w_.col_start[j + 1]; ++q) {
+        rhs[w_.col_row[q]] -= w_.col_val[q] * v;
+      }
+    } else {
+      rhs[j - n_] += v;
+    }
+  }
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const T* row = w_.binv + k * m;
+    T acc = T(0);
+    for (std::uint32_t i = 0; i < m; ++i) acc += row[i] * rhs[i];
+    w_.x[w_.head[k]] = acc;
+  }
+}
+
+template <typename T>
+void LpEngine<T>::compute_duals(bool phase1) noexcept {
+  const std::uint32_t m = m_;
+  T* y = w_.work_y;
+  for (std::uint32_t i = 0; i < m; ++i) y[i] = T(0);
+  for (std::uint32_t k = 0; k < m; ++k) {
+    const std::uint32_t j = w_.head[k];
+    T cb;
+    if (phase1) {
+      const T inf = infeasibility(j);
+      cb = inf > T(0) ? T(-1) : (inf < T(0) ? T(1) : T(0));
+    } else {
+      cb = w_.c[j];
+    }
+    if (cb == T(0)) continue;
+    const T* row = w_.binv + k * m;
+    for (std::uint32_t i = 0; i < m; ++i) y[i] += cb * row[i];
+  }
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    if (w_.var_state[j] == kBasic) {
+      w_.d[j] = T(0);
+      continue;
+    }
+    if (j < n_) {
+      T dj = phase1 ? T(0) : w_.c[j];
+      for (std::uint32_t q = w_.col_start[j]; q < w_.col_start[j + 1]; ++q) {
+        dj -= y[w_.col_row[q]] * w_.col_val[q];
+      }
+      w_.d[j] = dj;
+    } else {
+      w_.d[j] = y[j - n_];
+    }
+  }
+}
+
+template <typename T>
+void LpEngine<T>::ftran(std::uint32_t q, T* out) const noexcept {
+  const std::uint32_t m = m_;
+  if (q < n_) {
+    for (std::uint32_t k = 0; k < m; ++k) out[k] = T(0);
+    for (std::uint32_t e = w_.col_start[q]; e < w_.col_start[q + 1]; ++e) {
+      const std::uint32_t i = w_.col_row[e];
+      const T v = w_.col_val[e];
+      for (std::uint32_t k = 0; k < m; ++k) out[k] += w_.binv[k * m + i] * v;
+    }
+  } else {
+    const std::uint32_t i = q - n_;
+    for (std::uint32_t k = 0; k < m; ++k) out[k] = -w_.binv[k * m + i];
+  }
+}
+
+template <typename T>
+void LpEngine<T>::pivot_row(std::uint32_t r) noexcept {
+  const std::uint32_t m = m_;
+  const T* rho = w_.binv + r * m;
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    if (w_.var_state[j] == kBasic) {
+      w_.alpha_row[j] = T(0);
+    } else if (j < n_) {
+      T acc = T(0);
+      for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
+        acc += rho[w_.col_row[e]] * w_.col_val[e];
+      }
+      w_.alpha_row[j] = acc;
+    } else {
+      w_.alpha_row[j] = -rho[j - n_];
+    }
+  }
+}
+
+template <typename T>
+void LpEngine<T>::update_inverse(std::uint32_t r, const T* alpha) noexcept {
+  const std::uint32_t m = m_;
+  T* b = w_.binv;
+  const T inv = T(1) / alpha[r];
+  for (std::uint32_t i = 0; i < m; ++i) b[r * m + i] *= inv;
+  for (std::uint32_t k = 0; k < m; ++k) {
+    if (k == r) continue;
+    const T f = alpha[k];
+    if (f == T(0)) continue;
+    for (std::uint32_t i = 0; i < m; ++i) b[k * m + i] -= f * b[r * m + i];
+  }
+  ++updates_;
+}
+
+template <typename T>
+T LpEngine<T>::objective() const noexcept {
+  T z = T(0);
+  for (std::uint32_t j = 0; j < n_; ++j) z += w_.c[j] * w_.x[j];
+  return z;
+}
+
+template <typename T>
+LpStatus LpEngine<T>::solve_primal() noexcept {
+  const std::uint32_t m = m_;
+  const std::uint32_t lp_cap = 50u * (nvars() + 20u);
+  std::uint32_t lp_iters = 0;
+  std::uint32_t degenerate = 0;
+  bool retried_refactor = false;
+  if (!refactor()) {
+    set_slack_basis();
+    if (!refactor()) return LpStatus::Numerical;
+  }
+  compute_primal();
+  T* alpha = w_.work_col;
+  for (;;) {
+    if (!budget_left()) return LpStatus::IterationLimit;
+    if (++lp_iters > lp_cap) return LpStatus::Numerical;
+    if (updates_ >= s_.refactor_period) {
+      if (!refactor()) return LpStatus::Numerical;
+      compute_primal();
+    }
+    bool phase1 = false;
+    for (std::uint32_t k = 0; k < m && !phase1; ++k) phase1 = infeasibility(w_.head[k]) != T(0);
+    compute_duals(phase1);
+
+    // Pricing: Dantzig, with Bland's smallest index after a run of degenerate pivots.
+    const bool bland = degenerate > 30;
+    std::uint32_t q = nvars();
+    T best = T(0);
+    T dir = T(0);
+    for (std::uint32_t j = 0; j < nvars(); ++j) {
+      const std::uint8_t st = w_.var_state[j];
+      if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
+      const T dj = w_.d[j];
+      T dj_dir = T(0);
+      if ((st == kAtLower || st == kAtZero) && dj < -s_.dual_tol) dj_dir = T(1);
+      if ((st == kAtUpper || st == kAtZero) && dj > s_.dual_tol) dj_dir = T(-1);
+      if (dj_dir == T(0)) continue;
+      if (abs_of(dj) > best) {
+        best = abs_of(dj);
+        q = j;
+        dir = dj_dir;
+        if (bland) break;
+      }
+    }
+    if (q == nvars()) {
+      if (updates_ > 0 && !retried_refactor) {  // confirm on a fresh inverse
+        retried_refactor = true;
+        if (!refactor()) return LpStatus::Numerical;
+        compute_primal();
+        continue;
+      }
+      return phase1 ? LpStatus::Infeasible : LpStatus::Optimal;
+    }
+    retried_refactor = false;
+    ftran(q, alpha);
+
+    // Harris two-pass ratio test on x_B(t) = x_B - dir * t * alpha.
+    T tmax = infinity<T>();
+    for (std::uint32_t k = 0; k < m; ++k) {
+      const T a = alpha[k];
+      if (abs_of(a) <= s_.pivot_tol) continue;
+      const std::uint32_t j = w_.head[k];
+      const T delta = -dir * a;
+      const T v = w_.x[j];
+      T lim = infinity<T>();
+      if (delta < 0) {
+        if (phase1 && v > w_.ub[j] + s_.primal_tol) {
+          lim = (v - w_.ub[j]) / -delta;
+        } else if (!(v < w_.lb[j] - s_.primal_tol) && finite(w_.lb[j])) {
+          lim = (v - w_.lb[j] + s_.primal_tol) / -delta;
+        }
+      } else {
+        if (phase1 && v < w_.lb[j] - s_.primal_tol) {
+          lim = (w_.lb[j] - v) / delta;
+        } else if (!(v > w_.ub[j] + s_.primal_tol) && finite(w_.ub[j])) {
+          lim = (w_.ub[j] - v + s_.primal_tol) / delta;
+        }
+      }
+      if (lim < tmax) tmax = lim;
+    }
+    std::uint32_t r = m;
+    T t = infinity<T>();
+    bool to_upper = false;
+    T best_piv = T(0);
+    if (tmax < infinity<T>()) {
+      for (std::uint32_t k = 0; k < m; ++k) {
+        const T a = alpha[k];
+        if (abs_of(a) <= s_.pivot_tol) continue;
+        const std::uint32_t j = w_.head[k];
+        const T delta = -dir * a;
+        const T v = w_.x[j];
+        T ratio = infinity<T>();
+        bool up = false;
+        if (delta < 0) {
+          if (phase1 && v > w_.ub[j] + s_.primal_tol) {
+            ratio = (v - w_.ub[j]) / -delta;
+            up = true;
+          } else if (!(v < w_.lb[j] - s_.primal_tol) && finite(w_.lb[j])) {
+            ratio = (v - w_.lb[j]) / -delta;
+          }
+        } else {
+          if (phase1 && v < w_.lb[j] - s_.primal_tol) {
+            ratio = (w_.lb[j] - v) / delta;
+          } else if (!(v > w_.ub[j] + s_.primal_tol) && finite(w_.ub[j])) {
+            ratio = (w_.ub[j] - v) / delta;
+            up = true;
+          }
+        }
+        if (ratio <= tmax && abs_of(a) > best_piv) {
+          best_piv = abs_of(a);
+          r = k;
+          t = ratio < T(0) ? T(0) : ratio;
+          to_upper = up;
+        }
+      }
+    }
+    const T range = w_.ub[q] - w_.lb[q];
+    const bool flip = finite(range) && range <= t;
+    if (!flip && r == m) {
+      if (phase1) return LpStatus::Numerical;
+      return LpStatus::Unbounded;
+    }
+    if (flip) t = range;
+    degenerate = t <= s_.primal_tol ? degenerate + 1 : 0;
+
+    w_.x[q] += dir * t;
+    if (t != T(0)) {
+      for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] -= dir * t * alpha[k];
+    }
+    ++*iterations_;
+    if (flip) {
+      w_.var_state[q] = dir > 0 ? kAtUpper : kAtLower;
+      w_.x[q] = nonbasic_value(q);
+      continue;
+    }
+    const std::uint32_t leaving = w_.head[r];
+    w_.var_state[leaving] = to_upper ? kAtUpper : kAtLower;
+    w_.x[leaving] = nonbasic_value(leaving);
+    w_.var_state[q] = kBasic;
+    w_.head[r] = static_cast<Index>(q);
+    update_inverse(r, alpha);
+  }
+}
+
+template <typename T>
+bool LpEngine<T>::make_dual_feasible() noexcept {
+  bool flipped = false;
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    const std::uint8_t st = w_.var_state[j];
+    if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
+    const T dj = w_.d[j];
+    const bool want_upper = dj < -s_.dual_tol;
+    const bool want_lower = dj > s_.dual_tol;
+    if (want_upper && st != kAtUpper) {
+      if (!finite(w_.ub[j])) return false;
+      w_.var_state[j] = kAtUpper;
+      flipped = true;
+    } else if (want_lower && st != kAtLower) {
+      if (!finite(w_.lb[j])) return false;
+      w_.var_state[j] = kAtLower;
+      flipped = true;
+    }
+    if (flipped) w_.x[j] = nonbasic_value(j);
+  }
+  if (flipped) compute_primal();
+  return true;
+}
+
+template <typename T>
+LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
+  const std::uint32_t m = m_;
+  const std::uint32_t lp_cap = 50u * (nvars() + 20u);
+  std::uint32_t lp_iters = 0;
+  bool retried_refactor = false;
+  if (!refactor()) return LpStatus::NeedPrimal;
+  compute_primal();
+  compute_duals(false);
+  if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+  T* alpha = w_.work_col;
+  for (;;) {
+    if (!budget_left()) return LpStatus::IterationLimit;
+    if (++lp_iters > lp_cap) return LpStatus::Numerical;
+    if (updates_ >= s_.refactor_period) {
+      if (!refactor()) return LpStatus::NeedPrimal;
+      compute_primal();
+      compute_duals(false);
+      if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+    }
+    // Leaving row: the largest bound violation.
+    std::uint32_t r = m;
+    T worst = T(0);
+    for (std::uint32_t k = 0; k < m; ++k) {
+      const T inf = abs_of(infeasibility(w_.head[k]));
+      if (inf > worst) {
+        worst = inf;
+        r = k;
+      }
+    }
+    if (r == m) {
+      if (updates_ > 0 && !retried_refactor) {
+        retried_refactor = true;
+        if (!refactor()) return LpStatus::NeedPrimal;
+        compute_primal();
+        compute_duals(false);
+        if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+        continue;
+      }
+      return LpStatus::Optimal;
+    }
+    retried_refactor = false;
+    if (objective() > cutoff) return LpStatus::Cutoff;
+
+    const std::uint32_t leaving = w_.head[r];
+    const bool below = infeasibility(leaving) > T(0);
+    const T target = below ? w_.lb[leaving] : w_.ub[leaving];
+    pivot_row(r);
+    // Eligible entering variables move x_leaving towards its violated bound.
+    T tmax = infinity<T>();
+    for (std::uint32_t j = 0; j < nvars(); ++j) {
+      const std::uint8_t st = w_.var_state[j];
+      if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
+      const T a = below ? w_.alpha_row[j] : -w_.alpha_row[j];
+      const bool ok = ((st == kAtLower || st == kAtZero) && a < -s_.pivot_tol) ||
+                      ((st == kAtUpper || st == kAtZero) && a > s_.pivot_tol);
+      if (!ok) continue;
+      const T lim = (abs_of(w_.d[j]) + s_.dual_tol) / abs_of(a);
+      if (lim < tmax) tmax = lim;
+    }
+    if (!(tmax < infinity<T>())) {
+      if (updates_ > 0) {  // confirm primal infeasibility on a fresh inverse
+        if (!refactor()) return LpStatus::NeedPrimal;
+        compute_primal();
+        compute_duals(false);
+        if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+        continue;
+      }
+      return LpStatus::Infeasible;
+    }
+    std::uint32_t q = nvars();
+    T best_piv = T(0);
+    for (std::uint32_t j = 0; j < nvars(); ++j) {
+      const std::uint8_t st = w_.var_state[j];
+      if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
+      const T a = below ? w_.alpha_row[j] : -w_.alpha_row[j];
+      const bool ok = ((st == kAtLower || st == kAtZero) && a < -s_.pivot_tol) ||
+                      ((st == kAtUpper || st == kAtZero) && a > s_.pivot_tol);
+      if (!ok) continue;
+      const T ratio = abs_of(w_.d[j]) / abs_of(a);
+      if (ratio <= tmax && abs_of(a) > best_piv) {
+        best_piv = abs_of(a);
+        q = j;
+      }
+    }
+    ftran(q, alpha);
+    const T arq = w_.alpha_row[q];
+    const T diff = abs_of(alpha[r] - arq);
+    if (diff > T(1e-3) * (T(1) + abs_of(arq)) || abs_of(alpha[r]) <= s_.pivot_tol) {
+      if (updates_ == 0) return LpStatus::Numerical;
+      if (!refactor()) return LpStatus::NeedPrimal;
+      compute_primal();
+      compute_duals(false);
+      if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+      continue;
+    }
+    // Dual step: keep reduced costs of the right sign (wrong-signed within tolerance count as 0).
+    T dq = w_.d[q];
+    const std::uint8_t stq = w_.var_state[q];
+    if ((stq == kAtLower && dq < 0) || (stq == kAtUpper && dq > 0) || stq == kAtZero) dq = T(0);
+    const T theta = dq / arq;
+    for (std::uint32_t j = 0; j < nvars(); ++j) {
+      if (w_.var_state[j] != kBasic) w_.d[j] -= theta * w_.alpha_row[j];
+    }
+    w_.d[q] = T(0);
+    w_.d[leaving] = -theta;
+    // Primal step: the entering variable moves so that x_leaving lands on its bound.
+    const T step = (w_.x[leaving] - target) / alpha[r];
+    w_.x[q] += step;
+    for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] -= step * alpha[k];
+    w_.var_state[leaving] = below ? kAtLower : kAtUpper;
+    w_.x[leaving] = target;
+    w_.var_state[q] = kBasic;
+    w_.head[r] = static_cast<Index>(q);
+    update_inverse(r, alpha);
+    ++*iterations_;
+  }
+}
+
+template class LpEngine<float>;
+template class LpEngine<double>;
+
+}  // namespace eta::milp::detail

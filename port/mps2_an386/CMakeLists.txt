@@ -1,0 +1,39 @@
+# Board support for QEMU's mps2-an386 (Cortex-M4F): start-up, linker script, the semihosted
+# test-image settings and the heap-free production image.
+
+add_library(eta_m4_start_semihost OBJECT startup.c)
+target_compile_definitions(eta_m4_start_semihost PRIVATE ETA_START_NEWLIB)
+add_library(eta_m4_start_bare OBJECT startup.c)
+
+# Turns an executable into a semihosted QEMU test image (newlib rdimon: heap allowed, for doctest).
+function(eta_m4_semihosted_executable target)
+  set(ETA_M4_LDSCRIPT ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/mps2_an386.ld)
+  target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_m4_start_semihost>)
+  target_link_options(${target} PRIVATE -T${ETA_M4_LDSCRIPT} --specs=nano.specs --specs=rdimon.specs
+    -Wl,--print-memory-usage)
+endfunction()
+
+# Links a production image: nosys, NDEBUG, every allocator entry point wrapped to an undefined
+# symbol, so any use of the heap fails the link.
+function(eta_m4_production_executable target)
+  set(ETA_M4_LDSCRIPT ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/mps2_an386.ld)
+  set(ETA_HEAP_WRAP "-Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=_calloc_r,--wrap=realloc,--wrap=_realloc_r,--wrap=free,--wrap=_free_r,--wrap=_sbrk,--wrap=_sbrk_r")
+  target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_m4_start_bare>)
+  target_compile_definitions(${target} PRIVATE NDEBUG)
+  target_link_options(${target} PRIVATE -T${ETA_M4_LDSCRIPT} --specs=nano.specs --specs=nosys.specs
+    -nostartfiles ${ETA_HEAP_WRAP} -Wl,--print-memory-usage -Wl,-Map=$<TARGET_FILE:${target}>.map)
+  add_custom_command(TARGET ${target} POST_BUILD
+    COMMAND ${ETA_ARM_SIZE} -A -d $<TARGET_FILE:${target}>
+    COMMAND ${ETA_ARM_SIZE} $<TARGET_FILE:${target}>
+    VERBATIM)
+endfunction()
+
+add_executable(eta_m4_image image_main.cpp)
+target_link_libraries(eta_m4_image PRIVATE eta::core eta::port_null)
+eta_strict_warnings(eta_m4_image)
+eta_m4_production_executable(eta_m4_image)
+
+# The heap proof must be able to fail: this image calls malloc and must not link.
+add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL heap_negative.cpp)
+target_link_libraries(eta_m4_heap_negative PRIVATE eta::core)
+eta_m4_production_executable(eta_m4_heap_negative)

@@ -1,0 +1,37 @@
+// The production image (nosys, NDEBUG, no heap): links the library the way firmware does,
+// with caller-owned static workspaces, so that its size, its stack use and the absence of
+// any allocator can be checked at build time. Never run for results; see benchmarks/ for that.
+#include "eta/containers/fixed_vector.hpp"
+#include "eta/containers/ring_buffer.hpp"
+#include "eta/milp/solver.hpp"
+#include "eta/port/null_port.hpp"
+
+namespace {
+eta::milp::Problem<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz> g_problem;
+eta::milp::Workspace<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz,
+                     eta::kMilpMaxNodes>
+    g_workspace;
+eta::RingBuffer<std::uint8_t, 64> g_rx;
+volatile eta::Scalar g_sink;
+}  // namespace
+
+int main() {
+  using eta::Scalar;
+  // max x + y  s.t.  2x + 3y <= 12, 2x + y <= 6.5 (a float-representable rhs), x, y integer in [0, 10]
+  auto p = g_problem.view();
+  const auto x = p.add_col(0, 10, 1, eta::milp::ColType::Integer);
+  const auto y = p.add_col(0, 10, 1, eta::milp::ColType::Integer);
+  const eta::milp::Entry<Scalar> r0[] = {{x, 2}, {y, 3}};
+  const eta::milp::Entry<Scalar> r1[] = {{x, 2}, {y, 1}};
+  (void)p.add_row(r0, -eta::milp::infinity<Scalar>(), 12);
+  (void)p.add_row(r1, -eta::milp::infinity<Scalar>(), Scalar(6.5));
+  p.set_sense(eta::milp::Sense::Maximize);
+  eta::milp::Settings<Scalar> settings;
+  const eta::milp::Result<Scalar> r = eta::milp::solve(p, g_workspace.view(), settings);
+  g_sink = r.objective;
+  const eta::port::Radio radio = eta::port::null_radio();
+  std::uint8_t byte = 0;
+  (void)g_rx.push(static_cast<std::uint8_t>(radio.ops->now_us(radio.ctx)));
+  (void)g_rx.pop(byte);
+  return static_cast<int>(r.status) + byte;
+}

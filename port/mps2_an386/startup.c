@@ -1,0 +1,40 @@
+/* Minimal start-up for Cortex-M4F on QEMU's mps2-an386 (code RAM at 0x0, data RAM at
+ * 0x20000000): vector table, .data copy, FPU enable, then either newlib's _start (semihosted
+ * test images, which also clears .bss and runs constructors) or main (production image). */
+#include <stdint.h>
+
+extern uint32_t __etext, __data_start__, __data_end__, __bss_start__, __bss_end__, __StackTop;
+int main(void);
+#ifdef ETA_START_NEWLIB
+void _start(void) __attribute__((noreturn));
+#endif
+
+void Reset_Handler(void) __attribute__((noreturn));
+void Default_Handler(void) __attribute__((noreturn));
+
+void Default_Handler(void) {
+  for (;;) {
+  }
+}
+
+void Reset_Handler(void) {
+  const uint32_t* src = &__etext;
+  for (uint32_t* dst = &__data_start__; dst < &__data_end__;) *dst++ = *src++;
+  /* CP10/CP11 full access: the FPU must be on before any float instruction. */
+  *(volatile uint32_t*)0xE000ED88u |= (0xFu << 20);
+  __asm volatile("dsb\n isb" ::: "memory");
+#ifdef ETA_START_NEWLIB
+  _start();
+#else
+  for (uint32_t* dst = &__bss_start__; dst < &__bss_end__;) *dst++ = 0;
+  (void)main();
+  for (;;) {
+  }
+#endif
+}
+
+typedef void (*Vector)(void);
+__attribute__((section(".isr_vector"), used)) const Vector g_vectors[16] = {
+    (Vector)(uintptr_t)&__StackTop, Reset_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, 0, 0, 0, 0, Default_Handler,
+    Default_Handler, 0, Default_Handler, Default_Handler};

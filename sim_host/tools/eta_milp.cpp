@@ -1,0 +1,94 @@
+// eta_milp: solve an MPS file with eta's solver (large host capacity, double).
+//   eta_milp FILE.mps [--node-limit N] [--write-mps OUT] [--write-lp OUT]
+// prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
+// Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "eta/sim/host_capacity.hpp"
+#include "eta/sim/milp_io.hpp"
+
+namespace {
+eta::sim::HostProblem g_problem;
+eta::sim::HostWorkspace g_workspace;
+
+int usage(const std::string& why) {
+  std::cerr << "eta_milp: " << why << "\n"
+            << "usage: eta_milp FILE.mps [--node-limit N] [--write-mps OUT] [--write-lp OUT]\n";
+  return 2;
+}
+
+bool parse_count(const char* s, std::uint32_t* out) {
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(s, &end, 10);
+  if (end == s || *end != '\0' || v == 0 || v > 0xFFFFFFFFull) return false;
+  *out = static_cast<std::uint32_t>(v);
+  return true;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string file, out_mps, out_lp;
+  eta::milp::Settings<double> settings;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* flag) -> const char* {
+      if (i + 1 >= argc) return nullptr;
+      (void)flag;
+      return argv[++i];
+    };
+    if (a == "--node-limit") {
+      const char* v = value("--node-limit");
+      if (v == nullptr || !parse_count(v, &settings.max_nodes)) return usage("--node-limit needs a positive count");
+    } else if (a == "--write-mps") {
+      const char* v = value("--write-mps");
+      if (v == nullptr) return usage("--write-mps needs a file");
+      out_mps = v;
+    } else if (a == "--write-lp") {
+      const char* v = value("--write-lp");
+      if (v == nullptr) return usage("--write-lp needs a file");
+      out_lp = v;
+    } else if (!a.empty() && a[0] == '-') {
+      return usage("unknown option '" + a + "'");
+    } else if (file.empty()) {
+      file = a;
+    } else {
+      return usage("more than one input file");
+    }
+  }
+  if (file.empty()) return usage("no input file");
+  eta::sim::HostMilp model;
+  const std::string err = eta::sim::read_mps_file(file, model);
+  if (!err.empty()) {
+    std::cerr << "eta_milp: " << err << "\n";
+    return 2;
+  }
+  auto p = g_problem.view();
+  const eta::Status st = eta::sim::load(model, p);
+  if (st != eta::Status::Ok) {
+    std::cerr << "eta_milp: " << file << ": does not fit the host capacity (" << eta::to_string(st) << ")\n";
+    return 2;
+  }
+  if (!out_mps.empty()) {
+    std::ofstream os(out_mps);
+    eta::sim::write_mps(static_cast<const eta::milp::ProblemView<double>&>(p), os, &model);
+    if (!os) return usage("cannot write " + out_mps);
+  }
+  if (!out_lp.empty()) {
+    std::ofstream os(out_lp);
+    eta::sim::write_lp(static_cast<const eta::milp::ProblemView<double>&>(p), os, &model);
+    if (!os) return usage("cannot write " + out_lp);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const eta::milp::Result<double> r = eta::milp::solve(p, g_workspace.view(), settings);
+  const auto t1 = std::chrono::steady_clock::now();
+  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count();
+  std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld\n",
+              eta::milp::to_string(r.status), r.objective, r.best_bound, r.nodes, r.iterations,
+              static_cast<long long>(us));
+  return 0;
+}

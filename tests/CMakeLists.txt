@@ -1,0 +1,51 @@
+# Unit tests (doctest). The same sources run on the host and on the emulated Cortex-M4;
+# tests that read files or call CBC are host-only.
+set(ETA_UNIT_TESTS
+  support/test_main.cpp
+  lib/test_containers.cpp
+  lib/test_eigen.cpp
+  lib/milp/test_solver_small.cpp
+  lib/milp/test_solver_random.cpp
+  port/test_null_port.cpp
+)
+
+add_executable(eta_tests ${ETA_UNIT_TESTS})
+target_link_libraries(eta_tests PRIVATE eta::core eta::port_null)
+target_compile_definitions(eta_tests PRIVATE ETA_TEST_PROFILE=1)
+eta_strict_warnings(eta_tests)
+
+if(NOT CMAKE_CROSSCOMPILING)
+  find_package(doctest REQUIRED)
+  include(doctest)
+  target_sources(eta_tests PRIVATE support/alloc_guard.cpp
+    sim_host/test_milp_io.cpp sim_host/test_public_instances.cpp)
+  target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host)
+  target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
+  target_compile_definitions(eta_tests PRIVATE
+    ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>")
+  doctest_discover_tests(eta_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 600)
+else()
+  # doctest is a host header package: expose only its own folder to the cross compiler.
+  set(ETA_DOCTEST_INCLUDE ${CMAKE_BINARY_DIR}/doctest_include)
+  file(MAKE_DIRECTORY ${ETA_DOCTEST_INCLUDE})
+  find_path(ETA_DOCTEST_DIR doctest/doctest.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+  file(CREATE_LINK ${ETA_DOCTEST_DIR}/doctest ${ETA_DOCTEST_INCLUDE}/doctest SYMBOLIC)
+  target_include_directories(eta_tests SYSTEM PRIVATE ${ETA_DOCTEST_INCLUDE})
+  target_sources(eta_tests PRIVATE support/no_alloc_guard.cpp)
+  target_compile_definitions(eta_tests PRIVATE DOCTEST_CONFIG_NO_POSIX_SIGNALS DOCTEST_CONFIG_NO_MULTITHREADING)
+  target_compile_options(eta_tests PRIVATE -Wno-psabi)
+  eta_m4_semihosted_executable(eta_tests)
+  # Runs under QEMU through CMAKE_CROSSCOMPILING_EMULATOR.
+  add_test(NAME eta.m4.unit_tests COMMAND eta_tests --duration=true)
+  set_tests_properties(eta.m4.unit_tests PROPERTIES TIMEOUT 900)
+
+  # The link-time heap proof: the production image links (it is part of `all`), and an image
+  # that calls malloc does not.
+  add_test(NAME eta.m4.production_image_has_no_allocator
+    COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
+            -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
+  add_test(NAME eta.m4.heap_use_fails_the_link
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target eta_m4_heap_negative)
+  set_tests_properties(eta.m4.heap_use_fails_the_link PROPERTIES
+    PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'")
+endif()
