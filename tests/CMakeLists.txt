@@ -33,10 +33,11 @@ else()
   target_include_directories(eta_tests SYSTEM PRIVATE ${ETA_DOCTEST_INCLUDE})
   target_sources(eta_tests PRIVATE support/no_alloc_guard.cpp)
   target_compile_definitions(eta_tests PRIVATE DOCTEST_CONFIG_NO_POSIX_SIGNALS DOCTEST_CONFIG_NO_MULTITHREADING)
-  target_compile_options(eta_tests PRIVATE -Wno-psabi)
+  # The test image (only) uses exceptions, for doctest's REQUIRE; lib/ stays -fno-exceptions.
+  target_compile_options(eta_tests PRIVATE -Wno-psabi -fexceptions)
   eta_m4_semihosted_executable(eta_tests)
   # Runs under QEMU through CMAKE_CROSSCOMPILING_EMULATOR.
-  add_test(NAME eta.m4.unit_tests COMMAND eta_tests --duration=true)
+  add_test(NAME eta.m4.unit_tests COMMAND eta_tests)  # no --duration: no usable clock here
   set_tests_properties(eta.m4.unit_tests PROPERTIES TIMEOUT 900)
 
   # The link-time heap proof: the production image links (it is part of `all`), and an image
