@@ -198,12 +198,18 @@ void BranchAndBound<T>::tighten_from_root() noexcept {
 
 template <typename T>
 std::int32_t BranchAndBound<T>::alloc_node() noexcept {
-  if (free_head_ < 0) return -1;
-  const std::int32_t i = free_head_;
-  free_head_ = w_.nodes[i].parent;
+  // Released slots first (LIFO), then untouched ones: the pool needs no initialisation pass.
+  std::int32_t i;
+  if (free_head_ >= 0) {
+    i = free_head_;
+    free_head_ = w_.nodes[i].parent;
+  } else if (used_ < w_.max_nodes) {
+    i = static_cast<std::int32_t>(used_++);
+  } else {
+    return -1;
+  }
   w_.nodes[i] = Node<T>{};
   w_.nodes[i].state = kOpen;
-  if (static_cast<std::uint32_t>(i) >= used_) used_ = static_cast<std::uint32_t>(i) + 1;
   ++open_;
   if (open_ > res_.max_open_nodes) res_.max_open_nodes = open_;
   return i;
@@ -368,11 +374,8 @@ Result<T> BranchAndBound<T>::run() noexcept {
     w_.c[n_ + i] = T(0);
   }
   lp_.load_matrix(p_);  // also clears pc_count
-  for (std::uint32_t i = 0; i < w_.max_nodes; ++i) {
-    w_.nodes[i].state = kFree;
-    w_.nodes[i].parent = i + 1 < w_.max_nodes ? static_cast<std::int32_t>(i + 1) : -1;
-  }
-  free_head_ = 0;
+  free_head_ = -1;
+  used_ = 0;
   if (s_.initial_solution != nullptr) try_incumbent(s_.initial_solution);
 
   // Root.

@@ -55,6 +55,8 @@ class LpEngine {
   void pivot_row(std::uint32_t r) noexcept;
   void update_inverse(std::uint32_t r, const T* alpha) noexcept;
   bool make_dual_feasible() noexcept;
+  void perturb_bounds(std::uint32_t round) noexcept;
+  void restore_bounds() noexcept;
   T nonbasic_value(std::uint32_t j) const noexcept;
   void set_nonbasic_at_bound(std::uint32_t j) noexcept;
   T infeasibility(std::uint32_t j) const noexcept;  ///< >0 below lb, <0 above ub, 0 inside

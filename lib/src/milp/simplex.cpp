@@ -1,4 +1,7 @@
 #include "lp_engine.hpp"
+#ifdef ETA_LP_TRACE
+#include <cstdio>
+#endif
 
 namespace eta::milp::detail {
 namespace {
@@ -272,12 +275,45 @@ T LpEngine<T>::objective() const noexcept {
   return z;
 }
 
+// Anti-degeneracy: widen the bounds of the basic variables by small, deterministic,
+// index-dependent amounts, so that ties between ratios disappear.
+template <typename T>
+void LpEngine<T>::perturb_bounds(std::uint32_t round) noexcept {
+  if (round == 0) {
+    for (std::uint32_t j = 0; j < nvars(); ++j) {
+      w_.lb_save[j] = w_.lb[j];
+      w_.ub_save[j] = w_.ub[j];
+    }
+  }
+  const T base = T(100) * s_.primal_tol * static_cast<T>(round + 1);
+  for (std::uint32_t k = 0; k < m_; ++k) {
+    const std::uint32_t j = w_.head[k];
+    std::uint32_t h = (j + 1u) * 2654435761u;
+    h ^= h >> 13;
+    const T u = T(1) + static_cast<T>(h % 1024u) / T(1024);
+    if (finite(w_.lb[j])) w_.lb[j] -= base * u * (T(1) + abs_of(w_.lb_save[j]));
+    if (finite(w_.ub[j])) w_.ub[j] += base * u * (T(1) + abs_of(w_.ub_save[j]));
+  }
+}
+
+template <typename T>
+void LpEngine<T>::restore_bounds() noexcept {
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    w_.lb[j] = w_.lb_save[j];
+    w_.ub[j] = w_.ub_save[j];
+    if (w_.var_state[j] != kBasic) w_.x[j] = nonbasic_value(j);
+  }
+  compute_primal();
+}
+
 template <typename T>
 LpStatus LpEngine<T>::solve_primal() noexcept {
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
   std::uint32_t lp_iters = 0;
   std::uint32_t degenerate = 0;
+  std::uint32_t perturbations = 0;
+  bool perturbed = false;
   bool retried_refactor = false;
   if (!refactor()) {
     set_slack_basis();
@@ -286,11 +322,26 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
   compute_primal();
   T* alpha = w_.work_col;
   for (;;) {
-    if (!budget_left()) return LpStatus::IterationLimit;
-    if (++lp_iters > lp_cap) return LpStatus::Numerical;
+    if (!budget_left()) {
+      if (perturbed) restore_bounds();
+      return LpStatus::IterationLimit;
+    }
+    if (++lp_iters > lp_cap) {
+      if (perturbed) restore_bounds();
+      return LpStatus::Numerical;
+    }
     if (updates_ >= s_.refactor_period) {
-      if (!refactor()) return LpStatus::Numerical;
+      if (!refactor()) {
+        if (perturbed) restore_bounds();
+        return LpStatus::Numerical;
+      }
       compute_primal();
+    }
+    if (degenerate > 20 && perturbations < 3) {
+      perturb_bounds(perturbed ? perturbations : 0);
+      perturbed = true;
+      ++perturbations;
+      degenerate = 0;
     }
     bool phase1 = false;
     for (std::uint32_t k = 0; k < m && !phase1; ++k) phase1 = infeasibility(w_.head[k]) != T(0);
@@ -323,16 +374,32 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
         compute_primal();
         continue;
       }
+      if (perturbed) {
+        // Back to the true bounds. An optimal basis stays dual feasible: the dual simplex
+        // removes what the perturbation left of primal infeasibility.
+        restore_bounds();
+        perturbed = false;
+        degenerate = 0;
+        if (!phase1) {
+          const LpStatus st = solve_dual(infinity<T>());
+          return st == LpStatus::NeedPrimal ? LpStatus::Numerical : st;
+        }
+        continue;
+      }
       return phase1 ? LpStatus::Infeasible : LpStatus::Optimal;
     }
     retried_refactor = false;
     ftran(q, alpha);
 
-    // Harris two-pass ratio test on x_B(t) = x_B - dir * t * alpha.
+    // Harris two-pass ratio test on x_B(t) = x_B - dir * t * alpha. Pivots below pivot_tol
+    // relative to the column's largest entry are never taken.
+    T amax = T(1);
+    for (std::uint32_t k = 0; k < m; ++k) amax = abs_of(alpha[k]) > amax ? abs_of(alpha[k]) : amax;
+    const T ptol = s_.pivot_tol * amax;
     T tmax = infinity<T>();
     for (std::uint32_t k = 0; k < m; ++k) {
       const T a = alpha[k];
-      if (abs_of(a) <= s_.pivot_tol) continue;
+      if (abs_of(a) <= ptol) continue;
       const std::uint32_t j = w_.head[k];
       const T delta = -dir * a;
       const T v = w_.x[j];
@@ -359,7 +426,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     if (tmax < infinity<T>()) {
       for (std::uint32_t k = 0; k < m; ++k) {
         const T a = alpha[k];
-        if (abs_of(a) <= s_.pivot_tol) continue;
+        if (abs_of(a) <= ptol) continue;
         const std::uint32_t j = w_.head[k];
         const T delta = -dir * a;
         const T v = w_.x[j];
@@ -380,7 +447,12 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
             up = true;
           }
         }
-        if (ratio <= tmax && abs_of(a) > best_piv) {
+        if (!(ratio <= tmax)) continue;
+        // Harris: the largest pivot among the near-minimal ratios. Bland (anti-cycling): the
+        // exact minimum ratio, ties to the smallest variable index.
+        const bool better = bland ? (r == m || ratio < t || (ratio <= t && j < w_.head[r]))
+                                  : abs_of(a) > best_piv;
+        if (better) {
           best_piv = abs_of(a);
           r = k;
           t = ratio < T(0) ? T(0) : ratio;
@@ -391,11 +463,20 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     const T range = w_.ub[q] - w_.lb[q];
     const bool flip = finite(range) && range <= t;
     if (!flip && r == m) {
-      if (phase1) return LpStatus::Numerical;
-      return LpStatus::Unbounded;
+      if (perturbed) restore_bounds();
+      return phase1 ? LpStatus::Numerical : LpStatus::Unbounded;
     }
     if (flip) t = range;
     degenerate = t <= s_.primal_tol ? degenerate + 1 : 0;
+#ifdef ETA_LP_TRACE
+    {
+      double sinf = 0;
+      for (std::uint32_t k = 0; k < m; ++k) sinf += static_cast<double>(abs_of(infeasibility(w_.head[k])));
+      std::printf("it %u ph%d q=%u r=%u t=%g flip=%d dq=%g piv=%g sinf=%g obj=%g\n", lp_iters, phase1 ? 1 : 2, q, r,
+                  static_cast<double>(t), flip ? 1 : 0, static_cast<double>(w_.d[q]), static_cast<double>(best_piv), sinf,
+                  static_cast<double>(objective()));
+    }
+#endif
 
     w_.x[q] += dir * t;
     if (t != T(0)) {
@@ -446,7 +527,8 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
   std::uint32_t lp_iters = 0;
   bool retried_refactor = false;
-  if (!refactor()) return LpStatus::NeedPrimal;
+  // A warm start keeps the inverse of the previous solve (only bounds changed since).
+  if (updates_ >= s_.refactor_period && !refactor()) return LpStatus::NeedPrimal;
   compute_primal();
   compute_duals(false);
   if (!make_dual_feasible()) return LpStatus::NeedPrimal;

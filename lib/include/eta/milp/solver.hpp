@@ -53,7 +53,7 @@ struct Settings {
   T int_tol = sizeof(T) >= 8 ? T(1e-6) : T(1e-4);    ///< |x - round(x)| below this is integral
   T primal_tol = sizeof(T) >= 8 ? T(1e-7) : T(2e-5); ///< bound / row violation allowed (absolute)
   T dual_tol = sizeof(T) >= 8 ? T(1e-7) : T(2e-5);   ///< reduced-cost sign tolerance
-  T pivot_tol = sizeof(T) >= 8 ? T(1e-9) : T(2e-6);  ///< smallest |pivot| accepted
+  T pivot_tol = sizeof(T) >= 8 ? T(1e-7) : T(1e-5);  ///< smallest |pivot| accepted (relative)
   T opt_tol = sizeof(T) >= 8 ? T(1e-9) : T(1e-5);    ///< relative gap counted as proven optimal
   std::uint16_t refactor_period = 50;      ///< basis updates between re-inversions
   bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
@@ -104,6 +104,8 @@ struct WorkspaceView {
   // Variables 0..n-1 are columns, n..n+m-1 are row activities r = A x ("logicals").
   T* lb;                     // [C+R] working bounds
   T* ub;                     // [C+R]
+  T* lb_save;                // [C+R] true bounds while the primal simplex runs on perturbed ones
+  T* ub_save;                // [C+R]
   T* x;                      // [C+R] values
   T* d;                      // [C+R] reduced costs
   T* c;                      // [C+R] internal (minimising) costs
@@ -136,7 +138,7 @@ class Workspace {
   constexpr Workspace() noexcept = default;
   WorkspaceView<T> view() noexcept {
     return WorkspaceView<T>{static_cast<Index>(R), static_cast<Index>(C), static_cast<std::uint32_t>(NZ),
-                            static_cast<std::uint32_t>(Nodes), col_start_, col_row_, col_val_, lb_, ub_, x_, d_,
+                            static_cast<std::uint32_t>(Nodes), col_start_, col_row_, col_val_, lb_, ub_, lb_save_, ub_save_, x_, d_,
                             c_, var_state_, head_, perm_, binv_, work_col_, work_row_, work_y_, alpha_row_,
                             root_lb_, root_ub_, root_d_, incumbent_, trial_, pc_sum_, pc_count_, nodes_};
   }
@@ -147,6 +149,8 @@ class Workspace {
   T col_val_[NZ]{};
   T lb_[C + R]{};
   T ub_[C + R]{};
+  T lb_save_[C + R]{};
+  T ub_save_[C + R]{};
   T x_[C + R]{};
   T d_[C + R]{};
   T c_[C + R]{};
