@@ -1,8 +1,21 @@
 # Host-only code: the simulator and tools. The standard library is allowed here.
-add_library(eta_sim_host STATIC src/milp_io.cpp)
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(CBC IMPORTED_TARGET cbc)
+endif()
+
+add_library(eta_sim_host STATIC src/milp_io.cpp src/random_milp.cpp src/cbc_bridge.cpp)
 add_library(eta::sim_host ALIAS eta_sim_host)
 target_include_directories(eta_sim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(eta_sim_host PUBLIC eta::core eta::port_api)
+if(CBC_FOUND)
+  target_link_libraries(eta_sim_host PRIVATE PkgConfig::CBC)
+  target_compile_definitions(eta_sim_host PRIVATE ETA_HAVE_CBC=1)
+  message(STATUS "eta: CBC ${CBC_VERSION} found: cross-checks and benchmarks against CBC enabled")
+else()
+  message(STATUS "eta: CBC not found: CBC cross-checks report that CBC is missing")
+endif()
+set(ETA_HAVE_CBC ${CBC_FOUND} PARENT_SCOPE)
 eta_strict_warnings(eta_sim_host)
 
 add_executable(eta_milp tools/eta_milp.cpp)

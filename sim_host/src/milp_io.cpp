@@ -109,130 +109,139 @@ std::string read_mps(const std::string& text, HostMilp& out) {
       }
       continue;
     }
-    auto t = split(raw);
-    switch (sec) {
-      case kRows: {
-        if (t.size() != 2) return err("ROWS needs a type and a name");
-        const std::string& type = t[0];
-        if (type != "N" && type != "E" && type != "L" && type != "G") return err("unknown row type '" + type + "'");
-        if (rd.row_index.count(t[1]) != 0) return err("duplicate row '" + t[1] + "'");
-        if (type == "N") {
-          if (rd.objective.empty()) {
-            rd.objective = t[1];
-            rd.row_index[t[1]] = -1;
-          } else {
-            rd.row_index[t[1]] = -2;
+    // A data line is read as free MPS first, then (names with blanks) as fixed MPS.
+    auto handle = [&](std::vector<std::string> t) -> std::string {
+      switch (sec) {
+        case kRows: {
+          if (t.size() != 2) return err("ROWS needs a type and a name");
+          const std::string& type = t[0];
+          if (type != "N" && type != "E" && type != "L" && type != "G") return err("unknown row type '" + type + "'");
+          if (rd.row_index.count(t[1]) != 0) return err("duplicate row '" + t[1] + "'");
+          if (type == "N") {
+            if (rd.objective.empty()) {
+              rd.objective = t[1];
+              rd.row_index[t[1]] = -1;
+            } else {
+              rd.row_index[t[1]] = -2;
+            }
+            break;
           }
+          rd.row_index[t[1]] = static_cast<std::int64_t>(m.rows.size());
+          HostMilp::Row r;
+          r.name = t[1];
+          m.rows.push_back(r);
+          rd.row_type.push_back(type[0]);
+          rd.rhs.push_back(0.0);
+          rd.range.push_back(std::numeric_limits<double>::quiet_NaN());
           break;
         }
-        rd.row_index[t[1]] = static_cast<std::int64_t>(m.rows.size());
-        HostMilp::Row r;
-        r.name = t[1];
-        m.rows.push_back(r);
-        rd.row_type.push_back(type[0]);
-        rd.rhs.push_back(0.0);
-        rd.range.push_back(std::numeric_limits<double>::quiet_NaN());
-        break;
-      }
-      case kCols: {
-        if (t.size() >= 3 && t[1] == "'MARKER'") {
-          if (t[2] == "'INTORG'") rd.in_integer = true;
-          else if (t[2] == "'INTEND'") rd.in_integer = false;
-          else return err("unknown marker " + t[2]);
-          break;
-        }
-        if (t.size() != 3 && t.size() != 5) {
-          t = split_fixed(raw);
-          if (!t.empty() && t[0].empty()) t.erase(t.begin());
+        case kCols: {
+          if (t.size() >= 3 && t[1] == "'MARKER'") {
+            if (t[2] == "'INTORG'") rd.in_integer = true;
+            else if (t[2] == "'INTEND'") rd.in_integer = false;
+            else return err("unknown marker " + t[2]);
+            break;
+          }
           if (t.size() != 3 && t.size() != 5) return err("COLUMNS line needs a column and 1 or 2 (row, value) pairs");
-        }
-        auto it = rd.col_index.find(t[0]);
-        std::uint32_t j;
-        if (it == rd.col_index.end()) {
-          j = static_cast<std::uint32_t>(m.cols.size());
-          rd.col_index[t[0]] = j;
-          HostMilp::Col c;
-          c.name = t[0];
-          c.integer = rd.in_integer;
-          if (c.integer) c.ub = kInf;
-          m.cols.push_back(c);
-          col_entries.emplace_back();
-        } else {
-          j = it->second;
-          if (j + 1 != m.cols.size()) return err("column '" + t[0] + "' is not contiguous");
-        }
-        for (std::size_t k = 1; k + 1 < t.size(); k += 2) {
-          double v;
-          if (!parse_number(t[k + 1], &v)) return err("bad number '" + t[k + 1] + "'");
-          const auto r = rd.row_index.find(t[k]);
-          if (r == rd.row_index.end()) return err("unknown row '" + t[k] + "'");
-          if (r->second == -1) m.cols[j].cost += v;
-          else if (r->second >= 0) col_entries[j].emplace_back(static_cast<std::uint32_t>(r->second), v);
-        }
-        break;
-      }
-      case kRhs:
-      case kRanges: {
-        if (t.size() == 2 || t.size() == 4) t.insert(t.begin(), "");  // the set name is optional
-        if (t.size() != 3 && t.size() != 5) return err("RHS/RANGES line needs (row, value) pairs");
-        for (std::size_t k = 1; k + 1 < t.size(); k += 2) {
-          double v;
-          if (!parse_number(t[k + 1], &v)) return err("bad number '" + t[k + 1] + "'");
-          const auto r = rd.row_index.find(t[k]);
-          if (r == rd.row_index.end()) return err("unknown row '" + t[k] + "'");
-          if (r->second == -1) {
-            if (sec == kRhs) m.objective_offset = -v;
-            continue;
+          std::pair<std::int64_t, double> pairs[2];
+          const std::size_t npairs = (t.size() - 1) / 2;
+          for (std::size_t k = 0; k < npairs; ++k) {
+            if (!parse_number(t[2 * k + 2], &pairs[k].second)) return err("bad number '" + t[2 * k + 2] + "'");
+            const auto r = rd.row_index.find(t[2 * k + 1]);
+            if (r == rd.row_index.end()) return err("unknown row '" + t[2 * k + 1] + "'");
+            pairs[k].first = r->second;
           }
-          if (r->second < 0) continue;
-          const auto i = static_cast<std::size_t>(r->second);
-          (sec == kRhs ? rd.rhs : rd.range)[i] = v;
+          auto it = rd.col_index.find(t[0]);
+          std::uint32_t j;
+          if (it == rd.col_index.end()) {
+            j = static_cast<std::uint32_t>(m.cols.size());
+            rd.col_index[t[0]] = j;
+            HostMilp::Col c;
+            c.name = t[0];
+            c.integer = rd.in_integer;
+            m.cols.push_back(c);
+            col_entries.emplace_back();
+          } else {
+            j = it->second;
+            if (j + 1 != m.cols.size()) return err("column '" + t[0] + "' is not contiguous");
+          }
+          for (std::size_t k = 0; k < npairs; ++k) {
+            if (pairs[k].first == -1) m.cols[j].cost += pairs[k].second;
+            else if (pairs[k].first >= 0) col_entries[j].emplace_back(static_cast<std::uint32_t>(pairs[k].first), pairs[k].second);
+          }
+          break;
         }
-        break;
-      }
-      case kBounds: {
-        // type [set] column [value]; FR, MI, PL and BV need no value.
-        const bool no_value = t[0] == "FR" || t[0] == "MI" || t[0] == "PL" || t[0] == "BV";
-        if (t.size() == (no_value ? 2u : 3u)) t.insert(t.begin() + 1, "");
-        if (no_value && t.size() == 3) t.push_back("0");
-        if (t.size() != 4) return err("BOUNDS line needs a type, a column and a value");
-        const std::string& type = t[0];
-        const auto c = rd.col_index.find(t[2]);
-        if (c == rd.col_index.end()) return err("unknown column '" + t[2] + "'");
-        HostMilp::Col& col = m.cols[c->second];
-        double v = 0;
-        const bool needs_value = type == "UP" || type == "LO" || type == "FX" || type == "LI" || type == "UI";
-        if (needs_value && !parse_number(t[3], &v)) return err("bad bound value '" + t[3] + "'");
-        if (type == "UP" || type == "UI") {
-          col.ub = v;
-          if (v < 0 && col.lb == 0) col.lb = -kInf;
-          if (type == "UI") col.integer = true;
-        } else if (type == "LO" || type == "LI") {
-          col.lb = v;
-          if (type == "LI") col.integer = true;
-        } else if (type == "FX") {
-          col.lb = col.ub = v;
-        } else if (type == "FR") {
-          col.lb = -kInf;
-          col.ub = kInf;
-        } else if (type == "MI") {
-          col.lb = -kInf;
-        } else if (type == "PL") {
-          col.ub = kInf;
-        } else if (type == "BV") {
-          col.lb = 0;
-          col.ub = 1;
-          col.integer = true;
-        } else {
-          return err("unsupported bound type '" + type + "'");
+        case kRhs:
+        case kRanges: {
+          if (t.size() == 2 || t.size() == 4) t.insert(t.begin(), "");  // the set name is optional
+          if (t.size() != 3 && t.size() != 5) return err("RHS/RANGES line needs (row, value) pairs");
+          for (std::size_t k = 1; k + 1 < t.size(); k += 2) {
+            double v;
+            if (!parse_number(t[k + 1], &v)) return err("bad number '" + t[k + 1] + "'");
+            const auto r = rd.row_index.find(t[k]);
+            if (r == rd.row_index.end()) return err("unknown row '" + t[k] + "'");
+            if (r->second == -1) {
+              if (sec == kRhs) m.objective_offset = -v;
+              continue;
+            }
+            if (r->second < 0) continue;
+            const auto i = static_cast<std::size_t>(r->second);
+            (sec == kRhs ? rd.rhs : rd.range)[i] = v;
+          }
+          break;
         }
-        break;
+        case kBounds: {
+          // type [set] column [value]; FR, MI, PL and BV need no value.
+          const bool no_value = t[0] == "FR" || t[0] == "MI" || t[0] == "PL" || t[0] == "BV";
+          if (t.size() == (no_value ? 2u : 3u)) t.insert(t.begin() + 1, "");
+          if (no_value && t.size() == 3) t.push_back("0");
+          if (t.size() != 4) return err("BOUNDS line needs a type, a column and a value");
+          const std::string& type = t[0];
+          const auto c = rd.col_index.find(t[2]);
+          if (c == rd.col_index.end()) return err("unknown column '" + t[2] + "'");
+          HostMilp::Col& col = m.cols[c->second];
+          double v = 0;
+          const bool needs_value = type == "UP" || type == "LO" || type == "FX" || type == "LI" || type == "UI";
+          if (needs_value && !parse_number(t[3], &v)) return err("bad bound value '" + t[3] + "'");
+          if (type == "UP" || type == "UI") {
+            col.ub = v;
+            if (v < 0 && col.lb == 0) col.lb = -kInf;
+            if (type == "UI") col.integer = true;
+          } else if (type == "LO" || type == "LI") {
+            col.lb = v;
+            if (type == "LI") col.integer = true;
+          } else if (type == "FX") {
+            col.lb = col.ub = v;
+          } else if (type == "FR") {
+            col.lb = -kInf;
+            col.ub = kInf;
+          } else if (type == "MI") {
+            col.lb = -kInf;
+          } else if (type == "PL") {
+            col.ub = kInf;
+          } else if (type == "BV") {
+            col.lb = 0;
+            col.ub = 1;
+            col.integer = true;
+          } else {
+            return err("unsupported bound type '" + type + "'");
+          }
+          break;
+        }
+        case kName:
+          break;
+        default:
+          return err("data outside a section");
       }
-      case kName:
-        break;
-      default:
-        return err("data outside a section");
+      return {};
+    };
+    std::string e = handle(split(raw));
+    if (!e.empty()) {
+      std::vector<std::string> f = split_fixed(raw);
+      if (sec != kRows && sec != kBounds && !f.empty() && f[0].empty()) f.erase(f.begin());
+      if (handle(f).empty()) e.clear();
     }
+    if (!e.empty()) return e;
   }
   if (!saw_rows || !saw_columns) return "line " + std::to_string(line_no) + ": missing ROWS or COLUMNS section";
   if (sec != kEnd) return "line " + std::to_string(line_no) + ": missing ENDATA";
@@ -392,7 +401,7 @@ void write_lp(const eta::milp::ProblemView<T>& p, std::ostream& os, const HostMi
   bool first = true;
   for (eta::milp::Index j = 0; j < p.cols(); ++j) {
     if (p.cost(j) == T(0)) continue;
-    os << " " << term(static_cast<double>(p.cost(j)), col_name<T>(names, j), first);
+    os << (first ? " " : "") << term(static_cast<double>(p.cost(j)), col_name<T>(names, j), first);
     first = false;
   }
   if (p.objective_offset() != T(0) || first) {
@@ -405,16 +414,16 @@ void write_lp(const eta::milp::ProblemView<T>& p, std::ostream& os, const HostMi
     std::string lhs;
     bool f = true;
     for (std::uint32_t k = p.row_begin(i); k < p.row_end(i); ++k) {
-      lhs += " " + term(static_cast<double>(p.entry_value(k)), col_name<T>(names, p.entry_col(k)), f);
+      lhs += term(static_cast<double>(p.entry_value(k)), col_name<T>(names, p.entry_col(k)), f);
       f = false;
     }
-    if (f) lhs = " 0 eta_one";
+    if (f) lhs = "0 eta_one";
     const std::string rn = row_name<T>(names, i);
     if (lo == hi) {
-      os << " " << rn << ":" << lhs << " = " << num(lo) << "\n";
+      os << " " << rn << ": " << lhs << " = " << num(lo) << "\n";
     } else {
-      if (lo != -inf) os << " " << rn << (hi != inf ? "_lo" : "") << ":" << lhs << " >= " << num(lo) << "\n";
-      if (hi != inf) os << " " << rn << (lo != -inf ? "_hi" : "") << ":" << lhs << " <= " << num(hi) << "\n";
+      if (lo != -inf) os << " " << rn << (hi != inf ? "_lo" : "") << ": " << lhs << " >= " << num(lo) << "\n";
+      if (hi != inf) os << " " << rn << (lo != -inf ? "_hi" : "") << ": " << lhs << " <= " << num(hi) << "\n";
     }
   }
   os << "Bounds\n";
