@@ -50,3 +50,27 @@ else()
   set_tests_properties(eta.m4.heap_use_fails_the_link PROPERTIES
     PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'")
 endif()
+
+# eta_milp, the host solver tool: output format, exit codes, line-numbered errors.
+if(NOT CMAKE_CROSSCOMPILING)
+  function(eta_cli_test name expect_rc stream regex)
+    add_test(NAME eta.cli.${name} COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:eta_milp> "-DARGS=${ARGN}"
+      -DEXPECT_RC=${expect_rc} -DEXPECT_STREAM=${stream} "-DEXPECT_REGEX=${regex}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
+  endfunction()
+  set(bad ${CMAKE_CURRENT_SOURCE_DIR}/data/mps_bad)
+  set(data ${CMAKE_SOURCE_DIR}/../shared/data)
+  eta_cli_test(eta_milp_afiro_line 0 stdout
+    "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+\n$"
+    ${data}/netlib/afiro.mps)
+  eta_cli_test(eta_milp_node_limit 0 stdout "^status node_limit_(feasible|no_incumbent) .* nodes 5 "
+    ${data}/miplib3/markshare1.mps --node-limit 5)
+  eta_cli_test(eta_milp_bad_number 2 stderr "bad_number\\.mps:6: bad number '2\\.0e'" ${bad}/bad_number.mps)
+  eta_cli_test(eta_milp_truncated 2 stderr "truncated\\.mps:8: missing ENDATA" ${bad}/truncated.mps)
+  eta_cli_test(eta_milp_bad_row_type 2 stderr "bad_row_type\\.mps:4: unknown row type 'Q'" ${bad}/bad_row_type.mps)
+  eta_cli_test(eta_milp_unknown_row 2 stderr "unknown_row\\.mps:8: unknown row 'R9'" ${bad}/unknown_row.mps)
+  eta_cli_test(eta_milp_crossed_bounds 2 stderr "column 'X': lower bound above upper bound" ${bad}/crossed_bounds.mps)
+  eta_cli_test(eta_milp_missing_file 2 stderr "cannot open" ${bad}/does_not_exist.mps)
+  eta_cli_test(eta_milp_unknown_flag 2 stderr "unknown option '--frobnicate'" ${bad}/bad_number.mps --frobnicate)
+  eta_cli_test(eta_milp_bad_node_limit 2 stderr "--node-limit needs a positive count" ${bad}/bad_number.mps --node-limit x)
+endif()
