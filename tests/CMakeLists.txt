@@ -23,7 +23,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
     ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>")
-  doctest_discover_tests(eta_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 600)
+  doctest_discover_tests(eta_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 600
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 else()
   # doctest is a host header package: expose only its own folder to the cross compiler.
   set(ETA_DOCTEST_INCLUDE ${CMAKE_BINARY_DIR}/doctest_include)
