@@ -24,10 +24,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using LocalProblemF = eta::milp::Problem<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz>;
 using LocalWorkspaceF =
-    eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes>;
+    eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNodes>;
 using LocalProblemD = eta::milp::Problem<double, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz>;
 using LocalWorkspaceD =
-    eta::milp::Workspace<double, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes>;
+    eta::milp::Workspace<double, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNodes>;
 
 LocalProblemF g_pf;
 LocalWorkspaceF g_wf;
@@ -79,15 +79,16 @@ int main(int argc, char** argv) {
 
   std::printf("== Memory (bytes)\n");
   std::printf("%-46s %10s %10s\n", "configuration", "problem", "workspace");
-  std::printf("%-46s %10zu %10zu\n", "local, float (default MCU): R64 C128 NZ768 N256", sizeof(LocalProblemF),
+  std::printf("%-46s %10zu %10zu\n", "local, float (default MCU): R64 C128 N200 (+NZ768)", sizeof(LocalProblemF),
               sizeof(LocalWorkspaceF));
   std::printf("%-46s %10zu %10zu\n", "local, double", sizeof(LocalProblemD), sizeof(LocalWorkspaceD));
-  std::printf("%-46s %10zu %10zu\n", "host tools, double: R512 C1024 NZ16384 N262144", sizeof(eta::sim::HostProblem),
+  std::printf("%-46s %10zu %10zu\n", "host tools, double: R512 C1024 N262144", sizeof(eta::sim::HostProblem),
               sizeof(eta::sim::HostWorkspace));
 
   // Random local-shaped MILPs: eta float / eta double / CBC.
   std::vector<double> tf, td, tc, ratio, nodes, pivots;
   int agree = 0, compared = 0, float_ok = 0;
+  int histogram[static_cast<int>(eta::milp::MilpStatus::kCount)] = {};
   const bool cbc = eta::sim::cbc_available();
   for (int s = 1; s <= instances; ++s) {
     auto pd = g_pd.view();
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
     const int reps = 3;
     td.push_back(time_us([&] { rd = eta::milp::solve(pd, g_wd.view(), eta::milp::Settings<double>{}); }, reps));
     tf.push_back(time_us([&] { rf = eta::milp::solve(pf, g_wf.view(), eta::milp::Settings<float>{}); }, reps));
+    ++histogram[static_cast<int>(rd.status)];
     nodes.push_back(rd.nodes);
     pivots.push_back(rd.iterations);
     if (rf.status == rd.status &&
@@ -129,7 +131,11 @@ int main(int argc, char** argv) {
               percentile(nodes, 1), "");
   std::printf("%-28s %10.0f %10.0f %10.0f %10s\n", "eta pivots", percentile(pivots, .5), percentile(pivots, .9),
               percentile(pivots, 1), "");
-  std::printf("float agrees with double on %d of %d\n", float_ok, instances);
+  std::printf("float agrees with double on %d of %d\nstatus (double, MCU node pool):", float_ok, instances);
+  for (int k = 0; k < static_cast<int>(eta::milp::MilpStatus::kCount); ++k) {
+    if (histogram[k] != 0) std::printf(" %s %d", eta::milp::to_string(static_cast<eta::milp::MilpStatus>(k)), histogram[k]);
+  }
+  std::printf("\n");
   if (cbc) {
     std::printf("%-28s %10.1f %10.1f %10.1f %10s\n", "CBC (C API, same process)", percentile(tc, .5),
                 percentile(tc, .9), percentile(tc, 1), "us");

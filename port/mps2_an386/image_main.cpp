@@ -8,7 +8,7 @@
 
 namespace {
 eta::milp::Problem<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz> g_problem;
-eta::milp::Workspace<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz,
+eta::milp::Workspace<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols,
                      eta::kMilpMaxNodes>
     g_workspace;
 eta::RingBuffer<std::uint8_t, 64> g_rx;

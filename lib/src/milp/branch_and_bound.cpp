@@ -91,7 +91,7 @@ class BranchAndBound {
  public:
   BranchAndBound(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& s) noexcept
       : p_(p), w_(ws), s_(s), n_(p.cols()), m_(p.rows()),
-        lp_(ws, s, p.rows(), p.cols(), &res_.iterations, &res_.refactorizations) {}
+        lp_(p, ws, s, &res_.iterations, &res_.refactorizations) {}
 
   Result<T> run() noexcept;
 
@@ -270,7 +270,7 @@ Index BranchAndBound<T>::choose_branch(T* frac_out) const noexcept {
   std::uint32_t known[2] = {0, 0};
   for (Index j = 0; j < n_; ++j) {
     for (std::uint32_t dir = 0; dir < 2; ++dir) {
-      const std::uint16_t cnt = w_.pc_count[2u * j + dir];
+      const std::uint8_t cnt = w_.pc_count[2u * j + dir];
       if (cnt == 0) continue;
       mean[dir] += w_.pc_sum[2u * j + dir] / static_cast<T>(cnt);
       ++known[dir];
@@ -289,8 +289,8 @@ Index BranchAndBound<T>::choose_branch(T* frac_out) const noexcept {
     if (f <= s_.int_tol || f >= T(1) - s_.int_tol) continue;
     T score;
     if (use_pc) {
-      const std::uint16_t cd = w_.pc_count[2u * j];
-      const std::uint16_t cu = w_.pc_count[2u * j + 1];
+      const std::uint8_t cd = w_.pc_count[2u * j];
+      const std::uint8_t cu = w_.pc_count[2u * j + 1];
       const T pd = cd > 0 ? w_.pc_sum[2u * j] / static_cast<T>(cd) : mean[0];
       const T pu = cu > 0 ? w_.pc_sum[2u * j + 1] / static_cast<T>(cu) : mean[1];
       const T down = max_of(pd * f, T(1e-6));
@@ -373,7 +373,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
     w_.ub[n_ + i] = p_.row_hi(i);
     w_.c[n_ + i] = T(0);
   }
-  lp_.load_matrix(p_);  // also clears pc_count
+  for (std::uint32_t k = 0; k < 2u * n_; ++k) w_.pc_count[k] = 0;
   free_head_ = -1;
   used_ = 0;
   if (s_.initial_solution != nullptr) try_incumbent(s_.initial_solution);
@@ -427,7 +427,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
       const T z = st == LpStatus::Optimal ? lp_.objective() : infinity<T>();
       if (st == LpStatus::Optimal && nd.var != kNoIndex && nd.frac > T(0)) {
         const std::uint32_t slot = 2u * nd.var + nd.up;
-        if (w_.pc_count[slot] < 0xFFFF) {
+        if (w_.pc_count[slot] < 0xFF) {
           w_.pc_sum[slot] += max_of(z - nd.bound, T(0)) / nd.frac;
           ++w_.pc_count[slot];
         }
@@ -504,7 +504,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
 
 template <typename T>
 bool fits(const ProblemView<T>& p, const WorkspaceView<T>& ws) noexcept {
-  return p.rows() <= ws.max_rows && p.cols() <= ws.max_cols && p.nnz() <= ws.max_nnz;
+  return p.rows() <= ws.max_rows && p.cols() <= ws.max_cols;
 }
 
 }  // namespace

@@ -25,11 +25,10 @@ enum class LpStatus : std::uint8_t {
 template <typename T>
 class LpEngine {
  public:
-  LpEngine(const WorkspaceView<T>& ws, const Settings<T>& settings, Index rows, Index cols,
+  /// A is read from p by rows (no copy). @pre p fits the workspace.
+  LpEngine(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& settings,
            std::uint32_t* iterations, std::uint32_t* refactorizations) noexcept;
 
-  /// Copies A column-wise from p into the workspace. @pre p fits the workspace.
-  void load_matrix(const ProblemView<T>& p) noexcept;
   /// All logicals basic, columns nonbasic at a finite bound (or at zero when free).
   void set_slack_basis() noexcept;
   /// Puts every nonbasic variable at a bound that exists after a change of lb/ub.
@@ -54,6 +53,7 @@ class LpEngine {
   void ftran(std::uint32_t q, T* out) const noexcept;
   void pivot_row(std::uint32_t r) noexcept;
   void update_inverse(std::uint32_t r, const T* alpha) noexcept;
+  void set_basic(std::uint32_t r, std::uint32_t entering, std::uint32_t leaving) noexcept;
   bool make_dual_feasible() noexcept;
   void perturb_bounds(std::uint32_t round) noexcept;
   void restore_bounds() noexcept;
@@ -62,6 +62,7 @@ class LpEngine {
   T infeasibility(std::uint32_t j) const noexcept;  ///< >0 below lb, <0 above ub, 0 inside
   bool budget_left() const noexcept { return *iterations_ < iteration_limit_; }
 
+  const ProblemView<T>& p_;
   WorkspaceView<T> w_;
   const Settings<T>& s_;
   Index m_;

@@ -16,29 +16,10 @@ bool finite(T v) noexcept {
 }  // namespace
 
 template <typename T>
-LpEngine<T>::LpEngine(const WorkspaceView<T>& ws, const Settings<T>& settings, Index rows, Index cols,
+LpEngine<T>::LpEngine(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& settings,
                       std::uint32_t* iterations, std::uint32_t* refactorizations) noexcept
-    : w_(ws), s_(settings), m_(rows), n_(cols), iterations_(iterations),
+    : p_(p), w_(ws), s_(settings), m_(p.rows()), n_(p.cols()), iterations_(iterations),
       refactorizations_(refactorizations), iteration_limit_(settings.max_iterations) {}
-
-template <typename T>
-void LpEngine<T>::load_matrix(const ProblemView<T>& p) noexcept {
-  for (std::uint32_t j = 0; j <= n_; ++j) w_.col_start[j] = 0;
-  for (std::uint32_t k = 0; k < p.nnz(); ++k) ++w_.col_start[p.entry_col(k) + 1u];
-  for (std::uint32_t j = 0; j < n_; ++j) w_.col_start[j + 1] += w_.col_start[j];
-  // Fill by rows in order; pc_count (unused until branching starts) is the per-column cursor.
-  for (std::uint32_t j = 0; j < n_; ++j) w_.pc_count[j] = 0;
-  for (Index i = 0; i < m_; ++i) {
-    for (std::uint32_t k = p.row_begin(i); k < p.row_end(i); ++k) {
-      const Index j = p.entry_col(k);
-      const std::uint32_t slot = w_.col_start[j] + w_.pc_count[j];
-      w_.col_row[slot] = i;
-      w_.col_val[slot] = p.entry_value(k);
-      ++w_.pc_count[j];
-    }
-  }
-  for (std::uint32_t j = 0; j < n_; ++j) w_.pc_count[j] = 0;
-}
 
 template <typename T>
 T LpEngine<T>::nonbasic_value(std::uint32_t j) const noexcept {
@@ -63,7 +44,10 @@ void LpEngine<T>::set_nonbasic_at_bound(std::uint32_t j) noexcept {
 
 template <typename T>
 void LpEngine<T>::set_slack_basis() noexcept {
-  for (std::uint32_t j = 0; j < n_; ++j) set_nonbasic_at_bound(j);
+  for (std::uint32_t j = 0; j < n_; ++j) {
+    set_nonbasic_at_bound(j);
+    w_.pos[j] = kNoIndex;
+  }
   for (Index i = 0; i < m_; ++i) {
     w_.head[i] = static_cast<Index>(n_ + i);
     w_.var_state[n_ + i] = kBasic;
@@ -102,16 +86,16 @@ bool LpEngine<T>::refactor() noexcept {
   const std::uint32_t m = m_;
   T* b = w_.binv;
   for (std::uint32_t k = 0; k < m * m; ++k) b[k] = T(0);
-  // B[i][k] = column head[k] of [A | -I], stored row-major.
+  // B[i][k] = column head[k] of [A | -I], stored row-major; A is read by rows.
+  for (std::uint32_t i = 0; i < m; ++i) {
+    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+      const Index k = w_.pos[p_.entry_col(e)];
+      if (k != kNoIndex) b[i * m + k] = p_.entry_value(e);
+    }
+  }
   for (std::uint32_t k = 0; k < m; ++k) {
     const std::uint32_t j = w_.head[k];
-    if (j < n_) {
-      for (std::uint32_t q = w_.col_start[j]; q < w_.col_start[j + 1]; ++q) {
-        b[w_.col_row[q] * m + k] = w_.col_val[q];
-      }
-    } else {
-      b[(j - n_) * m + k] = T(-1);
-    }
+    if (j >= n_) b[(j - n_) * m + k] = T(-1);
   }
   // In-place Gauss-Jordan inversion with partial (row) pivoting.
   for (std::uint32_t col = 0; col < m; ++col) {
@@ -162,18 +146,14 @@ template <typename T>
 void LpEngine<T>::compute_primal() noexcept {
   const std::uint32_t m = m_;
   T* rhs = w_.work_col;
-  for (std::uint32_t i = 0; i < m; ++i) rhs[i] = T(0);
-  for (std::uint32_t j = 0; j < nvars(); ++j) {
-    if (w_.var_state[j] == kBasic) continue;
-    const T v = w_.x[j];
-    if (v == T(0)) continue;
-    if (j < n_) {
-      for (std::uint32_t q = w_.col_start[j]; q < w_.col_start[j + 1]; ++q) {
-        rhs[w_.col_row[q]] -= w_.col_val[q] * v;
-      }
-    } else {
-      rhs[j - n_] += v;
+  for (std::uint32_t i = 0; i < m; ++i) {
+    const std::uint32_t j = n_ + i;
+    T acc = w_.var_state[j] == kBasic ? T(0) : w_.x[j];
+    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+      const Index c = p_.entry_col(e);
+      if (w_.var_state[c] != kBasic) acc -= p_.entry_value(e) * w_.x[c];
     }
+    rhs[i] = acc;
   }
   for (std::uint32_t k = 0; k < m; ++k) {
     const T* row = w_.binv + k * m;
@@ -201,21 +181,16 @@ void LpEngine<T>::compute_duals(bool phase1) noexcept {
     const T* row = w_.binv + k * m;
     for (std::uint32_t i = 0; i < m; ++i) y[i] += cb * row[i];
   }
-  for (std::uint32_t j = 0; j < nvars(); ++j) {
-    if (w_.var_state[j] == kBasic) {
-      w_.d[j] = T(0);
-      continue;
-    }
-    if (j < n_) {
-      T dj = phase1 ? T(0) : w_.c[j];
-      for (std::uint32_t q = w_.col_start[j]; q < w_.col_start[j + 1]; ++q) {
-        dj -= y[w_.col_row[q]] * w_.col_val[q];
-      }
-      w_.d[j] = dj;
-    } else {
-      w_.d[j] = y[j - n_];
+  for (std::uint32_t j = 0; j < n_; ++j) w_.d[j] = phase1 ? T(0) : w_.c[j];
+  for (std::uint32_t i = 0; i < m; ++i) {
+    const T yi = y[i];
+    w_.d[n_ + i] = yi;
+    if (yi == T(0)) continue;
+    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+      w_.d[p_.entry_col(e)] -= yi * p_.entry_value(e);
     }
   }
+  for (std::uint32_t k = 0; k < m; ++k) w_.d[w_.head[k]] = T(0);
 }
 
 template <typename T>
@@ -223,10 +198,13 @@ void LpEngine<T>::ftran(std::uint32_t q, T* out) const noexcept {
   const std::uint32_t m = m_;
   if (q < n_) {
     for (std::uint32_t k = 0; k < m; ++k) out[k] = T(0);
-    for (std::uint32_t e = w_.col_start[q]; e < w_.col_start[q + 1]; ++e) {
-      const std::uint32_t i = w_.col_row[e];
-      const T v = w_.col_val[e];
-      for (std::uint32_t k = 0; k < m; ++k) out[k] += w_.binv[k * m + i] * v;
+    for (std::uint32_t i = 0; i < m; ++i) {
+      for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+        if (p_.entry_col(e) != q) continue;
+        const T v = p_.entry_value(e);
+        for (std::uint32_t k = 0; k < m; ++k) out[k] += w_.binv[k * m + i] * v;
+        break;  // a column appears at most once per row
+      }
     }
   } else {
     const std::uint32_t i = q - n_;
@@ -238,19 +216,24 @@ template <typename T>
 void LpEngine<T>::pivot_row(std::uint32_t r) noexcept {
   const std::uint32_t m = m_;
   const T* rho = w_.binv + r * m;
-  for (std::uint32_t j = 0; j < nvars(); ++j) {
-    if (w_.var_state[j] == kBasic) {
-      w_.alpha_row[j] = T(0);
-    } else if (j < n_) {
-      T acc = T(0);
-      for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
-        acc += rho[w_.col_row[e]] * w_.col_val[e];
-      }
-      w_.alpha_row[j] = acc;
-    } else {
-      w_.alpha_row[j] = -rho[j - n_];
+  for (std::uint32_t j = 0; j < n_; ++j) w_.alpha_row[j] = T(0);
+  for (std::uint32_t i = 0; i < m; ++i) {
+    const T ri = rho[i];
+    w_.alpha_row[n_ + i] = -ri;
+    if (ri == T(0)) continue;
+    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+      w_.alpha_row[p_.entry_col(e)] += ri * p_.entry_value(e);
     }
   }
+  for (std::uint32_t k = 0; k < m; ++k) w_.alpha_row[w_.head[k]] = T(0);
+}
+
+template <typename T>
+void LpEngine<T>::set_basic(std::uint32_t r, std::uint32_t entering, std::uint32_t leaving) noexcept {
+  if (leaving < n_) w_.pos[leaving] = kNoIndex;
+  if (entering < n_) w_.pos[entering] = static_cast<Index>(r);
+  w_.var_state[entering] = kBasic;
+  w_.head[r] = static_cast<Index>(entering);
 }
 
 template <typename T>
@@ -491,8 +474,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     const std::uint32_t leaving = w_.head[r];
     w_.var_state[leaving] = to_upper ? kAtUpper : kAtLower;
     w_.x[leaving] = nonbasic_value(leaving);
-    w_.var_state[q] = kBasic;
-    w_.head[r] = static_cast<Index>(q);
+    set_basic(r, q, leaving);
     update_inverse(r, alpha);
   }
 }
@@ -634,8 +616,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] -= step * alpha[k];
     w_.var_state[leaving] = below ? kAtLower : kAtUpper;
     w_.x[leaving] = target;
-    w_.var_state[q] = kBasic;
-    w_.head[r] = static_cast<Index>(q);
+    set_basic(r, q, leaving);
     update_inverse(r, alpha);
     ++*iterations_;
   }

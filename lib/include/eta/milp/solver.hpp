@@ -2,7 +2,7 @@
 // inside a branch and bound with a fixed node pool (no recursion, no heap).
 //
 //   static eta::milp::Problem<float, 64, 128, 768> problem;          // the caller owns all memory
-//   static eta::milp::Workspace<float, 64, 128, 768, 256> workspace;
+//   static eta::milp::Workspace<float, 64, 128, 200> workspace;
 //   ... build problem.view() ...
 //   eta::milp::Result<float> r = eta::milp::solve(problem.view(), workspace.view(), settings);
 //   if (r.has_incumbent()) use(r.x);   // also after a node, iteration or time limit
@@ -96,11 +96,7 @@ struct Node {
 template <typename T>
 struct WorkspaceView {
   Index max_rows, max_cols;
-  std::uint32_t max_nnz, max_nodes;
-  // Column-wise copy of A (CSC).
-  std::uint32_t* col_start;  // [C+1]
-  Index* col_row;            // [NZ]
-  T* col_val;                // [NZ]
+  std::uint32_t max_nodes;
   // Variables 0..n-1 are columns, n..n+m-1 are row activities r = A x ("logicals").
   T* lb;                     // [C+R] working bounds
   T* ub;                     // [C+R]
@@ -111,10 +107,10 @@ struct WorkspaceView {
   T* c;                      // [C+R] internal (minimising) costs
   std::uint8_t* var_state;   // [C+R]
   Index* head;               // [R] basic variable of each basis position
+  Index* pos;                // [C] basis position of each basic column, kNoIndex if nonbasic
   Index* perm;               // [R] pivot rows of the last inversion
   T* binv;                   // [R*R] explicit basis inverse, row k = basis position k
   T* work_col;               // [R]
-  T* work_row;               // [R]
   T* work_y;                 // [R]
   T* alpha_row;              // [C+R]
   T* root_lb;                // [C] bounds valid for the whole tree (tightened by reduced costs)
@@ -123,13 +119,14 @@ struct WorkspaceView {
   T* incumbent;              // [C]
   T* trial;                  // [C]
   T* pc_sum;                 // [2C] pseudocost sums (down, up)
-  std::uint16_t* pc_count;   // [2C]
+  std::uint8_t* pc_count;    // [2C] observations per pseudocost (saturates at 255)
   Node<T>* nodes;            // [Nodes]
 };
 
-/// All solver memory for problems up to R rows, C columns, NZ nonzeros, with a pool of Nodes
-/// branch-and-bound nodes. Static storage is the intended home (it is large).
-template <typename T, std::size_t R, std::size_t C, std::size_t NZ, std::size_t Nodes>
+/// All solver memory for problems up to R rows and C columns (any number of nonzeros: A is read
+/// from the Problem), with a pool of Nodes branch-and-bound nodes. Static storage is the
+/// intended home (it is large).
+template <typename T, std::size_t R, std::size_t C, std::size_t Nodes>
 class Workspace {
   static_assert(R >= 1 && C >= 1 && R + C < kNoIndex, "16-bit indices");
   static_assert(Nodes >= 2 && Nodes < 0x7FFFFFFF, "node pool size");
@@ -137,16 +134,13 @@ class Workspace {
  public:
   constexpr Workspace() noexcept = default;
   WorkspaceView<T> view() noexcept {
-    return WorkspaceView<T>{static_cast<Index>(R), static_cast<Index>(C), static_cast<std::uint32_t>(NZ),
-                            static_cast<std::uint32_t>(Nodes), col_start_, col_row_, col_val_, lb_, ub_, lb_save_, ub_save_, x_, d_,
-                            c_, var_state_, head_, perm_, binv_, work_col_, work_row_, work_y_, alpha_row_,
+    return WorkspaceView<T>{static_cast<Index>(R), static_cast<Index>(C),
+                            static_cast<std::uint32_t>(Nodes), lb_, ub_, lb_save_, ub_save_, x_, d_,
+                            c_, var_state_, head_, pos_, perm_, binv_, work_col_, work_y_, alpha_row_,
                             root_lb_, root_ub_, root_d_, incumbent_, trial_, pc_sum_, pc_count_, nodes_};
   }
 
  private:
-  std::uint32_t col_start_[C + 1]{};
-  Index col_row_[NZ]{};
-  T col_val_[NZ]{};
   T lb_[C + R]{};
   T ub_[C + R]{};
   T lb_save_[C + R]{};
@@ -156,10 +150,10 @@ class Workspace {
   T c_[C + R]{};
   std::uint8_t var_state_[C + R]{};
   Index head_[R]{};
+  Index pos_[C]{};
   Index perm_[R]{};
   T binv_[R * R]{};
   T work_col_[R]{};
-  T work_row_[R]{};
   T work_y_[R]{};
   T alpha_row_[C + R]{};
   T root_lb_[C]{};
@@ -168,7 +162,7 @@ class Workspace {
   T incumbent_[C]{};
   T trial_[C]{};
   T pc_sum_[2 * C]{};
-  std::uint16_t pc_count_[2 * C]{};
+  std::uint8_t pc_count_[2 * C]{};
   Node<T> nodes_[Nodes]{};
 };
 
