@@ -4,7 +4,7 @@ if(PkgConfig_FOUND)
   pkg_check_modules(CBC IMPORTED_TARGET cbc)
 endif()
 
-add_library(eta_sim_host STATIC src/milp_io.cpp src/random_milp.cpp src/cbc_bridge.cpp)
+add_library(eta_sim_host STATIC src/milp_io.cpp src/cbc_bridge.cpp)
 add_library(eta::sim_host ALIAS eta_sim_host)
 target_include_directories(eta_sim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(eta_sim_host PUBLIC eta::core eta::port_api)

@@ -11,6 +11,8 @@ void _start(void) __attribute__((noreturn));
 
 void Reset_Handler(void) __attribute__((noreturn));
 void Default_Handler(void) __attribute__((noreturn));
+/* An image may define its own SysTick handler (the M4 benchmark counts timer wraps with it). */
+void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
 
 void Default_Handler(void) {
   for (;;) {
@@ -37,4 +39,4 @@ typedef void (*Vector)(void);
 __attribute__((section(".isr_vector"), used)) const Vector g_vectors[16] = {
     (Vector)(uintptr_t)&__StackTop, Reset_Handler, Default_Handler, Default_Handler,
     Default_Handler, Default_Handler, Default_Handler, 0, 0, 0, 0, Default_Handler,
-    Default_Handler, 0, Default_Handler, Default_Handler};
+    Default_Handler, 0, Default_Handler, SysTick_Handler};
