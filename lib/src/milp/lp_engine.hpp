@@ -71,6 +71,7 @@ class LpEngine {
   std::uint32_t* refactorizations_;
   std::uint32_t iteration_limit_;
   std::uint32_t updates_ = 0;  ///< basis updates since the last inversion
+  bool duals_fresh_ = false;   ///< d holds the phase-2 reduced costs of the current basis
 };
 
 extern template class LpEngine<float>;

@@ -53,6 +53,7 @@ void LpEngine<T>::set_slack_basis() noexcept {
     w_.var_state[n_ + i] = kBasic;
   }
   updates_ = 0xFFFF;  // force an inversion before use
+  duals_fresh_ = false;
 }
 
 template <typename T>
@@ -191,6 +192,7 @@ void LpEngine<T>::compute_duals(bool phase1) noexcept {
     }
   }
   for (std::uint32_t k = 0; k < m; ++k) w_.d[w_.head[k]] = T(0);
+  duals_fresh_ = !phase1;
 }
 
 template <typename T>
@@ -351,9 +353,8 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
       }
     }
     if (q == nvars()) {
-      if (updates_ > 0 && !retried_refactor) {  // confirm on a fresh inverse
+      if (updates_ > 0 && !retried_refactor) {  // confirm on values recomputed from the inverse
         retried_refactor = true;
-        if (!refactor()) return LpStatus::Numerical;
         compute_primal();
         continue;
       }
@@ -476,6 +477,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     w_.x[leaving] = nonbasic_value(leaving);
     set_basic(r, q, leaving);
     update_inverse(r, alpha);
+    duals_fresh_ = false;  // the primal simplex recomputes d each iteration instead of updating it
   }
 }
 
@@ -509,10 +511,11 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
   std::uint32_t lp_iters = 0;
   bool retried_refactor = false;
-  // A warm start keeps the inverse of the previous solve (only bounds changed since).
+  // A warm start keeps the inverse and the reduced costs of the previous solve: only bounds
+  // changed since, and reduced costs do not depend on bounds.
   if (updates_ >= s_.refactor_period && !refactor()) return LpStatus::NeedPrimal;
   compute_primal();
-  compute_duals(false);
+  if (!duals_fresh_) compute_duals(false);
   if (!make_dual_feasible()) return LpStatus::NeedPrimal;
   T* alpha = w_.work_col;
   for (;;) {
@@ -535,9 +538,9 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
       }
     }
     if (r == m) {
+      // Confirm on values recomputed from the inverse (the incremental updates drift).
       if (updates_ > 0 && !retried_refactor) {
         retried_refactor = true;
-        if (!refactor()) return LpStatus::NeedPrimal;
         compute_primal();
         compute_duals(false);
         if (!make_dual_feasible()) return LpStatus::NeedPrimal;
