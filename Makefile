@@ -30,3 +30,14 @@ test: test-host-release test-host-debug test-m4
 
 clean:
 	rm -rf build
+
+.PHONY: bench bench-m4
+bench: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS)
+	build/host-release/bin/eta_bench_milp
+
+bench-m4: deps
+	cmake --preset cortex-m4f >/dev/null
+	cmake --build --preset cortex-m4f -j $(JOBS)
+	cmake/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench | tail -n 6

@@ -46,6 +46,14 @@ else()
   add_test(NAME eta.m4.production_image_has_no_allocator
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
+  # Worst-case stack of the solver from -fcallgraph-info=su; fails on recursion or dynamic frames.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME eta.m4.solver_stack_depth_bounded
+    COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cmake/stack_depth.py
+            "eta::milp::solve("
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/simplex.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/core.cpp.ci)
   add_test(NAME eta.m4.heap_use_fails_the_link
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target eta_m4_heap_negative)
   set_tests_properties(eta.m4.heap_use_fails_the_link PROPERTIES
