@@ -8,5 +8,9 @@ args="arg=$(basename "$elf")"
 for a in "$@"; do
   args="$args,arg=$(printf '%s' "$a" | sed 's/,/,,/g')"
 done
-exec timeout "${ETA_QEMU_TIMEOUT:-600}" qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic \
+# ETA_QEMU_ICOUNT=1 adds -icount shift=0: 1 ns of virtual time per instruction (deterministic).
+icount=""
+[ "${ETA_QEMU_ICOUNT:-0}" = 1 ] && icount="-icount shift=0"
+# shellcheck disable=SC2086
+exec timeout "${ETA_QEMU_TIMEOUT:-600}" qemu-system-arm -M mps2-an386 -cpu cortex-m4 $icount -nographic \
   -monitor none -serial none -semihosting-config "enable=on,target=native,$args" -kernel "$elf"

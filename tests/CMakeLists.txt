@@ -33,6 +33,7 @@ else()
   file(CREATE_LINK ${ETA_DOCTEST_DIR}/doctest ${ETA_DOCTEST_INCLUDE}/doctest SYMBOLIC)
   target_include_directories(eta_tests SYSTEM PRIVATE ${ETA_DOCTEST_INCLUDE})
   target_sources(eta_tests PRIVATE support/no_alloc_guard.cpp)
+  target_include_directories(eta_tests PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)  # header-only, heap-free parts
   target_compile_definitions(eta_tests PRIVATE DOCTEST_CONFIG_NO_POSIX_SIGNALS DOCTEST_CONFIG_NO_MULTITHREADING)
   # The test image (only) uses exceptions, for doctest's REQUIRE; lib/ stays -fno-exceptions.
   target_compile_options(eta_tests PRIVATE -Wno-psabi -fexceptions)
@@ -54,6 +55,10 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/simplex.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/core.cpp.ci)
+  # The heap proof must be able to fail: this image calls malloc and must not link.
+  add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)
+  target_link_libraries(eta_m4_heap_negative PRIVATE eta::core)
+  eta_m4_production_executable(eta_m4_heap_negative)
   add_test(NAME eta.m4.heap_use_fails_the_link
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target eta_m4_heap_negative)
   set_tests_properties(eta.m4.heap_use_fails_the_link PROPERTIES

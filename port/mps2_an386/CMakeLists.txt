@@ -32,8 +32,3 @@ add_executable(eta_m4_image image_main.cpp)
 target_link_libraries(eta_m4_image PRIVATE eta::core eta::port_null)
 eta_strict_warnings(eta_m4_image)
 eta_m4_production_executable(eta_m4_image)
-
-# The heap proof must be able to fail: this image calls malloc and must not link.
-add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL heap_negative.cpp)
-target_link_libraries(eta_m4_heap_negative PRIVATE eta::core)
-eta_m4_production_executable(eta_m4_heap_negative)

@@ -1,9 +1,10 @@
-// Shared helpers for MILP tests: statically allocated problem/workspace per scalar type and a
-// deterministic PRNG (splitmix64), so host and Cortex-M4 runs see the same instances.
+// Shared helpers for MILP tests: statically allocated problem/workspace per scalar type, and
+// the project's deterministic PRNG, so host and Cortex-M4 runs see the same instances.
 #pragma once
 #include <cstdint>
 
 #include "eta/milp/solver.hpp"
+#include "eta/sim/random_milp.hpp"
 
 namespace eta::test {
 
@@ -30,16 +31,6 @@ struct MilpFixture {
   }
 };
 
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform integer in [lo, hi].
-  int range(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
-};
+using eta::sim::SplitMix64;
 
 }  // namespace eta::test

@@ -89,7 +89,7 @@ struct Node {
   std::uint16_t live_children;
   std::uint8_t state;      ///< free / open / branched
   std::uint8_t up;         ///< 1: var >= value; 0: var <= value
-  T value;                 ///< the new bound
+  T value;                 ///< the bound the branching sets
 };
 
 /// Pointers into a Workspace's storage: what the solver works on, free of capacities.

@@ -17,18 +17,18 @@ struct RandomMilpShape {
   int infeasible_per_mille = 100;   ///< instances built without a hidden feasible point
 };
 
-namespace detail {
-struct SplitMix {
-  std::uint64_t s;
+/// splitmix64: a small deterministic PRNG (same sequence on host and target).
+struct SplitMix64 {
+  std::uint64_t state;
   std::uint64_t next() {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
   }
+  /// Uniform integer in [lo, hi].
   int range(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1)); }
 };
-}  // namespace detail
 
 /// Fills p (cleared first) with instance `seed`. @return p.build_status() (CapacityExceeded when
 /// the shape asks for more than p holds, or more than 64 columns).
@@ -38,7 +38,7 @@ eta::Status random_milp(std::uint64_t seed, const RandomMilpShape& shape, eta::m
   using eta::milp::Entry;
   using eta::milp::Index;
   constexpr int kMaxCols = 64;
-  detail::SplitMix rng{seed * 0x2545F4914F6CDD1Dull + 17};
+  SplitMix64 rng{seed * 0x2545F4914F6CDD1Dull + 17};
   p.clear();
   const int nc = rng.range(shape.min_cont, shape.max_cont);
   const int nb = rng.range(shape.min_bin, shape.max_bin);
