@@ -2,6 +2,10 @@ add_library(eta_core STATIC
   src/core.cpp
   src/milp/simplex.cpp
   src/milp/branch_and_bound.cpp
+  src/model/world.cpp
+  src/model/explored.cpp
+  src/model/geometry.cpp
+  src/model/evaluator.cpp
 )
 add_library(eta::core ALIAS eta_core)
 target_include_directories(eta_core PUBLIC

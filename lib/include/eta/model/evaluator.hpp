@@ -1,0 +1,40 @@
+// The exact evaluator: scores a configuration of robot positions in true Euclidean geometry.
+// It is the single judge of quality: tables, metrics, the ETA update step and tests use it.
+//   T: targets covered (target k needs `required` robots within sensing range)
+//   C: unordered robot pairs connected in the link graph (direct link: distance <= min(c_i, c_j))
+//   A: unordered pairs whose sensing discs do not overlap (distance >= s_i + s_j)
+//   E: sum over robots of the explored rectangles the robot ends outside of
+#pragma once
+#include <cstdint>
+
+#include "eta/model/world.hpp"
+
+namespace eta::model {
+
+/// Lexicographic weights: one unit of a higher term outweighs every lower term.
+struct Weights {
+  std::int64_t alpha = 0, beta = 0, gamma = 0, delta = 0;
+};
+
+/// Weights from the instance's bounds (n robots, e explored rectangles):
+/// delta = 1, gamma = n e + 1, beta = gamma (n(n-1)/2 + 1), alpha = beta (n(n-1)/2 + 1).
+Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept;
+
+struct Score {
+  std::uint32_t covered = 0;    ///< T
+  std::uint32_t connected = 0;  ///< C
+  std::uint32_t apart = 0;      ///< A
+  std::uint32_t outside = 0;    ///< E
+  std::int64_t weighted = 0;    ///< alpha T + beta C + gamma A + delta E
+  std::uint32_t covers[kMaxRobots] = {};  ///< bit k: robot i senses target k (k < 32)
+};
+
+/// Scores robots at `positions` (one per robot of w, in order) with weights wt.
+/// @pre positions has w.robots.size() entries; w.targets.size() <= 32.
+template <typename T>
+Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weights& wt) noexcept;
+
+extern template Score evaluate(const WorldView<float>&, Span<const Point<float>>, const Weights&) noexcept;
+extern template Score evaluate(const WorldView<double>&, Span<const Point<double>>, const Weights&) noexcept;
+
+}  // namespace eta::model

@@ -1,0 +1,86 @@
+#include "eta/model/evaluator.hpp"
+
+namespace eta::model {
+namespace {
+template <typename T>
+T dist2(const Point<T>& a, const Point<T>& b) noexcept {
+  const T dx = a.x - b.x, dy = a.y - b.y;
+  return dx * dx + dy * dy;
+}
+}  // namespace
+
+Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept {
+  const auto n = static_cast<std::int64_t>(robots);
+  const auto pairs = n * (n - 1) / 2;
+  Weights w;
+  w.delta = 1;
+  w.gamma = n * static_cast<std::int64_t>(explored) + 1;
+  w.beta = w.gamma * (pairs + 1);
+  w.alpha = w.beta * (pairs + 1);
+  return w;
+}
+
+template <typename T>
+Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weights& wt) noexcept {
+  Score s;
+  const std::size_t n = positions.size() < w.robots.size() ? positions.size() : w.robots.size();
+  if (n > kMaxRobots) return s;
+  // T: coverage (squared distances: no square root, exact comparisons).
+  for (std::size_t k = 0; k < w.targets.size() && k < 32; ++k) {
+    std::uint32_t count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const T r = w.robots[i].sensing;
+      if (dist2(positions[i], w.targets[k].pos) <= r * r) {
+        s.covers[i] |= std::uint32_t{1} << k;
+        ++count;
+      }
+    }
+    if (count >= w.targets[k].required) ++s.covered;
+  }
+  // C: connected pairs, by labelling components of the link graph (iterative flood fill).
+  std::uint8_t component[kMaxRobots];
+  for (std::size_t i = 0; i < n; ++i) component[i] = 0xFF;
+  std::uint8_t comps = 0;
+  std::uint8_t stack[kMaxRobots];
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (component[seed] != 0xFF) continue;
+    std::size_t top = 0;
+    stack[top++] = static_cast<std::uint8_t>(seed);
+    component[seed] = comps;
+    std::uint32_t size = 0;
+    while (top > 0) {
+      const std::size_t i = stack[--top];
+      ++size;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (component[j] != 0xFF) continue;
+        const T c = w.robots[i].comm < w.robots[j].comm ? w.robots[i].comm : w.robots[j].comm;
+        if (dist2(positions[i], positions[j]) <= c * c) {
+          component[j] = comps;
+          stack[top++] = static_cast<std::uint8_t>(j);
+        }
+      }
+    }
+    s.connected += size * (size - 1) / 2;
+    ++comps;
+  }
+  // A: pairs whose sensing discs do not overlap (touching is fine).
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const T r = w.robots[i].sensing + w.robots[j].sensing;
+      if (dist2(positions[i], positions[j]) >= r * r) ++s.apart;
+    }
+  }
+  // E: explored rectangles each robot ends outside of.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const Rect<T>& e : w.explored) {
+      if (!e.contains(positions[i])) ++s.outside;
+    }
+  }
+  s.weighted = wt.alpha * s.covered + wt.beta * s.connected + wt.gamma * s.apart + wt.delta * s.outside;
+  return s;
+}
+
+template Score evaluate(const WorldView<float>&, Span<const Point<float>>, const Weights&) noexcept;
+template Score evaluate(const WorldView<double>&, Span<const Point<double>>, const Weights&) noexcept;
+
+}  // namespace eta::model

@@ -1,0 +1,96 @@
+#include "eta/model/world.hpp"
+
+namespace eta::model {
+namespace {
+template <typename T>
+bool finite(T v) noexcept {
+  return v - v == T(0);
+}
+template <typename T>
+bool finite(const Point<T>& p) noexcept {
+  return finite(p.x) && finite(p.y);
+}
+template <typename T>
+bool finite(const Rect<T>& r) noexcept {
+  return finite(r.lo) && finite(r.hi);
+}
+template <typename T>
+bool proper(const Rect<T>& r) noexcept {
+  return r.lo.x < r.hi.x && r.lo.y < r.hi.y;
+}
+}  // namespace
+
+const char* to_string(WorldStatus s) noexcept {
+  switch (s) {
+    case WorldStatus::Ok: return "ok";
+    case WorldStatus::NotFinite: return "not_finite";
+    case WorldStatus::BadBox: return "bad_box";
+    case WorldStatus::BadPeriod: return "bad_period";
+    case WorldStatus::NegativeRange: return "negative_range";
+    case WorldStatus::BadObstacle: return "bad_obstacle";
+    case WorldStatus::BadExplored: return "bad_explored";
+    case WorldStatus::BadRequirement: return "bad_requirement";
+    case WorldStatus::OutsideBox: return "outside_box";
+    case WorldStatus::InsideObstacle: return "inside_obstacle";
+    case WorldStatus::DuplicateId: return "duplicate_id";
+    case WorldStatus::TooMany: return "too_many";
+    case WorldStatus::kCount: break;
+  }
+  return "unknown";
+}
+
+template <typename T>
+WorldStatus validate(const WorldView<T>& w) noexcept {
+  // 1. Every number finite.
+  bool ok = finite(w.box) && finite(w.tau);
+  for (const Robot<T>& r : w.robots) ok = ok && finite(r.pos) && finite(r.speed) && finite(r.sensing) && finite(r.comm);
+  for (const Target<T>& t : w.targets) ok = ok && finite(t.pos);
+  for (const Rect<T>& o : w.obstacles) ok = ok && finite(o);
+  for (const Rect<T>& e : w.explored) ok = ok && finite(e);
+  if (!ok) return WorldStatus::NotFinite;
+  // 2. Shapes and ranges.
+  if (!proper(w.box)) return WorldStatus::BadBox;
+  if (!(w.tau > T(0))) return WorldStatus::BadPeriod;
+  for (const Robot<T>& r : w.robots) {
+    if (r.speed < T(0) || !(r.sensing > T(0)) || !(r.comm > T(0))) return WorldStatus::NegativeRange;
+  }
+  for (const Rect<T>& o : w.obstacles) {
+    if (!proper(o)) return WorldStatus::BadObstacle;
+  }
+  for (const Rect<T>& e : w.explored) {
+    if (!proper(e)) return WorldStatus::BadExplored;
+  }
+  for (const Target<T>& t : w.targets) {
+    if (t.required == 0) return WorldStatus::BadRequirement;
+  }
+  // 3. Positions.
+  for (const Robot<T>& r : w.robots) {
+    if (!w.box.contains(r.pos)) return WorldStatus::OutsideBox;
+  }
+  for (const Target<T>& t : w.targets) {
+    if (!w.box.contains(t.pos)) return WorldStatus::OutsideBox;
+  }
+  for (const Robot<T>& r : w.robots) {
+    for (const Rect<T>& o : w.obstacles) {
+      if (o.interior_contains(r.pos)) return WorldStatus::InsideObstacle;
+    }
+  }
+  // 4. Identities.
+  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+    if (w.robots[i].id == 0xFF) return WorldStatus::DuplicateId;  // 255 is the broadcast id
+    for (std::size_t j = 0; j < i; ++j) {
+      if (w.robots[i].id == w.robots[j].id) return WorldStatus::DuplicateId;
+    }
+  }
+  for (std::size_t i = 0; i < w.targets.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (w.targets[i].id == w.targets[j].id) return WorldStatus::DuplicateId;
+    }
+  }
+  return WorldStatus::Ok;
+}
+
+template WorldStatus validate(const WorldView<float>&) noexcept;
+template WorldStatus validate(const WorldView<double>&) noexcept;
+
+}  // namespace eta::model
