@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "eta/config.hpp"
+#include "eta/model/geometry.hpp"
 #include "eta/sim/cbc_bridge.hpp"
 #include "eta/sim/host_capacity.hpp"
 #include "eta/sim/milp_io.hpp"
@@ -84,6 +85,8 @@ int main(int argc, char** argv) {
   std::printf("%-46s %10zu %10zu\n", "local, double", sizeof(LocalProblemD), sizeof(LocalWorkspaceD));
   std::printf("%-46s %10zu %10zu\n", "host tools, double: R512 C1024 N262144", sizeof(eta::sim::HostProblem),
               sizeof(eta::sim::HostWorkspace));
+  std::printf("%-46s %10zu %10zu\n", "model: World<float> / PathWorkspace<float>", sizeof(eta::model::World<float>),
+              sizeof(eta::model::PathWorkspace<float>));
 
   // Random local-shaped MILPs: eta float / eta double / CBC.
   std::vector<double> tf, td, tc, ratio, nodes, pivots;
