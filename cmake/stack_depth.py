@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Worst-case stack depth from GCC's -fcallgraph-info=su output (.ci files, VCG format).
 
-usage: stack_depth.py ROOT_SUBSTRING FILE.ci [FILE.ci ...]
+usage: stack_depth.py ROOTS FILE.ci [FILE.ci ...]   (ROOTS: substrings separated by '|')
 Prints the deepest call chain below every function whose demangled label contains
 ROOT_SUBSTRING, with the bytes of each frame. Exits 1 if the graph has a cycle (recursion makes
 the depth unbounded) or a frame of dynamic size; calls to functions outside the given files
@@ -59,7 +59,7 @@ def main(argv):
         best[f] = (size[f] + deepest, [f] + chain)
         return best[f]
 
-    roots = [f for f in size if root_text in label.get(f, "")]
+    roots = [f for f in size if any(r in label.get(f, "") for r in root_text.split("|"))]
     if not roots:
         print("no function matches", root_text)
         return 2

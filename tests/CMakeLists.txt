@@ -50,13 +50,18 @@ else()
   add_test(NAME eta.m4.production_image_has_no_allocator
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
-  # Worst-case stack of the solver from -fcallgraph-info=su; fails on recursion or dynamic frames.
+  # Worst-case stack of the solver and the model's entry points from -fcallgraph-info=su; fails
+  # on recursion or dynamic frames.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  add_test(NAME eta.m4.solver_stack_depth_bounded
+  add_test(NAME eta.m4.stack_depth_bounded
     COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cmake/stack_depth.py
-            "eta::milp::solve("
+            "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored("
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/simplex.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/world.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/explored.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/geometry.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/evaluator.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/core.cpp.ci)
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)

@@ -4,6 +4,8 @@
 #include "eta/containers/fixed_vector.hpp"
 #include "eta/containers/ring_buffer.hpp"
 #include "eta/milp/solver.hpp"
+#include "eta/model/evaluator.hpp"
+#include "eta/model/geometry.hpp"
 #include "eta/port/null_port.hpp"
 
 namespace {
@@ -12,7 +14,10 @@ eta::milp::Workspace<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols,
                      eta::kMilpMaxNodes>
     g_workspace;
 eta::RingBuffer<std::uint8_t, 64> g_rx;
+eta::model::World<eta::Scalar> g_world;
+eta::model::PathWorkspace<eta::Scalar> g_paths;
 volatile eta::Scalar g_sink;
+volatile std::int64_t g_score;
 }  // namespace
 
 int main() {
@@ -29,6 +34,19 @@ int main() {
   eta::milp::Settings<Scalar> settings;
   const eta::milp::Result<Scalar> r = eta::milp::solve(p, g_workspace.view(), settings);
   g_sink = r.objective;
+  // The model: validation, a shortest path among obstacles, the exact evaluator.
+  g_world.box = eta::model::Rect<Scalar>{{0, 0}, {12, 12}};
+  g_world.tau = 4;
+  (void)g_world.obstacles.push_back(eta::model::Rect<Scalar>{{0, 4}, {5, 6}});
+  (void)g_world.robots.push_back(eta::model::Robot<Scalar>{0, {1, 3}, 2, Scalar(1.5), 4});
+  (void)g_world.targets.push_back(eta::model::Target<Scalar>{0, {1, 7}, 1});
+  const auto wv = eta::model::view(g_world);
+  if (eta::model::validate(wv) != eta::model::WorldStatus::Ok) return 1;
+  g_sink = eta::model::rectilinear_distance(g_world.robots[0].pos, g_world.targets[0].pos, g_world.box,
+                                            wv.obstacles, g_paths);
+  const eta::model::Point<Scalar> at[] = {{1, 7}};
+  g_score = eta::model::evaluate(wv, eta::Span<const eta::model::Point<Scalar>>(at, 1),
+                                 eta::model::lexicographic_weights(1, 0)).weighted;
   const eta::port::Radio radio = eta::port::null_radio();
   std::uint8_t byte = 0;
   (void)g_rx.push(static_cast<std::uint8_t>(radio.ops->now_us(radio.ctx)));

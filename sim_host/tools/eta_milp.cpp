@@ -36,20 +36,16 @@ int main(int argc, char** argv) {
   eta::milp::Settings<double> settings;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&](const char* flag) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)flag;
-      return argv[++i];
-    };
+    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (a == "--node-limit") {
-      const char* v = value("--node-limit");
+      const char* v = value();
       if (v == nullptr || !parse_count(v, &settings.max_nodes)) return usage("--node-limit needs a positive count");
     } else if (a == "--write-mps") {
-      const char* v = value("--write-mps");
+      const char* v = value();
       if (v == nullptr) return usage("--write-mps needs a file");
       out_mps = v;
     } else if (a == "--write-lp") {
-      const char* v = value("--write-lp");
+      const char* v = value();
       if (v == nullptr) return usage("--write-lp needs a file");
       out_lp = v;
     } else if (!a.empty() && a[0] == '-') {

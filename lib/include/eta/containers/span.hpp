@@ -1,6 +1,7 @@
 // Span<T>: a non-owning view of contiguous elements (C++17 has no std::span).
 #pragma once
 #include <cstddef>
+#include <type_traits>
 
 #include "eta/assert.hpp"
 #include "eta/config.hpp"
@@ -21,16 +22,24 @@ class Span {
   constexpr T* begin() const noexcept { return data_; }
   constexpr T* end() const noexcept { return data_ + size_; }
 
-  /// @pre i < size(); a violated index is reported and the last element (or a static
-  /// dummy-free fallback: element 0 of a non-empty span) is returned.
+  /// @pre i < size(). A bad index is reported and clamped to the last element; on an empty
+  /// span the reference is to a zero-initialised dummy (only ever reached after a report).
   T& operator[](std::size_t i) const noexcept {
     if constexpr (kCheckBounds) {
-      if (!ETA_ASSERT(i < size_, ErrorCode::IndexOutOfRange)) i = size_ == 0 ? 0 : size_ - 1;
+      if (!ETA_ASSERT(i < size_, ErrorCode::IndexOutOfRange)) {
+        if (size_ == 0) return empty_fallback();
+        i = size_ - 1;
+      }
     }
     return data_[i];
   }
 
  private:
+  static T& empty_fallback() noexcept {
+    static std::remove_const_t<T> dummy{};  // DEV-002: contract-violation path only
+    return dummy;
+  }
+
   T* data_ = nullptr;
   std::size_t size_ = 0;
 };
