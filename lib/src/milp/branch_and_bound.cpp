@@ -3,6 +3,7 @@
 // warm-started dual simplex at every node, reduced-cost tightening from the incumbent, and a
 // rounding heuristic.
 #include "eta/milp/solver.hpp"
+#include "eta/detail/numeric.hpp"
 #include "lp_engine.hpp"
 
 namespace eta::milp {
@@ -30,28 +31,14 @@ const char* to_string(MilpStatus s) noexcept {
 namespace {
 
 using detail::LpEngine;
+using eta::detail::abs_of;
+using eta::detail::finite;
+using eta::detail::floor_of;
+using eta::detail::max_of;
 using detail::LpStatus;
 
 enum NodeState : std::uint8_t { kFree = 0, kOpen = 1, kBranched = 2 };
 
-template <typename T>
-T abs_of(T v) noexcept {
-  return v < 0 ? -v : v;
-}
-template <typename T>
-T floor_of(T v) noexcept {
-  if (!(v < T(1e15) && v > T(-1e15))) return v;  // integral already (or not finite)
-  const T t = static_cast<T>(static_cast<long long>(v));
-  return t > v ? t - T(1) : t;
-}
-template <typename T>
-bool finite(T v) noexcept {
-  return v - v == T(0);
-}
-template <typename T>
-T max_of(T a, T b) noexcept {
-  return a > b ? a : b;
-}
 
 /// Feasibility of x (ncols values) for p, with tolerance tol scaled by each bound's magnitude.
 template <typename T>

@@ -1,19 +1,13 @@
 #include "lp_engine.hpp"
+
+#include "eta/detail/numeric.hpp"
 #ifdef ETA_LP_TRACE
 #include <cstdio>
 #endif
 
 namespace eta::milp::detail {
-namespace {
-template <typename T>
-T abs_of(T v) noexcept {
-  return v < 0 ? -v : v;
-}
-template <typename T>
-bool finite(T v) noexcept {
-  return v - v == T(0);
-}
-}  // namespace
+using eta::detail::abs_of;
+using eta::detail::finite;
 
 template <typename T>
 LpEngine<T>::LpEngine(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& settings,

@@ -1,11 +1,10 @@
 #include "eta/model/explored.hpp"
 
+#include "eta/detail/numeric.hpp"
+
 namespace eta::model {
 namespace {
-template <typename T>
-bool finite(T v) noexcept {
-  return v - v == T(0);
-}
+using eta::detail::finite;
 /// The union of a and b when it is a rectangle (they share a full side, or one covers the other).
 template <typename T>
 bool union_is_rect(const Rect<T>& a, const Rect<T>& b, Rect<T>* out) noexcept {

@@ -2,17 +2,13 @@
 
 #include <limits>
 
+#include "eta/detail/numeric.hpp"
+
 namespace eta::model {
 namespace {
+using eta::detail::abs_of;
+using eta::detail::finite;
 
-template <typename T>
-bool finite(T v) noexcept {
-  return v - v == T(0);
-}
-template <typename T>
-T abs_of(T v) noexcept {
-  return v < 0 ? -v : v;
-}
 
 /// Sorted unique values; returns the count. @pre n <= kGridLines.
 template <typename T>

@@ -1,11 +1,10 @@
 #include "eta/model/world.hpp"
 
+#include "eta/detail/numeric.hpp"
+
 namespace eta::model {
 namespace {
-template <typename T>
-bool finite(T v) noexcept {
-  return v - v == T(0);
-}
+using eta::detail::finite;
 template <typename T>
 bool finite(const Point<T>& p) noexcept {
   return finite(p.x) && finite(p.y);

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "eta/containers/span.hpp"
+#include "eta/detail/numeric.hpp"
 #include "eta/status.hpp"
 
 namespace eta::milp {
@@ -161,7 +162,7 @@ class ProblemView {
   }
 
   static bool is_nan(T v) noexcept { return v != v; }  // NOLINT: self-comparison is the NaN test
-  static bool is_finite(T v) noexcept { return v - v == T(0); }
+  static bool is_finite(T v) noexcept { return eta::detail::finite(v); }
 
  private:
   Index fail(Status s) noexcept {
