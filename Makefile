@@ -1,5 +1,5 @@
 # Thin wrappers over the CMake presets. `make demo` and `make test` set up everything they need.
-.PHONY: deps demo test test-host-release test-host-debug test-m4 clean
+.PHONY: deps demo test test-host-release test-host-debug test-m4 test-determinism clean
 
 JOBS ?= 2
 
@@ -26,7 +26,11 @@ test-m4: deps
 	cmake --build --preset cortex-m4f -j $(JOBS)
 	ctest --preset cortex-m4f
 
-test: test-host-release test-host-debug test-m4
+# Same inputs, same bits: the float results of the host release build and of the M4 image.
+test-determinism: test-host-release test-m4
+	bash cmake/compare_determinism.sh build/host-release build/cortex-m4f
+
+test: test-host-release test-m4 test-determinism test-host-debug  # ends on a ctest summary
 
 clean:
 	rm -rf build

@@ -17,7 +17,8 @@ endfunction()
 function(eta_embedded_profile target)
   eta_strict_warnings(${target})
   target_compile_options(${target} PRIVATE
-    $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>)
+    $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -fno-threadsafe-statics>
+    -ffp-contract=off)  # no fused multiply-add: the same bits on every target
   if(CMAKE_CROSSCOMPILING)
     target_compile_options(${target} PRIVATE -fstack-usage -fcallgraph-info=su)
   endif()

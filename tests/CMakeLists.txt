@@ -26,6 +26,9 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
     ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>")
+  add_executable(eta_digest determinism/digest.cpp)
+  target_link_libraries(eta_digest PRIVATE eta::sim_host)
+  eta_strict_warnings(eta_digest)
   doctest_discover_tests(eta_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 else()
@@ -44,6 +47,13 @@ else()
   # Runs under QEMU through CMAKE_CROSSCOMPILING_EMULATOR.
   add_test(NAME eta.m4.unit_tests COMMAND eta_tests)  # no --duration: no usable clock here
   set_tests_properties(eta.m4.unit_tests PROPERTIES TIMEOUT 900)
+
+  # The host/target determinism check (make test-determinism compares with eta_digest).
+  add_executable(eta_m4_digest determinism/digest.cpp)
+  target_include_directories(eta_m4_digest PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)
+  target_link_libraries(eta_m4_digest PRIVATE eta::core)
+  target_compile_options(eta_m4_digest PRIVATE -Wno-psabi)
+  eta_m4_semihosted_executable(eta_m4_digest)
 
   # The link-time heap proof: the production image links (it is part of `all`), and an image
   # that calls malloc does not.
