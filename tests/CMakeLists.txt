@@ -60,6 +60,9 @@ else()
   add_test(NAME eta.m4.production_image_has_no_allocator
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
+  add_test(NAME eta.m4.whole_library_has_no_allocator
+    COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_whole_library>
+            -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
   # Worst-case stack of the solver and the model's entry points from -fcallgraph-info=su; fails
   # on recursion or dynamic frames.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

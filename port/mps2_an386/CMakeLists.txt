@@ -32,3 +32,9 @@ add_executable(eta_m4_image image_main.cpp)
 target_link_libraries(eta_m4_image PRIVATE eta::core eta::port_null)
 eta_strict_warnings(eta_m4_image)
 eta_m4_production_executable(eta_m4_image)
+
+add_executable(eta_m4_whole_library empty_main.cpp)
+target_link_libraries(eta_m4_whole_library PRIVATE eta::core eta::port_null)
+eta_m4_production_executable(eta_m4_whole_library)
+target_link_options(eta_m4_whole_library PRIVATE -Wl,--no-gc-sections -Wl,--whole-archive
+  $<TARGET_FILE:eta_core> $<TARGET_FILE:eta_port_null> -Wl,--no-whole-archive)
