@@ -88,6 +88,12 @@ int main(int argc, char** argv) {
   std::printf("%-46s %10zu %10zu\n", "model: World<float> / PathWorkspace<float>", sizeof(eta::model::World<float>),
               sizeof(eta::model::PathWorkspace<float>));
 
+  std::printf("float workspace by row capacity (C = 2R columns, 200 nodes):");
+  std::printf(" R32 %zu, R64 %zu, R96 %zu, R128 %zu, R192 %zu, R256 %zu\n",
+              sizeof(eta::milp::Workspace<float, 32, 64, 200>), sizeof(eta::milp::Workspace<float, 64, 128, 200>),
+              sizeof(eta::milp::Workspace<float, 96, 192, 200>), sizeof(eta::milp::Workspace<float, 128, 256, 200>),
+              sizeof(eta::milp::Workspace<float, 192, 384, 200>), sizeof(eta::milp::Workspace<float, 256, 512, 200>));
+
   // Random local-shaped MILPs: eta float / eta double / CBC.
   std::vector<double> tf, td, tc, ratio, nodes, pivots;
   int agree = 0, compared = 0, float_ok = 0;

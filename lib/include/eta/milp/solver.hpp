@@ -59,7 +59,7 @@ struct Settings {
   bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
   ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
   void* clock_ctx = nullptr;               ///< passed to clock
-  std::uint64_t time_limit_us = 0;         ///< 0: no time limit [us]
+  std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
   const T* initial_solution = nullptr;     ///< optional start incumbent (ncols values), e.g. last plan
 };
 
