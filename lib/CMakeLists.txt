@@ -6,6 +6,7 @@ add_library(eta_core STATIC
   src/model/explored.cpp
   src/model/geometry.cpp
   src/model/evaluator.cpp
+  src/model/linearize.cpp
 )
 add_library(eta::core ALIAS eta_core)
 target_include_directories(eta_core PUBLIC

@@ -9,6 +9,7 @@ set(ETA_UNIT_TESTS
   lib/model/test_world.cpp
   lib/model/test_geometry.cpp
   lib/model/test_evaluator.cpp
+  lib/model/test_linearize.cpp
   port/test_null_port.cpp
 )
 

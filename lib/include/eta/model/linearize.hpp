@@ -1,0 +1,59 @@
+// Conservative linear encodings of the geometric relations the task-allocation MILP needs, each
+// with the presolve that fixes what the variables' bounds already decide (spec section 2):
+//   within(a, b, r):   binary z, z = 1 => a - b inside the regular kPolygonSides-gon inscribed in
+//                      the disc of radius r (so |a - b| <= r truly). Facet rows that the bounds
+//                      make redundant are not added; big-M values are the tightest the bounds give.
+//   apart(a, b, R):    binary g, g = 1 => |a - b|_inf >= R (so |a - b| >= R), one binary per
+//                      direction that the bounds allow.
+//   outside(a, rect):  binary o, o = 1 => a outside the open rectangle (on a side or beyond),
+//                      one binary per side that the bounds allow; `require` makes it a hard
+//                      constraint (obstacles) instead of a 0/1 indicator (explored rectangles).
+// A point is a pair of columns (x, y) whose bounds are read from the problem, or a constant.
+#pragma once
+#include <cstdint>
+
+#include "eta/milp/model.hpp"
+#include "eta/model/world.hpp"
+
+namespace eta::model {
+
+/// A point of the MILP: columns x and y, or a constant when x == y == kNoIndex.
+template <typename T>
+struct PointTerm {
+  milp::Index x = milp::kNoIndex;
+  milp::Index y = milp::kNoIndex;
+  Point<T> constant{};  ///< used when x == y == kNoIndex
+};
+
+enum class Decided : std::uint8_t {
+  Open,         ///< a binary decides it (Encoded::binary)
+  AlwaysTrue,   ///< holds for every value the bounds allow: no binary, no row
+  AlwaysFalse,  ///< can never hold: no binary, no row
+};
+
+struct Encoded {
+  Decided decided = Decided::AlwaysFalse;
+  milp::Index binary = milp::kNoIndex;  ///< the indicator column when decided == Open
+  std::uint16_t binaries = 0;           ///< binary columns added (indicator included)
+  std::uint16_t rows = 0;               ///< rows added
+};
+
+/// The regular polygon used for "within r": vertex f at angle 2 pi f / N; facet f has the unit
+/// normal at angle (2f + 1) pi / N and lies at distance r cos(pi / N) from the centre.
+struct PolygonTable {
+  double nx[kPolygonSides];
+  double ny[kPolygonSides];
+  double apothem;  ///< cos(pi / N)
+};
+const PolygonTable& polygon() noexcept;
+
+/// See the file comment. On builder failure the problem's build status says why and the result
+/// is AlwaysFalse. @pre r > 0, R > 0; every column named has finite bounds.
+template <typename T>
+Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r) noexcept;
+template <typename T>
+Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist) noexcept;
+template <typename T>
+Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect, bool require) noexcept;
+
+}  // namespace eta::model

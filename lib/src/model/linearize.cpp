@@ -1,0 +1,259 @@
+#include "eta/model/linearize.hpp"
+
+#include "eta/detail/numeric.hpp"
+
+namespace eta::model {
+namespace {
+
+using milp::Entry;
+using milp::Index;
+using milp::kNoIndex;
+
+// Deterministic compile-time trigonometry (no libm: the same bits on every target).
+constexpr double kPi = 3.14159265358979323846;
+constexpr double cos_series(double x) {  // |x| <= pi
+  double term = 1, sum = 1;
+  for (int k = 1; k < 30; ++k) {
+    term *= -x * x / ((2.0 * k - 1) * (2.0 * k));
+    sum += term;
+  }
+  return sum;
+}
+constexpr double reduce(double x) {  // to [-pi, pi]
+  while (x > kPi) x -= 2 * kPi;
+  while (x < -kPi) x += 2 * kPi;
+  return x;
+}
+constexpr double cos_c(double x) { return cos_series(reduce(x)); }
+constexpr double sin_c(double x) { return cos_series(reduce(x - kPi / 2)); }
+
+constexpr PolygonTable make_polygon() {
+  PolygonTable t{};
+  for (std::size_t f = 0; f < kPolygonSides; ++f) {
+    const double angle = (2.0 * static_cast<double>(f) + 1.0) * kPi / static_cast<double>(kPolygonSides);
+    t.nx[f] = cos_c(angle);
+    t.ny[f] = sin_c(angle);
+  }
+  t.apothem = cos_c(kPi / static_cast<double>(kPolygonSides));
+  return t;
+}
+constexpr PolygonTable kPolygon = make_polygon();
+
+/// Range of one coordinate of a point term.
+template <typename T>
+struct Range {
+  T lo, hi;
+};
+template <typename T>
+Range<T> range_x(const milp::ProblemView<T>& p, const PointTerm<T>& a) noexcept {
+  if (a.x == kNoIndex) return {a.constant.x, a.constant.x};
+  return {p.col_lb(a.x), p.col_ub(a.x)};
+}
+template <typename T>
+Range<T> range_y(const milp::ProblemView<T>& p, const PointTerm<T>& a) noexcept {
+  if (a.y == kNoIndex) return {a.constant.y, a.constant.y};
+  return {p.col_lb(a.y), p.col_ub(a.y)};
+}
+
+/// Accumulates c * coordinate of a (a column entry, or a constant moved to the right-hand side).
+template <typename T>
+struct RowBuilder {
+  Entry<T> e[5]{};
+  std::size_t n = 0;
+  T constant = 0;  ///< value of the constant part of the left-hand side
+  void add(Index col, T coeff, T value_if_constant) noexcept {
+    if (coeff == T(0)) return;
+    if (col == kNoIndex) {
+      constant += coeff * value_if_constant;
+      return;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      if (e[k].col == col) {
+        e[k].value += coeff;
+        return;
+      }
+    }
+    e[n++] = Entry<T>{col, coeff};
+  }
+  Span<const Entry<T>> span() const noexcept { return Span<const Entry<T>>(e, n); }
+};
+
+/// Range of c_x dx + c_y dy over the box of d = a - b (a, b independent).
+template <typename T>
+Range<T> linear_range(T cx, T cy, Range<T> dx, Range<T> dy) noexcept {
+  const T x0 = cx * dx.lo, x1 = cx * dx.hi, y0 = cy * dy.lo, y1 = cy * dy.hi;
+  return {detail::min_of(x0, x1) + detail::min_of(y0, y1), detail::max_of(x0, x1) + detail::max_of(y0, y1)};
+}
+
+template <typename T>
+Encoded fail(milp::ProblemView<T>&) noexcept {
+  return Encoded{};
+}
+
+/// Counts a row the builder accepted. @return false when it refused (its status says why).
+bool counted(Index row, Encoded& out) noexcept {
+  if (row == kNoIndex) return false;
+  ++out.rows;
+  return true;
+}
+
+}  // namespace
+
+const PolygonTable& polygon() noexcept { return kPolygon; }
+
+template <typename T>
+Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r) noexcept {
+  const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
+  const Range<T> dx{ax.lo - bx.hi, ax.hi - bx.lo}, dy{ay.lo - by.hi, ay.hi - by.lo};
+  const T h = static_cast<T>(kPolygon.apothem) * r;
+  // Separating axes of the difference box and the polygon: the polygon's facet normals and the
+  // two coordinate axes (the polygon's extent along them is at most r).
+  if (dx.lo > r || dx.hi < -r || dy.lo > r || dy.hi < -r) return Encoded{Decided::AlwaysFalse};
+  bool all_redundant = true;
+  for (std::size_t f = 0; f < kPolygonSides; ++f) {
+    const Range<T> s = linear_range(static_cast<T>(kPolygon.nx[f]), static_cast<T>(kPolygon.ny[f]), dx, dy);
+    if (s.lo > h) return Encoded{Decided::AlwaysFalse};
+    if (s.hi > h) all_redundant = false;
+  }
+  if (all_redundant) return Encoded{Decided::AlwaysTrue};
+  Encoded out{Decided::Open};
+  out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
+  if (out.binary == kNoIndex) return fail(p);
+  out.binaries = 1;
+  for (std::size_t f = 0; f < kPolygonSides; ++f) {
+    const T nx = static_cast<T>(kPolygon.nx[f]), ny = static_cast<T>(kPolygon.ny[f]);
+    const T big_m = linear_range(nx, ny, dx, dy).hi - h;
+    if (!(big_m > T(0))) continue;  // redundant facet
+    // n.(a - b) <= h + M (1 - z)   <=>   n.a - n.b + M z <= h + M
+    RowBuilder<T> row;
+    row.add(a.x, nx, a.constant.x);
+    row.add(a.y, ny, a.constant.y);
+    row.add(b.x, -nx, b.constant.x);
+    row.add(b.y, -ny, b.constant.y);
+    row.add(out.binary, big_m, 0);
+    if (!counted(p.add_row(row.span(), -milp::infinity<T>(), h + big_m - row.constant), out)) return fail(p);
+  }
+  return out;
+}
+
+template <typename T>
+Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist) noexcept {
+  const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
+  // Directions: a.x - b.x >= R, b.x - a.x >= R, a.y - b.y >= R, b.y - a.y >= R.
+  const Range<T> diff[4] = {{ax.lo - bx.hi, ax.hi - bx.lo},
+                            {bx.lo - ax.hi, bx.hi - ax.lo},
+                            {ay.lo - by.hi, ay.hi - by.lo},
+                            {by.lo - ay.hi, by.hi - ay.lo}};
+  bool possible[4];
+  int count = 0;
+  for (int d = 0; d < 4; ++d) {
+    if (diff[d].lo >= dist) return Encoded{Decided::AlwaysTrue};
+    possible[d] = diff[d].hi >= dist;
+    count += possible[d] ? 1 : 0;
+  }
+  if (count == 0) return Encoded{Decided::AlwaysFalse};
+  Encoded out{Decided::Open};
+  out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
+  if (out.binary == kNoIndex) return fail(p);
+  out.binaries = 1;
+  RowBuilder<T> link;  // g - sum s_d <= 0
+  link.add(out.binary, 1, 0);
+  for (int d = 0; d < 4; ++d) {
+    if (!possible[d]) continue;
+    const Index s = p.add_col(0, 1, 0, milp::ColType::Binary);
+    if (s == kNoIndex) return fail(p);
+    ++out.binaries;
+    link.add(s, -1, 0);
+    // diff_d >= R - M (1 - s), M = R - min diff_d   <=>   diff_d - M s >= R - M
+    const T big_m = dist - diff[d].lo;
+    const T sx = d == 0 ? T(1) : (d == 1 ? T(-1) : T(0));
+    const T sy = d == 2 ? T(1) : (d == 3 ? T(-1) : T(0));
+    RowBuilder<T> row;
+    row.add(a.x, sx, a.constant.x);
+    row.add(b.x, -sx, b.constant.x);
+    row.add(a.y, sy, a.constant.y);
+    row.add(b.y, -sy, b.constant.y);
+    row.add(s, -big_m, 0);
+    if (!counted(p.add_row(row.span(), dist - big_m - row.constant, milp::infinity<T>()), out)) return fail(p);
+  }
+  if (!counted(p.add_row(link.span(), -milp::infinity<T>(), 0), out)) return fail(p);
+  return out;
+}
+
+template <typename T>
+Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect, bool require) noexcept {
+  const Range<T> ax = range_x(p, a), ay = range_y(p, a);
+  // Sides: x <= lo.x, x >= hi.x, y <= lo.y, y >= hi.y.
+  const bool always[4] = {ax.hi <= rect.lo.x, ax.lo >= rect.hi.x, ay.hi <= rect.lo.y, ay.lo >= rect.hi.y};
+  const bool possible[4] = {ax.lo <= rect.lo.x, ax.hi >= rect.hi.x, ay.lo <= rect.lo.y, ay.hi >= rect.hi.y};
+  int count = 0;
+  int only = -1;
+  for (int s = 0; s < 4; ++s) {
+    if (always[s]) return Encoded{Decided::AlwaysTrue};
+    if (possible[s]) {
+      ++count;
+      only = s;
+    }
+  }
+  if (count == 0) return Encoded{Decided::AlwaysFalse};
+  const auto side_row = [&](int s, Index ind, Encoded& out) -> bool {
+    // side s holds, or ind = 0:  e.g. x <= lo.x + M (1 - ind), M = ub_x - lo.x
+    const bool on_x = s < 2;
+    const Index col = on_x ? a.x : a.y;
+    const T cst = on_x ? a.constant.x : a.constant.y;
+    const Range<T> rg = on_x ? ax : ay;
+    const T edge = s == 0 ? rect.lo.x : (s == 1 ? rect.hi.x : (s == 2 ? rect.lo.y : rect.hi.y));
+    const bool upper = s == 0 || s == 2;  // coordinate <= edge
+    RowBuilder<T> row;
+    row.add(col, 1, cst);
+    const T inf = milp::infinity<T>();
+    if (ind == kNoIndex) {  // hard, single side: a bound in row form
+      return counted(upper ? p.add_row(row.span(), -inf, edge - row.constant)
+                           : p.add_row(row.span(), edge - row.constant, inf),
+                     out);
+    }
+    if (upper) {
+      const T big_m = rg.hi - edge;  // x + M ind <= edge + M
+      row.add(ind, big_m, 0);
+      return counted(p.add_row(row.span(), -inf, edge + big_m - row.constant), out);
+    }
+    const T big_m = edge - rg.lo;  // x - M ind >= edge - M
+    row.add(ind, -big_m, 0);
+    return counted(p.add_row(row.span(), edge - big_m - row.constant, inf), out);
+  };
+  Encoded out{require ? Decided::AlwaysTrue : Decided::Open};
+  if (require && count == 1) {
+    if (!side_row(only, kNoIndex, out)) return fail(p);
+    return out;
+  }
+  RowBuilder<T> sum;  // require: sum s >= 1;  indicator: o - sum s <= 0
+  if (!require) {
+    out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
+    if (out.binary == kNoIndex) return fail(p);
+    out.binaries = 1;
+    sum.add(out.binary, 1, 0);
+  }
+  for (int s = 0; s < 4; ++s) {
+    if (!possible[s]) continue;
+    const Index ind = p.add_col(0, 1, 0, milp::ColType::Binary);
+    if (ind == kNoIndex) return fail(p);
+    ++out.binaries;
+    sum.add(ind, require ? T(1) : T(-1), 0);
+    if (!side_row(s, ind, out)) return fail(p);
+  }
+  const Index row = require ? p.add_row(sum.span(), 1, milp::infinity<T>()) : p.add_row(sum.span(), -milp::infinity<T>(), 0);
+  if (!counted(row, out)) return fail(p);
+  return out;
+}
+
+template Encoded encode_within(milp::ProblemView<float>&, const PointTerm<float>&, const PointTerm<float>&, float) noexcept;
+template Encoded encode_within(milp::ProblemView<double>&, const PointTerm<double>&, const PointTerm<double>&,
+                               double) noexcept;
+template Encoded encode_apart(milp::ProblemView<float>&, const PointTerm<float>&, const PointTerm<float>&, float) noexcept;
+template Encoded encode_apart(milp::ProblemView<double>&, const PointTerm<double>&, const PointTerm<double>&,
+                              double) noexcept;
+template Encoded encode_outside(milp::ProblemView<float>&, const PointTerm<float>&, const Rect<float>&, bool) noexcept;
+template Encoded encode_outside(milp::ProblemView<double>&, const PointTerm<double>&, const Rect<double>&,
+                                bool) noexcept;
+
+}  // namespace eta::model
