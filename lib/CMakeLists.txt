@@ -7,6 +7,7 @@ add_library(eta_core STATIC
   src/model/geometry.cpp
   src/model/evaluator.cpp
   src/model/linearize.cpp
+  src/model/formulation.cpp
 )
 add_library(eta::core ALIAS eta_core)
 target_include_directories(eta_core PUBLIC

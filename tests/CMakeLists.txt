@@ -10,6 +10,7 @@ set(ETA_UNIT_TESTS
   lib/model/test_geometry.cpp
   lib/model/test_evaluator.cpp
   lib/model/test_linearize.cpp
+  lib/model/test_formulation.cpp
   port/test_null_port.cpp
 )
 

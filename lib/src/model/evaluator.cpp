@@ -70,10 +70,11 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
       if (dist2(positions[i], positions[j]) >= r * r) ++s.apart;
     }
   }
-  // E: explored rectangles each robot ends outside of.
+  // E: explored rectangles each robot ends outside of (a boundary point is outside, as for
+  // obstacles: the MILP's side constraints allow it).
   for (std::size_t i = 0; i < n; ++i) {
     for (const Rect<T>& e : w.explored) {
-      if (!e.contains(positions[i])) ++s.outside;
+      if (!e.interior_contains(positions[i])) ++s.outside;
     }
   }
   s.weighted = wt.alpha * s.covered + wt.beta * s.connected + wt.gamma * s.apart + wt.delta * s.outside;

@@ -85,6 +85,13 @@ Range<T> linear_range(T cx, T cy, Range<T> dx, Range<T> dy) noexcept {
   return {detail::min_of(x0, x1) + detail::min_of(y0, y1), detail::max_of(x0, x1) + detail::max_of(y0, y1)};
 }
 
+/// Safety margin [m] against the solver's feasibility tolerance: a relation the MILP claims
+/// holds by this much, so that it stays true when the LP solution is a tolerance off.
+template <typename T>
+constexpr T margin() noexcept {
+  return sizeof(T) >= 8 ? T(1e-5) : T(1e-3);
+}
+
 template <typename T>
 Encoded fail(milp::ProblemView<T>&) noexcept {
   return Encoded{};
@@ -102,7 +109,9 @@ bool counted(Index row, Encoded& out) noexcept {
 const PolygonTable& polygon() noexcept { return kPolygon; }
 
 template <typename T>
-Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r) noexcept {
+Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r_true) noexcept {
+  const T r = r_true - margin<T>();
+  if (!(r > T(0))) return Encoded{Decided::AlwaysFalse};
   const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
   const Range<T> dx{ax.lo - bx.hi, ax.hi - bx.lo}, dy{ay.lo - by.hi, ay.hi - by.lo};
   const T h = static_cast<T>(kPolygon.apothem) * r;
@@ -137,7 +146,8 @@ Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const Poin
 }
 
 template <typename T>
-Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist) noexcept {
+Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist_true) noexcept {
+  const T dist = dist_true + margin<T>();
   const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
   // Directions: a.x - b.x >= R, b.x - a.x >= R, a.y - b.y >= R, b.y - a.y >= R.
   const Range<T> diff[4] = {{ax.lo - bx.hi, ax.hi - bx.lo},
@@ -181,8 +191,10 @@ Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const Point
 }
 
 template <typename T>
-Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect, bool require) noexcept {
+Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect_true, bool require) noexcept {
   const Range<T> ax = range_x(p, a), ay = range_y(p, a);
+  const T m = margin<T>();
+  const Rect<T> rect{{rect_true.lo.x - m, rect_true.lo.y - m}, {rect_true.hi.x + m, rect_true.hi.y + m}};
   // Sides: x <= lo.x, x >= hi.x, y <= lo.y, y >= hi.y.
   const bool always[4] = {ax.hi <= rect.lo.x, ax.lo >= rect.hi.x, ay.hi <= rect.lo.y, ay.lo >= rect.hi.y};
   const bool possible[4] = {ax.lo <= rect.lo.x, ax.hi >= rect.hi.x, ay.lo <= rect.lo.y, ay.hi >= rect.hi.y};

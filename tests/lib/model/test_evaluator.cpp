@@ -33,9 +33,9 @@ TEST_SUITE("model") {
     CHECK(s.connected == 1);
     // Apart (>= 2): 0-1 yes, 0-2 yes, 1-2 no.
     CHECK(s.apart == 2);
-    // Outside [0,2]^2: robots 1 and 2.
-    CHECK(s.outside == 2);
-    CHECK(s.weighted == 2 * wt.alpha + 1 * wt.beta + 2 * wt.gamma + 2 * wt.delta);
+    // Outside the interior of [0,2]^2: robots 1 and 2, and robot 0 on its side y = 0.
+    CHECK(s.outside == 3);
+    CHECK(s.weighted == 2 * wt.alpha + 1 * wt.beta + 2 * wt.gamma + 3 * wt.delta);
     // Move robot 0 to (2.5,0): the chain 0-1-2 closes (0-1 distance 2.55 <= 4), but target 0
     // (distance 1.5 > 1) is lost.
     const Point<T> pos2[] = {{T(2.5), 0}, {5, T(0.5)}, {T(5.5), T(-0.5)}};

@@ -15,6 +15,8 @@ using eta::test::MilpFixture;
 using Fixture = MilpFixture<double>;
 
 namespace {
+constexpr double kMargin = 1e-5;  // the encodings' safety margin in double (linearize.hpp)
+
 struct Box {
   double x0, x1, y0, y1;
 };
@@ -61,7 +63,7 @@ TEST_SUITE("model") {
       const Box ba = random_box(rng), bb = random_box(rng);
       const double r = uniform(rng, 0.5, 4);
       const bool constant_b = rng.range(0, 2) == 0;
-      const double h = r * eta::model::polygon().apothem;
+      const double h = (r - kMargin) * eta::model::polygon().apothem;
       // Sampling: is some pair clearly within (inside the inscribed disc)? Are all within r?
       bool some_inside = false, all_within = true, any_in_polygon = false;
       const double cbx = uniform(rng, bb.x0, bb.x1), cby = uniform(rng, bb.y0, bb.y1);
@@ -129,9 +131,9 @@ TEST_SUITE("model") {
       for (int s = 0; s < 300; ++s) {
         const double dx = uniform(rng, ba.x0, ba.x1) - uniform(rng, bb.x0, bb.x1);
         const double dy = uniform(rng, ba.y0, ba.y1) - uniform(rng, bb.y0, bb.y1);
-        const bool apart = std::fmax(std::fabs(dx), std::fabs(dy)) >= dist;
-        some_apart = some_apart || apart;
-        all_apart = all_apart && apart;
+        const double linf = std::fmax(std::fabs(dx), std::fabs(dy));
+        some_apart = some_apart || linf >= dist + kMargin;
+        all_apart = all_apart && linf >= dist;
       }
       auto p = Fixture::fresh();
       const auto a = add_point(p, ba, uniform(rng, -1, 1), uniform(rng, -1, 1));
@@ -178,9 +180,10 @@ TEST_SUITE("model") {
       bool some_outside = false, all_outside = true;
       for (int s = 0; s < 300; ++s) {
         const eta::model::Point<double> q{uniform(rng, ba.x0, ba.x1), uniform(rng, ba.y0, ba.y1)};
-        const bool out = !rect.interior_contains(q);
-        some_outside = some_outside || out;
-        all_outside = all_outside && out;
+        const eta::model::Rect<double> grown{{rect.lo.x - kMargin, rect.lo.y - kMargin},
+                                             {rect.hi.x + kMargin, rect.hi.y + kMargin}};
+        some_outside = some_outside || !grown.interior_contains(q);
+        all_outside = all_outside && !rect.interior_contains(q);
       }
       const bool require = rng.range(0, 1) == 1;
       auto p = Fixture::fresh();

@@ -3,7 +3,7 @@
 //   T: targets covered (target k needs `required` robots within sensing range)
 //   C: unordered robot pairs connected in the link graph (direct link: distance <= min(c_i, c_j))
 //   A: unordered pairs whose sensing discs do not overlap (distance >= s_i + s_j)
-//   E: sum over robots of the explored rectangles the robot ends outside of
+//   E: sum over robots of the explored rectangles the robot ends outside of (boundary = outside)
 #pragma once
 #include <cstdint>
 

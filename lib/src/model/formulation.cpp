@@ -1,0 +1,226 @@
+#include "eta/model/formulation.hpp"
+
+#include "eta/detail/numeric.hpp"
+#include "eta/model/linearize.hpp"
+
+namespace eta::model {
+namespace {
+
+using milp::ColType;
+using milp::Entry;
+using milp::Index;
+using milp::kNoIndex;
+
+/// A 0/1 quantity of the connectivity encoding: a constant or a column.
+struct Term {
+  std::uint8_t kind = 0;  ///< 0: constant 0, 1: constant 1, 2: column
+  Index col = kNoIndex;
+};
+
+template <typename T>
+Term from_encoding(const Encoded& e) noexcept {
+  if (e.decided == Decided::AlwaysTrue) return Term{1, kNoIndex};
+  if (e.decided == Decided::AlwaysFalse) return Term{0, kNoIndex};
+  return Term{2, e.binary};
+}
+
+template <typename T>
+bool add_cost(milp::ProblemView<T>& p, Index col, T c) noexcept {
+  return p.set_cost(col, p.cost(col) + c) == Status::Ok;
+}
+
+/// q <= t for a column q and a term t (t constant 1: nothing to add).
+template <typename T>
+void bound_by(milp::ProblemView<T>& p, Index q, const Term& t) noexcept {
+  if (t.kind != 2) return;
+  const Entry<T> row[] = {{q, T(1)}, {t.col, T(-1)}};
+  (void)p.add_row(row, -milp::infinity<T>(), T(0));
+}
+
+}  // namespace
+
+template <typename T>
+Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp::ProblemView<T>& p,
+                         Formulation& out) noexcept {
+  if (validate(w) != WorldStatus::Ok) return Status::InvalidArgument;
+  const std::size_t n = w.robots.size();
+  if (n > kMaxRobots) return Status::CapacityExceeded;
+  p.clear();
+  p.set_sense(milp::Sense::Maximize);
+  out = Formulation{};
+  Weights wt = weights_in;
+  if (wt.alpha == 0 && wt.beta == 0 && wt.gamma == 0 && wt.delta == 0) wt = lexicographic_weights(n, w.explored.size());
+  out.weights = wt;
+  const T alpha = static_cast<T>(wt.alpha), beta = static_cast<T>(wt.beta), gamma = static_cast<T>(wt.gamma),
+          delta = static_cast<T>(wt.delta);
+  T offset = 0;
+  std::uint32_t naive = 0;
+  PointTerm<T> pt[kMaxRobots];
+
+  // 1. Positions: box and L1 motion budget (the diamond's four rows, where not implied).
+  for (std::size_t i = 0; i < n; ++i) {
+    const Robot<T>& r = w.robots[i];
+    const T b = r.speed * w.tau;
+    const T x0 = detail::max_of(w.box.lo.x, r.pos.x - b), x1 = detail::min_of(w.box.hi.x, r.pos.x + b);
+    const T y0 = detail::max_of(w.box.lo.y, r.pos.y - b), y1 = detail::min_of(w.box.hi.y, r.pos.y + b);
+    pt[i].x = out.x[i] = p.add_col(x0, x1, 0);
+    pt[i].y = out.y[i] = p.add_col(y0, y1, 0);
+    if (pt[i].y == kNoIndex) break;
+    for (int sx = -1; sx <= 1; sx += 2) {
+      for (int sy = -1; sy <= 1; sy += 2) {
+        const T fx = static_cast<T>(sx), fy = static_cast<T>(sy);
+        const T rhs = b + fx * r.pos.x + fy * r.pos.y;
+        const T most = detail::max_of(fx * x0, fx * x1) + detail::max_of(fy * y0, fy * y1);
+        if (most <= rhs) continue;  // the box implies it
+        const Entry<T> row[] = {{pt[i].x, fx}, {pt[i].y, fy}};
+        (void)p.add_row(row, -milp::infinity<T>(), rhs);
+      }
+    }
+  }
+  // 2. Known obstacles: end outside each one.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const Rect<T>& o : w.obstacles) {
+      naive += 4;
+      if (encode_outside(p, pt[i], o, true).decided == Decided::AlwaysFalse) return Status::InvalidArgument;
+    }
+  }
+  // 3. T: target k is covered when `required` robots sense it.
+  for (const Target<T>& t : w.targets) {
+    PointTerm<T> target;
+    target.constant = t.pos;
+    std::uint32_t always = 0;
+    Entry<T> row[kMaxRobots + 1];
+    std::size_t len = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      ++naive;
+      const Encoded e = encode_within(p, pt[i], target, w.robots[i].sensing);
+      if (e.decided == Decided::AlwaysTrue) ++always;
+      if (e.decided == Decided::Open) row[len++] = Entry<T>{e.binary, T(1)};
+    }
+    ++naive;
+    if (always >= t.required) {
+      offset += alpha;
+      continue;
+    }
+    if (always + len < t.required) continue;  // cannot be covered this period
+    const Index u = p.add_col(0, 1, alpha, ColType::Binary);
+    if (u == kNoIndex) break;
+    row[len++] = Entry<T>{u, -static_cast<T>(t.required)};
+    (void)p.add_row(Span<const Entry<T>>(row, len), -static_cast<T>(always), milp::infinity<T>());
+  }
+  // 4. A: sensing discs apart.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      naive += 5;
+      const Encoded e = encode_apart(p, pt[i], pt[j], w.robots[i].sensing + w.robots[j].sensing);
+      if (e.decided == Decided::AlwaysTrue) offset += gamma;
+      if (e.decided == Decided::Open) (void)add_cost(p, e.binary, gamma);
+    }
+  }
+  // 5. E: outside each explored rectangle.
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const Rect<T>& e : w.explored) {
+      naive += 5;
+      const Encoded enc = encode_outside(p, pt[i], e, false);
+      if (enc.decided == Decided::AlwaysTrue) offset += delta;
+      if (enc.decided == Decided::Open) (void)add_cost(p, enc.binary, delta);
+    }
+  }
+  // 6. C: direct links, then hop-indexed reachability. W^1 = L; W^h_ij <= W^(h-1)_ij +
+  // sum_k Q_ikj with Q_ikj <= L_ik, Q_ikj <= W^(h-1)_kj. Every bound is an upper bound and the
+  // objective maximises, so W may be continuous: W^h_ij > 0 only if a path of <= h links exists.
+  Term link[kMaxRobots][kMaxRobots];
+  Term reach[kMaxRobots][kMaxRobots];
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      ++naive;
+      const T c = detail::min_of(w.robots[i].comm, w.robots[j].comm);
+      link[i][j] = link[j][i] = from_encoding<T>(encode_within(p, pt[i], pt[j], c));
+      reach[i][j] = reach[j][i] = link[i][j];
+    }
+  }
+  for (std::size_t hop = 2; hop < n; ++hop) {
+    Term next[kMaxRobots][kMaxRobots];
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        Term terms[kMaxRobots];
+        std::size_t nt = 0;
+        bool one = reach[i][j].kind == 1;
+        if (reach[i][j].kind == 2) terms[nt++] = reach[i][j];
+        for (std::size_t k = 0; k < n && !one; ++k) {
+          if (k == i || k == j) continue;
+          const Term a = link[i][k], b = reach[k][j];
+          if (a.kind == 0 || b.kind == 0) continue;
+          if (a.kind == 1 && b.kind == 1) {
+            one = true;
+          } else if (a.kind == 1 || b.kind == 1) {
+            terms[nt++] = a.kind == 1 ? b : a;
+          } else {
+            const Index q = p.add_col(0, 1, 0, ColType::Continuous);
+            if (q == kNoIndex) return Status::CapacityExceeded;
+            bound_by(p, q, a);
+            bound_by(p, q, b);
+            terms[nt++] = Term{2, q};
+          }
+        }
+        if (one) {
+          next[i][j] = next[j][i] = Term{1, kNoIndex};
+        } else if (nt == 0) {
+          next[i][j] = next[j][i] = Term{0, kNoIndex};
+        } else if (nt == 1) {
+          next[i][j] = next[j][i] = terms[0];
+        } else {
+          const Index v = p.add_col(0, 1, 0, ColType::Continuous);
+          if (v == kNoIndex) return Status::CapacityExceeded;
+          Entry<T> row[kMaxRobots + 1];
+          row[0] = Entry<T>{v, T(1)};
+          for (std::size_t q = 0; q < nt; ++q) row[q + 1] = Entry<T>{terms[q].col, T(-1)};
+          (void)p.add_row(Span<const Entry<T>>(row, nt + 1), -milp::infinity<T>(), T(0));
+          next[i][j] = next[j][i] = Term{2, v};
+        }
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        if (i != j) reach[i][j] = next[i][j];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (reach[i][j].kind == 1) offset += beta;
+      if (reach[i][j].kind == 2) (void)add_cost(p, reach[i][j].col, beta);
+    }
+  }
+  p.set_objective_offset(offset);
+  out.stats.rows = p.rows();
+  out.stats.cols = p.cols();
+  out.stats.binaries_naive = static_cast<std::uint16_t>(naive);
+  for (Index j = 0; j < p.cols(); ++j) {
+    if (p.is_integer(j)) ++out.stats.binaries;
+  }
+  if (p.build_status() == Status::Ok) return Status::Ok;
+  return p.build_status() == Status::CapacityExceeded ? Status::CapacityExceeded : Status::InvalidArgument;
+}
+
+template <typename T>
+std::uint32_t verify_positions(const WorldView<T>& w, Span<Point<T>> positions, PathWorkspace<T>& paths) noexcept {
+  std::uint32_t replaced = 0;
+  for (std::size_t i = 0; i < positions.size() && i < w.robots.size(); ++i) {
+    const Robot<T>& r = w.robots[i];
+    if (!reachable(r.pos, positions[i], r.speed * w.tau, w.box, w.obstacles, paths)) {
+      positions[i] = r.pos;
+      ++replaced;
+    }
+  }
+  return replaced;
+}
+
+template Status build_formulation(const WorldView<float>&, const Weights&, milp::ProblemView<float>&,
+                                  Formulation&) noexcept;
+template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
+                                  Formulation&) noexcept;
+template std::uint32_t verify_positions(const WorldView<float>&, Span<Point<float>>, PathWorkspace<float>&) noexcept;
+template std::uint32_t verify_positions(const WorldView<double>&, Span<Point<double>>, PathWorkspace<double>&) noexcept;
+
+}  // namespace eta::model

@@ -1,0 +1,191 @@
+// The task-allocation MILP on tiny instances against brute force over a grid of positions.
+//  - optimal: the MILP's objective is at least the best grid configuration under the same
+//    conservative geometry (inscribed discs, L-inf apart), which the MILP can represent;
+//  - sound: the exact evaluator scores the MILP's positions at least as high as it claims;
+//  - presolve: fewer binaries than the naive count; every returned position passes the exact
+//    reachability check after verify_positions.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "../../support/milp_fixture.hpp"
+#include "eta/model/formulation.hpp"
+#include "eta/model/linearize.hpp"
+
+using eta::model::Point;
+using eta::model::Rect;
+
+namespace {
+using World = eta::model::World<double>;
+eta::model::PathWorkspace<double> g_paths;
+eta::milp::Problem<double, 160, 160, 2048> g_problem;
+eta::milp::Workspace<double, 160, 160, 4096> g_workspace;
+
+World random_world(eta::sim::SplitMix64& rng, int robots) {
+  World w;
+  w.box = Rect<double>{{0, 0}, {6, 6}};
+  w.tau = 2;
+  if (rng.range(0, 1) == 1) {
+    const double x = rng.range(1, 3), y = rng.range(1, 3);
+    (void)w.obstacles.push_back(Rect<double>{{x, y}, {x + rng.range(1, 2), y + rng.range(1, 2)}});
+  }
+  for (int i = 0; i < robots; ++i) {
+    Point<double> pos;
+    bool ok;
+    do {
+      pos = {rng.range(0, 12) / 2.0, rng.range(0, 12) / 2.0};
+      ok = true;
+      for (const auto& o : w.obstacles) ok = ok && !o.interior_contains(pos);
+    } while (!ok);
+    (void)w.robots.push_back({static_cast<std::uint8_t>(i), pos, rng.range(1, 2) / 2.0, rng.range(2, 4) / 2.0,
+                              rng.range(3, 6) / 2.0});
+  }
+  const int targets = rng.range(1, 3);
+  for (int k = 0; k < targets; ++k) {
+    (void)w.targets.push_back({static_cast<std::uint8_t>(k), {rng.range(0, 12) / 2.0, rng.range(0, 12) / 2.0},
+                               static_cast<std::uint8_t>(rng.range(1, 2))});
+  }
+  if (rng.range(0, 1) == 1) {
+    const double x = rng.range(0, 4), y = rng.range(0, 4);
+    (void)w.explored.push_back(Rect<double>{{x, y}, {x + 2, y + 2}});
+  }
+  return w;
+}
+
+/// The conservative score the MILP can represent exactly (inscribed discs, L-inf apart).
+std::int64_t conservative_score(const World& w, const Point<double>* at, const eta::model::Weights& wt) {
+  const double a = eta::model::polygon().apothem;
+  const std::size_t n = w.robots.size();
+  std::int64_t covered = 0, connected = 0, apart = 0, outside = 0;
+  for (const auto& t : w.targets) {
+    int c = 0;
+    for (std::size_t i = 0; i < n; ++i) c += std::hypot(at[i].x - t.pos.x, at[i].y - t.pos.y) <= a * w.robots[i].sensing;
+    covered += c >= t.required;
+  }
+  int comp[8];
+  for (std::size_t i = 0; i < n; ++i) comp[i] = static_cast<int>(i);
+  for (std::size_t pass = 0; pass < n; ++pass) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < n; ++j) {
+        const double c = a * std::fmin(w.robots[i].comm, w.robots[j].comm);
+        if (i != j && std::hypot(at[i].x - at[j].x, at[i].y - at[j].y) <= c) comp[i] = comp[j] = std::min(comp[i], comp[j]);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      connected += comp[i] == comp[j];
+      const double linf = std::fmax(std::fabs(at[i].x - at[j].x), std::fabs(at[i].y - at[j].y));
+      apart += linf >= w.robots[i].sensing + w.robots[j].sensing;
+    }
+    for (const auto& e : w.explored) outside += !e.interior_contains(at[i]);
+  }
+  return wt.alpha * covered + wt.beta * connected + wt.gamma * apart + wt.delta * outside;
+}
+
+/// Grid candidates the MILP admits for robot i: in the box, L1 budget, outside obstacles.
+int candidates(const World& w, std::size_t i, double step, Point<double>* out) {
+  const auto& r = w.robots[i];
+  const double b = r.speed * w.tau;
+  int n = 0;
+  for (double dx = -b; dx <= b + 1e-9; dx += step) {
+    for (double dy = -b; dy <= b + 1e-9; dy += step) {
+      const Point<double> q{r.pos.x + dx, r.pos.y + dy};
+      if (std::fabs(dx) + std::fabs(dy) > b + 1e-9 || !w.box.contains(q)) continue;
+      bool ok = true;
+      for (const auto& o : w.obstacles) ok = ok && !o.interior_contains(q);
+      if (ok) out[n++] = q;
+    }
+  }
+  return n;
+}
+}  // namespace
+
+TEST_SUITE("model") {
+  TEST_CASE("formulation: optimal against grid brute force, sound by the exact evaluator") {
+    eta::sim::SplitMix64 rng{2024};
+    static Point<double> cand[3][400];
+    int solved = 0;
+    long presolve_saved = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const int robots = trial % 2 == 0 ? 2 : 3;
+      const World w = random_world(rng, robots);
+      const auto wv = eta::model::view(w);
+      auto p = g_problem.view();
+      eta::model::Formulation f;
+      const eta::Status st = eta::model::build_formulation(wv, eta::model::Weights{}, p, f);
+      CAPTURE(trial);
+      REQUIRE(st == eta::Status::Ok);
+      CHECK(f.stats.binaries <= f.stats.binaries_naive);
+      presolve_saved += f.stats.binaries_naive - f.stats.binaries;
+      const auto r = eta::milp::solve(p, g_workspace.view(), eta::milp::Settings<double>{});
+      MESSAGE("robots " << robots << " targets " << w.targets.size() << ": rows " << f.stats.rows << " cols "
+                        << f.stats.cols << " binaries " << f.stats.binaries << " (naive " << f.stats.binaries_naive
+                        << ") nodes " << r.nodes);
+      REQUIRE(r.status == eta::milp::MilpStatus::Optimal);
+      ++solved;
+      Point<double> at[3];
+      for (int i = 0; i < robots; ++i) at[i] = {r.x[f.x[i]], r.x[f.y[i]]};
+      // Sound: the exact evaluator confirms at least what the MILP claims.
+      const auto exact = eta::model::evaluate(wv, eta::Span<const Point<double>>(at, static_cast<std::size_t>(robots)), f.weights);
+      CHECK(static_cast<double>(exact.weighted) >= r.objective - 1e-6);
+      if (static_cast<double>(exact.weighted) < r.objective - 1e-6) {
+        MESSAGE("claimed " << r.objective << " exact T " << exact.covered << " C " << exact.connected << " A " << exact.apart
+                << " E " << exact.outside << " weights " << f.weights.alpha << "/" << f.weights.beta << "/" << f.weights.gamma
+                << "/" << f.weights.delta << " offset " << p.objective_offset());
+        for (int i = 0; i < robots; ++i) MESSAGE("robot " << i << " from " << w.robots[static_cast<std::size_t>(i)].pos.x << "," << w.robots[static_cast<std::size_t>(i)].pos.y << " to " << at[i].x << "," << at[i].y << " s " << w.robots[static_cast<std::size_t>(i)].sensing << " c " << w.robots[static_cast<std::size_t>(i)].comm);
+        for (const auto& t : w.targets) MESSAGE("target " << t.pos.x << "," << t.pos.y << " req " << int(t.required));
+        for (const auto& e : w.explored) MESSAGE("explored " << e.lo.x << "," << e.lo.y << " " << e.hi.x << "," << e.hi.y);
+        for (const auto& o : w.obstacles) MESSAGE("obstacle " << o.lo.x << "," << o.lo.y << " " << o.hi.x << "," << o.hi.y);
+        for (eta::milp::Index j = 0; j < p.cols(); ++j) if (p.cost(j) != 0) MESSAGE("col " << j << " cost " << p.cost(j) << " = " << r.x[j]);
+      }
+      // Optimal: no grid configuration scores more under the MILP's own geometry.
+      const double step = robots == 2 ? 0.25 : 0.5;
+      int nc[3];
+      for (int i = 0; i < robots; ++i) nc[i] = candidates(w, static_cast<std::size_t>(i), step, cand[i]);
+      std::int64_t best = -1;
+      Point<double> q[3];
+      for (int a = 0; a < nc[0]; ++a) {
+        q[0] = cand[0][a];
+        for (int b = 0; b < nc[1]; ++b) {
+          q[1] = cand[1][b];
+          if (robots == 2) {
+            best = std::max(best, conservative_score(w, q, f.weights));
+            continue;
+          }
+          for (int c = 0; c < nc[2]; ++c) {
+            q[2] = cand[2][c];
+            best = std::max(best, conservative_score(w, q, f.weights));
+          }
+        }
+      }
+      CHECK(r.objective >= static_cast<double>(best) - 1e-6);
+      // Every position handed on passes the exact reachability check.
+      (void)eta::model::verify_positions(wv, eta::Span<Point<double>>(at, static_cast<std::size_t>(robots)), g_paths);
+      for (int i = 0; i < robots; ++i) {
+        CHECK(eta::model::reachable(w.robots[static_cast<std::size_t>(i)].pos, at[i],
+                                    w.robots[static_cast<std::size_t>(i)].speed * w.tau, w.box, wv.obstacles, g_paths));
+      }
+    }
+    CHECK(solved == 40);
+    MESSAGE("binaries removed by presolve over 40 instances: " << presolve_saved);
+    CHECK(presolve_saved > 0);
+  }
+
+  TEST_CASE("formulation rejects an invalid world and a too-small problem") {
+    World w;
+    w.box = Rect<double>{{0, 0}, {6, 6}};
+    w.tau = 0;  // bad period
+    (void)w.robots.push_back({0, {1, 1}, 1, 1, 2});
+    auto p = eta::test::MilpFixture<double>::fresh();
+    eta::model::Formulation f;
+    CHECK(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, p, f) == eta::Status::InvalidArgument);
+    w.tau = 2;
+    static eta::milp::Problem<double, 2, 4, 16> tiny;
+    auto small = tiny.view();
+    (void)w.robots.push_back({1, {3, 3}, 1, 1, 2});
+    (void)w.robots.push_back({2, {5, 5}, 1, 1, 2});
+    CHECK(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, small, f) ==
+          eta::Status::CapacityExceeded);
+  }
+}
