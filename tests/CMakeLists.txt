@@ -11,6 +11,7 @@ set(ETA_UNIT_TESTS
   lib/model/test_evaluator.cpp
   lib/model/test_linearize.cpp
   lib/model/test_formulation.cpp
+  lib/model/test_cgo.cpp
   port/test_null_port.cpp
 )
 

@@ -1,0 +1,72 @@
+#include "eta/model/cgo.hpp"
+
+namespace eta::model {
+
+template <typename T>
+std::size_t communication_groups(const WorldView<T>& w, std::uint8_t* group) noexcept {
+  const std::size_t n = w.robots.size() < kMaxRobots ? w.robots.size() : kMaxRobots;
+  for (std::size_t i = 0; i < n; ++i) group[i] = 0xFF;
+  std::uint8_t count = 0;
+  std::uint8_t stack[kMaxRobots];
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (group[seed] != 0xFF) continue;
+    std::size_t top = 0;
+    stack[top++] = static_cast<std::uint8_t>(seed);
+    group[seed] = count;
+    while (top > 0) {
+      const std::size_t i = stack[--top];
+      for (std::size_t j = 0; j < n; ++j) {
+        if (group[j] != 0xFF) continue;
+        const T c = w.robots[i].comm < w.robots[j].comm ? w.robots[i].comm : w.robots[j].comm;
+        const T dx = w.robots[i].pos.x - w.robots[j].pos.x, dy = w.robots[i].pos.y - w.robots[j].pos.y;
+        if (dx * dx + dy * dy <= c * c) {
+          group[j] = count;
+          stack[top++] = static_cast<std::uint8_t>(j);
+        }
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
+template <typename T>
+GroupResult<T> solve_group(const WorldView<T>& w, milp::ProblemView<T>& p, const milp::WorkspaceView<T>& ws,
+                           const milp::Settings<T>& settings, PathWorkspace<T>& paths, Point<T>* positions) noexcept {
+  GroupResult<T> out;
+  const std::size_t n = w.robots.size();
+  for (std::size_t i = 0; i < n; ++i) positions[i] = w.robots[i].pos;
+  const std::uint64_t t0 = settings.clock != nullptr ? settings.clock(settings.clock_ctx) : 0;
+  Formulation f;
+  out.build = build_formulation(w, Weights{}, p, f);
+  out.stats = f.stats;
+  if (out.build != Status::Ok) {
+    out.status = out.build == Status::CapacityExceeded ? milp::MilpStatus::CapacityExceeded
+                                                       : milp::MilpStatus::InvalidInput;
+    return out;
+  }
+  const milp::Result<T> r = milp::solve(p, ws, settings);
+  out.status = r.status;
+  out.objective = r.objective;
+  out.bound = r.best_bound;
+  out.gap = r.gap;
+  out.nodes = r.nodes;
+  out.pivots = r.iterations;
+  if (r.has_incumbent()) {
+    for (std::size_t i = 0; i < n; ++i) positions[i] = Point<T>{r.x[f.x[i]], r.x[f.y[i]]};
+    out.positions_replaced = verify_positions(w, Span<Point<T>>(positions, n), paths);
+  }
+  if (settings.clock != nullptr) out.time_us = settings.clock(settings.clock_ctx) - t0;
+  return out;
+}
+
+template std::size_t communication_groups(const WorldView<float>&, std::uint8_t*) noexcept;
+template std::size_t communication_groups(const WorldView<double>&, std::uint8_t*) noexcept;
+template GroupResult<float> solve_group(const WorldView<float>&, milp::ProblemView<float>&,
+                                        const milp::WorkspaceView<float>&, const milp::Settings<float>&,
+                                        PathWorkspace<float>&, Point<float>*) noexcept;
+template GroupResult<double> solve_group(const WorldView<double>&, milp::ProblemView<double>&,
+                                         const milp::WorkspaceView<double>&, const milp::Settings<double>&,
+                                         PathWorkspace<double>&, Point<double>*) noexcept;
+
+}  // namespace eta::model
