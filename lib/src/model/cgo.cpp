@@ -5,29 +5,9 @@ namespace eta::model {
 template <typename T>
 std::size_t communication_groups(const WorldView<T>& w, std::uint8_t* group) noexcept {
   const std::size_t n = w.robots.size() < kMaxRobots ? w.robots.size() : kMaxRobots;
-  for (std::size_t i = 0; i < n; ++i) group[i] = 0xFF;
-  std::uint8_t count = 0;
-  std::uint8_t stack[kMaxRobots];
-  for (std::size_t seed = 0; seed < n; ++seed) {
-    if (group[seed] != 0xFF) continue;
-    std::size_t top = 0;
-    stack[top++] = static_cast<std::uint8_t>(seed);
-    group[seed] = count;
-    while (top > 0) {
-      const std::size_t i = stack[--top];
-      for (std::size_t j = 0; j < n; ++j) {
-        if (group[j] != 0xFF) continue;
-        const T c = w.robots[i].comm < w.robots[j].comm ? w.robots[i].comm : w.robots[j].comm;
-        const T dx = w.robots[i].pos.x - w.robots[j].pos.x, dy = w.robots[i].pos.y - w.robots[j].pos.y;
-        if (dx * dx + dy * dy <= c * c) {
-          group[j] = count;
-          stack[top++] = static_cast<std::uint8_t>(j);
-        }
-      }
-    }
-    ++count;
-  }
-  return count;
+  Point<T> at[kMaxRobots];
+  for (std::size_t i = 0; i < n; ++i) at[i] = w.robots[i].pos;
+  return link_components(w.robots, Span<const Point<T>>(at, n), group);
 }
 
 template <typename T>

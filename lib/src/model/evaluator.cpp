@@ -21,6 +21,34 @@ Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept
 }
 
 template <typename T>
+std::size_t link_components(Span<const Robot<T>> robots, Span<const Point<T>> positions,
+                            std::uint8_t* component) noexcept {
+  const std::size_t n = positions.size() < kMaxRobots ? positions.size() : kMaxRobots;
+  for (std::size_t i = 0; i < n; ++i) component[i] = 0xFF;
+  std::uint8_t count = 0;
+  std::uint8_t stack[kMaxRobots];
+  for (std::size_t seed = 0; seed < n; ++seed) {  // iterative flood fill
+    if (component[seed] != 0xFF) continue;
+    std::size_t top = 0;
+    stack[top++] = static_cast<std::uint8_t>(seed);
+    component[seed] = count;
+    while (top > 0) {
+      const std::size_t i = stack[--top];
+      for (std::size_t j = 0; j < n; ++j) {
+        if (component[j] != 0xFF) continue;
+        const T c = robots[i].comm < robots[j].comm ? robots[i].comm : robots[j].comm;
+        if (dist2(positions[i], positions[j]) <= c * c) {
+          component[j] = count;
+          stack[top++] = static_cast<std::uint8_t>(j);
+        }
+      }
+    }
+    ++count;
+  }
+  return count;
+}
+
+template <typename T>
 Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weights& wt) noexcept {
   Score s;
   const std::size_t n = positions.size() < w.robots.size() ? positions.size() : w.robots.size();
@@ -37,31 +65,13 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
     }
     if (count >= w.targets[k].required) ++s.covered;
   }
-  // C: connected pairs, by labelling components of the link graph (iterative flood fill).
+  // C: connected pairs, from the components of the link graph.
   std::uint8_t component[kMaxRobots];
-  for (std::size_t i = 0; i < n; ++i) component[i] = 0xFF;
-  std::uint8_t comps = 0;
-  std::uint8_t stack[kMaxRobots];
-  for (std::size_t seed = 0; seed < n; ++seed) {
-    if (component[seed] != 0xFF) continue;
-    std::size_t top = 0;
-    stack[top++] = static_cast<std::uint8_t>(seed);
-    component[seed] = comps;
+  const std::size_t comps = link_components(w.robots, Span<const Point<T>>(positions.data(), n), component);
+  for (std::size_t c = 0; c < comps; ++c) {
     std::uint32_t size = 0;
-    while (top > 0) {
-      const std::size_t i = stack[--top];
-      ++size;
-      for (std::size_t j = 0; j < n; ++j) {
-        if (component[j] != 0xFF) continue;
-        const T c = w.robots[i].comm < w.robots[j].comm ? w.robots[i].comm : w.robots[j].comm;
-        if (dist2(positions[i], positions[j]) <= c * c) {
-          component[j] = comps;
-          stack[top++] = static_cast<std::uint8_t>(j);
-        }
-      }
-    }
+    for (std::size_t i = 0; i < n; ++i) size += component[i] == c ? 1u : 0u;
     s.connected += size * (size - 1) / 2;
-    ++comps;
   }
   // A: pairs whose sensing discs do not overlap (touching is fine).
   for (std::size_t i = 0; i < n; ++i) {
@@ -81,6 +91,8 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
   return s;
 }
 
+template std::size_t link_components(Span<const Robot<float>>, Span<const Point<float>>, std::uint8_t*) noexcept;
+template std::size_t link_components(Span<const Robot<double>>, Span<const Point<double>>, std::uint8_t*) noexcept;
 template Score evaluate(const WorldView<float>&, Span<const Point<float>>, const Weights&) noexcept;
 template Score evaluate(const WorldView<double>&, Span<const Point<double>>, const Weights&) noexcept;
 

@@ -29,11 +29,22 @@ struct Score {
   std::uint32_t covers[kMaxRobots] = {};  ///< bit k: robot i senses target k (k < 32)
 };
 
+/// Labels the connected components of the link graph of robots at `positions` (direct link:
+/// distance <= min(c_i, c_j)): component[i] in [0, count), numbered in order of their lowest
+/// robot. @return count. @pre positions.size() <= robots.size() <= kMaxRobots entries used.
+template <typename T>
+std::size_t link_components(Span<const Robot<T>> robots, Span<const Point<T>> positions,
+                            std::uint8_t* component) noexcept;
+
 /// Scores robots at `positions` (one per robot of w, in order) with weights wt.
 /// @pre positions has w.robots.size() entries; w.targets.size() <= 32.
 template <typename T>
 Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weights& wt) noexcept;
 
+extern template std::size_t link_components(Span<const Robot<float>>, Span<const Point<float>>,
+                                            std::uint8_t*) noexcept;
+extern template std::size_t link_components(Span<const Robot<double>>, Span<const Point<double>>,
+                                            std::uint8_t*) noexcept;
 extern template Score evaluate(const WorldView<float>&, Span<const Point<float>>, const Weights&) noexcept;
 extern template Score evaluate(const WorldView<double>&, Span<const Point<double>>, const Weights&) noexcept;
 
