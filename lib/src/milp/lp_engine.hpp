@@ -59,7 +59,9 @@ class LpEngine {
   void restore_bounds() noexcept;
   T nonbasic_value(std::uint32_t j) const noexcept;
   void set_nonbasic_at_bound(std::uint32_t j) noexcept;
-  T infeasibility(std::uint32_t j) const noexcept;  ///< >0 below lb, <0 above ub, 0 inside
+  T infeasibility(std::uint32_t j) const noexcept;
+  T primal_ratio(std::uint32_t j, T delta, bool phase1, T slack, bool* to_upper) const noexcept;
+  T dual_pivot(std::uint32_t j, bool below) const noexcept;  ///< >0 below lb, <0 above ub, 0 inside
   bool budget_left() const noexcept { return *iterations_ < iteration_limit_; }
 
   const ProblemView<T>& p_;

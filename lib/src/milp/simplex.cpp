@@ -286,6 +286,39 @@ void LpEngine<T>::restore_bounds() noexcept {
 }
 
 template <typename T>
+T LpEngine<T>::primal_ratio(std::uint32_t j, T delta, bool phase1, T slack, bool* to_upper) const noexcept {
+  // Step after which basic j (moving by delta per unit step) reaches the bound that stops it:
+  // its violated bound in phase 1 (exact), else the bound it moves towards (relaxed by slack).
+  const T v = w_.x[j];
+  *to_upper = false;
+  if (delta < 0) {
+    if (phase1 && v > w_.ub[j] + s_.primal_tol) {
+      *to_upper = true;
+      return (v - w_.ub[j]) / -delta;
+    }
+    if (!(v < w_.lb[j] - s_.primal_tol) && finite(w_.lb[j])) return (v - w_.lb[j] + slack) / -delta;
+  } else {
+    if (phase1 && v < w_.lb[j] - s_.primal_tol) return (w_.lb[j] - v) / delta;
+    if (!(v > w_.ub[j] + s_.primal_tol) && finite(w_.ub[j])) {
+      *to_upper = true;
+      return (w_.ub[j] - v + slack) / delta;
+    }
+  }
+  return infinity<T>();
+}
+
+template <typename T>
+T LpEngine<T>::dual_pivot(std::uint32_t j, bool below) const noexcept {
+  // |alpha_rj| if x_j may enter and move x_leaving towards its violated bound, else 0.
+  const std::uint8_t st = w_.var_state[j];
+  if (st == kBasic || !(w_.lb[j] < w_.ub[j])) return T(0);
+  const T a = below ? w_.alpha_row[j] : -w_.alpha_row[j];
+  const bool ok = ((st == kAtLower || st == kAtZero) && a < -s_.pivot_tol) ||
+                  ((st == kAtUpper || st == kAtZero) && a > s_.pivot_tol);
+  return ok ? abs_of(a) : T(0);
+}
+
+template <typename T>
 LpStatus LpEngine<T>::solve_primal() noexcept {
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
@@ -375,26 +408,10 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     for (std::uint32_t k = 0; k < m; ++k) amax = abs_of(alpha[k]) > amax ? abs_of(alpha[k]) : amax;
     const T ptol = s_.pivot_tol * amax;
     T tmax = infinity<T>();
+    bool up = false;
     for (std::uint32_t k = 0; k < m; ++k) {
-      const T a = alpha[k];
-      if (abs_of(a) <= ptol) continue;
-      const std::uint32_t j = w_.head[k];
-      const T delta = -dir * a;
-      const T v = w_.x[j];
-      T lim = infinity<T>();
-      if (delta < 0) {
-        if (phase1 && v > w_.ub[j] + s_.primal_tol) {
-          lim = (v - w_.ub[j]) / -delta;
-        } else if (!(v < w_.lb[j] - s_.primal_tol) && finite(w_.lb[j])) {
-          lim = (v - w_.lb[j] + s_.primal_tol) / -delta;
-        }
-      } else {
-        if (phase1 && v < w_.lb[j] - s_.primal_tol) {
-          lim = (w_.lb[j] - v) / delta;
-        } else if (!(v > w_.ub[j] + s_.primal_tol) && finite(w_.ub[j])) {
-          lim = (w_.ub[j] - v + s_.primal_tol) / delta;
-        }
-      }
+      if (abs_of(alpha[k]) <= ptol) continue;
+      const T lim = primal_ratio(w_.head[k], -dir * alpha[k], phase1, s_.primal_tol, &up);
       if (lim < tmax) tmax = lim;
     }
     std::uint32_t r = m;
@@ -406,25 +423,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
         const T a = alpha[k];
         if (abs_of(a) <= ptol) continue;
         const std::uint32_t j = w_.head[k];
-        const T delta = -dir * a;
-        const T v = w_.x[j];
-        T ratio = infinity<T>();
-        bool up = false;
-        if (delta < 0) {
-          if (phase1 && v > w_.ub[j] + s_.primal_tol) {
-            ratio = (v - w_.ub[j]) / -delta;
-            up = true;
-          } else if (!(v < w_.lb[j] - s_.primal_tol) && finite(w_.lb[j])) {
-            ratio = (v - w_.lb[j]) / -delta;
-          }
-        } else {
-          if (phase1 && v < w_.lb[j] - s_.primal_tol) {
-            ratio = (w_.lb[j] - v) / delta;
-          } else if (!(v > w_.ub[j] + s_.primal_tol) && finite(w_.ub[j])) {
-            ratio = (w_.ub[j] - v) / delta;
-            up = true;
-          }
-        }
+        const T ratio = primal_ratio(j, -dir * a, phase1, T(0), &up);
         if (!(ratio <= tmax)) continue;
         // Harris: the largest pivot among the near-minimal ratios. Bland (anti-cycling): the
         // exact minimum ratio, ties to the smallest variable index.
@@ -446,15 +445,6 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     }
     if (flip) t = range;
     degenerate = t <= s_.primal_tol ? degenerate + 1 : 0;
-#ifdef ETA_LP_TRACE
-    {
-      double sinf = 0;
-      for (std::uint32_t k = 0; k < m; ++k) sinf += static_cast<double>(abs_of(infeasibility(w_.head[k])));
-      std::printf("it %u ph%d q=%u r=%u t=%g flip=%d dq=%g piv=%g sinf=%g obj=%g\n", lp_iters, phase1 ? 1 : 2, q, r,
-                  static_cast<double>(t), flip ? 1 : 0, static_cast<double>(w_.d[q]), static_cast<double>(best_piv), sinf,
-                  static_cast<double>(objective()));
-    }
-#endif
 
     w_.x[q] += dir * t;
     if (t != T(0)) {
@@ -552,13 +542,9 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     // Eligible entering variables move x_leaving towards its violated bound.
     T tmax = infinity<T>();
     for (std::uint32_t j = 0; j < nvars(); ++j) {
-      const std::uint8_t st = w_.var_state[j];
-      if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
-      const T a = below ? w_.alpha_row[j] : -w_.alpha_row[j];
-      const bool ok = ((st == kAtLower || st == kAtZero) && a < -s_.pivot_tol) ||
-                      ((st == kAtUpper || st == kAtZero) && a > s_.pivot_tol);
-      if (!ok) continue;
-      const T lim = (abs_of(w_.d[j]) + s_.dual_tol) / abs_of(a);
+      const T a = dual_pivot(j, below);
+      if (a == T(0)) continue;
+      const T lim = (abs_of(w_.d[j]) + s_.dual_tol) / a;
       if (lim < tmax) tmax = lim;
     }
     if (!(tmax < infinity<T>())) {
@@ -574,15 +560,10 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     std::uint32_t q = nvars();
     T best_piv = T(0);
     for (std::uint32_t j = 0; j < nvars(); ++j) {
-      const std::uint8_t st = w_.var_state[j];
-      if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
-      const T a = below ? w_.alpha_row[j] : -w_.alpha_row[j];
-      const bool ok = ((st == kAtLower || st == kAtZero) && a < -s_.pivot_tol) ||
-                      ((st == kAtUpper || st == kAtZero) && a > s_.pivot_tol);
-      if (!ok) continue;
-      const T ratio = abs_of(w_.d[j]) / abs_of(a);
-      if (ratio <= tmax && abs_of(a) > best_piv) {
-        best_piv = abs_of(a);
+      const T a = dual_pivot(j, below);
+      if (a == T(0)) continue;
+      if (abs_of(w_.d[j]) / a <= tmax && a > best_piv) {
+        best_piv = a;
         q = j;
       }
     }

@@ -17,7 +17,6 @@ struct Term {
   Index col = kNoIndex;
 };
 
-template <typename T>
 Term from_encoding(const Encoded& e) noexcept {
   if (e.decided == Decided::AlwaysTrue) return Term{1, kNoIndex};
   if (e.decided == Decided::AlwaysFalse) return Term{0, kNoIndex};
@@ -135,7 +134,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
     for (std::size_t j = i + 1; j < n; ++j) {
       ++naive;
       const T c = detail::min_of(w.robots[i].comm, w.robots[j].comm);
-      link[i][j] = link[j][i] = from_encoding<T>(encode_within(p, pt[i], pt[j], c));
+      link[i][j] = link[j][i] = from_encoding(encode_within(p, pt[i], pt[j], c));
       reach[i][j] = reach[j][i] = link[i][j];
     }
   }

@@ -54,6 +54,14 @@ Range<T> range_y(const milp::ProblemView<T>& p, const PointTerm<T>& a) noexcept 
   if (a.y == kNoIndex) return {a.constant.y, a.constant.y};
   return {p.col_lb(a.y), p.col_ub(a.y)};
 }
+/// Ranges of a - b per axis (a and b independent).
+template <typename T>
+void difference_ranges(const milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, Range<T>* dx,
+                       Range<T>* dy) noexcept {
+  const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
+  *dx = Range<T>{ax.lo - bx.hi, ax.hi - bx.lo};
+  *dy = Range<T>{ay.lo - by.hi, ay.hi - by.lo};
+}
 
 /// Accumulates c * coordinate of a (a column entry, or a constant moved to the right-hand side).
 template <typename T>
@@ -92,10 +100,8 @@ constexpr T margin() noexcept {
   return sizeof(T) >= 8 ? T(1e-5) : T(1e-3);
 }
 
-template <typename T>
-Encoded fail(milp::ProblemView<T>&) noexcept {
-  return Encoded{};
-}
+/// What an encoding returns when the builder refused a column or row (its status says why).
+constexpr Encoded kRefused{};
 
 /// Counts a row the builder accepted. @return false when it refused (its status says why).
 bool counted(Index row, Encoded& out) noexcept {
@@ -112,8 +118,8 @@ template <typename T>
 Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r_true) noexcept {
   const T r = r_true - margin<T>();
   if (!(r > T(0))) return Encoded{Decided::AlwaysFalse};
-  const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
-  const Range<T> dx{ax.lo - bx.hi, ax.hi - bx.lo}, dy{ay.lo - by.hi, ay.hi - by.lo};
+  Range<T> dx, dy;
+  difference_ranges(p, a, b, &dx, &dy);
   const T h = static_cast<T>(kPolygon.apothem) * r;
   // Separating axes of the difference box and the polygon: the polygon's facet normals and the
   // two coordinate axes (the polygon's extent along them is at most r).
@@ -127,7 +133,7 @@ Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const Poin
   if (all_redundant) return Encoded{Decided::AlwaysTrue};
   Encoded out{Decided::Open};
   out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
-  if (out.binary == kNoIndex) return fail(p);
+  if (out.binary == kNoIndex) return kRefused;
   out.binaries = 1;
   for (std::size_t f = 0; f < kPolygonSides; ++f) {
     const T nx = static_cast<T>(kPolygon.nx[f]), ny = static_cast<T>(kPolygon.ny[f]);
@@ -140,7 +146,7 @@ Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const Poin
     row.add(b.x, -nx, b.constant.x);
     row.add(b.y, -ny, b.constant.y);
     row.add(out.binary, big_m, 0);
-    if (!counted(p.add_row(row.span(), -milp::infinity<T>(), h + big_m - row.constant), out)) return fail(p);
+    if (!counted(p.add_row(row.span(), -milp::infinity<T>(), h + big_m - row.constant), out)) return kRefused;
   }
   return out;
 }
@@ -148,12 +154,10 @@ Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const Poin
 template <typename T>
 Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist_true) noexcept {
   const T dist = dist_true + margin<T>();
-  const Range<T> ax = range_x(p, a), ay = range_y(p, a), bx = range_x(p, b), by = range_y(p, b);
+  Range<T> dx, dy;
+  difference_ranges(p, a, b, &dx, &dy);
   // Directions: a.x - b.x >= R, b.x - a.x >= R, a.y - b.y >= R, b.y - a.y >= R.
-  const Range<T> diff[4] = {{ax.lo - bx.hi, ax.hi - bx.lo},
-                            {bx.lo - ax.hi, bx.hi - ax.lo},
-                            {ay.lo - by.hi, ay.hi - by.lo},
-                            {by.lo - ay.hi, by.hi - ay.lo}};
+  const Range<T> diff[4] = {dx, {-dx.hi, -dx.lo}, dy, {-dy.hi, -dy.lo}};
   bool possible[4];
   int count = 0;
   for (int d = 0; d < 4; ++d) {
@@ -164,14 +168,14 @@ Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const Point
   if (count == 0) return Encoded{Decided::AlwaysFalse};
   Encoded out{Decided::Open};
   out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
-  if (out.binary == kNoIndex) return fail(p);
+  if (out.binary == kNoIndex) return kRefused;
   out.binaries = 1;
   RowBuilder<T> link;  // g - sum s_d <= 0
   link.add(out.binary, 1, 0);
   for (int d = 0; d < 4; ++d) {
     if (!possible[d]) continue;
     const Index s = p.add_col(0, 1, 0, milp::ColType::Binary);
-    if (s == kNoIndex) return fail(p);
+    if (s == kNoIndex) return kRefused;
     ++out.binaries;
     link.add(s, -1, 0);
     // diff_d >= R - M (1 - s), M = R - min diff_d   <=>   diff_d - M s >= R - M
@@ -184,9 +188,9 @@ Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const Point
     row.add(a.y, sy, a.constant.y);
     row.add(b.y, -sy, b.constant.y);
     row.add(s, -big_m, 0);
-    if (!counted(p.add_row(row.span(), dist - big_m - row.constant, milp::infinity<T>()), out)) return fail(p);
+    if (!counted(p.add_row(row.span(), dist - big_m - row.constant, milp::infinity<T>()), out)) return kRefused;
   }
-  if (!counted(p.add_row(link.span(), -milp::infinity<T>(), 0), out)) return fail(p);
+  if (!counted(p.add_row(link.span(), -milp::infinity<T>(), 0), out)) return kRefused;
   return out;
 }
 
@@ -235,26 +239,26 @@ Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rec
   };
   Encoded out{require ? Decided::AlwaysTrue : Decided::Open};
   if (require && count == 1) {
-    if (!side_row(only, kNoIndex, out)) return fail(p);
+    if (!side_row(only, kNoIndex, out)) return kRefused;
     return out;
   }
   RowBuilder<T> sum;  // require: sum s >= 1;  indicator: o - sum s <= 0
   if (!require) {
     out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
-    if (out.binary == kNoIndex) return fail(p);
+    if (out.binary == kNoIndex) return kRefused;
     out.binaries = 1;
     sum.add(out.binary, 1, 0);
   }
   for (int s = 0; s < 4; ++s) {
     if (!possible[s]) continue;
     const Index ind = p.add_col(0, 1, 0, milp::ColType::Binary);
-    if (ind == kNoIndex) return fail(p);
+    if (ind == kNoIndex) return kRefused;
     ++out.binaries;
     sum.add(ind, require ? T(1) : T(-1), 0);
-    if (!side_row(s, ind, out)) return fail(p);
+    if (!side_row(s, ind, out)) return kRefused;
   }
   const Index row = require ? p.add_row(sum.span(), 1, milp::infinity<T>()) : p.add_row(sum.span(), -milp::infinity<T>(), 0);
-  if (!counted(row, out)) return fail(p);
+  if (!counted(row, out)) return kRefused;
   return out;
 }
 
