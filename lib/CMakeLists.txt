@@ -9,6 +9,7 @@ add_library(eta_core STATIC
   src/model/linearize.cpp
   src/model/formulation.cpp
   src/model/cgo.cpp
+  src/wire/codec.cpp
 )
 add_library(eta::core ALIAS eta_core)
 target_include_directories(eta_core PUBLIC

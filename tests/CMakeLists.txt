@@ -12,6 +12,7 @@ set(ETA_UNIT_TESTS
   lib/model/test_linearize.cpp
   lib/model/test_formulation.cpp
   lib/model/test_cgo.cpp
+  lib/wire/test_codec.cpp
   port/test_null_port.cpp
 )
 

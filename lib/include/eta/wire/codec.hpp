@@ -1,0 +1,151 @@
+// The wire format (spec section 5): explicit little-endian frames, no struct memcpy.
+//
+// Frame, byte offsets:
+//   0 version (kVersion)   1 type (MsgType)   2 sender id   3-4 sequence (u16 LE)
+//   5-6 planning round (u16 LE)   7.. payload   last 2: CRC-16/CCITT-FALSE (LE) over all before it
+// Every frame stands alone: a message too large for the MTU is split into several complete
+// frames (observations, directives), each decodable without the others.
+// Positions: signed 16-bit fixed point, 1/kPositionScale m (7.8 mm resolution, +-256 m range);
+// speeds and ranges: unsigned 16-bit, 1/kRangeScale (3.9 mm or mm/s resolution, 0..256).
+// Payloads (n = item count, u8):
+//   State        x y speed sensing comm                                       (10 bytes)
+//   Observation  n, n x item: tag 1 target (id, x, y, required) | tag 2 obstacle | tag 3 explored
+//                (lo.x lo.y hi.x hi.y)                                        (1 + 7 or 9 each)
+//   Intention    x y                                                          (4 bytes)
+//   Directive    T C A E (u8 each: the sender's score), n, n x (to, x, y)     (5 + 5 each)
+//   Assignment   n, n x target id                                             (1 + 1 each)
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+#include "eta/config.hpp"
+#include "eta/containers/span.hpp"
+#include "eta/model/world.hpp"
+
+namespace eta::wire {
+
+inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::size_t kHeaderBytes = 7;
+inline constexpr std::size_t kCrcBytes = 2;
+inline constexpr std::int32_t kPositionScale = 128;  ///< fixed-point units per metre (positions)
+inline constexpr std::int32_t kRangeScale = 256;     ///< units per metre or m/s (speed, ranges)
+inline constexpr std::size_t kTargetItemBytes = 7;
+inline constexpr std::size_t kRectItemBytes = 9;
+inline constexpr std::size_t kDirectiveEntryBytes = 5;
+/// The smallest MTU that carries every message (one item per frame).
+inline constexpr std::size_t kMinMtu = kHeaderBytes + 10 + kCrcBytes;
+static_assert(kMtu >= kMinMtu && kMtu <= 255, "ETA_MTU must be in [kMinMtu, 255]");
+
+enum class MsgType : std::uint8_t { State = 1, Observation = 2, Intention = 3, Directive = 4, Assignment = 5 };
+inline constexpr std::uint8_t kMsgTypeCount = 6;  ///< one past the largest type
+
+/// Why a frame was refused (counted per reason by receivers).
+enum class [[nodiscard]] Drop : std::uint8_t {
+  None = 0,
+  Short,        ///< shorter than a header and CRC, or than its payload claims
+  Corrupt,      ///< CRC mismatch
+  Version,      ///< unknown version
+  Type,         ///< unknown message type
+  Malformed,    ///< payload inconsistent with its type (bad count, tag, value)
+  Stale,        ///< from another planning round, or older than the replay window
+  Duplicate,    ///< sequence already seen from that sender
+  Overflow,     ///< no room to keep what it says (neighbour table or knowledge full)
+  kCount
+};
+const char* to_string(Drop d) noexcept;
+
+struct Header {
+  std::uint8_t version = kVersion;
+  MsgType type = MsgType::State;
+  std::uint8_t sender = 0;
+  std::uint16_t seq = 0;
+  std::uint16_t round = 0;
+};
+
+/// Wrap-safe: true when a is later than b in a 16-bit sequence space (RFC 1982 style).
+constexpr bool seq_newer(std::uint16_t a, std::uint16_t b) noexcept {
+  return a != b && static_cast<std::uint16_t>(a - b) < 0x8000u;
+}
+
+std::uint16_t crc16(const std::uint8_t* data, std::size_t len) noexcept;
+
+// ---- message contents (in floats, the library's geometry type) ----
+using Pt = model::Point<float>;
+struct StateMsg {
+  Pt pos;
+  float speed = 0, sensing = 0, comm = 0;
+};
+struct ObsItem {
+  enum Kind : std::uint8_t { Target = 1, Obstacle = 2, Explored = 3 } kind = Target;
+  std::uint8_t id = 0;        ///< target id
+  std::uint8_t required = 1;  ///< target requirement
+  Pt a;                       ///< target position, or rectangle lo
+  Pt b;                       ///< rectangle hi
+};
+struct DirectiveEntry {
+  std::uint8_t to = 0;
+  Pt pos;
+};
+struct ScoreTag {  ///< the sender's score components (saturated at 255)
+  std::uint8_t covered = 0, connected = 0, apart = 0, outside = 0;
+};
+
+/// Builds frames into a caller buffer of `mtu` bytes. Each put_* returns false (and writes
+/// nothing) when the item does not fit the frame or a value is outside the fixed-point range.
+class FrameWriter {
+ public:
+  FrameWriter(std::uint8_t* buf, std::size_t mtu) noexcept : buf_(buf), cap_(mtu) {}
+  void begin(const Header& h) noexcept;
+  bool put_state(const StateMsg& s) noexcept;
+  bool put_intention(const Pt& p) noexcept;
+  /// Observation / Directive / Assignment: a counted list; begin_list first, then items.
+  bool begin_directives(const ScoreTag& score) noexcept;
+  bool begin_list() noexcept;
+  bool put_obs(const ObsItem& item) noexcept;
+  bool put_directive(const DirectiveEntry& d) noexcept;
+  bool put_assignment(std::uint8_t target_id) noexcept;
+  std::size_t items() const noexcept { return count_pos_ ? buf_[count_pos_] : 0; }
+  /// Writes the CRC. @return the frame length.
+  std::size_t finish() noexcept;
+
+ private:
+  bool room(std::size_t n) const noexcept { return len_ + n + kCrcBytes <= cap_; }
+  void u8(std::uint8_t v) noexcept { buf_[len_++] = v; }
+  void u16(std::uint16_t v) noexcept;
+  bool pos(const Pt& p, std::uint8_t* out) const noexcept;
+  std::uint8_t* buf_;
+  std::size_t cap_;
+  std::size_t len_ = 0;
+  std::size_t count_pos_ = 0;  ///< offset of the list count (0: no list)
+};
+
+/// A validated frame: header checked (length, CRC, version, type); payload not yet parsed.
+struct FrameView {
+  Header header;
+  const std::uint8_t* payload = nullptr;
+  std::size_t payload_len = 0;
+};
+Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexcept;
+
+// Payload decoders. Lists: up to `cap` items are written to out, `n` receives the count.
+Drop decode_state(const FrameView& f, StateMsg& out) noexcept;
+Drop decode_intention(const FrameView& f, Pt& out) noexcept;
+Drop decode_observations(const FrameView& f, ObsItem* out, std::size_t cap, std::size_t& n) noexcept;
+Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out, std::size_t cap,
+                       std::size_t& n) noexcept;
+Drop decode_assignment(const FrameView& f, std::uint8_t* out, std::size_t cap, std::size_t& n) noexcept;
+
+/// Per-sender replay protection: accepts each sequence number once, within a 32-frame window
+/// behind the newest seen; older frames are Stale, repeats Duplicate.
+class ReplayWindow {
+ public:
+  Drop accept(std::uint16_t seq) noexcept;
+  void reset() noexcept { valid_ = false; }
+
+ private:
+  std::uint16_t newest_ = 0;
+  std::uint32_t seen_ = 0;  ///< bit d: newest - d was seen
+  bool valid_ = false;
+};
+
+}  // namespace eta::wire
