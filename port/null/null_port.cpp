@@ -3,7 +3,7 @@
 namespace eta::port {
 namespace {
 Status null_init(void*) { return Status::NotSupported; }
-std::int32_t null_send(void*, std::uint8_t, const std::uint8_t*, std::size_t) {
+std::int32_t null_send(void*, std::uint16_t, const std::uint8_t*, std::size_t) {
   return error_code(Status::NotSupported);
 }
 std::int32_t null_recv(void*, std::uint8_t*, std::size_t, RxMeta*) {

@@ -76,7 +76,7 @@ WorldStatus validate(const WorldView<T>& w) noexcept {
   }
   // 4. Identities.
   for (std::size_t i = 0; i < w.robots.size(); ++i) {
-    if (w.robots[i].id == 0xFF) return WorldStatus::DuplicateId;  // 255 is the broadcast id
+    if (w.robots[i].id == 0xFFFF) return WorldStatus::DuplicateId;  // the broadcast id
     for (std::size_t j = 0; j < i; ++j) {
       if (w.robots[i].id == w.robots[j].id) return WorldStatus::DuplicateId;
     }

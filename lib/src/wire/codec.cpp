@@ -79,7 +79,7 @@ void FrameWriter::begin(const Header& h) noexcept {
   count_pos_ = 0;
   u8(h.version);
   u8(static_cast<std::uint8_t>(h.type));
-  u8(h.sender);
+  u16(h.sender);
   u16(h.seq);
   u16(h.round);
 }
@@ -142,7 +142,7 @@ bool FrameWriter::put_obs(const ObsItem& item) noexcept {
 bool FrameWriter::put_directive(const DirectiveEntry& d) noexcept {
   std::uint8_t b[4];
   if (count_pos_ == 0 || buf_[count_pos_] == 255 || !room(kDirectiveEntryBytes) || !pos(d.pos, b)) return false;
-  u8(d.to);
+  u16(d.to);
   for (int i = 0; i < 4; ++i) u8(b[i]);
   ++buf_[count_pos_];
   return true;
@@ -168,9 +168,9 @@ Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexc
   if (buf[1] == 0 || buf[1] >= kMsgTypeCount) return Drop::Type;
   out.header.version = buf[0];
   out.header.type = static_cast<MsgType>(buf[1]);
-  out.header.sender = buf[2];
-  out.header.seq = get_u16(buf + 3);
-  out.header.round = get_u16(buf + 5);
+  out.header.sender = get_u16(buf + 2);
+  out.header.seq = get_u16(buf + 4);
+  out.header.round = get_u16(buf + 6);
   out.payload = buf + kHeaderBytes;
   out.payload_len = len - kHeaderBytes - kCrcBytes;
   const std::size_t fixed = out.header.type == MsgType::State       ? 10
@@ -244,7 +244,7 @@ Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out,
   score = ScoreTag{f.payload[0], f.payload[1], f.payload[2], f.payload[3]};
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint8_t* p = f.payload + 5 + k * kDirectiveEntryBytes;
-    if (n < cap) out[n] = DirectiveEntry{p[0], Pt{get_pos(p + 1), get_pos(p + 3)}};
+    if (n < cap) out[n] = DirectiveEntry{get_u16(p), Pt{get_pos(p + 2), get_pos(p + 4)}};
     ++n;
   }
   return n > cap ? Drop::Overflow : Drop::None;

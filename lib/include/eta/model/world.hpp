@@ -37,7 +37,7 @@ struct Rect {
 
 template <typename T>
 struct Robot {
-  std::uint8_t id = 0;  ///< unique in the team, 0..254
+  std::uint16_t id = 0;  ///< unique in the team, 0..65534 (0xFFFF is the broadcast id)
   Point<T> pos;         ///< [m]
   T speed = 0;          ///< v [m/s], >= 0
   T sensing = 0;        ///< s [m], > 0

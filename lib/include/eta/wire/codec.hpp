@@ -1,8 +1,8 @@
 // The wire format (spec section 5): explicit little-endian frames, no struct memcpy.
 //
 // Frame, byte offsets:
-//   0 version (kVersion)   1 type (MsgType)   2 sender id   3-4 sequence (u16 LE)
-//   5-6 planning round (u16 LE)   7.. payload   last 2: CRC-16/CCITT-FALSE (LE) over all before it
+//   0 version (kVersion)   1 type (MsgType)   2-3 sender id (u16 LE)   4-5 sequence (u16 LE)
+//   6-7 planning round (u16 LE)   8.. payload   last 2: CRC-16/CCITT-FALSE (LE) over all before it
 // Every frame stands alone: a message too large for the MTU is split into several complete
 // frames (observations, directives), each decodable without the others.
 // Positions: signed 16-bit fixed point, 1/kPositionScale m (7.8 mm resolution, +-256 m range);
@@ -12,7 +12,7 @@
 //   Observation  n, n x item: tag 1 target (id, x, y, required) | tag 2 obstacle | tag 3 explored
 //                (lo.x lo.y hi.x hi.y)                                        (1 + 7 or 9 each)
 //   Intention    x y                                                          (4 bytes)
-//   Directive    T C A E (u8 each: the sender's score), n, n x (to, x, y)     (5 + 5 each)
+//   Directive    T C A E (u8 each: the sender's score), n, n x (to u16, x, y) (5 + 6 each)
 //   Assignment   n, n x target id                                             (1 + 1 each)
 #pragma once
 #include <cstddef>
@@ -25,13 +25,13 @@
 namespace eta::wire {
 
 inline constexpr std::uint8_t kVersion = 1;
-inline constexpr std::size_t kHeaderBytes = 7;
+inline constexpr std::size_t kHeaderBytes = 8;
 inline constexpr std::size_t kCrcBytes = 2;
 inline constexpr std::int32_t kPositionScale = 128;  ///< fixed-point units per metre (positions)
 inline constexpr std::int32_t kRangeScale = 256;     ///< units per metre or m/s (speed, ranges)
 inline constexpr std::size_t kTargetItemBytes = 7;
 inline constexpr std::size_t kRectItemBytes = 9;
-inline constexpr std::size_t kDirectiveEntryBytes = 5;
+inline constexpr std::size_t kDirectiveEntryBytes = 6;
 /// The smallest MTU that carries every message (one item per frame).
 inline constexpr std::size_t kMinMtu = kHeaderBytes + 10 + kCrcBytes;
 static_assert(kMtu >= kMinMtu && kMtu <= 255, "ETA_MTU must be in [kMinMtu, 255]");
@@ -57,7 +57,7 @@ const char* to_string(Drop d) noexcept;
 struct Header {
   std::uint8_t version = kVersion;
   MsgType type = MsgType::State;
-  std::uint8_t sender = 0;
+  std::uint16_t sender = 0;
   std::uint16_t seq = 0;
   std::uint16_t round = 0;
 };
@@ -83,7 +83,7 @@ struct ObsItem {
   Pt b;                       ///< rectangle hi
 };
 struct DirectiveEntry {
-  std::uint8_t to = 0;
+  std::uint16_t to = 0;
   Pt pos;
 };
 struct ScoreTag {  ///< the sender's score components (saturated at 255)

@@ -9,11 +9,11 @@
 
 namespace eta::port {
 
-inline constexpr std::uint8_t kBroadcastId = 0xFF;  ///< destination id meaning "every robot in range"
+inline constexpr std::uint16_t kBroadcastId = 0xFFFF;  ///< destination id meaning "every robot in range"
 
 /// What the port knows about one received frame.
 struct RxMeta {
-  std::uint8_t sender;       ///< link-layer sender id (0..254)
+  std::uint16_t sender;      ///< link-layer sender id (0..65534)
   std::int16_t rssi_dbm;     ///< received signal strength [dBm]; 0 when unknown
   std::uint64_t rx_time_us;  ///< port clock at reception [us]
 };
@@ -30,7 +30,7 @@ struct RadioOps {
   Status (*init)(void* ctx);
   /// Sends len bytes to robot `dest` or kBroadcastId. @return len, or -Status (NoBufs: len too
   /// large for the link; Full: transmit queue full).
-  std::int32_t (*send)(void* ctx, std::uint8_t dest, const std::uint8_t* frame, std::size_t len);
+  std::int32_t (*send)(void* ctx, std::uint16_t dest, const std::uint8_t* frame, std::size_t len);
   /// Non-blocking: copies one received frame into buf. @return its length, 0 when nothing is
   /// pending, or -Status (NoBufs: cap is smaller than the frame, which is dropped).
   std::int32_t (*recv)(void* ctx, std::uint8_t* buf, std::size_t cap, RxMeta* meta);
