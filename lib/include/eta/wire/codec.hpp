@@ -33,7 +33,7 @@ inline constexpr std::size_t kTargetItemBytes = 7;
 inline constexpr std::size_t kRectItemBytes = 9;
 inline constexpr std::size_t kDirectiveEntryBytes = 6;
 /// The smallest MTU that carries every message (one item per frame).
-inline constexpr std::size_t kMinMtu = kHeaderBytes + 10 + kCrcBytes;
+inline constexpr std::size_t kMinMtu = kHeaderBytes + 5 + kDirectiveEntryBytes + kCrcBytes;  // the largest single item
 static_assert(kMtu >= kMinMtu && kMtu <= 255, "ETA_MTU must be in [kMinMtu, 255]");
 
 enum class MsgType : std::uint8_t { State = 1, Observation = 2, Intention = 3, Directive = 4, Assignment = 5 };
