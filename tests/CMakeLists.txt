@@ -13,6 +13,7 @@ set(ETA_UNIT_TESTS
   lib/model/test_formulation.cpp
   lib/model/test_cgo.cpp
   lib/wire/test_codec.cpp
+  lib/planner/test_planner.cpp
   port/test_null_port.cpp
 )
 

@@ -36,7 +36,116 @@ void bound_by(milp::ProblemView<T>& p, Index q, const Term& t) noexcept {
   (void)p.add_row(row, -milp::infinity<T>(), T(0));
 }
 
+template <typename T>
+constexpr T start_tol() noexcept {
+  return sizeof(T) >= 8 ? T(1e-9) : T(1e-5);
+}
+
+template <typename T>
+T activity(const milp::ProblemView<T>& p, Index r, const T* x) noexcept {
+  T a = 0;
+  for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) a += p.entry_value(k) * x[p.entry_col(k)];
+  return a;
+}
+template <typename T>
+bool row_holds(const milp::ProblemView<T>& p, Index r, const T* x) noexcept {
+  const T a = activity(p, r, x);
+  return a >= p.row_lo(r) - start_tol<T>() && a <= p.row_hi(r) + start_tol<T>();
+}
+/// Every row with column j holds (row `except` is not checked).
+template <typename T>
+bool rows_of_hold(const milp::ProblemView<T>& p, Index j, Index except, const T* x) noexcept {
+  for (Index r = 0; r < p.rows(); ++r) {
+    if (r == except) continue;
+    for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) {
+      if (p.entry_col(k) == j) {
+        if (!row_holds(p, r, x)) return false;
+        break;
+      }
+    }
+  }
+  return true;
+}
+
+/// Changes made by one greedy attempt, for undoing it.
+template <typename T>
+struct Undo {
+  Index col[24];
+  T old[24];
+  std::size_t n = 0;
+  bool set(T* x, Index j, T v) noexcept {
+    if (n == 24) return false;
+    col[n] = j;
+    old[n++] = x[j];
+    x[j] = v;
+    return true;
+  }
+  void revert(T* x) noexcept {
+    while (n > 0) {
+      --n;
+      x[col[n]] = old[n];
+    }
+  }
+};
+
+/// Repairs row r by raising binaries of r (0 -> 1) whose other rows stay satisfied.
+template <typename T>
+bool repair(const milp::ProblemView<T>& p, Index r, Index skip, T* x, Undo<T>& undo) noexcept {
+  for (std::uint32_t k = p.row_begin(r); k < p.row_end(r) && !row_holds(p, r, x); ++k) {
+    const Index j = p.entry_col(k);
+    if (j == skip || !p.is_integer(j) || x[j] != T(0) || p.col_ub(j) < T(1)) continue;
+    const T a = activity(p, r, x);
+    const T v = p.entry_value(k);
+    const bool helps = (a < p.row_lo(r) && v > 0) || (a > p.row_hi(r) && v < 0);
+    if (!helps) continue;
+    const std::size_t mark = undo.n;
+    if (!undo.set(x, j, T(1))) return false;
+    if (!rows_of_hold(p, j, r, x)) {
+      while (undo.n > mark) {  // undo just this one
+        --undo.n;
+        x[undo.col[undo.n]] = undo.old[undo.n];
+      }
+    }
+  }
+  return row_holds(p, r, x);
+}
+
 }  // namespace
+
+template <typename T>
+bool start_solution(const milp::ProblemView<T>& p, const Formulation& f, Span<const Point<T>> positions, T* x) noexcept {
+  for (Index j = 0; j < p.cols(); ++j) x[j] = detail::max_of(p.col_lb(j), detail::min_of(p.col_ub(j), T(0)));
+  for (std::size_t i = 0; i < positions.size() && i < kMaxRobots; ++i) {
+    if (f.x[i] == kNoIndex || f.y[i] == kNoIndex) return false;
+    x[f.x[i]] = detail::max_of(p.col_lb(f.x[i]), detail::min_of(p.col_ub(f.x[i]), positions[i].x));
+    x[f.y[i]] = detail::max_of(p.col_lb(f.y[i]), detail::min_of(p.col_ub(f.y[i]), positions[i].y));
+  }
+  // Hard rows first (an obstacle's "one side holds").
+  for (Index r = 0; r < p.rows(); ++r) {
+    Undo<T> undo;
+    if (!row_holds(p, r, x) && !repair(p, r, kNoIndex, x, undo)) return false;
+  }
+  // Greedy: raise each objective column (maximising) where repairs keep every row satisfied.
+  const bool maximize = p.sense() == milp::Sense::Maximize;
+  for (Index j = 0; j < p.cols(); ++j) {
+    const T c = maximize ? p.cost(j) : -p.cost(j);
+    if (!(c > 0) || x[j] != T(0) || p.col_ub(j) < T(1)) continue;
+    Undo<T> undo;
+    (void)undo.set(x, j, T(1));
+    bool ok = true;
+    for (Index r = 0; r < p.rows() && ok; ++r) {
+      if (row_holds(p, r, x)) continue;
+      bool has_j = false;
+      for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) has_j = has_j || p.entry_col(k) == j;
+      ok = has_j && repair(p, r, j, x, undo);
+    }
+    if (ok) {
+      for (Index r = 0; r < p.rows() && ok; ++r) ok = row_holds(p, r, x);
+    }
+    if (!ok) undo.revert(x);
+  }
+  return true;
+}
 
 template <typename T>
 Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp::ProblemView<T>& p,
@@ -219,6 +328,10 @@ template Status build_formulation(const WorldView<float>&, const Weights&, milp:
                                   Formulation&) noexcept;
 template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
                                   Formulation&) noexcept;
+template bool start_solution(const milp::ProblemView<float>&, const Formulation&, Span<const Point<float>>,
+                             float*) noexcept;
+template bool start_solution(const milp::ProblemView<double>&, const Formulation&, Span<const Point<double>>,
+                             double*) noexcept;
 template std::uint32_t verify_positions(const WorldView<float>&, Span<Point<float>>, PathWorkspace<float>&) noexcept;
 template std::uint32_t verify_positions(const WorldView<double>&, Span<Point<double>>, PathWorkspace<double>&) noexcept;
 

@@ -48,10 +48,9 @@ const char* to_string(Drop d) noexcept {
 std::uint16_t crc16(const std::uint8_t* data, std::size_t len) noexcept {
   std::uint16_t crc = 0xFFFF;  // CRC-16/CCITT-FALSE: poly 0x1021, no reflection, no final xor
   for (std::size_t i = 0; i < len; ++i) {
-    crc = static_cast<std::uint16_t>(crc ^ (data[i] << 8));
-    for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x8000u) != 0 ? static_cast<std::uint16_t>((crc << 1) ^ 0x1021u) : static_cast<std::uint16_t>(crc << 1);
-    }
+    std::uint32_t c = crc ^ (std::uint32_t{data[i]} << 8u);
+    for (int b = 0; b < 8; ++b) c = (c & 0x8000u) != 0 ? (c << 1u) ^ 0x1021u : c << 1u;
+    crc = static_cast<std::uint16_t>(c & 0xFFFFu);
   }
   return crc;
 }
@@ -93,13 +92,6 @@ bool FrameWriter::put_state(const StateMsg& s) noexcept {
   }
   for (int i = 0; i < 4; ++i) u8(b[i]);
   for (int i = 0; i < 3; ++i) u16(static_cast<std::uint16_t>(v[i]));
-  return true;
-}
-
-bool FrameWriter::put_intention(const Pt& p) noexcept {
-  std::uint8_t b[4];
-  if (!room(4) || !pos(p, b)) return false;
-  for (int i = 0; i < 4; ++i) u8(b[i]);
   return true;
 }
 
@@ -173,17 +165,17 @@ Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexc
   out.header.round = get_u16(buf + 6);
   out.payload = buf + kHeaderBytes;
   out.payload_len = len - kHeaderBytes - kCrcBytes;
-  const std::size_t fixed = out.header.type == MsgType::State       ? 10
-                            : out.header.type == MsgType::Intention ? 4
-                            : out.header.type == MsgType::Directive ? 5
-                                                                    : 1;
+  const bool state = out.header.type == MsgType::State || out.header.type == MsgType::Intention;
+  const std::size_t fixed = state ? 10 : out.header.type == MsgType::Directive ? 5 : 1;
   if (out.payload_len < fixed) return Drop::Short;
   if (!list_type(out.header.type) && out.payload_len != fixed) return Drop::Malformed;
   return Drop::None;
 }
 
 Drop decode_state(const FrameView& f, StateMsg& out) noexcept {
-  if (f.header.type != MsgType::State || f.payload_len != 10) return Drop::Malformed;
+  if ((f.header.type != MsgType::State && f.header.type != MsgType::Intention) || f.payload_len != 10) {
+    return Drop::Malformed;
+  }
   const std::uint8_t* p = f.payload;
   StateMsg s;
   s.pos = Pt{get_pos(p), get_pos(p + 2)};
@@ -192,12 +184,6 @@ Drop decode_state(const FrameView& f, StateMsg& out) noexcept {
   s.comm = get_range(p + 8);
   if (s.sensing <= 0 || s.comm <= 0) return Drop::Malformed;
   out = s;
-  return Drop::None;
-}
-
-Drop decode_intention(const FrameView& f, Pt& out) noexcept {
-  if (f.header.type != MsgType::Intention || f.payload_len != 4) return Drop::Malformed;
-  out = Pt{get_pos(f.payload), get_pos(f.payload + 2)};
   return Drop::None;
 }
 

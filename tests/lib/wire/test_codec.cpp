@@ -56,7 +56,7 @@ void all_frames(std::size_t mtu, Frames& f) {
   {
     FrameWriter w(f.data[f.count], mtu);
     w.begin(Header{kVersion, MsgType::Intention, 200, 2, 9});
-    REQUIRE(w.put_intention(Pt{10.125f, 0.5f}));
+    REQUIRE(w.put_state(StateMsg{Pt{10.125f, 0.5f}, 2.0f, 1.0f, 4.0f}));
     f.len[f.count++] = w.finish();
   }
   std::size_t next = 0;
@@ -140,10 +140,11 @@ TEST_SUITE("wire") {
             break;
           }
           case MsgType::Intention: {
-            Pt p;
-            REQUIRE(decode_intention(v, p) == Drop::None);
-            CHECK(std::fabs(p.x - 10.125f) <= kPosTol);
-            CHECK(std::fabs(p.y - 0.5f) <= kPosTol);
+            StateMsg s;
+            REQUIRE(decode_state(v, s) == Drop::None);
+            CHECK(std::fabs(s.pos.x - 10.125f) <= kPosTol);
+            CHECK(std::fabs(s.pos.y - 0.5f) <= kPosTol);
+            CHECK(std::fabs(s.speed - 2.0f) <= kRangeTol);
             break;
           }
           case MsgType::Directive: {
@@ -238,9 +239,11 @@ TEST_SUITE("wire") {
     CHECK(decode_observations(v, got, 2, n) == Drop::Malformed);  // ... the reader refuses it
     // Out of the fixed-point range or not finite: the writer refuses and writes nothing.
     w.begin(Header{kVersion, MsgType::Intention, 1, 4, 1});
-    CHECK_FALSE(w.put_intention(Pt{300.0f, 0.0f}));
-    CHECK_FALSE(w.put_intention(Pt{std::nanf(""), 0.0f}));
-    CHECK(w.put_intention(Pt{-255.0f, 255.0f}));
+    CHECK_FALSE(w.put_state(StateMsg{Pt{300.0f, 0.0f}, 1, 1, 1}));
+    CHECK_FALSE(w.put_state(StateMsg{Pt{std::nanf(""), 0.0f}, 1, 1, 1}));
+    CHECK_FALSE(w.put_state(StateMsg{Pt{0, 0}, -1, 1, 1}));  // negative speed
+    CHECK_FALSE(w.put_state(StateMsg{Pt{0, 0}, 1, 0, 1}));   // zero sensing range
+    CHECK(w.put_state(StateMsg{Pt{-255.0f, 255.0f}, 1, 1, 1}));
     // A list item without begin_list, and more items than the caller's capacity.
     w.begin(Header{kVersion, MsgType::Assignment, 1, 5, 1});
     CHECK_FALSE(w.put_assignment(1));

@@ -38,6 +38,13 @@ template <typename T>
 Status build_formulation(const WorldView<T>& w, const Weights& weights, milp::ProblemView<T>& p,
                          Formulation& out) noexcept;
 
+/// A feasible start for the solver (Settings::initial_solution) with the robots at `positions`
+/// (usually where they are: always feasible): every binary 0 except what a hard constraint
+/// needs, then greedily each objective column raised to 1 where one binary per violated row
+/// repairs it. x has p.cols() entries. @return false when no feasible completion was found.
+template <typename T>
+bool start_solution(const milp::ProblemView<T>& p, const Formulation& f, Span<const Point<T>> positions, T* x) noexcept;
+
 /// Replaces every position that fails the exact reachability check (rectilinear path among all
 /// obstacles within speed x tau) by the robot's current position. @return positions replaced.
 template <typename T>
@@ -47,6 +54,10 @@ extern template Status build_formulation(const WorldView<float>&, const Weights&
                                          Formulation&) noexcept;
 extern template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
                                          Formulation&) noexcept;
+extern template bool start_solution(const milp::ProblemView<float>&, const Formulation&, Span<const Point<float>>,
+                                    float*) noexcept;
+extern template bool start_solution(const milp::ProblemView<double>&, const Formulation&, Span<const Point<double>>,
+                                    double*) noexcept;
 extern template std::uint32_t verify_positions(const WorldView<float>&, Span<Point<float>>,
                                                PathWorkspace<float>&) noexcept;
 extern template std::uint32_t verify_positions(const WorldView<double>&, Span<Point<double>>,

@@ -11,7 +11,8 @@
 //   State        x y speed sensing comm                                       (10 bytes)
 //   Observation  n, n x item: tag 1 target (id, x, y, required) | tag 2 obstacle | tag 3 explored
 //                (lo.x lo.y hi.x hi.y)                                        (1 + 7 or 9 each)
-//   Intention    x y                                                          (4 bytes)
+//   Intention    as State, x y being the planned position (a receiver that missed the
+//                State can still model the sender)                            (10 bytes)
 //   Directive    T C A E (u8 each: the sender's score), n, n x (to u16, x, y) (5 + 6 each)
 //   Assignment   n, n x target id                                             (1 + 1 each)
 #pragma once
@@ -97,7 +98,6 @@ class FrameWriter {
   FrameWriter(std::uint8_t* buf, std::size_t mtu) noexcept : buf_(buf), cap_(mtu) {}
   void begin(const Header& h) noexcept;
   bool put_state(const StateMsg& s) noexcept;
-  bool put_intention(const Pt& p) noexcept;
   /// Observation / Directive / Assignment: a counted list; begin_list first, then items.
   bool begin_directives(const ScoreTag& score) noexcept;
   bool begin_list() noexcept;
@@ -128,8 +128,8 @@ struct FrameView {
 Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexcept;
 
 // Payload decoders. Lists: up to `cap` items are written to out, `n` receives the count.
+/// State and Intention frames.
 Drop decode_state(const FrameView& f, StateMsg& out) noexcept;
-Drop decode_intention(const FrameView& f, Pt& out) noexcept;
 Drop decode_observations(const FrameView& f, ObsItem* out, std::size_t cap, std::size_t& n) noexcept;
 Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out, std::size_t cap,
                        std::size_t& n) noexcept;

@@ -1,0 +1,214 @@
+// The per-robot ETA planner (spec section 4): one robot's knowledge, neighbour table, local MILP
+// and exchange state, in caller-owned fixed memory (`static Planner<DefaultConfig> planner;`).
+//
+// One planning period, driven by the caller (a simulator steps all robots phase by phase; a
+// robot's firmware calls the phases in order, polling the radio in between):
+//   begin_period(round, self, box, tau)   own state; marks the square inscribed in the sensing
+//                                         disc as explored
+//   observe_target / observe_obstacle     what the robot's own sensors see now
+//   share()                               State + Observation frames
+//   receive()                             drains the radio: neighbours' states, observations
+//   plan()                                local MILP over self + k closest linked neighbours
+//   then `rounds` times: exchange(); receive(); update();
+//   next_position()                       the position to move to (always verified reachable)
+// Messages per period are bounded by constants (independent of team size): 1 State, at most
+// ceil(items / items-per-frame) Observation frames for the robot's own sensing, 1 Intention,
+// ceil(k / directives-per-frame) Directive frames and 1 Assignment frame per exchange round.
+#pragma once
+#include <cstdint>
+
+#include "eta/milp/solver.hpp"
+#include "eta/model/evaluator.hpp"
+#include "eta/model/formulation.hpp"
+#include "eta/port/radio.hpp"
+#include "eta/wire/codec.hpp"
+
+namespace eta::planner {
+
+using T = Scalar;
+using model::Point;
+using model::Rect;
+
+enum class Mode : std::uint8_t {
+  Intentions = 0,            ///< send own plan; re-solve alone with neighbours at their intentions
+  Directives,                ///< send each neighbour its position; take the best-scored directive
+  IntentionsDirectives,      ///< both; score directives with neighbours at their intentions
+  IntentionsDirectivesTargets,  ///< also claims: a claimed target counts for what remains of it
+  kCount
+};
+const char* to_string(Mode m) noexcept;
+
+struct PlannerSettings {
+  Mode mode = Mode::IntentionsDirectivesTargets;
+  std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
+  std::uint32_t max_nodes = kMilpMaxNodes;  ///< branch-and-bound node limit per solve
+  std::uint32_t max_iterations = 200000;    ///< simplex pivots per solve
+  std::uint8_t local_targets = kMaxTargets;    ///< at most this many targets (closest first) in the MILP
+  std::uint8_t local_explored = kMaxExplored;  ///< at most this many explored rectangles (closest first)
+  model::Weights weights{};              ///< all zero: lexicographic
+};
+
+/// Counters since init(); nothing here is reset by a period.
+struct Telemetry {
+  std::uint32_t frames_sent = 0;
+  std::uint32_t bytes_sent = 0;
+  std::uint32_t send_errors = 0;         ///< the port refused a frame
+  std::uint32_t frames_received = 0;     ///< frames accepted
+  std::uint32_t dropped[static_cast<std::size_t>(wire::Drop::kCount)] = {};  ///< by reason
+  std::uint32_t solves = 0;
+  std::uint32_t status[static_cast<std::size_t>(milp::MilpStatus::kCount)] = {};  ///< solves by status
+  std::uint32_t nodes_total = 0, nodes_max = 0;
+  std::uint32_t pivots_total = 0, pivots_max = 0;
+  std::uint32_t shrinks = 0;     ///< items left out of a local MILP so that it fits the capacity
+  std::uint32_t fallbacks = 0;   ///< planned positions refused by the exact reachability check
+  std::uint32_t knowledge_full = 0;  ///< observations that found the knowledge store full
+};
+
+/// What plan() / update() decided, for tests and metrics.
+struct PlanInfo {
+  milp::MilpStatus status = milp::MilpStatus::InvalidInput;
+  std::uint8_t local_robots = 0;   ///< robots in the local MILP (self included)
+  std::uint8_t local_targets = 0;
+  model::FormulationStats stats;
+  std::uint32_t nodes = 0, pivots = 0;
+  std::uint16_t chosen_from = 0xFFFF;  ///< id whose candidate update() took (own id: own plan / re-solve)
+  bool resolved_alone = false;         ///< update() took the re-solve candidate
+};
+
+/// A robot this planner has heard.
+struct Peer {
+  std::uint16_t id = 0;
+  bool used = false;
+  wire::ReplayWindow replay;
+  std::uint16_t state_round = 0, intention_round = 0, directive_round = 0, claims_round = 0;
+  bool has_state = false, has_intention = false, has_directive = false, has_claims = false;
+  model::Robot<T> state;   ///< as reported (id, position, speed, ranges)
+  Point<T> intention;
+  Point<T> directive;      ///< the position this peer's solution gave us
+  wire::ScoreTag directive_score;
+  std::uint8_t claims[kMaxTargets] = {};
+  std::uint8_t claim_count = 0;
+};
+
+struct KnownTarget {
+  model::Target<T> target;
+  std::uint16_t round = 0;  ///< planning round it was last observed in
+};
+
+/// Capacity-erased storage the planner algorithms work on.
+struct PlannerMemory {
+  milp::ProblemView<T> problem;
+  milp::WorkspaceView<T> workspace;
+  model::PathWorkspace<T>* paths;
+  T* start;  ///< [problem columns] the solver's start incumbent
+};
+
+class PlannerCore {
+ public:
+  explicit PlannerCore(const PlannerMemory& mem) noexcept : mem_(mem) {}
+  /// @retval InvalidArgument for a null ops table or settings out of range (rounds 0, mode).
+  Status init(port::Radio radio, const PlannerSettings& settings) noexcept;
+  /// Starts period `round` at the robot's current state. @retval InvalidArgument: NaN, ranges <= 0,
+  /// outside the box, bad tau (the previous state is kept).
+  Status begin_period(std::uint16_t round, const model::Robot<T>& self, const Rect<T>& box, T tau) noexcept;
+  Status observe_target(const model::Target<T>& t) noexcept;
+  Status observe_obstacle(const Rect<T>& r) noexcept;
+  Status share() noexcept;
+  /// Drains the radio. @return frames accepted.
+  std::uint32_t receive() noexcept;
+  Status plan() noexcept;
+  Status exchange() noexcept;
+  Status update() noexcept;
+  Point<T> next_position() const noexcept { return plan_; }
+
+  const Telemetry& telemetry() const noexcept { return tel_; }
+  const PlanInfo& info() const noexcept { return info_; }
+  const PlannerSettings& settings() const noexcept { return settings_; }
+  Span<const KnownTarget> targets() const noexcept { return targets_.span(); }
+  Span<const Rect<T>> obstacles() const noexcept { return obstacles_.span(); }
+  Span<const Rect<T>> explored() const noexcept { return explored_.span(); }
+  /// The neighbours of this period (after receive()): ids, closest first.
+  Span<const std::uint16_t> neighbours() const noexcept { return Span<const std::uint16_t>(nbr_ids_, nbr_count_); }
+  /// Targets the current plan covers (ids), as claimed in Assignment frames.
+  Span<const std::uint8_t> claims() const noexcept { return Span<const std::uint8_t>(my_claims_, my_claim_count_); }
+
+ private:
+  Peer* peer(std::uint16_t id, bool create) noexcept;
+  void select_neighbours(bool with_intentions) noexcept;
+  /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
+  /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
+  void build_local(bool fixed, bool claims, std::size_t robots, std::size_t targets, std::size_t explored) noexcept;
+  /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot).
+  milp::MilpStatus solve_local(bool fixed, bool claims) noexcept;
+  std::int64_t score(const Point<T>& me, bool claims) noexcept;
+  bool reachable_for_me(const Point<T>& p) noexcept;
+  bool send(wire::FrameWriter& w) noexcept;
+  void compute_claims() noexcept;
+  wire::Header header(wire::MsgType t) noexcept;
+  void handle(const std::uint8_t* buf, std::size_t len) noexcept;
+
+  PlannerMemory mem_;
+  port::Radio radio_{nullptr, nullptr};
+  PlannerSettings settings_{};
+  Telemetry tel_{};
+  PlanInfo info_{};
+  model::Robot<T> self_{};
+  Rect<T> box_{};
+  T tau_ = 0;
+  std::uint16_t round_ = 0;
+  std::uint16_t seq_ = 0;
+  bool started_ = false;
+  FixedVector<KnownTarget, kMaxTargets> targets_;
+  FixedVector<Rect<T>, kMaxObstacles> obstacles_;
+  FixedVector<Rect<T>, kMaxExplored> explored_;
+  // This period's own sensing, shared by share().
+  FixedVector<model::Target<T>, kMaxTargets> seen_targets_;
+  FixedVector<Rect<T>, kMaxObstacles> seen_obstacles_;
+  Rect<T> my_square_{};
+  Peer peers_[kMaxRobots];
+  std::uint16_t nbr_ids_[kMaxNeighbours] = {};
+  std::uint8_t nbr_idx_[kMaxNeighbours] = {};  ///< index in peers_ of each neighbour
+  std::uint8_t nbr_count_ = 0;
+  model::World<T, kMaxLocalRobots> local_;
+  Point<T> sol_[kMaxLocalRobots] = {};  ///< the last local solution, per local robot
+  model::Score own_score_{};            ///< of the local solution (all local robots)
+  Point<T> directives_[kMaxNeighbours] = {};
+  std::uint16_t directive_to_[kMaxNeighbours] = {};
+  std::uint8_t directive_count_ = 0;
+  Point<T> plan_{};
+  std::uint8_t my_claims_[kMaxTargets] = {};
+  std::uint8_t my_claim_count_ = 0;
+  std::uint8_t tx_[kMtu] = {};
+  std::uint8_t rx_[256] = {};  ///< any frame up to the largest MTU the format allows
+};
+
+template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>
+struct Config {
+  static constexpr std::size_t kRows = Rows, kCols = Cols, kNnz = Nnz, kNodes = Nodes;
+};
+/// The MCU default: the capacities of config.hpp.
+using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+
+namespace internal {
+template <typename Cfg>
+struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCore takes views of it
+  milp::Problem<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz> problem;
+  milp::Workspace<T, Cfg::kRows, Cfg::kCols, Cfg::kNodes> workspace;
+  model::PathWorkspace<T> paths;
+  T start[Cfg::kCols];
+};
+}  // namespace internal
+
+/// A planner with its own storage. Large: give it static storage.
+template <typename Cfg>
+class Planner : private internal::PlannerStorage<Cfg>, public PlannerCore {
+  using Storage = internal::PlannerStorage<Cfg>;
+
+ public:
+  Planner() noexcept
+      : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->paths, this->start}) {}
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+};
+
+}  // namespace eta::planner

@@ -1,0 +1,269 @@
+#include <doctest/doctest.h>
+
+#include <initializer_list>
+
+#include "eta/model/geometry.hpp"
+#include "eta/planner/planner.hpp"
+#include "../../support/test_bus.hpp"
+
+using eta::planner::Mode;
+using eta::planner::T;
+using Pt = eta::model::Point<T>;
+using Rc = eta::model::Rect<T>;
+using Robot = eta::model::Robot<T>;
+using Target = eta::model::Target<T>;
+
+namespace {
+
+// Large enough for the hand-made situations below (2-3 robots, a few targets).
+using TestConfig = eta::planner::Config<160, 192, 2048, 400>;
+eta::planner::Planner<TestConfig> g_planners[3];
+eta::test::TestBus<3> g_bus;
+eta::model::PathWorkspace<T> g_paths;
+
+const Rc kBox{{0, 0}, {12, 12}};
+constexpr T kTau = 1;
+
+bool drop_all(void*, std::size_t, std::size_t, const std::uint8_t*, std::size_t) { return false; }
+/// Drops Observation frames sent by robot 1 to robot 0.
+bool drop_obs_1_to_0(void*, std::size_t from, std::size_t to, const std::uint8_t* frame, std::size_t len) {
+  return !(from == 1 && to == 0 && len > 1 && frame[1] == static_cast<std::uint8_t>(eta::wire::MsgType::Observation));
+}
+
+struct Team {
+  Robot robots[3];
+  std::size_t n = 0;
+  Target targets[4];
+  std::size_t nt = 0;
+  Rc obstacles[2];
+  std::size_t no = 0;
+};
+
+T dist(const Pt& a, const Pt& b) {
+  const T dx = a.x - b.x, dy = a.y - b.y;
+  return static_cast<T>(__builtin_sqrt(static_cast<double>(dx * dx + dy * dy)));
+}
+
+void start(const Team& team, Mode mode) {
+  eta::planner::PlannerSettings s;
+  s.mode = mode;
+  for (std::size_t i = 0; i < team.n; ++i) {
+    g_bus.place(i, team.robots[i].id, eta::model::Point<float>{static_cast<float>(team.robots[i].pos.x),
+                                                               static_cast<float>(team.robots[i].pos.y)},
+                static_cast<float>(team.robots[i].comm));
+    REQUIRE(g_planners[i].init(g_bus.radio(i), s) == eta::Status::Ok);
+  }
+}
+
+/// Sense (each robot sees the targets and obstacles within its sensing range), share, receive.
+void sense_and_share(const Team& team, std::uint16_t round) {
+  for (std::size_t i = 0; i < team.n; ++i) {
+    auto& p = g_planners[i];
+    REQUIRE(p.begin_period(round, team.robots[i], kBox, kTau) == eta::Status::Ok);
+    for (std::size_t k = 0; k < team.nt; ++k) {
+      if (dist(team.robots[i].pos, team.targets[k].pos) <= team.robots[i].sensing) {
+        REQUIRE(p.observe_target(team.targets[k]) == eta::Status::Ok);
+      }
+    }
+    for (std::size_t k = 0; k < team.no; ++k) REQUIRE(p.observe_obstacle(team.obstacles[k]) == eta::Status::Ok);
+    REQUIRE(p.share() == eta::Status::Ok);
+  }
+  for (std::size_t i = 0; i < team.n; ++i) (void)g_planners[i].receive();
+}
+
+void plan_and_exchange(const Team& team) {
+  for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+  for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
+  for (std::size_t i = 0; i < team.n; ++i) (void)g_planners[i].receive();
+  for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+}
+
+void check_reachable(const Team& team) {
+  eta::Span<const Rc> obs(team.obstacles, team.no);
+  for (std::size_t i = 0; i < team.n; ++i) {
+    const Pt p = g_planners[i].next_position();
+    CHECK(eta::model::reachable(team.robots[i].pos, p, team.robots[i].speed * kTau, kBox, obs, g_paths));
+  }
+}
+
+bool claims(std::size_t i, std::uint8_t target) {
+  for (std::uint8_t id : g_planners[i].claims()) {
+    if (id == target) return true;
+  }
+  return false;
+}
+
+Team two_robots_one_target() {
+  Team t;
+  t.robots[0] = Robot{0, {2, 2}, 2, 1, 4};
+  t.robots[1] = Robot{1, {3, 2}, 2, 1, 4};
+  t.n = 2;
+  t.targets[0] = Target{0, {T(2.5), T(2.6)}, 1};  // both sense it and can reach it
+  t.nt = 1;
+  return t;
+}
+
+}  // namespace
+
+TEST_SUITE("planner") {
+  TEST_CASE("two robots that both plan the same target: with target assignment only one takes it") {
+    const Team team = two_robots_one_target();
+    for (Mode mode : {Mode::IntentionsDirectives, Mode::IntentionsDirectivesTargets}) {
+      CAPTURE(eta::planner::to_string(mode));
+      start(team, mode);
+      // They miss each other's states: each plans alone, and each plans to cover the target.
+      g_bus.set_filter(&drop_all, nullptr);
+      sense_and_share(team, 1);
+      for (std::size_t i = 0; i < 2; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+      for (std::size_t i = 0; i < 2; ++i) {
+        CHECK(g_planners[i].neighbours().size() == 0);
+        CHECK(claims(i, 0));
+        CHECK(dist(g_planners[i].next_position(), team.targets[0].pos) <= team.robots[i].sensing);
+      }
+      // The exchange gets through.
+      g_bus.set_filter(nullptr, nullptr);
+      for (std::size_t i = 0; i < 2; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
+      for (std::size_t i = 0; i < 2; ++i) CHECK(g_planners[i].receive() >= 1);
+      for (std::size_t i = 0; i < 2; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+      if (mode == Mode::IntentionsDirectives) {
+        CHECK(claims(0, 0));  // without assignment both keep it
+        CHECK(claims(1, 0));
+      } else {
+        CHECK(claims(0, 0));        // the lower id keeps its claim
+        CHECK_FALSE(claims(1, 0));  // the other yields ...
+        CHECK(g_planners[1].info().resolved_alone);  // ... and re-plans for what is left
+        CHECK(dist(g_planners[0].next_position(), team.targets[0].pos) <= team.robots[0].sensing);
+      }
+      check_reachable(team);
+    }
+  }
+
+  TEST_CASE("directives: a robot takes the better-scored position a neighbour computed for it") {
+    // Robot 1 sees a target that robot 0 does not hear about; only robot 0 is fast enough to
+    // reach it, so robot 1's solution directs robot 0 there.
+    Team team;
+    team.robots[0] = Robot{0, {3, 3}, 3, 1, 5};
+    team.robots[1] = Robot{1, {5, 2}, T(0.1), T(2.5), 5};
+    team.n = 2;
+    team.targets[0] = Target{0, {5, T(4.2)}, 2};  // robot 1 covers it where it is; it needs two
+    team.nt = 1;
+    start(team, Mode::Directives);
+    g_bus.set_filter(&drop_obs_1_to_0, nullptr);
+    sense_and_share(team, 7);
+    CHECK(g_planners[0].targets().size() == 0);
+    CHECK(g_planners[1].targets().size() == 1);
+    g_bus.set_filter(nullptr, nullptr);
+    plan_and_exchange(team);
+    CHECK(g_planners[0].info().chosen_from == 1);
+    CHECK(dist(g_planners[0].next_position(), team.targets[0].pos) <= team.robots[0].sensing + T(1e-3));
+    check_reachable(team);
+  }
+
+  TEST_CASE("intentions: re-solving against the neighbours' intentions covers both targets") {
+    Team team;
+    team.robots[0] = Robot{0, {5, 5}, 2, T(1.5), 6};  // each senses one target
+    team.robots[1] = Robot{1, {6, 5}, 2, T(1.5), 6};
+    team.n = 2;
+    team.targets[0] = Target{0, {4, 6}, 1};
+    team.targets[1] = Target{1, {7, 4}, 1};
+    team.nt = 2;
+    team.obstacles[0] = Rc{{T(5.2), T(5.5)}, {T(5.8), 7}};
+    team.no = 1;
+    start(team, Mode::Intentions);
+    sense_and_share(team, 2);
+    plan_and_exchange(team);
+    eta::model::World<T> w;
+    w.box = kBox;
+    w.tau = kTau;
+    for (std::size_t i = 0; i < 2; ++i) (void)w.robots.push_back(team.robots[i]);
+    for (std::size_t k = 0; k < 2; ++k) (void)w.targets.push_back(team.targets[k]);
+    (void)w.obstacles.push_back(team.obstacles[0]);
+    const Pt at[2] = {g_planners[0].next_position(), g_planners[1].next_position()};
+    const auto s = eta::model::evaluate(eta::model::view(w), eta::Span<const Pt>(at, 2),
+                                        eta::model::lexicographic_weights(2, 0));
+    CHECK(s.covered == 2);
+    CHECK(s.connected == 1);
+    for (std::size_t i = 0; i < 2; ++i) {
+      CHECK(g_planners[i].info().resolved_alone);
+    }
+    check_reachable(team);
+  }
+
+  TEST_CASE("a robot that hears nothing still returns a reachable position outside every obstacle") {
+    Team team;
+    team.robots[0] = Robot{0, {1, 1}, 2, 1, 4};
+    team.robots[1] = Robot{1, {2, 1}, 2, 1, 4};
+    team.n = 2;
+    team.targets[0] = Target{0, {T(1.5), T(1.8)}, 1};
+    team.nt = 1;
+    team.obstacles[0] = Rc{{T(1.5), 0}, {T(2.5), T(0.5)}};
+    team.no = 1;
+    for (Mode mode : {Mode::Intentions, Mode::Directives, Mode::IntentionsDirectives, Mode::IntentionsDirectivesTargets}) {
+      start(team, mode);
+      g_bus.set_filter(&drop_all, nullptr);
+      sense_and_share(team, 3);
+      plan_and_exchange(team);
+      for (std::size_t i = 0; i < 2; ++i) {
+        CHECK(g_planners[i].telemetry().frames_received == 0);
+        CHECK_FALSE(team.obstacles[0].interior_contains(g_planners[i].next_position()));
+      }
+      check_reachable(team);
+      g_bus.set_filter(nullptr, nullptr);
+    }
+  }
+
+  TEST_CASE("frames that are corrupt, stale, duplicated or from an unknown version are dropped and counted") {
+    const Team team = two_robots_one_target();
+    start(team, Mode::IntentionsDirectivesTargets);
+    // Capture robot 1's State frame as robot 0 would receive it.
+    REQUIRE(g_planners[1].begin_period(5, team.robots[1], kBox, kTau) == eta::Status::Ok);
+    REQUIRE(g_planners[1].share() == eta::Status::Ok);
+    REQUIRE(g_bus.pending(0) >= 1);
+    std::uint8_t frame[256];
+    eta::port::RxMeta meta{};
+    const std::int32_t len = g_bus.radio(0).ops->recv(g_bus.radio(0).ctx, frame, sizeof frame, &meta);
+    REQUIRE(len > 0);
+    while (g_bus.pending(0) > 0) (void)g_bus.radio(0).ops->recv(g_bus.radio(0).ctx, frame + 128, 128, &meta);
+    CHECK(meta.sender == 1);
+    REQUIRE(g_planners[0].begin_period(5, team.robots[0], kBox, kTau) == eta::Status::Ok);
+    std::uint8_t bad[256];
+    auto inject = [&](const std::uint8_t* f, std::size_t n) { REQUIRE(g_bus.inject(0, f, n)); };
+    for (int k = 0; k < 256; ++k) bad[k] = frame[k];
+    bad[5] ^= 0x10;
+    inject(bad, static_cast<std::size_t>(len));          // corrupt
+    inject(frame, 5);                                    // short
+    inject(frame, static_cast<std::size_t>(len));        // good
+    inject(frame, static_cast<std::size_t>(len));        // duplicate
+    CHECK(g_planners[0].receive() == 1);
+    const auto& tel = g_planners[0].telemetry();
+    CHECK(tel.dropped[static_cast<std::size_t>(eta::wire::Drop::Corrupt)] == 1);
+    CHECK(tel.dropped[static_cast<std::size_t>(eta::wire::Drop::Short)] == 1);
+    CHECK(tel.dropped[static_cast<std::size_t>(eta::wire::Drop::Duplicate)] == 1);
+    // The same frame in the next period is stale (another planning round).
+    REQUIRE(g_planners[0].begin_period(6, team.robots[0], kBox, kTau) == eta::Status::Ok);
+    inject(frame, static_cast<std::size_t>(len));
+    CHECK(g_planners[0].receive() == 0);
+    CHECK(tel.dropped[static_cast<std::size_t>(eta::wire::Drop::Stale)] == 1);
+    // Garbage never changes what the planner knows; bad own state is refused, the old one kept.
+    Robot nan_robot = team.robots[0];
+    nan_robot.pos.x = static_cast<T>(__builtin_nan(""));
+    CHECK(g_planners[0].begin_period(7, nan_robot, kBox, kTau) == eta::Status::InvalidArgument);
+    CHECK(g_planners[0].observe_target(Target{3, {1, 1}, 0}) == eta::Status::InvalidArgument);
+    CHECK(g_planners[0].observe_obstacle(Rc{{2, 2}, {1, 3}}) == eta::Status::InvalidArgument);
+  }
+
+  TEST_CASE("settings are checked") {
+    eta::planner::PlannerSettings s;
+    s.rounds = 0;
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.rounds = 1;
+    CHECK(g_planners[0].init(eta::port::Radio{nullptr, nullptr}, s) == eta::Status::InvalidArgument);
+    static eta::planner::Planner<eta::planner::DefaultConfig> fresh;
+    CHECK(fresh.plan() == eta::Status::InvalidArgument);  // not initialised
+    CHECK(fresh.init(g_bus.radio(0), s) == eta::Status::Ok);
+    CHECK(fresh.plan() == eta::Status::InvalidArgument);  // no period begun
+    CHECK(fresh.begin_period(1, Robot{0, {1, 1}, 1, 1, 1}, Rc{{0, 0}, {2, 2}}, 0) == eta::Status::InvalidArgument);
+    CHECK(fresh.begin_period(1, Robot{0, {3, 1}, 1, 1, 1}, Rc{{0, 0}, {2, 2}}, 1) == eta::Status::InvalidArgument);
+    CHECK(fresh.begin_period(1, Robot{0, {1, 1}, 1, 1, 1}, Rc{{0, 0}, {2, 2}}, 1) == eta::Status::Ok);
+  }
+}
