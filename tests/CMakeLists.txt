@@ -26,7 +26,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   find_package(doctest REQUIRED)
   include(doctest)
   target_sources(eta_tests PRIVATE support/alloc_guard.cpp
-    sim_host/test_milp_io.cpp sim_host/test_public_instances.cpp sim_host/test_cbc_crosscheck.cpp)
+    sim_host/test_milp_io.cpp sim_host/test_public_instances.cpp sim_host/test_cbc_crosscheck.cpp
+    sim_host/test_sim.cpp)
   target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE

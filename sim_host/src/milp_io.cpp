@@ -324,6 +324,12 @@ std::string row_name(const HostMilp* names, std::uint32_t i) {
 }
 }  // namespace
 
+namespace {
+/// A name padded to the fixed-MPS field width (8) and its separator: fixed-format readers (CBC's
+/// CoinMpsIO decides by the columns) and free-format readers both accept the result.
+std::string fld(const std::string& s) { return s.size() >= 8 ? s + "  " : s + std::string(10 - s.size(), ' '); }
+}  // namespace
+
 template <typename T>
 void write_mps(const eta::milp::ProblemView<T>& p, std::ostream& os, const HostMilp* names) {
   const double inf = kInf;
@@ -352,38 +358,39 @@ void write_mps(const eta::milp::ProblemView<T>& p, std::ostream& os, const HostM
       in_int = integer;
     }
     const std::string cn = col_name<T>(names, j);
-    os << "    " << cn << " OBJ " << num(static_cast<double>(p.cost(j))) << "\n";
-    for (const auto& e : cols[j]) os << "    " << cn << " " << row_name<T>(names, e.first) << " " << num(e.second) << "\n";
+    os << "    " << fld(cn) << fld("OBJ") << num(static_cast<double>(p.cost(j))) << "\n";
+    for (const auto& e : cols[j]) os << "    " << fld(cn) << fld(row_name<T>(names, e.first)) << num(e.second) << "\n";
   }
   if (in_int) os << "    MARKER" << marker++ << " 'MARKER' 'INTEND'\n";
   os << "RHS\n";
-  if (p.objective_offset() != T(0)) os << "    RHS OBJ " << num(-static_cast<double>(p.objective_offset())) << "\n";
+  if (p.objective_offset() != T(0)) os << "    " << fld("RHS") << fld("OBJ") << num(-static_cast<double>(p.objective_offset())) << "\n";
   for (eta::milp::Index i = 0; i < p.rows(); ++i) {
     const double lo = static_cast<double>(p.row_lo(i)), hi = static_cast<double>(p.row_hi(i));
     const double rhs = lo == hi ? lo : (lo == -inf ? hi : lo);
-    if (std::isfinite(rhs) && rhs != 0) os << "    RHS " << row_name<T>(names, i) << " " << num(rhs) << "\n";
+    if (std::isfinite(rhs) && rhs != 0) os << "    " << fld("RHS") << fld(row_name<T>(names, i)) << num(rhs) << "\n";
   }
   os << "RANGES\n";
   for (eta::milp::Index i = 0; i < p.rows(); ++i) {
     const double lo = static_cast<double>(p.row_lo(i)), hi = static_cast<double>(p.row_hi(i));
-    if (lo != hi && lo != -inf && hi != inf) os << "    RNG " << row_name<T>(names, i) << " " << num(hi - lo) << "\n";
+    if (lo != hi && lo != -inf && hi != inf) os << "    " << fld("RNG") << fld(row_name<T>(names, i)) << num(hi - lo) << "\n";
   }
   os << "BOUNDS\n";
   for (eta::milp::Index j = 0; j < p.cols(); ++j) {
     const double lb = static_cast<double>(p.col_lb(j)), ub = static_cast<double>(p.col_ub(j));
     const std::string cn = col_name<T>(names, j);
+    const std::string b = fld("BND") + fld(cn);
     if (lb == ub) {
-      os << " FX BND " << cn << " " << num(lb) << "\n";
+      os << " FX " << b << num(lb) << "\n";
       continue;
     }
     if (lb == -inf && ub == inf) {
-      os << " FR BND " << cn << "\n";
+      os << " FR " << b << "\n";
       continue;
     }
-    if (lb == -inf) os << " MI BND " << cn << "\n";
-    else if (lb != 0 || p.is_integer(j)) os << " LO BND " << cn << " " << num(lb) << "\n";
-    if (ub != inf) os << " UP BND " << cn << " " << num(ub) << "\n";
-    else if (p.is_integer(j)) os << " PL BND " << cn << "\n";
+    if (lb == -inf) os << " MI " << b << "\n";
+    else if (lb != 0 || p.is_integer(j)) os << " LO " << b << num(lb) << "\n";
+    if (ub != inf) os << " UP " << b << num(ub) << "\n";
+    else if (p.is_integer(j)) os << " PL " << b << "\n";
   }
   os << "ENDATA\n";
 }

@@ -54,15 +54,10 @@ bool row_holds(const milp::ProblemView<T>& p, Index r, const T* x) noexcept {
 }
 /// Every row with column j holds (row `except` is not checked).
 template <typename T>
-bool rows_of_hold(const milp::ProblemView<T>& p, Index j, Index except, const T* x) noexcept {
-  for (Index r = 0; r < p.rows(); ++r) {
-    if (r == except) continue;
-    for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) {
-      if (p.entry_col(k) == j) {
-        if (!row_holds(p, r, x)) return false;
-        break;
-      }
-    }
+bool rows_of_hold(const StartView<T>& s, Index j, Index except, const T* x) noexcept {
+  for (std::uint32_t k = s.col_start[j]; k < s.col_start[j + 1]; ++k) {
+    const Index r = s.col_rows[k];
+    if (r != except && !row_holds(*s.problem, r, x)) return false;
   }
   return true;
 }
@@ -90,7 +85,8 @@ struct Undo {
 
 /// Repairs row r by raising binaries of r (0 -> 1) whose other rows stay satisfied.
 template <typename T>
-bool repair(const milp::ProblemView<T>& p, Index r, Index skip, T* x, Undo<T>& undo) noexcept {
+bool repair(const StartView<T>& sv, Index r, Index skip, T* x, Undo<T>& undo) noexcept {
+  const milp::ProblemView<T>& p = *sv.problem;
   for (std::uint32_t k = p.row_begin(r); k < p.row_end(r) && !row_holds(p, r, x); ++k) {
     const Index j = p.entry_col(k);
     if (j == skip || !p.is_integer(j) || x[j] != T(0) || p.col_ub(j) < T(1)) continue;
@@ -100,7 +96,7 @@ bool repair(const milp::ProblemView<T>& p, Index r, Index skip, T* x, Undo<T>& u
     if (!helps) continue;
     const std::size_t mark = undo.n;
     if (!undo.set(x, j, T(1))) return false;
-    if (!rows_of_hold(p, j, r, x)) {
+    if (!rows_of_hold(sv, j, r, x)) {
       while (undo.n > mark) {  // undo just this one
         --undo.n;
         x[undo.col[undo.n]] = undo.old[undo.n];
@@ -113,7 +109,29 @@ bool repair(const milp::ProblemView<T>& p, Index r, Index skip, T* x, Undo<T>& u
 }  // namespace
 
 template <typename T>
-bool start_solution(const milp::ProblemView<T>& p, const Formulation& f, Span<const Point<T>> positions, T* x) noexcept {
+bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, std::size_t robots, StartView<T>& s) noexcept {
+  s.problem = nullptr;
+  if (p.cols() > s.max_cols || p.nnz() > s.max_nnz) return false;
+  for (Index j = 0; j <= p.cols(); ++j) s.col_start[j] = 0;
+  for (std::uint32_t k = 0; k < p.nnz(); ++k) ++s.col_start[p.entry_col(k) + 1u];
+  for (Index j = 0; j < p.cols(); ++j) s.col_start[j + 1] += s.col_start[j];
+  // Fill by rows in order, so each column's rows ascend; col_start[j] walks to col_start[j + 1].
+  for (Index r = 0; r < p.rows(); ++r) {
+    for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) s.col_rows[s.col_start[p.entry_col(k)]++] = r;
+  }
+  for (Index j = p.cols(); j > 0; --j) s.col_start[j] = s.col_start[j - 1];
+  s.col_start[0] = 0;
+  s.problem = &p;
+  s.formulation = &f;
+  s.robots = robots;
+  return true;
+}
+
+template <typename T>
+bool start_solution(const StartView<T>& sv, Span<const Point<T>> positions, T* x) noexcept {
+  if (sv.problem == nullptr || sv.formulation == nullptr) return false;
+  const milp::ProblemView<T>& p = *sv.problem;
+  const Formulation& f = *sv.formulation;
   for (Index j = 0; j < p.cols(); ++j) x[j] = detail::max_of(p.col_lb(j), detail::min_of(p.col_ub(j), T(0)));
   for (std::size_t i = 0; i < positions.size() && i < kMaxRobots; ++i) {
     if (f.x[i] == kNoIndex || f.y[i] == kNoIndex) return false;
@@ -123,7 +141,7 @@ bool start_solution(const milp::ProblemView<T>& p, const Formulation& f, Span<co
   // Hard rows first (an obstacle's "one side holds").
   for (Index r = 0; r < p.rows(); ++r) {
     Undo<T> undo;
-    if (!row_holds(p, r, x) && !repair(p, r, kNoIndex, x, undo)) return false;
+    if (!row_holds(p, r, x) && !repair(sv, r, kNoIndex, x, undo)) return false;
   }
   // Greedy: raise each objective column (maximising) where repairs keep every row satisfied.
   const bool maximize = p.sense() == milp::Sense::Maximize;
@@ -133,23 +151,29 @@ bool start_solution(const milp::ProblemView<T>& p, const Formulation& f, Span<co
     Undo<T> undo;
     (void)undo.set(x, j, T(1));
     bool ok = true;
-    for (Index r = 0; r < p.rows() && ok; ++r) {
-      if (row_holds(p, r, x)) continue;
-      bool has_j = false;
-      for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) has_j = has_j || p.entry_col(k) == j;
-      ok = has_j && repair(p, r, j, x, undo);
+    for (std::uint32_t k = sv.col_start[j]; k < sv.col_start[j + 1] && ok; ++k) {
+      const Index r = sv.col_rows[k];
+      if (!row_holds(p, r, x)) ok = repair(sv, r, j, x, undo);
     }
-    if (ok) {
-      for (Index r = 0; r < p.rows() && ok; ++r) ok = row_holds(p, r, x);
-    }
+    // A repair may only have broken rows of the columns it raised.
+    for (std::size_t u = 0; u < undo.n && ok; ++u) ok = rows_of_hold(sv, undo.col[u], kNoIndex, x);
     if (!ok) undo.revert(x);
   }
   return true;
 }
 
 template <typename T>
+const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
+  const auto* sv = static_cast<const StartView<T>*>(ctx);
+  if (sv == nullptr || sv->formulation == nullptr || sv->robots > kMaxRobots) return nullptr;
+  Point<T> at[kMaxRobots];
+  for (std::size_t i = 0; i < sv->robots; ++i) at[i] = Point<T>{lp_x[sv->formulation->x[i]], lp_x[sv->formulation->y[i]]};
+  return start_solution(*sv, Span<const Point<T>>(at, sv->robots), sv->heuristic_x) ? sv->heuristic_x : nullptr;
+}
+
+template <typename T>
 Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp::ProblemView<T>& p,
-                         Formulation& out) noexcept {
+                         Formulation& out, std::uint8_t max_hops) noexcept {
   if (validate(w) != WorldStatus::Ok) return Status::InvalidArgument;
   const std::size_t n = w.robots.size();
   if (n > kMaxRobots) return Status::CapacityExceeded;
@@ -247,7 +271,8 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       reach[i][j] = reach[j][i] = link[i][j];
     }
   }
-  for (std::size_t hop = 2; hop < n; ++hop) {
+  const std::size_t hops = max_hops == 0 || max_hops >= n ? n - 1 : max_hops;
+  for (std::size_t hop = 2; hop <= hops; ++hop) {
     Term next[kMaxRobots][kMaxRobots];
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j) {
@@ -325,13 +350,15 @@ std::uint32_t verify_positions(const WorldView<T>& w, Span<Point<T>> positions, 
 }
 
 template Status build_formulation(const WorldView<float>&, const Weights&, milp::ProblemView<float>&,
-                                  Formulation&) noexcept;
+                                  Formulation&, std::uint8_t) noexcept;
 template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
-                                  Formulation&) noexcept;
-template bool start_solution(const milp::ProblemView<float>&, const Formulation&, Span<const Point<float>>,
-                             float*) noexcept;
-template bool start_solution(const milp::ProblemView<double>&, const Formulation&, Span<const Point<double>>,
-                             double*) noexcept;
+                                  Formulation&, std::uint8_t) noexcept;
+template bool index_columns(const milp::ProblemView<float>&, const Formulation&, std::size_t, StartView<float>&) noexcept;
+template bool index_columns(const milp::ProblemView<double>&, const Formulation&, std::size_t, StartView<double>&) noexcept;
+template bool start_solution(const StartView<float>&, Span<const Point<float>>, float*) noexcept;
+template bool start_solution(const StartView<double>&, Span<const Point<double>>, double*) noexcept;
+template const float* complete_lp_positions(void*, const float*) noexcept;
+template const double* complete_lp_positions(void*, const double*) noexcept;
 template std::uint32_t verify_positions(const WorldView<float>&, Span<Point<float>>, PathWorkspace<float>&) noexcept;
 template std::uint32_t verify_positions(const WorldView<double>&, Span<Point<double>>, PathWorkspace<double>&) noexcept;
 

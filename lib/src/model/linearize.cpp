@@ -100,6 +100,18 @@ constexpr T margin() noexcept {
   return sizeof(T) >= 8 ? T(1e-5) : T(1e-3);
 }
 
+/// Margin [m] of the pairwise relations (sensing a target, a link, discs apart): a plan's
+/// positions travel as directives and intentions in 1/128 m fixed point (error up to 5.5 mm),
+/// and what the MILP claims must still hold for the receiver.
+template <typename T>
+constexpr T kRelationMargin = T(0.01);
+
+/// Clearance [m] kept from obstacles: larger than the fixed-point rounding of positions and
+/// obstacles shared over the radio (1/128 m), so a robot never finds itself inside a neighbour's
+/// copy of an obstacle it planned around.
+template <typename T>
+constexpr T kObstacleClearance = T(0.02);
+
 /// What an encoding returns when the builder refused a column or row (its status says why).
 constexpr Encoded kRefused{};
 
@@ -116,7 +128,7 @@ const PolygonTable& polygon() noexcept { return kPolygon; }
 
 template <typename T>
 Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r_true) noexcept {
-  const T r = r_true - margin<T>();
+  const T r = r_true - kRelationMargin<T>;
   if (!(r > T(0))) return Encoded{Decided::AlwaysFalse};
   Range<T> dx, dy;
   difference_ranges(p, a, b, &dx, &dy);
@@ -153,7 +165,7 @@ Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const Poin
 
 template <typename T>
 Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist_true) noexcept {
-  const T dist = dist_true + margin<T>();
+  const T dist = dist_true + kRelationMargin<T>;
   Range<T> dx, dy;
   difference_ranges(p, a, b, &dx, &dy);
   // Directions: a.x - b.x >= R, b.x - a.x >= R, a.y - b.y >= R, b.y - a.y >= R.
@@ -197,7 +209,7 @@ Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const Point
 template <typename T>
 Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect_true, bool require) noexcept {
   const Range<T> ax = range_x(p, a), ay = range_y(p, a);
-  const T m = margin<T>();
+  const T m = require ? kObstacleClearance<T> : margin<T>();
   const Rect<T> rect{{rect_true.lo.x - m, rect_true.lo.y - m}, {rect_true.hi.x + m, rect_true.hi.y + m}};
   // Sides: x <= lo.x, x >= hi.x, y <= lo.y, y >= hi.y.
   const bool always[4] = {ax.hi <= rect.lo.x, ax.lo >= rect.hi.x, ay.hi <= rect.lo.y, ay.lo >= rect.hi.y};

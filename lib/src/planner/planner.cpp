@@ -152,6 +152,16 @@ Status PlannerCore::observe_obstacle(const Rect<T>& r) noexcept {
   return Status::Ok;
 }
 
+Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
+  if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
+  const model::ExploreResult e = model::add_explored(explored_.view(), r);
+  if (e == model::ExploreResult::Dropped) {
+    ++tel_.knowledge_full;
+    return Status::Full;
+  }
+  return Status::Ok;
+}
+
 wire::Header PlannerCore::header(wire::MsgType t) noexcept {
   return wire::Header{wire::kVersion, t, self_.id, seq_++, round_};
 }
@@ -398,6 +408,9 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
       if (p->has_intention && p->intention_round == round_) r.pos = p->intention;
       r.speed = 0;
     }
+    bool inside = !box_.contains(r.pos);
+    for (const Rect<T>& o : obstacles_) inside = inside || o.interior_contains(r.pos);
+    if (inside) continue;  // a report inconsistent with what self knows: leave that neighbour out
     (void)local_.robots.push_back(r);
   }
   // Fresh targets, closest first; with claims, what higher-priority neighbours (lower ids)
@@ -450,16 +463,21 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
     build_local(fixed, claims, robots, targets, explored);
     for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
     model::Formulation f;
-    const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f);
+    const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
     info_.stats = f.stats;
     if (b == Status::InvalidArgument) return milp::MilpStatus::InvalidInput;
     if (b == Status::Ok) {
       milp::Settings<T> s;
-      // Start incumbent: everybody where they are now (fixed robots: at their intentions).
+      // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
+      // heuristic completes the LP's positions at nodes.
       Point<T> here[kMaxLocalRobots];
       for (std::size_t i = 0; i < local_.robots.size(); ++i) here[i] = local_.robots[i].pos;
-      if (model::start_solution(mem_.problem, f, Span<const Point<T>>(here, local_.robots.size()), mem_.start)) {
-        s.initial_solution = mem_.start;
+      if (model::index_columns(mem_.problem, f, local_.robots.size(), mem_.start)) {
+        if (model::start_solution(mem_.start, Span<const Point<T>>(here, local_.robots.size()), mem_.start.x)) {
+          s.initial_solution = mem_.start.x;
+        }
+        s.heuristic = &model::complete_lp_positions<T>;
+        s.heuristic_ctx = &mem_.start;
       }
       s.max_nodes = settings_.max_nodes;
       s.max_iterations = settings_.max_iterations;
@@ -472,6 +490,8 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       tel_.pivots_max = detail::max_of(tel_.pivots_max, r.iterations);
       info_.nodes += r.nodes;
       info_.pivots += r.iterations;
+      info_.objective = r.objective;
+      info_.bound = r.best_bound;
       info_.local_robots = static_cast<std::uint8_t>(local_.robots.size());
       info_.local_targets = static_cast<std::uint8_t>(local_.targets.size());
       if (r.has_incumbent()) {

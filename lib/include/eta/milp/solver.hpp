@@ -43,6 +43,10 @@ constexpr bool has_solution(MilpStatus s) noexcept {
 
 /// Monotonic clock for the optional wall-clock limit [us]; ctx is passed back unchanged.
 using ClockFn = std::uint64_t (*)(void* ctx);
+/// A primal heuristic: from a node's LP solution (columns first, ncols values) propose an
+/// integer-feasible point, or return nullptr. The solver checks what it returns.
+template <typename T>
+using HeuristicFn = const T* (*)(void* ctx, const T* lp_x);
 
 template <typename T>
 struct Settings {
@@ -61,6 +65,9 @@ struct Settings {
   void* clock_ctx = nullptr;               ///< passed to clock
   std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
   const T* initial_solution = nullptr;     ///< optional start incumbent (ncols values), e.g. last plan
+  HeuristicFn<T> heuristic = nullptr;      ///< optional problem-specific heuristic (root, then every period)
+  void* heuristic_ctx = nullptr;
+  std::uint32_t heuristic_period = 10;     ///< nodes between heuristic calls (>= 1)
 };
 
 template <typename T>

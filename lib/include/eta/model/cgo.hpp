@@ -45,17 +45,20 @@ struct GroupResult {
 /// Builds and solves the MILP of one group (usually group_world()'s result), then verifies
 /// every position with the exact path length. positions (one per robot of w) receives the plan:
 /// the incumbent where it passes, the robot's current position otherwise (also without one).
+/// start (optional): the start incumbent (robots where they are) and the LP-completion heuristic.
+/// max_hops: as for build_formulation (0: any path).
 template <typename T>
 GroupResult<T> solve_group(const WorldView<T>& w, milp::ProblemView<T>& p, const milp::WorkspaceView<T>& ws,
-                           const milp::Settings<T>& settings, PathWorkspace<T>& paths, Point<T>* positions) noexcept;
+                           const milp::Settings<T>& settings, PathWorkspace<T>& paths, Point<T>* positions,
+                           StartView<T>* start = nullptr, std::uint8_t max_hops = 0) noexcept;
 
 extern template std::size_t communication_groups(const WorldView<float>&, std::uint8_t*) noexcept;
 extern template std::size_t communication_groups(const WorldView<double>&, std::uint8_t*) noexcept;
 extern template GroupResult<float> solve_group(const WorldView<float>&, milp::ProblemView<float>&,
                                                const milp::WorkspaceView<float>&, const milp::Settings<float>&,
-                                               PathWorkspace<float>&, Point<float>*) noexcept;
+                                               PathWorkspace<float>&, Point<float>*, StartView<float>*, std::uint8_t) noexcept;
 extern template GroupResult<double> solve_group(const WorldView<double>&, milp::ProblemView<double>&,
                                                 const milp::WorkspaceView<double>&, const milp::Settings<double>&,
-                                                PathWorkspace<double>&, Point<double>*) noexcept;
+                                                PathWorkspace<double>&, Point<double>*, StartView<double>*, std::uint8_t) noexcept;
 
 }  // namespace eta::model

@@ -5,8 +5,9 @@
 // A as an L-infinity disjunction; E by outside-indicators. Every relation goes through the
 // presolving encodings of linearize.hpp, so binaries the reachable sets decide never appear.
 // Objective: maximise alpha T + beta C + gamma A + delta E (lexicographic weights by default).
-// Not yet: per-obstacle Manhattan detours (the caller checks positions with the exact path
-// length, see verify_positions) and a travel tie-break.
+// Motion is checked per obstacle only by its end point (outside); the exact rectilinear path
+// among all obstacles is checked afterwards (verify_positions, the planner's candidates), and a
+// position that fails it is never returned.
 #pragma once
 #include <cstdint>
 
@@ -32,18 +33,53 @@ struct Formulation {
 };
 
 /// Builds the MILP of w into p (cleared first). weights: all zero -> lexicographic_weights().
+/// max_hops: C counts pairs connected through at most this many links (0: any number, i.e.
+/// n - 1). Fewer hops stay sound (never claim a pair that is not connected) and cost fewer rows:
+/// each hop level adds up to 3 rows per pair and intermediate robot.
 /// @retval Status::Ok; InvalidArgument when validate() fails; CapacityExceeded when p is too
 ///         small (p's build status says so too) or there are more than kMaxRobots robots.
 template <typename T>
 Status build_formulation(const WorldView<T>& w, const Weights& weights, milp::ProblemView<T>& p,
-                         Formulation& out) noexcept;
+                         Formulation& out, std::uint8_t max_hops = 0) noexcept;
 
-/// A feasible start for the solver (Settings::initial_solution) with the robots at `positions`
-/// (usually where they are: always feasible): every binary 0 except what a hard constraint
-/// needs, then greedily each objective column raised to 1 where one binary per violated row
-/// repairs it. x has p.cols() entries. @return false when no feasible completion was found.
+/// Scratch for start_solution(): a column-wise index of the problem and two points.
 template <typename T>
-bool start_solution(const milp::ProblemView<T>& p, const Formulation& f, Span<const Point<T>> positions, T* x) noexcept;
+struct StartView {
+  T* x;                      ///< [cols] the completed point
+  T* heuristic_x;            ///< [cols] the heuristic's point
+  std::uint32_t* col_start;  ///< [cols + 1]
+  milp::Index* col_rows;     ///< [nnz]
+  milp::Index max_cols;
+  std::uint32_t max_nnz;
+  const milp::ProblemView<T>* problem = nullptr;  ///< set by index_columns()
+  const Formulation* formulation = nullptr;
+  std::size_t robots = 0;
+};
+template <typename T, std::size_t C, std::size_t NZ>
+struct StartWorkspace {
+  T x[C];
+  T heuristic_x[C];
+  std::uint32_t col_start[C + 1];
+  milp::Index col_rows[NZ];
+  StartView<T> view() noexcept {
+    return StartView<T>{x, heuristic_x, col_start, col_rows, static_cast<milp::Index>(C), static_cast<std::uint32_t>(NZ)};
+  }
+};
+
+/// Indexes p by columns into s (after the problem is built). @return false when it does not fit.
+template <typename T>
+bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, std::size_t robots, StartView<T>& s) noexcept;
+
+/// A feasible point with the robots at `positions` (where they are now is always feasible):
+/// every binary 0 except what a hard constraint needs, then, greedily, each objective column
+/// raised to 1 where raising one binary per violated row repairs it. @pre index_columns(s).
+/// @return false when no feasible completion was found.
+template <typename T>
+bool start_solution(const StartView<T>& s, Span<const Point<T>> positions, T* x) noexcept;
+
+/// Settings::heuristic for a formulation: completes the LP's positions (ctx: a StartView).
+template <typename T>
+const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept;
 
 /// Replaces every position that fails the exact reachability check (rectilinear path among all
 /// obstacles within speed x tau) by the robot's current position. @return positions replaced.
@@ -51,13 +87,17 @@ template <typename T>
 std::uint32_t verify_positions(const WorldView<T>& w, Span<Point<T>> positions, PathWorkspace<T>& paths) noexcept;
 
 extern template Status build_formulation(const WorldView<float>&, const Weights&, milp::ProblemView<float>&,
-                                         Formulation&) noexcept;
+                                         Formulation&, std::uint8_t) noexcept;
 extern template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
-                                         Formulation&) noexcept;
-extern template bool start_solution(const milp::ProblemView<float>&, const Formulation&, Span<const Point<float>>,
-                                    float*) noexcept;
-extern template bool start_solution(const milp::ProblemView<double>&, const Formulation&, Span<const Point<double>>,
-                                    double*) noexcept;
+                                         Formulation&, std::uint8_t) noexcept;
+extern template bool index_columns(const milp::ProblemView<float>&, const Formulation&, std::size_t,
+                                   StartView<float>&) noexcept;
+extern template bool index_columns(const milp::ProblemView<double>&, const Formulation&, std::size_t,
+                                   StartView<double>&) noexcept;
+extern template bool start_solution(const StartView<float>&, Span<const Point<float>>, float*) noexcept;
+extern template bool start_solution(const StartView<double>&, Span<const Point<double>>, double*) noexcept;
+extern template const float* complete_lp_positions(void*, const float*) noexcept;
+extern template const double* complete_lp_positions(void*, const double*) noexcept;
 extern template std::uint32_t verify_positions(const WorldView<float>&, Span<Point<float>>,
                                                PathWorkspace<float>&) noexcept;
 extern template std::uint32_t verify_positions(const WorldView<double>&, Span<Point<double>>,

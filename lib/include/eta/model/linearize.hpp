@@ -9,8 +9,9 @@
 //                      one binary per side that the bounds allow; `require` makes it a hard
 //                      constraint (obstacles) instead of a 0/1 indicator (explored rectangles).
 // A point is a pair of columns (x, y) whose bounds are read from the problem, or a constant.
-// Every encoding keeps a safety margin (1e-5 m in double, 1e-3 m in float) against the solver's
-// feasibility tolerance: r is shrunk, R and the rectangle grown by it.
+// Every encoding keeps a safety margin against the solver's feasibility tolerance and the wire's
+// fixed-point rounding of positions (1/128 m): r is shrunk and R grown by 1 cm, explored
+// rectangles grown by 1e-5 m (double) / 1e-3 m (float), obstacles kept at a 2 cm clearance.
 #pragma once
 #include <cstdint>
 

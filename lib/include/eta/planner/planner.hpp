@@ -43,9 +43,12 @@ struct PlannerSettings {
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
   std::uint32_t max_nodes = kMilpMaxNodes;  ///< branch-and-bound node limit per solve
   std::uint32_t max_iterations = 200000;    ///< simplex pivots per solve
-  std::uint8_t local_targets = kMaxTargets;    ///< at most this many targets (closest first) in the MILP
-  std::uint8_t local_explored = kMaxExplored;  ///< at most this many explored rectangles (closest first)
+  std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
+  std::uint8_t local_explored = 2;  ///< at most this many explored rectangles (closest first): E is
+                                    ///< the lowest priority, and each costs up to 5 binaries per robot
   model::Weights weights{};              ///< all zero: lexicographic
+  std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
+                              ///< (0: any path). Neighbours all link to self, so 2 sees the star.
 };
 
 /// Counters since init(); nothing here is reset by a period.
@@ -71,6 +74,7 @@ struct PlanInfo {
   std::uint8_t local_targets = 0;
   model::FormulationStats stats;
   std::uint32_t nodes = 0, pivots = 0;
+  T objective = 0, bound = 0;          ///< of the last local solve (MILP objective, its bound)
   std::uint16_t chosen_from = 0xFFFF;  ///< id whose candidate update() took (own id: own plan / re-solve)
   bool resolved_alone = false;         ///< update() took the re-solve candidate
 };
@@ -100,7 +104,7 @@ struct PlannerMemory {
   milp::ProblemView<T> problem;
   milp::WorkspaceView<T> workspace;
   model::PathWorkspace<T>* paths;
-  T* start;  ///< [problem columns] the solver's start incumbent
+  model::StartView<T> start;  ///< the solver's start incumbent and heuristic
 };
 
 class PlannerCore {
@@ -113,6 +117,8 @@ class PlannerCore {
   Status begin_period(std::uint16_t round, const model::Robot<T>& self, const Rect<T>& box, T tau) noexcept;
   Status observe_target(const model::Target<T>& t) noexcept;
   Status observe_obstacle(const Rect<T>& r) noexcept;
+  /// Explored area known otherwise (e.g. the mission's initial explored region); not shared.
+  Status observe_explored(const Rect<T>& r) noexcept;
   Status share() noexcept;
   /// Drains the radio. @return frames accepted.
   std::uint32_t receive() noexcept;
@@ -195,7 +201,7 @@ struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCo
   milp::Problem<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz> problem;
   milp::Workspace<T, Cfg::kRows, Cfg::kCols, Cfg::kNodes> workspace;
   model::PathWorkspace<T> paths;
-  T start[Cfg::kCols];
+  model::StartWorkspace<T, Cfg::kCols, Cfg::kNnz> start;
 };
 }  // namespace internal
 
@@ -206,7 +212,7 @@ class Planner : private internal::PlannerStorage<Cfg>, public PlannerCore {
 
  public:
   Planner() noexcept
-      : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->paths, this->start}) {}
+      : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->paths, this->start.view()}) {}
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 };

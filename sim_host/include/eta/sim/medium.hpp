@@ -1,0 +1,98 @@
+// The simulator's radio medium: every robot talks only through its own port (eta::port::Radio).
+// A frame can reach robot j from robot i only when both are within min(c_i, c_j) at send time;
+// then the loss models decide, each from a counter-based PRNG keyed by (seed, sender, receiver,
+// the sender's frame counter, model), so a run is bit-identical whatever order robots are
+// stepped in. Frames become visible at the next phase boundary (advance()), sorted by (sender,
+// counter): inbox order does not depend on evaluation order either.
+//   bernoulli:P          each frame lost with probability P
+//   burst:PGB,PBG[,LB]   Gilbert-Elliott per link: good->bad PGB, bad->good PBG, loss LB in bad (default 1)
+//   distance:P           lost with probability P (d / range)^2
+//   partition:A-B        links across the vertical midline of the box are cut in steps A..B
+//   delay:P              delivered one phase late with probability P
+//   dup:P                delivered twice with probability P
+//   corrupt:P            one random bit flipped with probability P
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "eta/model/world.hpp"
+#include "eta/port/radio.hpp"
+
+namespace eta::sim {
+
+struct LossModel {
+  double bernoulli = 0;
+  double burst_gb = 0, burst_bg = 1, burst_loss = 1;
+  bool burst = false;
+  double distance = 0;
+  int partition_from = -1, partition_to = -1;
+  double delay = 0, dup = 0, corrupt = 0;
+};
+/// Adds one "--loss" spec to m. @return empty on success, else the error.
+std::string parse_loss(const std::string& spec, LossModel& m);
+
+struct LinkStats {
+  std::uint64_t sent = 0;       ///< frames offered on this link (receiver in range)
+  std::uint64_t delivered = 0;  ///< copies put in the receiver's inbox
+  std::uint64_t lost = 0, duplicated = 0, corrupted = 0, delayed = 0;
+  std::uint64_t bytes = 0;
+};
+
+/// Counter-based hash -> uniform [0, 1).
+double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d);
+
+class Medium {
+ public:
+  Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box);
+  void place(std::size_t i, std::uint16_t id, model::Point<double> pos, double comm);
+  void set_step(int step) { step_ = step; }
+  port::Radio radio(std::size_t i) { return port::Radio{&ops(), &slots_[i]}; }
+  /// Phase boundary: frames due now become receivable.
+  void advance();
+  const std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats>& links() const { return links_; }
+  LinkStats total() const;
+  std::uint64_t frames_sent() const { return frames_sent_; }
+  std::uint64_t bytes_sent() const { return bytes_sent_; }
+  std::size_t max_frame() const { return max_frame_; }
+  /// FNV-1a over every delivered frame (sender, receiver, bytes), in delivery order.
+  std::uint64_t hash() const { return hash_; }
+
+ private:
+  struct Slot {
+    Medium* m;
+    std::size_t index;
+  };
+  struct Pending {
+    std::uint64_t due;  ///< phase at which it becomes visible
+    std::uint16_t sender;
+    std::uint64_t counter;
+    std::size_t to;
+    std::vector<std::uint8_t> bytes;
+  };
+  static const port::RadioOps& ops();
+  std::int32_t send(std::size_t from, std::uint16_t dest, const std::uint8_t* frame, std::size_t len);
+  std::int32_t recv(std::size_t at, std::uint8_t* buf, std::size_t cap, port::RxMeta* meta);
+
+  std::uint64_t seed_;
+  LossModel loss_;
+  model::Rect<double> box_;
+  int step_ = 0;
+  std::uint64_t phase_ = 0;
+  std::vector<Slot> slots_;
+  std::vector<std::uint16_t> ids_;
+  std::vector<model::Point<double>> pos_;
+  std::vector<double> comm_;
+  std::vector<std::uint64_t> counter_;  ///< frames sent per robot
+  std::vector<Pending> pending_;
+  std::vector<std::vector<Pending>> inbox_;
+  std::vector<std::size_t> inbox_head_;
+  std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats> links_;
+  std::map<std::pair<std::uint16_t, std::uint16_t>, bool> burst_bad_;
+  std::uint64_t frames_sent_ = 0, bytes_sent_ = 0;
+  std::size_t max_frame_ = 0;
+  std::uint64_t hash_ = 1469598103934665603ull;
+};
+
+}  // namespace eta::sim

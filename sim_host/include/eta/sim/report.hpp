@@ -1,0 +1,26 @@
+// Simulator output: the paper's Table II, the timing table, link statistics, JSON, SVG pictures.
+#pragma once
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "eta/sim/simulator.hpp"
+
+namespace eta::sim {
+
+struct RunReport {
+  const Scenario* scenario = nullptr;
+  SimOptions options;
+  std::string loss_spec;
+  std::vector<MethodResult> methods;
+  std::uint64_t trace_hash = 0;  ///< over every method's trace
+};
+
+void print_tables(const RunReport& r, std::ostream& os);
+void write_json(const RunReport& r, std::ostream& os);
+/// One SVG per step and method (step{N}_{method}.svg) and an index.html. @return error or empty.
+std::string write_svgs(const RunReport& r, const std::string& dir);
+/// The picture of one step (exposed for tests).
+std::string step_svg(const Scenario& s, const MethodResult& m, std::size_t step_index);
+
+}  // namespace eta::sim

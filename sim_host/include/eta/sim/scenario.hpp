@@ -1,0 +1,69 @@
+// Simulator scenarios: a small line-based text format, and the paper's experiment built in.
+//
+//   eta-scenario 1                       first line, format version
+//   box X0 Y0 X1 Y1                      the environment [m]
+//   tau SECONDS                          planning period
+//   k N                                  neighbours per robot (at most the compile-time k)
+//   weights auto | ALPHA BETA GAMMA DELTA
+//   obstacle X0 Y0 X1 Y1                 lower-left, upper-right [m]
+//   explored X0 Y0 X1 Y1                 initially explored rectangle
+//   robot ID X Y SPEED SENSING COMM      [m], [m/s]
+//   target ID REQUIRED SPEED APPEAR LEAVE X Y [X Y ...]
+//        exists in steps APPEAR .. LEAVE-1 (steps count from 1; LEAVE "-": never leaves), moving
+//        along the waypoints at SPEED [m/s] from the start of step APPEAR and staying at the last
+//        one; REQUIRED robots cover it
+// '#' starts a comment; blank lines are ignored. Errors name the line.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "eta/model/evaluator.hpp"
+#include "eta/model/world.hpp"
+
+namespace eta::sim {
+
+using P = model::Point<double>;
+using R = model::Rect<double>;
+
+struct ScenarioRobot {
+  std::uint16_t id = 0;
+  P start;
+  double speed = 0, sensing = 0, comm = 0;
+};
+
+struct ScenarioTarget {
+  std::uint8_t id = 0;
+  std::uint8_t required = 1;
+  double speed = 0;          ///< [m/s]
+  int appear = 1;            ///< first step it exists (steps count from 1)
+  int leave = -1;            ///< first step it no longer exists (-1: never)
+  std::vector<P> path;       ///< waypoints, at least one
+  bool exists(int step) const { return step >= appear && (leave < 0 || step < leave); }
+  /// Position at `time` seconds after the start (step s begins at time (s - 1) tau).
+  P at(double time, double tau) const;
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  R box{{0, 0}, {12, 12}};
+  double tau = 4;
+  int k = 4;
+  model::Weights weights{};  ///< all zero: lexicographic
+  std::vector<R> obstacles;
+  std::vector<R> explored;
+  std::vector<ScenarioRobot> robots;
+  std::vector<ScenarioTarget> targets;
+};
+
+/// Parses text. @return empty on success, else "line N: what is wrong".
+std::string parse_scenario(const std::string& text, Scenario& out);
+/// Reads and parses a file. @return empty on success, else the error (with the file name).
+std::string load_scenario(const std::string& path, Scenario& out);
+/// The paper's experiment (section VI) with the invented parameters marked as such; the same
+/// text as sim_host/scenarios/paper.scn.
+const char* paper_scenario_text();
+/// Writes s in the format above (round-trips through parse_scenario).
+std::string format_scenario(const Scenario& s);
+
+}  // namespace eta::sim

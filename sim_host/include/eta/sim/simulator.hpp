@@ -1,0 +1,80 @@
+// The host simulator: N robots, each with its own eta::planner::PlannerCore and its own port on
+// the simulated Medium (or, for CGO, one MILP per communication group), over a scenario's
+// ground truth. Every step: sense, plan, exchange, move along a true rectilinear path (never
+// through any obstacle, known or not), check the invariants, record the metrics.
+// Step s (1-based) runs from time (s-1) tau to s tau: robots sense the targets at (s-1) tau and
+// report their position at s tau (the exact prediction the spec assumes); after the move,
+// `covered` counts the known targets that enough robots sense at s tau.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eta/milp/solver.hpp"
+#include "eta/sim/medium.hpp"
+#include "eta/sim/scenario.hpp"
+
+namespace eta::sim {
+
+enum class Method { Cgo, Int, Dir, IntDir, IntDirTgt };
+const char* method_name(Method m);
+bool parse_method(const std::string& s, Method& m);
+
+struct SimOptions {
+  int steps = 5;
+  std::uint64_t seed = 1;
+  int rounds = 1;
+  LossModel loss;
+  std::uint32_t eta_nodes = 500;   ///< node limit of each ETA local solve
+  std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
+  int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
+  int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
+  std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
+  std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
+};
+
+struct StepRecord {
+  int step = 0;
+  int covered = 0;
+  int known = 0;                 ///< targets some robot senses at the start of the step
+  std::int64_t objective = 0;    ///< exact evaluator, whole team, known targets, lexicographic
+  int violations = 0;
+  int conflicts = 0;             ///< claims beyond a target's requirement
+  int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know
+  std::vector<P> before, after;  ///< robot positions
+  std::vector<P> target_pos;     ///< at the end of the step (targets existing then)
+  std::vector<int> target_id, target_required;
+  std::vector<bool> target_known, target_covered;
+  std::vector<R> explored;       ///< union known to the team after the step (for pictures)
+  std::vector<bool> obstacle_known;
+  std::vector<double> plan_us;   ///< per robot (ETA) or per group (CGO)
+};
+
+struct GroupSolve {
+  int step = 0, group = 0, robots = 0;
+  milp::MilpStatus status = milp::MilpStatus::InvalidInput;
+  double objective = 0, bound = 0, gap = 0, time_us = 0;
+  std::uint32_t nodes = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
+};
+
+struct MethodResult {
+  Method method = Method::Cgo;
+  std::vector<StepRecord> steps;
+  std::vector<double> plan_us;  ///< every per-robot planning call (ETA) / group solve (CGO) [us]
+  std::vector<GroupSolve> solves;  ///< every MILP solved (ETA: local solves; CGO: groups)
+  int violations = 0, conflicts = 0, blocked = 0;
+  double frames_per_robot_period = 0, bytes_per_robot_period = 0;
+  std::size_t max_frame_bytes = 0;
+  LinkStats link_total;
+  std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats> links;
+  std::uint64_t frames_dropped[16] = {};  ///< by eta::wire::Drop reason, summed over robots
+  std::uint64_t trace_hash = 0;
+};
+
+/// Runs one method from the scenario's initial state. @return empty on success, else why not.
+std::string run_method(const Scenario& s, Method m, const SimOptions& o, MethodResult& out);
+
+double median(std::vector<double> v);
+
+}  // namespace eta::sim

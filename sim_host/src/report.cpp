@@ -1,0 +1,266 @@
+#include "eta/sim/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "eta/wire/codec.hpp"
+
+namespace eta::sim {
+namespace {
+
+std::string fmt(double v, int prec = 1) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(prec) << v;
+  return o.str();
+}
+double max_of(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = x > m ? x : m;
+  return m;
+}
+std::string hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+const MethodResult* find(const RunReport& r, Method m) {
+  for (const auto& x : r.methods) {
+    if (x.method == m) return &x;
+  }
+  return nullptr;
+}
+const char* long_name(Method m) {
+  switch (m) {
+    case Method::Cgo: return "CGO";
+    case Method::Int: return "ETA w/Int.";
+    case Method::Dir: return "ETA w/Dir.";
+    case Method::IntDir: return "ETA w/Int.Dir.";
+    case Method::IntDirTgt: return "ETA w/Int.Dir.Tgt";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void print_tables(const RunReport& r, std::ostream& os) {
+  os << "Table II: targets covered / known per step\n";
+  os << std::left << std::setw(20) << "method";
+  const int steps = r.options.steps;
+  for (int s = 1; s <= steps; ++s) os << std::setw(7) << ("t" + std::to_string(s));
+  os << "\n";
+  for (const auto& m : r.methods) {
+    os << std::setw(20) << long_name(m.method);
+    for (const auto& st : m.steps) os << std::setw(7) << (std::to_string(st.covered) + "/" + std::to_string(st.known));
+    os << "\n";
+  }
+  os << "\nTable I: planning time per call [ms] (ETA: per robot, local solve + update; CGO: per group)\n";
+  os << std::setw(20) << "method" << std::setw(12) << "median" << std::setw(12) << "max" << std::setw(12) << "calls"
+     << "\n";
+  for (const auto& m : r.methods) {
+    os << std::setw(20) << long_name(m.method) << std::setw(12) << fmt(median(m.plan_us) / 1000, 2) << std::setw(12)
+       << fmt(max_of(m.plan_us) / 1000, 2) << std::setw(12) << m.plan_us.size() << "\n";
+  }
+  const MethodResult* cgo = find(r, Method::Cgo);
+  if (cgo != nullptr) {
+    for (const auto& m : r.methods) {
+      if (m.method == Method::Cgo || m.plan_us.empty()) continue;
+      const double eta = median(m.plan_us);
+      os << "CGO / " << long_name(m.method) << " (median time ratio): " << fmt(eta > 0 ? median(cgo->plan_us) / eta : 0, 0)
+         << "\n";
+    }
+    int proven = 0;
+    for (const auto& g : cgo->solves) proven += g.status == milp::MilpStatus::Optimal ? 1 : 0;
+    os << "CGO solves proven optimal within " << r.options.cgo_nodes << " nodes: " << proven << " of " << cgo->solves.size()
+       << "\n";
+  }
+  os << "\nMessages and links (ETA methods)\n";
+  os << std::setw(20) << "method" << std::setw(12) << "frames/rp" << std::setw(12) << "bytes/rp" << std::setw(10) << "maxframe"
+     << std::setw(10) << "sent" << std::setw(10) << "delivered" << std::setw(8) << "lost" << std::setw(8) << "dup"
+     << std::setw(8) << "corrupt" << std::setw(8) << "delay" << std::setw(10) << "conflicts" << "\n";
+  for (const auto& m : r.methods) {
+    if (m.method == Method::Cgo) continue;
+    const auto& t = m.link_total;
+    os << std::setw(20) << long_name(m.method) << std::setw(12) << fmt(m.frames_per_robot_period) << std::setw(12)
+       << fmt(m.bytes_per_robot_period) << std::setw(10) << m.max_frame_bytes << std::setw(10) << t.sent << std::setw(10)
+       << t.delivered << std::setw(8) << t.lost << std::setw(8) << t.duplicated << std::setw(8) << t.corrupted << std::setw(8)
+       << t.delayed << std::setw(10) << m.conflicts << "\n";
+  }
+  for (const auto& m : r.methods) {
+    if (m.method == Method::Cgo) continue;
+    std::ostringstream drops;
+    for (std::size_t d = 1; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
+      if (m.frames_dropped[d] != 0) drops << ' ' << wire::to_string(static_cast<wire::Drop>(d)) << '=' << m.frames_dropped[d];
+    }
+    if (!drops.str().empty()) os << "frames dropped by receivers, " << method_name(m.method) << ":" << drops.str() << "\n";
+  }
+  int violations = 0, blocked = 0;
+  for (const auto& m : r.methods) {
+    violations += m.violations;
+    blocked += m.blocked;
+  }
+  os << "\nInvariant violations (out of bounds, inside an obstacle, over the speed budget): " << violations << "\n";
+  os << "Moves cut short by an obstacle the robot did not know (it stopped in front of it): " << blocked << "\n";
+  os << "trace hash " << hex(r.trace_hash) << " (seed " << r.options.seed << ")\n";
+}
+
+void write_json(const RunReport& r, std::ostream& os) {
+  os << "{\n  \"scenario\": \"" << (r.scenario != nullptr ? r.scenario->name : "") << "\",\n";
+  os << "  \"seed\": " << r.options.seed << ",\n  \"steps\": " << r.options.steps << ",\n  \"rounds\": " << r.options.rounds
+     << ",\n  \"loss\": \"" << r.loss_spec << "\",\n";
+  os << "  \"trace_hash\": \"" << hex(r.trace_hash) << "\",\n  \"methods\": [\n";
+  for (std::size_t i = 0; i < r.methods.size(); ++i) {
+    const auto& m = r.methods[i];
+    auto list = [&](auto f) {
+      std::ostringstream o;
+      o << '[';
+      for (std::size_t k = 0; k < m.steps.size(); ++k) o << (k ? ", " : "") << f(m.steps[k]);
+      o << ']';
+      return o.str();
+    };
+    os << "    {\"name\": \"" << method_name(m.method) << "\", ";
+    os << "\"covered\": " << list([](const StepRecord& s) { return s.covered; }) << ", ";
+    os << "\"known\": " << list([](const StepRecord& s) { return s.known; }) << ", ";
+    os << "\"objective\": " << list([](const StepRecord& s) { return s.objective; }) << ", ";
+    os << "\"plan_time_us_median\": " << fmt(median(m.plan_us), 1) << ", \"plan_time_us_max\": " << fmt(max_of(m.plan_us), 1)
+       << ", ";
+    os << "\"violations\": " << m.violations << ", \"conflicts\": " << m.conflicts << ", \"blocked\": " << m.blocked << ", ";
+    os << "\"frames_per_robot_period\": " << fmt(m.frames_per_robot_period, 3)
+       << ", \"bytes_per_robot_period\": " << fmt(m.bytes_per_robot_period, 3) << ", \"max_frame_bytes\": " << m.max_frame_bytes
+       << ", \"trace_hash\": \"" << hex(m.trace_hash) << "\", ";
+    os << "\"solves\": [";
+    for (std::size_t k = 0; k < m.solves.size(); ++k) {
+      const auto& g = m.solves[k];
+      os << (k ? ", " : "") << "{\"step\": " << g.step << ", \"who\": " << g.group << ", \"robots\": " << g.robots
+         << ", \"status\": \"" << milp::to_string(g.status) << "\", \"nodes\": " << g.nodes << ", \"rows\": " << g.rows
+         << ", \"cols\": " << g.cols << ", \"binaries\": " << g.binaries << ", \"binaries_naive\": " << g.binaries_naive
+         << ", \"objective\": " << fmt(g.objective, 1) << ", \"bound\": " << fmt(g.bound, 1)
+         << ", \"gap\": " << (std::isfinite(g.gap) ? fmt(g.gap, 3) : std::string("null")) << ", \"time_us\": " << fmt(g.time_us, 1)
+         << "}";
+    }
+    os << "]}" << (i + 1 < r.methods.size() ? "," : "") << "\n";
+  }
+  os << "  ],\n  \"link_stats\": [\n";
+  bool first = true;
+  for (const auto& m : r.methods) {
+    if (m.method == Method::Cgo) continue;
+    os << (first ? "" : ",\n") << "    {\"method\": \"" << method_name(m.method) << "\", \"sent\": " << m.link_total.sent
+       << ", \"delivered\": " << m.link_total.delivered << ", \"lost\": " << m.link_total.lost
+       << ", \"duplicated\": " << m.link_total.duplicated << ", \"corrupted\": " << m.link_total.corrupted
+       << ", \"delayed\": " << m.link_total.delayed << ", \"links\": [";
+    std::size_t k = 0;
+    for (const auto& [key, v] : m.links) {
+      os << (k++ ? ", " : "") << "{\"from\": " << key.first << ", \"to\": " << key.second << ", \"sent\": " << v.sent
+         << ", \"delivered\": " << v.delivered << ", \"lost\": " << v.lost << "}";
+    }
+    os << "]}";
+    first = false;
+  }
+  os << "\n  ]\n}\n";
+}
+
+std::string step_svg(const Scenario& s, const MethodResult& m, std::size_t k) {
+  const StepRecord& st = m.steps[k];
+  const double scale = 50, pad = 20;
+  const double w = (s.box.hi.x - s.box.lo.x) * scale, h = (s.box.hi.y - s.box.lo.y) * scale;
+  auto X = [&](double x) { return fmt(pad + (x - s.box.lo.x) * scale, 1); };
+  auto Y = [&](double y) { return fmt(pad + (s.box.hi.y - y) * scale, 1); };  // y up
+  auto L = [&](double d) { return fmt(d * scale, 1); };
+  std::ostringstream o;
+  o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(w + 2 * pad + 180, 0) << "\" height=\""
+    << fmt(h + 2 * pad, 0) << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  o << "<title>" << method_name(m.method) << " step " << st.step << "</title>\n";
+  o << "<rect id=\"environment\" x=\"" << pad << "\" y=\"" << pad << "\" width=\"" << fmt(w, 1) << "\" height=\"" << fmt(h, 1)
+    << "\" fill=\"#ffffff\" stroke=\"#000000\"/>\n";
+  o << "<g id=\"explored\">\n";
+  for (const auto& e : st.explored) {
+    o << "<rect class=\"explored\" x=\"" << X(e.lo.x) << "\" y=\"" << Y(e.hi.y) << "\" width=\"" << L(e.hi.x - e.lo.x)
+      << "\" height=\"" << L(e.hi.y - e.lo.y) << "\" fill=\"#d8ecd8\" stroke=\"none\"/>\n";
+  }
+  o << "</g>\n<g id=\"obstacles\">\n";
+  for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+    const auto& r = s.obstacles[i];
+    const bool known = i < st.obstacle_known.size() && st.obstacle_known[i];
+    o << "<rect class=\"obstacle\" x=\"" << X(r.lo.x) << "\" y=\"" << Y(r.hi.y) << "\" width=\"" << L(r.hi.x - r.lo.x)
+      << "\" height=\"" << L(r.hi.y - r.lo.y) << "\" fill=\"" << (known ? "#555555" : "#aaaaaa") << "\"/>\n";
+  }
+  o << "</g>\n<g id=\"links\">\n";
+  for (std::size_t i = 0; i < st.after.size(); ++i) {
+    for (std::size_t j = i + 1; j < st.after.size(); ++j) {
+      const double c = std::min(s.robots[i].comm, s.robots[j].comm);
+      if (std::hypot(st.after[i].x - st.after[j].x, st.after[i].y - st.after[j].y) <= c) {
+        o << "<line class=\"link\" x1=\"" << X(st.after[i].x) << "\" y1=\"" << Y(st.after[i].y) << "\" x2=\"" << X(st.after[j].x)
+          << "\" y2=\"" << Y(st.after[j].y) << "\" stroke=\"#3366cc\" stroke-width=\"1\" stroke-dasharray=\"4 3\"/>\n";
+      }
+    }
+  }
+  o << "</g>\n<g id=\"robots\">\n";
+  for (std::size_t i = 0; i < st.after.size(); ++i) {
+    const auto& r = s.robots[i];
+    const auto& p = st.after[i];
+    o << "<line class=\"move\" x1=\"" << X(st.before[i].x) << "\" y1=\"" << Y(st.before[i].y) << "\" x2=\"" << X(p.x)
+      << "\" y2=\"" << Y(p.y) << "\" stroke=\"#999999\" stroke-width=\"1\"/>\n";
+    o << "<circle class=\"comm\" cx=\"" << X(p.x) << "\" cy=\"" << Y(p.y) << "\" r=\"" << L(r.comm)
+      << "\" fill=\"none\" stroke=\"#3366cc\" stroke-opacity=\"0.25\"/>\n";
+    o << "<circle class=\"sensing\" cx=\"" << X(p.x) << "\" cy=\"" << Y(p.y) << "\" r=\"" << L(r.sensing)
+      << "\" fill=\"#ffcc00\" fill-opacity=\"0.15\" stroke=\"#cc9900\"/>\n";
+    o << "<circle class=\"robot\" cx=\"" << X(p.x) << "\" cy=\"" << Y(p.y) << "\" r=\"4\" fill=\"#cc3300\"/>\n";
+    o << "<text x=\"" << fmt(std::stod(X(p.x)) + 5, 1) << "\" y=\"" << fmt(std::stod(Y(p.y)) - 5, 1) << "\">r" << r.id
+      << "</text>\n";
+  }
+  o << "</g>\n<g id=\"targets\">\n";
+  for (std::size_t k2 = 0; k2 < st.target_pos.size(); ++k2) {
+    const auto& p = st.target_pos[k2];
+    const bool cov = st.target_covered[k2];
+    const std::string colour = !st.target_known[k2] ? "#bbbbbb" : (cov ? "#009900" : "#cc0000");
+    o << "<rect class=\"target\" x=\"" << fmt(std::stod(X(p.x)) - 5, 1) << "\" y=\"" << fmt(std::stod(Y(p.y)) - 5, 1)
+      << "\" width=\"10\" height=\"10\" fill=\"" << colour << "\"/>\n";
+    o << "<text x=\"" << fmt(std::stod(X(p.x)) + 7, 1) << "\" y=\"" << fmt(std::stod(Y(p.y)) + 12, 1) << "\">t"
+      << st.target_id[k2] << (st.target_required[k2] > 1 ? " (x" + std::to_string(st.target_required[k2]) + ")" : "")
+      << (cov ? " covered" : "") << "</text>\n";
+  }
+  o << "</g>\n";
+  const double lx = w + 2 * pad + 5;
+  o << "<g id=\"legend\"><text x=\"" << lx << "\" y=\"30\" font-weight=\"bold\">" << method_name(m.method) << ", step "
+    << st.step << "</text>\n";
+  o << "<text x=\"" << lx << "\" y=\"50\">covered " << st.covered << " / known " << st.known << "</text>\n";
+  o << "<text x=\"" << lx << "\" y=\"70\">green: covered target</text>\n<text x=\"" << lx
+    << "\" y=\"85\">red: known, not covered</text>\n<text x=\"" << lx << "\" y=\"100\">grey: not known</text>\n";
+  o << "<text x=\"" << lx << "\" y=\"120\">yellow disc: sensing</text>\n<text x=\"" << lx
+    << "\" y=\"135\">blue circle: comm range</text>\n<text x=\"" << lx << "\" y=\"150\">dashed: link</text>\n";
+  o << "<text x=\"" << lx << "\" y=\"165\">dark grey: known obstacle</text>\n<text x=\"" << lx
+    << "\" y=\"180\">light green: explored</text></g>\n";
+  o << "</svg>\n";
+  return o.str();
+}
+
+std::string write_svgs(const RunReport& r, const std::string& dir) {
+  std::ostringstream idx;
+  idx << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>eta_sim</title></head><body>\n";
+  idx << "<h1>eta_sim: " << (r.scenario ? r.scenario->name : "") << ", seed " << r.options.seed << "</h1>\n";
+  idx << "<p><button onclick=\"go(-1)\">previous</button> <button onclick=\"go(1)\">next</button> <span id=\"label\"></span></p>\n";
+  idx << "<img id=\"pic\" src=\"\" alt=\"step\">\n<script>\nconst pics = [";
+  bool first = true;
+  for (const auto& m : r.methods) {
+    for (std::size_t k = 0; k < m.steps.size(); ++k) {
+      const std::string name = "step" + std::to_string(m.steps[k].step) + "_" + method_name(m.method) + ".svg";
+      std::ofstream f(dir + "/" + name);
+      if (!f) return "cannot write " + dir + "/" + name;
+      f << step_svg(*r.scenario, m, k);
+      idx << (first ? "" : ", ") << "\"" << name << "\"";
+      first = false;
+    }
+  }
+  idx << "];\nlet at = 0;\nfunction go(d) { at = (at + d + pics.length) % pics.length; "
+         "document.getElementById('pic').src = pics[at]; document.getElementById('label').textContent = pics[at]; }\n"
+         "go(0);\n</script>\n</body></html>\n";
+  std::ofstream f(dir + "/index.html");
+  if (!f) return "cannot write " + dir + "/index.html";
+  f << idx.str();
+  return "";
+}
+
+}  // namespace eta::sim

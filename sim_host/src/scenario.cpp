@@ -1,0 +1,217 @@
+#include "eta/sim/scenario.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace eta::sim {
+namespace {
+
+constexpr const char* kPaperText =
+#include "paper_scenario.inc"
+    ;
+
+bool finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+P ScenarioTarget::at(double time, double tau) const {
+  double travel = speed * (time - (appear - 1) * tau);
+  if (travel <= 0 || path.size() == 1) return path.front();
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const double dx = path[i + 1].x - path[i].x, dy = path[i + 1].y - path[i].y;
+    const double len = std::sqrt(dx * dx + dy * dy);
+    if (travel <= len && len > 0) return P{path[i].x + dx * travel / len, path[i].y + dy * travel / len};
+    travel -= len;
+  }
+  return path.back();
+}
+
+std::string parse_scenario(const std::string& text, Scenario& out) {
+  Scenario s;
+  std::istringstream in(text);
+  std::string line;
+  int n = 0;
+  bool header = false;
+  auto fail = [&n](const std::string& what) { return "line " + std::to_string(n) + ": " + what; };
+  while (std::getline(in, line)) {
+    ++n;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    std::string key;
+    if (!(ls >> key)) continue;
+    if (!header) {
+      int version = 0;
+      if (key != "eta-scenario" || !(ls >> version)) return fail("expected 'eta-scenario 1'");
+      if (version != 1) return fail("unsupported format version " + std::to_string(version));
+      header = true;
+      continue;
+    }
+    auto numbers = [&ls](std::vector<double>& v) {
+      std::string tok;
+      while (ls >> tok) {
+        char* end = nullptr;
+        const double d = std::strtod(tok.c_str(), &end);
+        if (end == tok.c_str() || *end != '\0') return false;
+        v.push_back(d);
+      }
+      return true;
+    };
+    auto rect = [&](R& r) -> std::string {
+      std::vector<double> v;
+      if (!numbers(v) || v.size() != 4) return "expected X0 Y0 X1 Y1";
+      for (double d : v) {
+        if (!finite(d)) return "not a finite number";
+      }
+      r = R{{v[0], v[1]}, {v[2], v[3]}};
+      if (!(r.lo.x < r.hi.x && r.lo.y < r.hi.y)) return "lower-left must be below and left of upper-right";
+      return "";
+    };
+    if (key == "box") {
+      const std::string e = rect(s.box);
+      if (!e.empty()) return fail("box: " + e);
+    } else if (key == "tau") {
+      std::vector<double> v;
+      if (!numbers(v) || v.size() != 1 || !finite(v[0]) || v[0] <= 0) return fail("tau: expected one positive number");
+      s.tau = v[0];
+    } else if (key == "k") {
+      std::vector<double> v;
+      if (!numbers(v) || v.size() != 1 || v[0] < 1 || v[0] > 64 || v[0] != std::floor(v[0])) {
+        return fail("k: expected an integer in [1, 64]");
+      }
+      s.k = static_cast<int>(v[0]);
+    } else if (key == "weights") {
+      std::string tok;
+      std::vector<double> v;
+      if (ls >> tok && tok == "auto") {
+        s.weights = model::Weights{};
+      } else {
+        ls.clear();
+        ls.str(line.substr(line.find("weights") + 7));
+        if (!numbers(v) || v.size() != 4) return fail("weights: expected 'auto' or four integers");
+        for (double d : v) {
+          if (!finite(d) || d < 0 || d != std::floor(d) || d > 1e15) return fail("weights: expected non-negative integers");
+        }
+        s.weights = model::Weights{static_cast<std::int64_t>(v[0]), static_cast<std::int64_t>(v[1]),
+                                   static_cast<std::int64_t>(v[2]), static_cast<std::int64_t>(v[3])};
+      }
+    } else if (key == "obstacle" || key == "explored") {
+      R r;
+      const std::string e = rect(r);
+      if (!e.empty()) return fail(key + ": " + e);
+      (key == "obstacle" ? s.obstacles : s.explored).push_back(r);
+    } else if (key == "robot") {
+      std::vector<double> v;
+      if (!numbers(v) || v.size() != 6) return fail("robot: expected ID X Y SPEED SENSING COMM");
+      for (double d : v) {
+        if (!finite(d)) return fail("robot: not a finite number");
+      }
+      if (v[0] < 0 || v[0] > 65534 || v[0] != std::floor(v[0])) return fail("robot: ID must be an integer in [0, 65534]");
+      if (v[3] < 0) return fail("robot: negative speed");
+      if (v[4] <= 0 || v[5] <= 0) return fail("robot: ranges must be positive");
+      for (const auto& r : s.robots) {
+        if (r.id == v[0]) return fail("robot: duplicate id " + std::to_string(r.id));
+      }
+      s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(v[0]), P{v[1], v[2]}, v[3], v[4], v[5]});
+    } else if (key == "target") {
+      std::string tok[5];
+      for (auto& t : tok) {
+        if (!(ls >> t)) return fail("target: expected ID REQUIRED SPEED APPEAR LEAVE X Y [X Y ...]");
+      }
+      std::vector<double> v;
+      if (!numbers(v) || v.size() < 2 || v.size() % 2 != 0) return fail("target: expected waypoints as X Y pairs");
+      ScenarioTarget t;
+      char* end = nullptr;
+      const long id = std::strtol(tok[0].c_str(), &end, 10);
+      if (*end != '\0' || id < 0 || id > 255) return fail("target: ID must be an integer in [0, 255]");
+      const long req = std::strtol(tok[1].c_str(), &end, 10);
+      if (*end != '\0' || req < 1 || req > 255) return fail("target: REQUIRED must be an integer in [1, 255]");
+      t.speed = std::strtod(tok[2].c_str(), &end);
+      if (*end != '\0' || !finite(t.speed) || t.speed < 0) return fail("target: SPEED must be a number >= 0");
+      const long appear = std::strtol(tok[3].c_str(), &end, 10);
+      if (*end != '\0' || appear < 1) return fail("target: APPEAR must be a step >= 1");
+      long leave = -1;
+      if (tok[4] != "-") {
+        leave = std::strtol(tok[4].c_str(), &end, 10);
+        if (*end != '\0' || leave <= appear) return fail("target: LEAVE must be '-' or a step after APPEAR");
+      }
+      t.id = static_cast<std::uint8_t>(id);
+      t.required = static_cast<std::uint8_t>(req);
+      t.appear = static_cast<int>(appear);
+      t.leave = static_cast<int>(leave);
+      for (std::size_t i = 0; i < v.size(); i += 2) {
+        if (!finite(v[i]) || !finite(v[i + 1])) return fail("target: not a finite number");
+        t.path.push_back(P{v[i], v[i + 1]});
+      }
+      for (const auto& o : s.targets) {
+        if (o.id == t.id) return fail("target: duplicate id " + std::to_string(o.id));
+      }
+      s.targets.push_back(t);
+    } else {
+      return fail("unknown keyword '" + key + "'");
+    }
+  }
+  if (!header) return "line 1: empty scenario (expected 'eta-scenario 1')";
+  if (s.robots.empty()) return "no robot";
+  // Everything must lie in the box; robots outside obstacles.
+  for (const auto& r : s.robots) {
+    if (!s.box.contains(r.start)) return "robot " + std::to_string(r.id) + " starts outside the box";
+    for (const auto& o : s.obstacles) {
+      if (o.interior_contains(r.start)) return "robot " + std::to_string(r.id) + " starts inside an obstacle";
+    }
+  }
+  for (const auto& t : s.targets) {
+    for (const auto& p : t.path) {
+      if (!s.box.contains(p)) return "target " + std::to_string(t.id) + " has a waypoint outside the box";
+    }
+  }
+  s.name = "file";
+  out = s;
+  return "";
+}
+
+std::string load_scenario(const std::string& path, Scenario& out) {
+  std::ifstream f(path);
+  if (!f) return path + ": cannot open";
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string e = parse_scenario(ss.str(), out);
+  if (!e.empty()) return path + ": " + e;
+  out.name = path;
+  return "";
+}
+
+const char* paper_scenario_text() { return kPaperText; }
+
+std::string format_scenario(const Scenario& s) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "eta-scenario 1\n";
+  o << "box " << s.box.lo.x << ' ' << s.box.lo.y << ' ' << s.box.hi.x << ' ' << s.box.hi.y << '\n';
+  o << "tau " << s.tau << "\nk " << s.k << '\n';
+  const auto& w = s.weights;
+  if (w.alpha == 0 && w.beta == 0 && w.gamma == 0 && w.delta == 0) {
+    o << "weights auto\n";
+  } else {
+    o << "weights " << w.alpha << ' ' << w.beta << ' ' << w.gamma << ' ' << w.delta << '\n';
+  }
+  for (const auto& r : s.obstacles) o << "obstacle " << r.lo.x << ' ' << r.lo.y << ' ' << r.hi.x << ' ' << r.hi.y << '\n';
+  for (const auto& r : s.explored) o << "explored " << r.lo.x << ' ' << r.lo.y << ' ' << r.hi.x << ' ' << r.hi.y << '\n';
+  for (const auto& r : s.robots) {
+    o << "robot " << r.id << ' ' << r.start.x << ' ' << r.start.y << ' ' << r.speed << ' ' << r.sensing << ' ' << r.comm << '\n';
+  }
+  for (const auto& t : s.targets) {
+    o << "target " << int(t.id) << ' ' << int(t.required) << ' ' << t.speed << ' ' << t.appear << ' ';
+    if (t.leave < 0) {
+      o << '-';
+    } else {
+      o << t.leave;
+    }
+    for (const auto& p : t.path) o << ' ' << p.x << ' ' << p.y;
+    o << '\n';
+  }
+  return o.str();
+}
+
+}  // namespace eta::sim

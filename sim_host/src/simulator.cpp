@@ -1,0 +1,508 @@
+#include "eta/sim/simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+
+#include "eta/model/cgo.hpp"
+#include "eta/model/explored.hpp"
+#include "eta/model/geometry.hpp"
+#include "eta/planner/planner.hpp"
+#include "eta/sim/milp_io.hpp"
+
+namespace eta::sim {
+namespace {
+
+using T = eta::Scalar;
+using TP = model::Point<T>;
+using TR = model::Rect<T>;
+
+// Capacities of the simulator's solver memory (host: megabytes are fine). One local-problem
+// memory is shared by every robot's planner, which use it one call at a time.
+constexpr std::size_t kLocalRows = 768, kLocalCols = 1024, kLocalNnz = 16384, kLocalNodes = 8192;
+constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65536, kCgoNodes = 8192;
+
+struct LocalMemory {
+  milp::Problem<T, kLocalRows, kLocalCols, kLocalNnz> problem;
+  milp::Workspace<T, kLocalRows, kLocalCols, kLocalNodes> workspace;
+  model::PathWorkspace<T> paths;
+  model::StartWorkspace<T, kLocalCols, kLocalNnz> start;
+};
+struct CgoMemory {
+  milp::Problem<T, kCgoRows, kCgoCols, kCgoNnz> problem;
+  milp::Workspace<T, kCgoRows, kCgoCols, kCgoNodes> workspace;
+  model::PathWorkspace<T> paths;
+  model::StartWorkspace<T, kCgoCols, kCgoNnz> start;
+};
+
+double now_us() {
+  using namespace std::chrono;
+  return static_cast<double>(duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count()) / 1000.0;
+}
+double dist(const P& a, const P& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double dist_to_rect(const P& p, const R& r) {
+  const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);
+  const double dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : 0.0);
+  return std::hypot(dx, dy);
+}
+TP to_t(const P& p) { return TP{static_cast<T>(p.x), static_cast<T>(p.y)}; }
+P to_d(const TP& p) { return P{static_cast<double>(p.x), static_cast<double>(p.y)}; }
+TR to_t(const R& r) { return TR{to_t(r.lo), to_t(r.hi)}; }
+
+void fnv(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* b = static_cast<const std::uint8_t*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= b[i];
+    h *= 1099511628211ull;
+  }
+}
+
+/// Ground truth shared by both architectures.
+struct Truth {
+  const Scenario& s;
+  std::vector<P> pos;
+  std::vector<std::vector<bool>> knows_obstacle;   ///< [robot][obstacle]
+  std::vector<model::World<double, 1>> explored;   ///< per robot: its explored rectangles (bounded)
+  model::PathWorkspace<double> paths;
+  explicit Truth(const Scenario& sc) : s(sc) {
+    for (const auto& r : sc.robots) pos.push_back(r.start);
+    knows_obstacle.assign(sc.robots.size(), std::vector<bool>(sc.obstacles.size(), false));
+    explored.resize(sc.robots.size());
+    for (auto& e : explored) {
+      for (const auto& r : sc.explored) (void)model::add_explored(e.explored.view(), r);
+    }
+  }
+  double budget(std::size_t i) const { return s.robots[i].speed * s.tau; }
+  bool senses(std::size_t i, const ScenarioTarget& t, int step) const {
+    return t.exists(step) && dist(pos[i], t.at((step - 1) * s.tau, s.tau)) <= s.robots[i].sensing;
+  }
+  void sense_obstacles(std::size_t i) {
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      if (dist_to_rect(pos[i], s.obstacles[k]) <= s.robots[i].sensing) knows_obstacle[i][k] = true;
+    }
+  }
+  void mark_explored(std::size_t i) {
+    const double h = s.robots[i].sensing * 0.70710678;
+    R sq{{std::max(s.box.lo.x, pos[i].x - h), std::max(s.box.lo.y, pos[i].y - h)},
+         {std::min(s.box.hi.x, pos[i].x + h), std::min(s.box.hi.y, pos[i].y + h)}};
+    if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::add_explored(explored[i].explored.view(), sq);
+  }
+  /// Moves robot i to `plan` if a true rectilinear path within its budget exists. Otherwise
+  /// (an obstacle it did not know is in the way) it goes along the straight segment towards
+  /// the plan as far as it can without entering any obstacle. @return false in that case.
+  bool move(std::size_t i, const P& plan) {
+    const Span<const R> all(s.obstacles.data(), s.obstacles.size());
+    const double d = model::rectilinear_distance(pos[i], plan, s.box, all, paths);
+    if (d <= budget(i) * (1 + 1e-4) + 1e-4) {
+      pos[i] = plan;
+      return true;
+    }
+    const P from = pos[i];
+    constexpr int kSamples = 200;
+    for (int k = 1; k <= kSamples; ++k) {
+      const double f = static_cast<double>(k) / kSamples;
+      const P p{from.x + f * (plan.x - from.x), from.y + f * (plan.y - from.y)};
+      bool inside = false;
+      for (const auto& o : s.obstacles) {
+        // Keep the clearance the planner keeps (2 cm) from the obstacle that stopped it.
+        const R grown{{o.lo.x - 0.02, o.lo.y - 0.02}, {o.hi.x + 0.02, o.hi.y + 0.02}};
+        inside = inside || grown.interior_contains(p);
+      }
+      if (inside || !(model::rectilinear_distance(from, p, s.box, all, paths) <= budget(i))) break;
+      pos[i] = p;
+    }
+    return false;
+  }
+  int violations(std::size_t i, const P& before) {
+    int v = 0;
+    if (!s.box.contains(pos[i])) ++v;
+    for (const auto& o : s.obstacles) {
+      if (o.interior_contains(pos[i])) ++v;
+    }
+    const double d = model::rectilinear_distance(before, pos[i], s.box, Span<const R>(s.obstacles.data(), s.obstacles.size()), paths);
+    if (!(d <= budget(i) * (1 + 1e-4) + 1e-4)) ++v;
+    return v;
+  }
+};
+
+/// Metrics of the configuration after step `step` (targets at step * tau, the end of the step).
+void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec) {
+  const Scenario& s = tr.s;
+  model::World<double> w;
+  w.box = s.box;
+  w.tau = s.tau;
+  for (std::size_t i = 0; i < s.robots.size() && i < kMaxRobots; ++i) {
+    const auto& r = s.robots[i];
+    (void)w.robots.push_back(model::Robot<double>{r.id, tr.pos[i], r.speed, r.sensing, r.comm});
+  }
+  std::vector<std::size_t> idx;
+  for (std::size_t k = 0; k < s.targets.size(); ++k) {
+    const auto& t = s.targets[k];
+    if (!t.exists(step)) continue;
+    const P at = t.at(step * s.tau, s.tau);
+    rec.target_pos.push_back(at);
+    rec.target_id.push_back(t.id);
+    rec.target_required.push_back(t.required);
+    rec.target_known.push_back(known[k]);
+    int n = 0;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) n += dist(tr.pos[i], at) <= s.robots[i].sensing ? 1 : 0;
+    const bool covered = n >= t.required;
+    rec.target_covered.push_back(covered);
+    if (known[k] && covered) ++rec.covered;
+    if (known[k] && w.targets.size() < kMaxTargets) (void)w.targets.push_back(model::Target<double>{t.id, at, t.required});
+  }
+  // The team's explored union (bounded like the robots' own stores).
+  model::World<double, 1> all;
+  for (const auto& e : tr.explored) {
+    for (const auto& r : e.explored) (void)model::add_explored(all.explored.view(), r);
+  }
+  for (const auto& r : all.explored) {
+    rec.explored.push_back(r);
+    (void)w.explored.push_back(r);
+  }
+  rec.obstacle_known.assign(s.obstacles.size(), false);
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      if (tr.knows_obstacle[i][k]) rec.obstacle_known[k] = true;
+    }
+  }
+  if (w.robots.size() == s.robots.size()) {
+    const auto wt = s.weights.alpha != 0 ? s.weights : model::lexicographic_weights(w.robots.size(), w.explored.size());
+    std::vector<model::Point<double>> at(tr.pos.begin(), tr.pos.end());
+    rec.objective = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt).weighted;
+  }
+}
+
+std::string export_problem(const std::string& dir, const std::string& name, const milp::ProblemView<T>& p) {
+  if (dir.empty()) return "";
+  std::ofstream f(dir + "/" + name + ".mps");
+  if (!f) return "cannot write " + dir + "/" + name + ".mps";
+  write_mps(p, f);
+  return "";
+}
+
+std::string check_capacity(const Scenario& s) {
+  if (s.obstacles.size() > kMaxObstacles) return "more obstacles than the compile-time capacity (ETA_MAX_OBSTACLES)";
+  if (s.targets.size() > 32) return "more than 32 targets";
+  if (s.k > static_cast<int>(kMaxNeighbours)) return "k larger than the compile-time ETA_MAX_NEIGHBOURS";
+  for (const auto& t : s.targets) {
+    if (t.path.empty()) return "a target without waypoints";
+  }
+  return "";
+}
+
+void finish(Truth& tr, MethodResult& out, std::uint64_t medium_hash) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& st : out.steps) {
+    for (const auto& p : st.after) {
+      fnv(h, &p.x, sizeof p.x);
+      fnv(h, &p.y, sizeof p.y);
+    }
+    fnv(h, &st.covered, sizeof st.covered);
+  }
+  fnv(h, &medium_hash, sizeof medium_hash);
+  out.trace_hash = h;
+  (void)tr;
+}
+
+std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
+  Truth tr(s);
+  auto mem = std::make_unique<CgoMemory>();
+  const std::size_t n = s.robots.size();
+  if (n > kMaxRobots) return "CGO: more robots than ETA_MAX_ROBOTS in one problem";
+  for (int step = 1; step <= o.steps; ++step) {
+    StepRecord rec;
+    rec.step = step;
+    rec.before = tr.pos;
+    for (std::size_t i = 0; i < n; ++i) tr.sense_obstacles(i);
+    std::vector<bool> known(s.targets.size(), false);
+    for (std::size_t k = 0; k < s.targets.size(); ++k) {
+      for (std::size_t i = 0; i < n; ++i) known[k] = known[k] || tr.senses(i, s.targets[k], step);
+      rec.known += known[k] ? 1 : 0;
+    }
+    model::World<T> w;
+    w.box = to_t(s.box);
+    w.tau = static_cast<T>(s.tau);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& r = s.robots[i];
+      (void)w.robots.push_back(model::Robot<T>{r.id, to_t(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
+                                               static_cast<T>(r.comm)});
+    }
+    std::uint8_t group[kMaxRobots];
+    const std::size_t groups = model::communication_groups(model::view(w), group);
+    std::vector<P> plan = tr.pos;
+    for (std::uint8_t g = 0; g < groups; ++g) {
+      // The group's united knowledge.
+      model::World<T> gw;
+      gw.box = w.box;
+      gw.tau = w.tau;
+      std::vector<std::size_t> members;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (group[i] == g) {
+          members.push_back(i);
+          (void)gw.robots.push_back(w.robots[i]);
+        }
+      }
+      for (std::size_t k = 0; k < s.targets.size(); ++k) {
+        bool seen = false;
+        for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
+        if (seen) (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_t(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
+      }
+      for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+        bool kn = false;
+        for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
+        if (kn) (void)gw.obstacles.push_back(to_t(s.obstacles[k]));
+      }
+      // The group's explored union, then the cgo_explored rectangles closest to its centroid.
+      model::World<T> all;
+      P centre{0, 0};
+      for (std::size_t i : members) {
+        centre.x += tr.pos[i].x / static_cast<double>(members.size());
+        centre.y += tr.pos[i].y / static_cast<double>(members.size());
+        for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_t(r));
+      }
+      std::vector<std::pair<double, std::size_t>> by_distance;
+      for (std::size_t q = 0; q < all.explored.size(); ++q) {
+        const TR& r = all.explored[q];
+        by_distance.emplace_back(dist_to_rect(centre, R{to_d(r.lo), to_d(r.hi)}), q);
+      }
+      std::stable_sort(by_distance.begin(), by_distance.end());
+      for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
+        (void)gw.explored.push_back(all.explored[by_distance[q].second]);
+      }
+      milp::Settings<T> st;
+      st.max_nodes = o.cgo_nodes;
+      st.max_iterations = 5000000;
+      auto pv = mem->problem.view();
+      TP at[kMaxRobots];
+      const double t0 = now_us();
+      auto sv = mem->start.view();
+      const auto res = model::solve_group(model::view(gw), pv, mem->workspace.view(), st, mem->paths, at, &sv,
+                                          static_cast<std::uint8_t>(o.cgo_hops));
+      const double t1 = now_us();
+      const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_cgo_group" + std::to_string(g), pv);
+      if (!e.empty()) return e;
+      GroupSolve gs;
+      gs.step = step;
+      gs.group = g;
+      gs.robots = static_cast<int>(members.size());
+      gs.status = res.status;
+      gs.objective = static_cast<double>(res.objective);
+      gs.bound = static_cast<double>(res.bound);
+      gs.gap = static_cast<double>(res.gap);
+      gs.nodes = res.nodes;
+      gs.time_us = t1 - t0;
+      gs.rows = res.stats.rows;
+      gs.cols = res.stats.cols;
+      gs.binaries = res.stats.binaries;
+      gs.binaries_naive = res.stats.binaries_naive;
+      out.solves.push_back(gs);
+      out.plan_us.push_back(t1 - t0);
+      rec.plan_us.push_back(t1 - t0);
+      for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_d(at[q]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!tr.move(i, plan[i])) ++rec.blocked;
+      rec.violations += tr.violations(i, rec.before[i]);
+      tr.mark_explored(i);
+    }
+    rec.after = tr.pos;
+    score_step(tr, step, known, rec);
+    out.violations += rec.violations;
+    out.blocked += rec.blocked;
+    if (o.progress) {
+      o.progress("cgo step " + std::to_string(step) + "/" + std::to_string(o.steps) + ": covered " + std::to_string(rec.covered) +
+                 "/" + std::to_string(rec.known) + ", " + std::to_string(groups) + " group(s), " +
+                 std::to_string(static_cast<long long>(median(rec.plan_us) / 1000)) + " ms");
+    }
+    out.steps.push_back(std::move(rec));
+  }
+  finish(tr, out, 0);
+  return "";
+}
+
+std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResult& out) {
+  Truth tr(s);
+  const std::size_t n = s.robots.size();
+  auto mem = std::make_unique<LocalMemory>();
+  const planner::PlannerMemory view{mem->problem.view(), mem->workspace.view(), &mem->paths, mem->start.view()};
+  std::vector<std::unique_ptr<planner::PlannerCore>> robots;
+  Medium medium(n, o.seed, o.loss, s.box);
+  planner::PlannerSettings ps;
+  ps.mode = m == Method::Int      ? planner::Mode::Intentions
+            : m == Method::Dir    ? planner::Mode::Directives
+            : m == Method::IntDir ? planner::Mode::IntentionsDirectives
+                                  : planner::Mode::IntentionsDirectivesTargets;
+  ps.rounds = static_cast<std::uint8_t>(o.rounds);
+  ps.max_nodes = o.eta_nodes;
+  ps.weights = s.weights;
+  for (std::size_t i = 0; i < n; ++i) {
+    robots.push_back(std::make_unique<planner::PlannerCore>(view));
+    if (robots.back()->init(medium.radio(i), ps) != Status::Ok) return "planner init failed";
+  }
+  const auto name = std::string(method_name(m));
+  for (int step = 1; step <= o.steps; ++step) {
+    StepRecord rec;
+    rec.step = step;
+    rec.before = tr.pos;
+    medium.set_step(step);
+    const auto round = static_cast<std::uint16_t>(step);
+    std::vector<bool> known(s.targets.size(), false);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& r = s.robots[i];
+      medium.place(i, r.id, tr.pos[i], r.comm);
+      tr.sense_obstacles(i);
+      auto& p = *robots[i];
+      const model::Robot<T> self{r.id, to_t(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing), static_cast<T>(r.comm)};
+      if (p.begin_period(round, self, to_t(s.box), static_cast<T>(s.tau)) != Status::Ok) return "begin_period refused a valid state";
+      if (step == 1) {
+        for (const auto& e : s.explored) (void)p.observe_explored(to_t(e));  // known to everyone at the start
+      }
+      for (std::size_t k = 0; k < s.targets.size(); ++k) {
+        if (!tr.senses(i, s.targets[k], step)) continue;
+        known[k] = true;
+        const auto& t = s.targets[k];
+        (void)p.observe_target(model::Target<T>{t.id, to_t(t.at(step * s.tau, s.tau)), t.required});
+      }
+      for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+        if (dist_to_rect(tr.pos[i], s.obstacles[k]) <= r.sensing) (void)p.observe_obstacle(to_t(s.obstacles[k]));
+      }
+    }
+    for (std::size_t k = 0; k < s.targets.size(); ++k) rec.known += known[k] ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) (void)robots[i]->share();
+    medium.advance();
+    std::vector<double> spent(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      (void)robots[i]->receive();
+      const double t0 = now_us();
+      (void)robots[i]->plan();
+      spent[i] += now_us() - t0;
+      const auto& info = robots[i]->info();
+      GroupSolve gs;
+      gs.step = step;
+      gs.group = s.robots[i].id;
+      gs.robots = info.local_robots;
+      gs.status = info.status;
+      gs.nodes = info.nodes;
+      gs.objective = static_cast<double>(info.objective);
+      gs.bound = static_cast<double>(info.bound);
+      gs.rows = info.stats.rows;
+      gs.cols = info.stats.cols;
+      gs.binaries = info.stats.binaries;
+      gs.binaries_naive = info.stats.binaries_naive;
+      gs.time_us = spent[i];
+      out.solves.push_back(gs);
+      const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_" + name + "_robot" + std::to_string(s.robots[i].id), mem->problem.view());
+      if (!e.empty()) return e;
+    }
+    if (std::getenv("ETA_SIM_DEBUG") != nullptr) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& inf = robots[i]->info();
+        std::fprintf(stderr, "dbg step %d robot %u nbrs %zu plan (%.2f,%.2f) obj %.0f bound %.0f claims %zu\n", step, s.robots[i].id,
+                     robots[i]->neighbours().size(), double(robots[i]->next_position().x), double(robots[i]->next_position().y),
+                     double(inf.objective), double(inf.bound), robots[i]->claims().size());
+      }
+    }
+    for (int rnd = 0; rnd < o.rounds; ++rnd) {
+      for (std::size_t i = 0; i < n; ++i) (void)robots[i]->exchange();
+      medium.advance();
+      for (std::size_t i = 0; i < n; ++i) {
+        (void)robots[i]->receive();
+        const double t0 = now_us();
+        (void)robots[i]->update();
+        spent[i] += now_us() - t0;
+      }
+    }
+    if (std::getenv("ETA_SIM_DEBUG") != nullptr) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& inf = robots[i]->info();
+        std::fprintf(stderr, "dbg step %d robot %u final (%.2f,%.2f) from %u alone %d claims %zu\n", step, s.robots[i].id,
+                     double(robots[i]->next_position().x), double(robots[i]->next_position().y), inf.chosen_from,
+                     int(inf.resolved_alone), robots[i]->claims().size());
+      }
+    }
+    // Claims beyond each target's requirement.
+    std::map<int, int> claimers;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::uint8_t id : robots[i]->claims()) ++claimers[id];
+    }
+    for (const auto& t : s.targets) {
+      const auto it = claimers.find(t.id);
+      if (it != claimers.end() && it->second > t.required) rec.conflicts += it->second - t.required;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const P plan = to_d(robots[i]->next_position());
+      if (!tr.move(i, plan)) ++rec.blocked;
+      rec.violations += tr.violations(i, rec.before[i]);
+      tr.mark_explored(i);
+      rec.plan_us.push_back(spent[i]);
+      out.plan_us.push_back(spent[i]);
+    }
+    rec.after = tr.pos;
+    score_step(tr, step, known, rec);
+    out.violations += rec.violations;
+    out.conflicts += rec.conflicts;
+    out.blocked += rec.blocked;
+    if (o.progress) {
+      o.progress(name + " step " + std::to_string(step) + "/" + std::to_string(o.steps) + ": covered " +
+                 std::to_string(rec.covered) + "/" + std::to_string(rec.known) + ", plan median " +
+                 std::to_string(static_cast<long long>(median(rec.plan_us) / 1000)) + " ms");
+    }
+    out.steps.push_back(std::move(rec));
+  }
+  out.link_total = medium.total();
+  out.links = medium.links();
+  out.frames_per_robot_period = static_cast<double>(medium.frames_sent()) / static_cast<double>(n * static_cast<std::size_t>(o.steps));
+  out.bytes_per_robot_period = static_cast<double>(medium.bytes_sent()) / static_cast<double>(n * static_cast<std::size_t>(o.steps));
+  out.max_frame_bytes = medium.max_frame();
+  for (const auto& r : robots) {
+    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount) && d < 16; ++d) out.frames_dropped[d] += r->telemetry().dropped[d];
+  }
+  finish(tr, out, medium.hash());
+  return "";
+}
+
+}  // namespace
+
+const char* method_name(Method m) {
+  switch (m) {
+    case Method::Cgo: return "cgo";
+    case Method::Int: return "int";
+    case Method::Dir: return "dir";
+    case Method::IntDir: return "intdir";
+    case Method::IntDirTgt: return "intdirtgt";
+  }
+  return "unknown";
+}
+
+bool parse_method(const std::string& s, Method& m) {
+  for (Method c : {Method::Cgo, Method::Int, Method::Dir, Method::IntDir, Method::IntDirTgt}) {
+    if (s == method_name(c)) {
+      m = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::string run_method(const Scenario& s, Method m, const SimOptions& o, MethodResult& out) {
+  out = MethodResult{};
+  out.method = m;
+  const std::string cap = check_capacity(s);
+  if (!cap.empty()) return cap;
+  if (o.steps < 1 || o.rounds < 1 || o.rounds > 255) return "steps and rounds must be >= 1 (rounds <= 255)";
+  return m == Method::Cgo ? run_cgo(s, o, out) : run_eta(s, m, o, out);
+}
+
+}  // namespace eta::sim

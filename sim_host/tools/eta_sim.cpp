@@ -1,0 +1,158 @@
+// eta_sim: the paper's experiment end to end (see --help).
+#include <sys/stat.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "eta/sim/report.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: eta_sim [options]\n"
+    "  --scenario paper|FILE   scenario (default: paper, built in; FILE in the format of sim_host/scenarios/paper.scn)\n"
+    "  --method M              cgo|int|dir|intdir|intdirtgt|all (default: all)\n"
+    "  --steps N               planning periods (default: 5)\n"
+    "  --seed S                seed of the link models (default: 1)\n"
+    "  --rounds R              exchange rounds per period (default: 1)\n"
+    "  --loss MODEL            bernoulli:P | burst:PGB,PBG[,LB] | distance:P | partition:A-B | delay:P | dup:P |\n"
+    "                          corrupt:P; repeat the flag to combine models\n"
+    "  --eta-nodes N           node limit of each ETA local MILP (default: 500)\n"
+    "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
+    "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
+    "  --json FILE             the results as JSON\n"
+    "  --export-milp DIR       every MILP solved, in MPS (stepN_METHOD_robotID.mps, stepN_cgo_groupG.mps)\n"
+    "  --quiet                 no progress lines on stderr\n";
+
+int usage_error(const std::string& what) {
+  std::cerr << "eta_sim: " << what << " (see --help)\n";
+  return 2;
+}
+
+bool to_long(const std::string& s, long lo, long hi, long& out) {
+  char* end = nullptr;
+  out = std::strtol(s.c_str(), &end, 10);
+  return !s.empty() && *end == '\0' && out >= lo && out <= hi;
+}
+
+bool make_dir(const std::string& d) {
+  struct stat st {};
+  if (stat(d.c_str(), &st) == 0) return S_ISDIR(st.st_mode);
+  return mkdir(d.c_str(), 0755) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_arg = "paper", method_arg = "all", svg_dir, json_file;
+  eta::sim::SimOptions opt;
+  std::string loss_spec;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    long n = 0;
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a == "--scenario") {
+      if (!value(scenario_arg)) return usage_error("--scenario needs a value");
+    } else if (a == "--method") {
+      if (!value(method_arg)) return usage_error("--method needs a value");
+    } else if (a == "--steps") {
+      if (!value(v) || !to_long(v, 1, 100000, n)) return usage_error("--steps needs an integer in [1, 100000]");
+      opt.steps = static_cast<int>(n);
+    } else if (a == "--seed") {
+      if (!value(v) || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return usage_error("--seed needs a non-negative integer");
+      opt.seed = static_cast<std::uint64_t>(n);
+    } else if (a == "--rounds") {
+      if (!value(v) || !to_long(v, 1, 255, n)) return usage_error("--rounds needs an integer in [1, 255]");
+      opt.rounds = static_cast<int>(n);
+    } else if (a == "--eta-nodes" || a == "--cgo-nodes") {
+      if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
+      (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
+    } else if (a == "--loss") {
+      if (!value(v)) return usage_error("--loss needs a model");
+      const std::string e = eta::sim::parse_loss(v, opt.loss);
+      if (!e.empty()) return usage_error(e);
+      loss_spec += (loss_spec.empty() ? "" : "+") + v;
+    } else if (a == "--svg") {
+      if (!value(svg_dir)) return usage_error("--svg needs a directory");
+    } else if (a == "--json") {
+      if (!value(json_file)) return usage_error("--json needs a file");
+    } else if (a == "--export-milp") {
+      if (!value(opt.export_dir)) return usage_error("--export-milp needs a directory");
+    } else {
+      return usage_error("unknown option '" + a + "'");
+    }
+  }
+  std::vector<eta::sim::Method> methods;
+  if (method_arg == "all") {
+    methods = {eta::sim::Method::Int, eta::sim::Method::Dir, eta::sim::Method::IntDir, eta::sim::Method::IntDirTgt,
+               eta::sim::Method::Cgo};
+  } else {
+    eta::sim::Method m;
+    if (!eta::sim::parse_method(method_arg, m)) return usage_error("unknown method '" + method_arg + "'");
+    methods = {m};
+  }
+  eta::sim::Scenario sc;
+  const std::string err = scenario_arg == "paper" ? eta::sim::parse_scenario(eta::sim::paper_scenario_text(), sc)
+                                                  : eta::sim::load_scenario(scenario_arg, sc);
+  if (!err.empty()) {
+    std::cerr << "eta_sim: scenario " << (scenario_arg == "paper" ? "paper (built in): " : "") << err << "\n";
+    return 2;
+  }
+  if (scenario_arg == "paper") sc.name = "paper";
+  for (const std::string* d : {&svg_dir, &opt.export_dir}) {
+    if (!d->empty() && !make_dir(*d)) {
+      std::cerr << "eta_sim: cannot create directory " << *d << "\n";
+      return 2;
+    }
+  }
+  if (!quiet) opt.progress = [](const std::string& line) { std::cerr << "[eta_sim] " << line << "\n"; };
+  eta::sim::RunReport report;
+  report.scenario = &sc;
+  report.options = opt;
+  report.loss_spec = loss_spec.empty() ? "none" : loss_spec;
+  std::uint64_t h = 1469598103934665603ull;
+  for (auto m : methods) {
+    eta::sim::MethodResult r;
+    const std::string e = eta::sim::run_method(sc, m, opt, r);
+    if (!e.empty()) {
+      std::cerr << "eta_sim: " << eta::sim::method_name(m) << ": " << e << "\n";
+      return 1;
+    }
+    h = (h ^ r.trace_hash) * 1099511628211ull;
+    report.methods.push_back(std::move(r));
+  }
+  report.trace_hash = h;
+  eta::sim::print_tables(report, std::cout);
+  if (!json_file.empty()) {
+    std::ofstream f(json_file);
+    if (!f) {
+      std::cerr << "eta_sim: cannot write " << json_file << "\n";
+      return 1;
+    }
+    eta::sim::write_json(report, f);
+  }
+  if (!svg_dir.empty()) {
+    const std::string e = eta::sim::write_svgs(report, svg_dir);
+    if (!e.empty()) {
+      std::cerr << "eta_sim: " << e << "\n";
+      return 1;
+    }
+  }
+  int violations = 0;
+  for (const auto& m : report.methods) violations += m.violations;
+  return violations == 0 ? 0 : 3;
+}

@@ -1,0 +1,226 @@
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "../port/port_contract.hpp"
+#include "eta/sim/report.hpp"
+#include "eta/sim/scenario.hpp"
+#include "eta/sim/simulator.hpp"
+
+using namespace eta::sim;
+
+namespace {
+
+const char* kSmall = R"(eta-scenario 1
+# three robots, two targets (one needs two robots), one obstacle
+box 0 0 8 8
+tau 2
+k 4
+weights auto
+obstacle 3 3 5 5
+explored 0 0 1 1
+robot 0 1 1 1 1 3
+robot 1 2 1 1 1 3
+robot 2 1 2 1 1.2 3
+target 1 1 0.2 1 - 2 2 4 2
+target 2 2 0.1 1 - 1.5 1.5 1.5 3
+)";
+
+std::string parse_error(const std::string& text) {
+  Scenario s;
+  return parse_scenario(text, s);
+}
+
+}  // namespace
+
+TEST_SUITE("sim") {
+  TEST_CASE("scenario files: the paper's built in, a round trip, and errors that name the line") {
+    Scenario paper;
+    REQUIRE(parse_scenario(paper_scenario_text(), paper) == "");
+    CHECK(paper.robots.size() == 8);
+    CHECK(paper.targets.size() == 6);
+    CHECK(paper.obstacles.size() == 3);
+    CHECK(paper.tau == 4);
+    int needs_two = 0;
+    for (const auto& t : paper.targets) needs_two += t.required == 2 ? 1 : 0;
+    CHECK(needs_two == 1);
+    Scenario again;
+    REQUIRE(parse_scenario(format_scenario(paper), again) == "");
+    CHECK(format_scenario(again) == format_scenario(paper));
+    // Target motion: along the waypoints at its speed, then staying at the last one.
+    const ScenarioTarget& t1 = paper.targets[0];
+    CHECK(t1.at(0, 4).x == doctest::Approx(1.2));
+    CHECK(t1.at(4, 4).x == doctest::Approx(1.2 + 0.3 * 4));
+    CHECK(t1.at(1000, 4).x == doctest::Approx(6.5));
+
+    const std::string head = "eta-scenario 1\n";
+    CHECK(parse_error("") == "line 1: empty scenario (expected 'eta-scenario 1')");
+    CHECK(parse_error("eta-scenario 2\n") == "line 1: unsupported format version 2");
+    CHECK(parse_error(head + "box 0 0 1\n") == "line 2: box: expected X0 Y0 X1 Y1");
+    CHECK(parse_error(head + "box 0 0 nan 1\n") == "line 2: box: not a finite number");
+    CHECK(parse_error(head + "tau -1\n") == "line 2: tau: expected one positive number");
+    CHECK(parse_error(head + "\n# c\nobstacle 2 2 1 3\n") == "line 4: obstacle: lower-left must be below and left of upper-right");
+    CHECK(parse_error(head + "robot 0 1 1 1 0 3\n") == "line 2: robot: ranges must be positive");
+    CHECK(parse_error(head + "robot 0 1 1 1 1 3\nrobot 0 2 2 1 1 3\n") == "line 3: robot: duplicate id 0");
+    CHECK(parse_error(head + "robot 0 1 1 1 1 3\ntarget 1 0 1 1 - 2 2\n") == "line 3: target: REQUIRED must be an integer in [1, 255]");
+    CHECK(parse_error(head + "robot 0 1 1 1 1 3\ntarget 1 1 1 1 - 2\n") == "line 3: target: expected waypoints as X Y pairs");
+    CHECK(parse_error(head + "robot 0 1 1 1 1 3\ntarget 1 1 1 3 2 2 2\n") == "line 3: target: LEAVE must be '-' or a step after APPEAR");
+    CHECK(parse_error(head + "frobnicate 1\n") == "line 2: unknown keyword 'frobnicate'");
+    CHECK(parse_error(head + "box 0 0 4 4\nrobot 0 5 1 1 1 3\n") == "robot 0 starts outside the box");
+    CHECK(parse_error(head + "box 0 0 4 4\nobstacle 1 1 2 2\nrobot 0 1.5 1.5 1 1 3\n") == "robot 0 starts inside an obstacle");
+    CHECK(parse_error(head) == "no robot");
+  }
+
+  TEST_CASE("medium: the port contract (frames visible after the phase boundary)") {
+    static Medium medium(2, 1, LossModel{}, R{{0, 0}, {10, 10}});
+    medium.place(0, 10, {0, 0}, 5);
+    medium.place(1, 11, {1, 0}, 5);
+    eta::test::PortPair pair{medium.radio(0), medium.radio(1)};
+    pair.id_a = 10;
+    pair.id_b = 11;
+    pair.settle = [](void* m) { static_cast<Medium*>(m)->advance(); };
+    pair.settle_ctx = &medium;
+    eta::test::check_port_contract(pair);
+  }
+
+  TEST_CASE("medium: loss decisions depend on (seed, sender, receiver, counter), not on the order of sends") {
+    LossModel lossy;
+    REQUIRE(parse_loss("bernoulli:0.5", lossy) == "");
+    REQUIRE(parse_loss("dup:0.1", lossy) == "");
+    REQUIRE(parse_loss("corrupt:0.1", lossy) == "");
+    REQUIRE(parse_loss("delay:0.2", lossy) == "");
+    const R box{{0, 0}, {10, 10}};
+    Medium a(3, 42, lossy, box), b(3, 42, lossy, box);
+    for (std::size_t i = 0; i < 3; ++i) {
+      a.place(i, static_cast<std::uint16_t>(i), {static_cast<double>(i), 0}, 5);
+      b.place(i, static_cast<std::uint16_t>(i), {static_cast<double>(i), 0}, 5);
+    }
+    std::uint8_t f[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    for (int round = 0; round < 200; ++round) {
+      for (int i = 0; i < 3; ++i) (void)a.radio(static_cast<std::size_t>(i)).ops->send(a.radio(static_cast<std::size_t>(i)).ctx, eta::port::kBroadcastId, f, 8);
+      for (int i = 2; i >= 0; --i) (void)b.radio(static_cast<std::size_t>(i)).ops->send(b.radio(static_cast<std::size_t>(i)).ctx, eta::port::kBroadcastId, f, 8);
+      a.advance();
+      b.advance();
+    }
+    CHECK(a.hash() == b.hash());
+    const LinkStats t = a.total();
+    CHECK(t.sent == 200 * 6);
+    CHECK(static_cast<double>(t.lost) > 0.4 * static_cast<double>(t.sent));
+    CHECK(static_cast<double>(t.lost) < 0.6 * static_cast<double>(t.sent));
+    CHECK(t.duplicated > 0);
+    CHECK(t.corrupted > 0);
+    CHECK(t.delayed > 0);
+    Medium c(3, 43, lossy, box);
+    for (std::size_t i = 0; i < 3; ++i) c.place(i, static_cast<std::uint16_t>(i), {static_cast<double>(i), 0}, 5);
+    for (int round = 0; round < 200; ++round) {
+      for (std::size_t i = 0; i < 3; ++i) (void)c.radio(i).ops->send(c.radio(i).ctx, eta::port::kBroadcastId, f, 8);
+      c.advance();
+    }
+    CHECK(c.hash() != a.hash());
+  }
+
+  TEST_CASE("medium: Gilbert-Elliott bursts lose frames in longer runs than Bernoulli at the same rate") {
+    const R box{{0, 0}, {10, 10}};
+    auto mean_run = [&](const std::string& spec, double& rate) {
+      LossModel m;
+      REQUIRE(parse_loss(spec, m) == "");
+      Medium md(2, 7, m, box);
+      md.place(0, 0, {0, 0}, 5);
+      md.place(1, 1, {1, 0}, 5);
+      std::uint8_t f[4] = {9, 9, 9, 9}, buf[16];
+      int runs = 0, lost = 0, run = 0;
+      const int n = 20000;
+      for (int k = 0; k < n; ++k) {
+        (void)md.radio(0).ops->send(md.radio(0).ctx, 1, f, 4);
+        md.advance();
+        eta::port::RxMeta meta{};
+        const bool got = md.radio(1).ops->recv(md.radio(1).ctx, buf, sizeof buf, &meta) > 0;
+        while (md.radio(1).ops->recv(md.radio(1).ctx, buf, sizeof buf, &meta) > 0) {
+        }
+        if (!got) {
+          ++lost;
+          if (run++ == 0) ++runs;
+        } else {
+          run = 0;
+        }
+      }
+      rate = static_cast<double>(lost) / n;
+      return runs > 0 ? static_cast<double>(lost) / runs : 0.0;
+    };
+    double rb = 0, rg = 0;
+    const double bern = mean_run("bernoulli:0.25", rb);
+    const double burst = mean_run("burst:0.05,0.15", rg);  // stationary bad share 0.25
+    CHECK(rb == doctest::Approx(0.25).epsilon(0.1));
+    CHECK(rg == doctest::Approx(0.25).epsilon(0.2));
+    CHECK(burst > 3 * bern);
+    LossModel m;
+    CHECK(parse_loss("bernoulli:1.5", m) != "");
+    CHECK(parse_loss("burst:0.1", m) == "burst: expected PGB,PBG[,LOSS_BAD]");
+    CHECK(parse_loss("partition:3-1", m) == "partition: expected A-B with 0 <= A <= B");
+    CHECK(parse_loss("gremlins:0.1", m).find("unknown loss model 'gremlins'") == 0);
+  }
+
+  TEST_CASE("simulation: no invariant violation with no loss, 50% loss and all links cut; deterministic traces") {
+    Scenario s;
+    REQUIRE(parse_scenario(kSmall, s) == "");
+    SimOptions o;
+    o.steps = 2;
+    o.eta_nodes = 60;
+    o.cgo_nodes = 60;
+    for (Method m : {Method::Int, Method::Dir, Method::IntDir, Method::IntDirTgt, Method::Cgo}) {
+      CAPTURE(method_name(m));
+      MethodResult r1, r2;
+      REQUIRE(run_method(s, m, o, r1) == "");
+      REQUIRE(run_method(s, m, o, r2) == "");
+      CHECK(r1.violations == 0);
+      CHECK(r1.trace_hash == r2.trace_hash);
+      REQUIRE(r1.steps.size() == 2);
+      CHECK(r1.steps[0].known >= 1);
+      if (m != Method::Cgo) {
+        CHECK(r1.frames_per_robot_period > 0);
+        CHECK(r1.max_frame_bytes <= eta::kMtu);
+      }
+    }
+    SimOptions lossy = o;
+    REQUIRE(parse_loss("bernoulli:0.5", lossy.loss) == "");
+    MethodResult a, b, c;
+    REQUIRE(run_method(s, Method::IntDirTgt, lossy, a) == "");
+    CHECK(a.violations == 0);
+    CHECK(a.link_total.lost > 0);
+    lossy.seed = 2;
+    REQUIRE(run_method(s, Method::IntDirTgt, lossy, b) == "");
+    CHECK(b.violations == 0);
+    CHECK(a.trace_hash != b.trace_hash);
+    SimOptions cut = o;
+    REQUIRE(parse_loss("bernoulli:1", cut.loss) == "");
+    REQUIRE(run_method(s, Method::IntDirTgt, cut, c) == "");
+    CHECK(c.violations == 0);
+    CHECK(c.link_total.delivered == 0);
+  }
+
+  TEST_CASE("the picture of a step has the environment, obstacles, robots, targets and links") {
+    Scenario s;
+    REQUIRE(parse_scenario(kSmall, s) == "");
+    SimOptions o;
+    o.steps = 1;
+    o.eta_nodes = 40;
+    MethodResult r;
+    REQUIRE(run_method(s, Method::IntDirTgt, o, r) == "");
+    const std::string svg = step_svg(s, r, 0);
+    auto count = [&](const std::string& needle) {
+      std::size_t n = 0;
+      for (std::size_t at = svg.find(needle); at != std::string::npos; at = svg.find(needle, at + 1)) ++n;
+      return n;
+    };
+    CHECK(svg.rfind("<?xml", 0) == 0);
+    CHECK(count("<svg ") == 1);
+    CHECK(count("</svg>") == 1);
+    CHECK(count("id=\"environment\"") == 1);
+    CHECK(count("class=\"obstacle\"") == 1);
+    CHECK(count("class=\"robot\"") == 3);
+    CHECK(count("class=\"sensing\"") == 3);
+    CHECK(count("class=\"comm\"") == 3);
+    CHECK(count("class=\"target\"") == 2);
+    CHECK(count("class=\"link\"") >= 1);
+  }
+}
