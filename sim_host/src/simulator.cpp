@@ -27,12 +27,16 @@ using TR = model::Rect<T>;
 constexpr std::size_t kLocalRows = 768, kLocalCols = 1024, kLocalNnz = 16384, kLocalNodes = 8192;
 constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65536, kCgoNodes = 8192;
 
+template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>
 struct LocalMemory {
-  milp::Problem<T, kLocalRows, kLocalCols, kLocalNnz> problem;
-  milp::Workspace<T, kLocalRows, kLocalCols, kLocalNodes> workspace;
+  milp::Problem<T, Rows, Cols, Nnz> problem;
+  milp::Workspace<T, Rows, Cols, Nodes> workspace;
   model::PathWorkspace<T> paths;
-  model::StartWorkspace<T, kLocalCols, kLocalNnz> start;
+  model::StartWorkspace<T, Cols, Nnz> start;
 };
+using HostLocal = LocalMemory<kLocalRows, kLocalCols, kLocalNnz, kLocalNodes>;
+/// What Planner<DefaultConfig> has on the MCU.
+using McuLocal = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 struct CgoMemory {
   milp::Problem<T, kCgoRows, kCgoCols, kCgoNnz> problem;
   milp::Workspace<T, kCgoRows, kCgoCols, kCgoNodes> workspace;
@@ -326,10 +330,11 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
   return "";
 }
 
+template <typename Memory>
 std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResult& out) {
   Truth tr(s);
   const std::size_t n = s.robots.size();
-  auto mem = std::make_unique<LocalMemory>();
+  auto mem = std::make_unique<Memory>();
   const planner::PlannerMemory view{mem->problem.view(), mem->workspace.view(), &mem->paths, mem->start.view()};
   std::vector<std::unique_ptr<planner::PlannerCore>> robots;
   Medium medium(n, o.seed, o.loss, s.box);
@@ -502,7 +507,8 @@ std::string run_method(const Scenario& s, Method m, const SimOptions& o, MethodR
   const std::string cap = check_capacity(s);
   if (!cap.empty()) return cap;
   if (o.steps < 1 || o.rounds < 1 || o.rounds > 255) return "steps and rounds must be >= 1 (rounds <= 255)";
-  return m == Method::Cgo ? run_cgo(s, o, out) : run_eta(s, m, o, out);
+  if (m == Method::Cgo) return run_cgo(s, o, out);
+  return o.mcu_profile ? run_eta<McuLocal>(s, m, o, out) : run_eta<HostLocal>(s, m, o, out);
 }
 
 }  // namespace eta::sim

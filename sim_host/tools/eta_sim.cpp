@@ -20,11 +20,13 @@ const char* kUsage =
     "  --rounds R              exchange rounds per period (default: 1)\n"
     "  --loss MODEL            bernoulli:P | burst:PGB,PBG[,LB] | distance:P | partition:A-B | delay:P | dup:P |\n"
     "                          corrupt:P; repeat the flag to combine models\n"
-    "  --eta-nodes N           node limit of each ETA local MILP (default: 500)\n"
+    "  --eta-nodes N           node limit of each ETA local MILP (default: 50)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
     "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
     "  --json FILE             the results as JSON\n"
     "  --export-milp DIR       every MILP solved, in MPS (stepN_METHOD_robotID.mps, stepN_cgo_groupG.mps)\n"
+    "  --profile host|mcu      capacity of each robot's local MILP: host (768 rows, default) or the MCU\n"
+    "                          default of config.hpp (what Planner<DefaultConfig> fits on a Cortex-M4)\n"
     "  --quiet                 no progress lines on stderr\n";
 
 int usage_error(const std::string& what) {
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
       return 0;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--profile") {
+      if (!value(v) || (v != "host" && v != "mcu")) return usage_error("--profile needs host or mcu");
+      opt.mcu_profile = v == "mcu";
     } else if (a == "--scenario") {
       if (!value(scenario_arg)) return usage_error("--scenario needs a value");
     } else if (a == "--method") {

@@ -478,6 +478,7 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
         }
         s.heuristic = &model::complete_lp_positions<T>;
         s.heuristic_ctx = &mem_.start;
+        s.heuristic_period = 5;
       }
       s.max_nodes = settings_.max_nodes;
       s.max_iterations = settings_.max_iterations;
@@ -499,14 +500,18 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       }
       return r.status;
     }
-    // CapacityExceeded: leave out the farthest explored rectangle, then target, then neighbour.
+    // CapacityExceeded: leave out what matters least first (lexicographic order): the farthest
+    // explored rectangle, then the farthest neighbour down to one, then the farthest target,
+    // then the last neighbour.
     ++tel_.shrinks;
     if (explored > 0 && local_.explored.size() > 0) {
       explored = local_.explored.size() - 1;
+    } else if (local_.robots.size() > 2) {
+      robots = local_.robots.size() - 1;
     } else if (targets > 0 && local_.targets.size() > 0) {
       targets = local_.targets.size() - 1;
-    } else if (robots > 1) {
-      robots = local_.robots.size() - 1;
+    } else if (local_.robots.size() > 1) {
+      robots = 1;
     } else {
       return milp::MilpStatus::CapacityExceeded;
     }

@@ -41,7 +41,9 @@ const char* to_string(Mode m) noexcept;
 struct PlannerSettings {
   Mode mode = Mode::IntentionsDirectivesTargets;
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
-  std::uint32_t max_nodes = kMilpMaxNodes;  ///< branch-and-bound node limit per solve
+  std::uint32_t max_nodes = 50;  ///< branch-and-bound node limit per solve (at most the workspace's pool);
+                                 ///< with the start incumbent and the LP-completion heuristic, more
+                                 ///< nodes buy little on the paper's scenario (see README)
   std::uint32_t max_iterations = 200000;    ///< simplex pivots per solve
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
   std::uint8_t local_explored = 2;  ///< at most this many explored rectangles (closest first): E is
@@ -99,7 +101,8 @@ struct KnownTarget {
   std::uint16_t round = 0;  ///< planning round it was last observed in
 };
 
-/// Capacity-erased storage the planner algorithms work on.
+/// Capacity-erased storage the planner algorithms work on. `paths` and `start` may share memory
+/// (the planner uses the start point only inside a solve, the path search only outside one).
 struct PlannerMemory {
   milp::ProblemView<T> problem;
   milp::WorkspaceView<T> workspace;
@@ -200,8 +203,12 @@ template <typename Cfg>
 struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCore takes views of it
   milp::Problem<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz> problem;
   milp::Workspace<T, Cfg::kRows, Cfg::kCols, Cfg::kNodes> workspace;
-  model::PathWorkspace<T> paths;
-  model::StartWorkspace<T, Cfg::kCols, Cfg::kNnz> start;
+  /// Two scratch areas that are never live together share memory: the solver's start point and
+  /// heuristic (only inside a solve) and the exact path search (only between solves).
+  union Scratch {
+    model::PathWorkspace<T> paths;
+    model::StartWorkspace<T, Cfg::kCols, Cfg::kNnz> start;
+  } scratch{};
 };
 }  // namespace internal
 
@@ -212,7 +219,8 @@ class Planner : private internal::PlannerStorage<Cfg>, public PlannerCore {
 
  public:
   Planner() noexcept
-      : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->paths, this->start.view()}) {}
+      : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->scratch.paths,
+                                 this->scratch.start.view()}) {}
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 };

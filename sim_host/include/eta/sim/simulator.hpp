@@ -26,11 +26,12 @@ struct SimOptions {
   std::uint64_t seed = 1;
   int rounds = 1;
   LossModel loss;
-  std::uint32_t eta_nodes = 500;   ///< node limit of each ETA local solve
+  std::uint32_t eta_nodes = 50;    ///< node limit of each ETA local solve
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
+  bool mcu_profile = false;        ///< ETA local MILPs in the MCU default capacity (config.hpp)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
 };
 
