@@ -35,7 +35,14 @@ test: test-host-release test-m4 test-determinism test-host-debug  # ends on a ct
 clean:
 	rm -rf build
 
-.PHONY: bench bench-m4
+.PHONY: bench bench-m4 record-m4
+# Re-records the paper scenario's planning calls that the M4 planner benchmark replays (run it
+# after changing the planner; eta.m4.planner_replay_matches_host then checks bit identity).
+record-m4: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS) --target eta_sim
+	build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --profile mcu --quiet \
+	  --record benchmarks/m4/paper_calls.inc
 bench: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)
@@ -45,3 +52,4 @@ bench-m4: deps
 	cmake --preset cortex-m4f >/dev/null
 	cmake --build --preset cortex-m4f -j $(JOBS)
 	cmake/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench | tail -n 6
+	cmake/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench_planner | tail -n 5

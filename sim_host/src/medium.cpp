@@ -192,6 +192,7 @@ std::int32_t Medium::recv(std::size_t at, std::uint8_t* buf, std::size_t cap, po
   const Pending& p = box[head++];
   if (p.bytes.size() > cap) return port::error_code(Status::NoBufs);
   std::copy(p.bytes.begin(), p.bytes.end(), buf);
+  if (tap) tap(at, p.bytes.data(), p.bytes.size());
   if (meta != nullptr) *meta = port::RxMeta{p.sender, 0, phase_};
   return static_cast<std::int32_t>(p.bytes.size());
 }

@@ -134,7 +134,7 @@ void write_json(const RunReport& r, std::ostream& os) {
     for (std::size_t k = 0; k < m.solves.size(); ++k) {
       const auto& g = m.solves[k];
       os << (k ? ", " : "") << "{\"step\": " << g.step << ", \"who\": " << g.group << ", \"robots\": " << g.robots
-         << ", \"status\": \"" << milp::to_string(g.status) << "\", \"nodes\": " << g.nodes << ", \"rows\": " << g.rows
+         << ", \"status\": \"" << milp::to_string(g.status) << "\", \"nodes\": " << g.nodes << ", \"pivots\": " << g.pivots << ", \"rows\": " << g.rows
          << ", \"cols\": " << g.cols << ", \"binaries\": " << g.binaries << ", \"binaries_naive\": " << g.binaries_naive
          << ", \"objective\": " << fmt(g.objective, 1) << ", \"bound\": " << fmt(g.bound, 1)
          << ", \"gap\": " << (std::isfinite(g.gap) ? fmt(g.gap, 3) : std::string("null")) << ", \"time_us\": " << fmt(g.time_us, 1)

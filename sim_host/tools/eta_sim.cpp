@@ -27,6 +27,8 @@ const char* kUsage =
     "  --export-milp DIR       every MILP solved, in MPS (stepN_METHOD_robotID.mps, stepN_cgo_groupG.mps)\n"
     "  --profile host|mcu      capacity of each robot's local MILP: host (768 rows, default) or the MCU\n"
     "                          default of config.hpp (what Planner<DefaultConfig> fits on a Cortex-M4)\n"
+    "  --record FILE           (one ETA method) every planner input and output as a C++ include, for the\n"
+    "                          replay benchmark on the emulated Cortex-M4 (benchmarks/m4)\n"
     "  --quiet                 no progress lines on stderr\n";
 
 int usage_error(const std::string& what) {
@@ -95,6 +97,8 @@ int main(int argc, char** argv) {
       if (!value(svg_dir)) return usage_error("--svg needs a directory");
     } else if (a == "--json") {
       if (!value(json_file)) return usage_error("--json needs a file");
+    } else if (a == "--record") {
+      if (!value(opt.record_file)) return usage_error("--record needs a file");
     } else if (a == "--export-milp") {
       if (!value(opt.export_dir)) return usage_error("--export-milp needs a directory");
     } else {
@@ -109,6 +113,9 @@ int main(int argc, char** argv) {
     eta::sim::Method m;
     if (!eta::sim::parse_method(method_arg, m)) return usage_error("unknown method '" + method_arg + "'");
     methods = {m};
+  }
+  if (!opt.record_file.empty() && (methods.size() != 1 || methods[0] == eta::sim::Method::Cgo)) {
+    return usage_error("--record needs one ETA method (int, dir, intdir or intdirtgt)");
   }
   eta::sim::Scenario sc;
   const std::string err = scenario_arg == "paper" ? eta::sim::parse_scenario(eta::sim::paper_scenario_text(), sc)

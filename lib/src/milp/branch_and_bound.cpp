@@ -434,7 +434,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
           release(current);
         } else {
           if (s_.use_rounding_heuristic) try_incumbent(w_.x);
-          if (s_.heuristic != nullptr && (res_.nodes == 1 || res_.nodes % max_of(s_.heuristic_period, 1u) == 0)) {
+          if (s_.heuristic != nullptr && (res_.nodes == 1 || res_.nodes % max_of(s_.heuristic_period, std::uint32_t{1}) == 0)) {
             const T* h = s_.heuristic(s_.heuristic_ctx, w_.x);
             if (h != nullptr) (void)try_incumbent(h);
           }

@@ -76,10 +76,30 @@ T LpEngine<T>::infeasibility(std::uint32_t j) const noexcept {
   return T(0);
 }
 
+/// Basis updates after which a dual-simplex infeasibility proof is re-checked on a fresh
+/// inverse (fewer: the product of so few eliminations is accurate enough to trust).
+constexpr std::uint32_t kConfirmAfter = 16;
+
 template <typename T>
 bool LpEngine<T>::refactor() noexcept {
   const std::uint32_t m = m_;
   T* b = w_.binv;
+  // Basis positions with a logical first: their columns are unit vectors, which the
+  // elimination below then never fills in, so an inversion costs O(s m^2) for s structural
+  // columns instead of O(m^3). (Positions carry no other meaning between iterations.)
+  {
+    std::uint32_t at = 0;
+    for (std::uint32_t k = 0; k < m; ++k) {
+      if (w_.head[k] >= n_) w_.perm[at++] = w_.head[k];  // perm is scratch until the elimination
+    }
+    for (std::uint32_t k = 0; k < m; ++k) {
+      if (w_.head[k] < n_) w_.perm[at++] = w_.head[k];
+    }
+    for (std::uint32_t k = 0; k < m; ++k) {
+      w_.head[k] = w_.perm[k];
+      if (w_.head[k] < n_) w_.pos[w_.head[k]] = static_cast<Index>(k);
+    }
+  }
   for (std::uint32_t k = 0; k < m * m; ++k) b[k] = T(0);
   // B[i][k] = column head[k] of [A | -I], stored row-major; A is read by rows.
   for (std::uint32_t i = 0; i < m; ++i) {
@@ -548,7 +568,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
       if (lim < tmax) tmax = lim;
     }
     if (!(tmax < infinity<T>())) {
-      if (updates_ > 0) {  // confirm primal infeasibility on a fresh inverse
+      if (updates_ >= kConfirmAfter) {  // confirm primal infeasibility on a fresh inverse
         if (!refactor()) return LpStatus::NeedPrimal;
         compute_primal();
         compute_duals(false);

@@ -663,9 +663,14 @@ Status PlannerCore::update() noexcept {
         best_score = v;
       }
     }
-    if (claims) {
+    bool claimed = false;  // does a higher-priority neighbour claim a target this robot knows?
+    for (std::size_t k = 0; k < nbr_count_ && claims; ++k) {
+      const Peer& p = peers_[nbr_idx_[k]];
+      claimed = claimed || (p.id < self_.id && p.has_claims && p.claims_round == round_ && p.claim_count > 0);
+    }
+    if (claimed) {
       // Target assignment: also re-solve alone for what the claims leave (spare robots spread
-      // out and explore); scored the same way.
+      // out and explore); scored the same way. Without such claims the candidates above suffice.
       (void)solve_local(true, true);
       const Point<T> alone = sol_[0];
       build_local(true, true, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);

@@ -13,6 +13,7 @@
 //   corrupt:P            one random bit flipped with probability P
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -58,6 +59,8 @@ class Medium {
   std::size_t max_frame() const { return max_frame_; }
   /// FNV-1a over every delivered frame (sender, receiver, bytes), in delivery order.
   std::uint64_t hash() const { return hash_; }
+  /// Called with every frame a robot receives (for recording planner inputs).
+  std::function<void(std::size_t robot, const std::uint8_t* frame, std::size_t len)> tap;
 
  private:
   struct Slot {

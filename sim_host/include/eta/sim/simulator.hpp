@@ -32,6 +32,8 @@ struct SimOptions {
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
   bool mcu_profile = false;        ///< ETA local MILPs in the MCU default capacity (config.hpp)
+  std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
+                                   ///< C++ include for replay on the MCU (benchmarks/m4)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
 };
 
@@ -56,7 +58,7 @@ struct GroupSolve {
   int step = 0, group = 0, robots = 0;
   milp::MilpStatus status = milp::MilpStatus::InvalidInput;
   double objective = 0, bound = 0, gap = 0, time_us = 0;
-  std::uint32_t nodes = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
+  std::uint32_t nodes = 0, pivots = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
 };
 
 struct MethodResult {

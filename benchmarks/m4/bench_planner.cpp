@@ -1,0 +1,163 @@
+// eta_m4_bench_planner: Planner<DefaultConfig> on the emulated Cortex-M4, replaying every
+// planning call of the paper's scenario as the host simulator recorded it (paper_calls.inc:
+// each robot's state, sensing and received frames per period, and the position the host chose).
+// Counts instructions per planning call with SysTick under -icount shift=0 (see bench_m4.cpp),
+// and checks that every output is bit-identical to the host's: exit code 1 on a mismatch.
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+#include "eta/planner/planner.hpp"
+
+namespace {
+
+struct RecRobot {
+  unsigned id;
+  float speed, sensing, comm;
+};
+struct RecCall {
+  unsigned robot;
+  int step;
+  float x, y;
+  unsigned obs0, nobs, share0, nshare, exch0, nexch;
+  float out_x, out_y;
+};
+struct RecObs {
+  int kind, id, required;
+  float x0, y0, x1, y1;
+};
+struct RecFrame {
+  unsigned offset, len;
+};
+#include "paper_calls.inc"
+
+constexpr std::size_t kCallCount = sizeof kCalls / sizeof kCalls[0];
+constexpr std::uint32_t kInstrPerTick = 40;
+
+/// A port that serves recorded frames and swallows what the planner sends.
+struct ReplayPort {
+  unsigned next = 0, end = 0;
+  std::uint32_t sent = 0, bytes = 0;
+};
+ReplayPort g_port;
+std::int32_t replay_send(void* ctx, std::uint16_t, const std::uint8_t*, std::size_t len) {
+  auto* p = static_cast<ReplayPort*>(ctx);
+  ++p->sent;
+  p->bytes += static_cast<std::uint32_t>(len);
+  return static_cast<std::int32_t>(len);
+}
+std::int32_t replay_recv(void* ctx, std::uint8_t* buf, std::size_t cap, eta::port::RxMeta* meta) {
+  auto* p = static_cast<ReplayPort*>(ctx);
+  if (p->next >= p->end) return 0;
+  const RecFrame& f = kFrames[p->next++];
+  if (f.len > cap) return eta::port::error_code(eta::Status::NoBufs);
+  std::memcpy(buf, kBytes + f.offset, f.len);
+  if (meta != nullptr) *meta = eta::port::RxMeta{0, 0, 0};
+  return static_cast<std::int32_t>(f.len);
+}
+std::uint64_t replay_now(void*) { return 0; }
+eta::port::RadioCaps replay_caps(void*) { return eta::port::RadioCaps{0, 1}; }
+constexpr eta::port::RadioOps kReplayOps{nullptr, &replay_send, &replay_recv, &replay_now, &replay_caps};
+
+eta::planner::Planner<eta::planner::DefaultConfig> g_planner;
+std::uint64_t g_plan[kCallCount];
+std::uint64_t g_period[kCallCount];
+
+volatile std::uint32_t g_wraps = 0;
+volatile std::uint32_t& reg(std::uintptr_t a) { return *reinterpret_cast<volatile std::uint32_t*>(a); }
+void systick_start() {
+  reg(0xE000E014) = 0x00FFFFFF;
+  reg(0xE000E018) = 0;
+  reg(0xE000E010) = 7;
+  while (reg(0xE000E018) == 0) {
+  }
+}
+std::uint64_t ticks() {
+  for (;;) {
+    const std::uint32_t w = g_wraps;
+    const std::uint32_t cvr = reg(0xE000E018);
+    if (w == g_wraps) return (static_cast<std::uint64_t>(w) << 24) + (0x00FFFFFFu - cvr);
+  }
+}
+std::uint32_t bits(float f) {
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+std::uint64_t percentile(std::uint64_t* v, std::size_t n, std::size_t pct) {
+  std::sort(v, v + n);
+  return v[std::min(n - 1, n * pct / 100)];
+}
+
+}  // namespace
+
+extern "C" void SysTick_Handler() { g_wraps = g_wraps + 1; }
+
+int main() {
+  systick_start();
+  using eta::planner::T;
+  eta::planner::PlannerSettings settings;
+  settings.mode = static_cast<eta::planner::Mode>(kMode);
+  settings.rounds = static_cast<std::uint8_t>(kRounds);
+  settings.max_nodes = kNodes;
+  const eta::model::Rect<T> box{{kBox[0], kBox[1]}, {kBox[2], kBox[3]}};
+  std::printf("robot step instructions_plan_update instructions_period match\n");
+  unsigned mismatches = 0;
+  unsigned current = ~0u;
+  for (std::size_t c = 0; c < kCallCount; ++c) {
+    const RecCall& call = kCalls[c];
+    const RecRobot& r = kRobots[call.robot];
+    if (call.robot != current) {
+      current = call.robot;
+      if (g_planner.init(eta::port::Radio{&kReplayOps, &g_port}, settings) != eta::Status::Ok) return 2;
+    }
+    const std::uint64_t t0 = ticks();
+    const eta::model::Robot<T> self{static_cast<std::uint16_t>(r.id), {call.x, call.y}, r.speed, r.sensing, r.comm};
+    if (g_planner.begin_period(static_cast<std::uint16_t>(call.step), self, box, kTau) != eta::Status::Ok) return 2;
+    for (unsigned k = call.obs0; k < call.obs0 + call.nobs; ++k) {
+      const RecObs& o = kObs[k];
+      if (o.kind == 1) {
+        (void)g_planner.observe_target(eta::model::Target<T>{static_cast<std::uint8_t>(o.id), {o.x0, o.y0},
+                                                             static_cast<std::uint8_t>(o.required)});
+      } else if (o.kind == 2) {
+        (void)g_planner.observe_obstacle(eta::model::Rect<T>{{o.x0, o.y0}, {o.x1, o.y1}});
+      } else {
+        (void)g_planner.observe_explored(eta::model::Rect<T>{{o.x0, o.y0}, {o.x1, o.y1}});
+      }
+    }
+    (void)g_planner.share();
+    g_port.next = call.share0;
+    g_port.end = call.share0 + call.nshare;
+    (void)g_planner.receive();
+    const std::uint64_t t1 = ticks();
+    (void)g_planner.plan();
+    (void)g_planner.exchange();
+    g_port.next = call.exch0;
+    g_port.end = call.exch0 + call.nexch;
+    (void)g_planner.receive();
+    (void)g_planner.update();
+    const std::uint64_t t2 = ticks();
+    g_plan[c] = (t2 - t1) * kInstrPerTick;
+    g_period[c] = (t2 - t0) * kInstrPerTick;
+    const auto p = g_planner.next_position();
+    const bool match = bits(p.x) == bits(call.out_x) && bits(p.y) == bits(call.out_y);
+    mismatches += match ? 0 : 1;
+    std::printf("%u %d %lu %lu %s\n", r.id, call.step, static_cast<unsigned long>(g_plan[c]),
+                static_cast<unsigned long>(g_period[c]), match ? "yes" : "NO");
+  }
+  const std::size_t n = kCallCount;
+  const std::uint64_t pmax = *std::max_element(g_plan, g_plan + n), qmax = *std::max_element(g_period, g_period + n);
+  const std::uint64_t pmed = percentile(g_plan, n, 50), p90 = percentile(g_plan, n, 90);
+  const std::uint64_t qmed = percentile(g_period, n, 50);
+  std::printf("planning calls %lu, outputs bit-identical to the host: %lu, mismatches %u\n", static_cast<unsigned long>(n),
+              static_cast<unsigned long>(n - mismatches), mismatches);
+  std::printf("instructions per planning call (plan + exchange + update): median %lu p90 %lu max %lu\n",
+              static_cast<unsigned long>(pmed), static_cast<unsigned long>(p90), static_cast<unsigned long>(pmax));
+  std::printf("instructions per period (all phases): median %lu max %lu\n", static_cast<unsigned long>(qmed),
+              static_cast<unsigned long>(qmax));
+  std::printf("frames sent per robot period %lu.%02lu, bytes %lu\n", static_cast<unsigned long>(g_port.sent / n),
+              static_cast<unsigned long>((g_port.sent % n) * 100 / n), static_cast<unsigned long>(g_port.bytes / n));
+  std::printf("sizeof(Planner<DefaultConfig>) %lu bytes\n", static_cast<unsigned long>(sizeof g_planner));
+  return mismatches == 0 ? 0 : 1;
+}
