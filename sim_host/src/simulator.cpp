@@ -512,9 +512,9 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
     if (std::getenv("ETA_SIM_DEBUG") != nullptr) {
       for (std::size_t i = 0; i < n; ++i) {
         const auto& inf = robots[i]->info();
-        std::fprintf(stderr, "dbg step %d robot %u nbrs %zu plan (%.2f,%.2f) obj %.0f bound %.0f claims %zu\n", step, s.robots[i].id,
-                     robots[i]->neighbours().size(), double(robots[i]->next_position().x), double(robots[i]->next_position().y),
-                     double(inf.objective), double(inf.bound), robots[i]->claims().size());
+        std::fprintf(stderr, "dbg step %d robot %u at (%.4f,%.4f) nbrs %zu plan (%.2f,%.2f) obj %.0f bound %.0f claims %zu world %s\n", step, s.robots[i].id,
+                     tr.pos[i].x, tr.pos[i].y, robots[i]->neighbours().size(), double(robots[i]->next_position().x), double(robots[i]->next_position().y),
+                     double(inf.objective), double(inf.bound), robots[i]->claims().size(), model::to_string(inf.world));
       }
     }
     tape.phase = 1;

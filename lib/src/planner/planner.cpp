@@ -8,6 +8,7 @@ namespace eta::planner {
 namespace {
 
 constexpr T kHalfStep = T(0.5) / static_cast<T>(wire::kPositionScale);  ///< fixed-point half resolution [m]
+constexpr T kTrimDepth = 8 * kHalfStep;  ///< an obstacle copy may be trimmed this far back to a robot [m]
 
 bool has_intentions(Mode m) noexcept { return m != Mode::Directives; }
 bool has_directives(Mode m) noexcept { return m != Mode::Intentions; }
@@ -409,7 +410,10 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
       r.speed = 0;
     }
     bool inside = !box_.contains(r.pos);
-    for (const Rect<T>& o : obstacles_) inside = inside || o.interior_contains(r.pos);
+    for (const Rect<T>& o : obstacles_) {
+      const Rect<T> core{{o.lo.x + kTrimDepth, o.lo.y + kTrimDepth}, {o.hi.x - kTrimDepth, o.hi.y - kTrimDepth}};
+      inside = inside || core.interior_contains(r.pos);
+    }
     if (inside) continue;  // a report inconsistent with what self knows: leave that neighbour out
     (void)local_.robots.push_back(r);
   }
@@ -440,7 +444,24 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
     }
     (void)local_.targets.push_back(t);
   }
-  for (const Rect<T>& o : obstacles_) (void)local_.obstacles.push_back(o);
+  // Obstacles known from neighbours are grown by the wire's rounding (< 1 cm): a robot that
+  // stopped right at an obstacle it did not know may lie just inside such a copy. Such a copy
+  // is trimmed back to the robot (it stands outside the true obstacle); deeper is a real
+  // inconsistency, and the world is refused.
+  for (Rect<T> o : obstacles_) {
+    for (const model::Robot<T>& r : local_.robots) {
+      if (!o.interior_contains(r.pos)) continue;
+      const T d[4] = {r.pos.x - o.lo.x, o.hi.x - r.pos.x, r.pos.y - o.lo.y, o.hi.y - r.pos.y};
+      int side = 0;
+      for (int q = 1; q < 4; ++q) side = d[q] < d[side] ? q : side;
+      if (d[side] > kTrimDepth) continue;
+      if (side == 0) o.lo.x = r.pos.x;
+      if (side == 1) o.hi.x = r.pos.x;
+      if (side == 2) o.lo.y = r.pos.y;
+      if (side == 3) o.hi.y = r.pos.y;
+    }
+    if (o.lo.x < o.hi.x && o.lo.y < o.hi.y) (void)local_.obstacles.push_back(o);
+  }
   // Explored rectangles closest to self first.
   bool taken[kMaxExplored] = {};
   while (local_.explored.size() < explored) {
@@ -465,7 +486,10 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
     model::Formulation f;
     const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
     info_.stats = f.stats;
-    if (b == Status::InvalidArgument) return milp::MilpStatus::InvalidInput;
+    if (b == Status::InvalidArgument) {
+      info_.world = model::validate(model::view(local_));
+      return milp::MilpStatus::InvalidInput;
+    }
     if (b == Status::Ok) {
       milp::Settings<T> s;
       // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
@@ -519,7 +543,9 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
 }
 
 bool PlannerCore::reachable_for_me(const Point<T>& p) noexcept {
-  return finite_point(p) && model::reachable(self_.pos, p, self_.speed * tau_, box_, Span<const Rect<T>>(obstacles_.data(), obstacles_.size()), *mem_.paths);
+  // Against the local world's copies of the obstacles (all of them, trimmed back to the robots).
+  return finite_point(p) && model::reachable(self_.pos, p, self_.speed * tau_, box_,
+                                             Span<const Rect<T>>(local_.obstacles.data(), local_.obstacles.size()), *mem_.paths);
 }
 
 std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {

@@ -252,6 +252,25 @@ TEST_SUITE("planner") {
     CHECK(g_planners[0].observe_obstacle(Rc{{2, 2}, {1, 3}}) == eta::Status::InvalidArgument);
   }
 
+  TEST_CASE("a robot just inside a neighbour's rounded copy of an obstacle still plans, and ends outside it") {
+    Team team;
+    team.robots[0] = Robot{0, {2, T(3.997)}, 2, 1, 4};  // 3 mm below the obstacle's true side y = 4
+    team.n = 1;
+    team.targets[0] = Target{0, {3, T(2.5)}, 1};
+    team.nt = 1;
+    start(team, Mode::IntentionsDirectivesTargets);
+    REQUIRE(g_planners[0].begin_period(1, team.robots[0], kBox, kTau) == eta::Status::Ok);
+    REQUIRE(g_planners[0].observe_target(team.targets[0]) == eta::Status::Ok);
+    // As a neighbour would report it: grown by the wire's rounding, so the robot is inside.
+    REQUIRE(g_planners[0].observe_obstacle(Rc{{T(-0.008), T(3.992)}, {T(5.008), T(6.008)}}) == eta::Status::Ok);
+    REQUIRE(g_planners[0].plan() == eta::Status::Ok);
+    CHECK(g_planners[0].info().status == eta::milp::MilpStatus::Optimal);
+    REQUIRE(g_planners[0].update() == eta::Status::Ok);
+    const Pt p = g_planners[0].next_position();
+    CHECK(p.y <= T(3.992));
+    CHECK(dist(p, team.targets[0].pos) <= team.robots[0].sensing);
+  }
+
   TEST_CASE("settings are checked") {
     eta::planner::PlannerSettings s;
     s.rounds = 0;

@@ -77,6 +77,7 @@ struct PlanInfo {
   model::FormulationStats stats;
   std::uint32_t nodes = 0, pivots = 0;
   T objective = 0, bound = 0;          ///< of the last local solve (MILP objective, its bound)
+  model::WorldStatus world = model::WorldStatus::Ok;  ///< why the local world was refused (InvalidInput)
   std::uint16_t chosen_from = 0xFFFF;  ///< id whose candidate update() took (own id: own plan / re-solve)
   bool resolved_alone = false;         ///< update() took the re-solve candidate
 };
