@@ -101,6 +101,17 @@ if(NOT CMAKE_CROSSCOMPILING)
   endfunction()
   set(bad ${CMAKE_CURRENT_SOURCE_DIR}/data/mps_bad)
   set(data ${CMAKE_SOURCE_DIR}/../shared/data)
+  # End-to-end: the paper's experiment through eta_sim (Table II, pictures, determinism, loss,
+  # bad flags) and the exported MILPs against CBC. Release builds only: under the sanitizers the
+  # same code runs in the doctest simulation cases, and this run would take many minutes.
+  if(NOT ETA_SANITIZE)
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    find_program(ETA_CBC_EXE cbc)
+    add_test(NAME eta.sim.paper_end_to_end
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_sim.py
+              $<TARGET_FILE:eta_sim> $<TARGET_FILE:eta_milp> "${ETA_CBC_EXE}")
+    set_tests_properties(eta.sim.paper_end_to_end PROPERTIES TIMEOUT 1800)
+  endif()
   eta_cli_test(eta_milp_afiro_line 0 stdout
     "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+\n$"
     ${data}/netlib/afiro.mps)

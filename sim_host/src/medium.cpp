@@ -61,11 +61,13 @@ std::string parse_loss(const std::string& spec, LossModel& m) {
   }
   if (name == "partition") {
     const auto dash = value.find('-');
+    if (dash == std::string::npos) return "partition: expected A-B (steps)";
+    const std::string first = value.substr(0, dash), second = value.substr(dash + 1);
     char* end = nullptr;
-    const long a = std::strtol(value.substr(0, dash).c_str(), &end, 10);
-    if (dash == std::string::npos || *end != '\0') return "partition: expected A-B (steps)";
-    const long b = std::strtol(value.substr(dash + 1).c_str(), &end, 10);
-    if (*end != '\0' || a < 0 || b < a) return "partition: expected A-B with 0 <= A <= B";
+    const long a = std::strtol(first.c_str(), &end, 10);
+    if (first.empty() || *end != '\0') return "partition: expected A-B (steps)";
+    const long b = std::strtol(second.c_str(), &end, 10);
+    if (second.empty() || *end != '\0' || a < 0 || b < a) return "partition: expected A-B with 0 <= A <= B";
     m.partition_from = static_cast<int>(a);
     m.partition_to = static_cast<int>(b);
     return "";

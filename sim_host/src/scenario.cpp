@@ -1,5 +1,8 @@
 #include "eta/sim/scenario.hpp"
 
+#include "eta/config.hpp"
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -183,6 +186,53 @@ std::string load_scenario(const std::string& path, Scenario& out) {
 }
 
 const char* paper_scenario_text() { return kPaperText; }
+
+Scenario generated_scenario(std::size_t robots, std::uint64_t seed) {
+  std::uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
+  auto next = [&state]() {  // SplitMix64
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+  };
+  Scenario s;
+  s.name = "generated-" + std::to_string(robots);
+  const double side = 12.0 * std::sqrt(static_cast<double>(robots) / 8.0);
+  s.box = R{{0, 0}, {side, side}};
+  s.tau = 4;
+  s.k = 4;
+  const std::size_t obstacles = std::min<std::size_t>(kMaxObstacles, std::max<std::size_t>(1, robots / 8));
+  for (std::size_t k = 0; k < obstacles; ++k) {
+    const double x = 1 + next() * (side - 4), y = 1 + next() * (side - 4);
+    s.obstacles.push_back(R{{x, y}, {x + 2, y + 2}});
+  }
+  // Robots in clusters of 4 on a grid of cells, each cluster within radio range.
+  const auto cells = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>((robots + 3) / 4))));
+  const double cell = side / static_cast<double>(cells);
+  for (std::size_t i = 0; i < robots; ++i) {
+    const std::size_t c = i / 4;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const P p{(static_cast<double>(c % cells) + 0.3 + 0.4 * next()) * cell,
+                (static_cast<double>(c / cells) + 0.3 + 0.4 * next()) * cell};
+      bool free = s.box.contains(p);
+      for (const auto& o : s.obstacles) free = free && !(p.x >= o.lo.x - 0.1 && p.x <= o.hi.x + 0.1 && p.y >= o.lo.y - 0.1 && p.y <= o.hi.y + 0.1);
+      if (!free && attempt < 99) continue;
+      if (!free) break;
+      s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(i), p, 1 + next(), 1 + next(), 4});
+      break;
+    }
+  }
+  const std::size_t targets = std::min<std::size_t>(32, std::max<std::size_t>(1, 3 * robots / 4));
+  for (std::size_t k = 0; k < targets; ++k) {
+    ScenarioTarget t;
+    t.id = static_cast<std::uint8_t>(k + 1);
+    t.required = next() < 0.2 ? 2 : 1;
+    t.speed = 0.1 + 0.4 * next();
+    t.path = {P{next() * side, next() * side}, P{next() * side, next() * side}};
+    s.targets.push_back(t);
+  }
+  return s;
+}
 
 std::string format_scenario(const Scenario& s) {
   std::ostringstream o;

@@ -678,12 +678,31 @@ Status PlannerCore::update() noexcept {
   } else {
     // Score own plan and every directive with neighbours at their intentions.
     build_local(true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
+    // With target assignment a claim binds: the targets this robot claimed and no
+    // higher-priority neighbour claims (still in local_ after the claims filter) stay covered,
+    // so that the robots that yielded them to it can rely on it.
+    std::uint8_t kept[kMaxTargets];
+    std::size_t nkept = 0;
+    for (std::size_t c = 0; c < my_claim_count_ && claims; ++c) {
+      for (const model::Target<T>& t : local_.targets) {
+        if (t.id == my_claims_[c]) kept[nkept++] = t.id;
+      }
+    }
+    auto keeps_claims = [&](const Point<T>& at) {
+      for (std::size_t c = 0; c < nkept; ++c) {
+        for (const model::Target<T>& t : local_.targets) {
+          if (t.id == kept[c] && dist2(at, t.pos) > self_.sensing * self_.sensing) return false;
+        }
+      }
+      return true;
+    };
     best_score = score(plan_, claims);
     for (std::size_t k = 0; k < nbr_count_; ++k) {
       const Peer* p = &peers_[nbr_idx_[k]];
       if (!p->has_directive || p->directive_round != round_) continue;
       const std::int64_t v = score(p->directive, claims);
-      if ((v > best_score || (v == best_score && p->id < best_from)) && reachable_for_me(p->directive)) {
+      if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) &&
+          reachable_for_me(p->directive)) {
         best = p->directive;
         best_from = p->id;
         best_score = v;
@@ -701,7 +720,7 @@ Status PlannerCore::update() noexcept {
       const Point<T> alone = sol_[0];
       build_local(true, true, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
       const std::int64_t v = score(alone, true);
-      if (v >= best_score && reachable_for_me(alone)) {  // ties: the re-solve knows the claims
+      if (v >= best_score && keeps_claims(alone) && reachable_for_me(alone)) {  // ties: the re-solve knows the claims
         best = alone;
         best_from = self_.id;
         best_score = v;

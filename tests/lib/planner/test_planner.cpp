@@ -47,6 +47,7 @@ T dist(const Pt& a, const Pt& b) {
 void start(const Team& team, Mode mode) {
   eta::planner::PlannerSettings s;
   s.mode = mode;
+  s.max_nodes = 400;  // these cases test the update rules: let the local MILPs reach their optimum
   for (std::size_t i = 0; i < team.n; ++i) {
     g_bus.place(i, team.robots[i].id, eta::model::Point<float>{static_cast<float>(team.robots[i].pos.x),
                                                                static_cast<float>(team.robots[i].pos.y)},
