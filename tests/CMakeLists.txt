@@ -74,13 +74,18 @@ else()
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME eta.m4.stack_depth_bounded
     COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cmake/stack_depth.py
-            "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored("
+            "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored(|eta::planner::PlannerCore::|eta::model::complete_lp_positions"
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/simplex.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/world.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/explored.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/geometry.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/evaluator.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/linearize.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/formulation.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/cgo.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/codec.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/planner.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/core.cpp.ci)
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)

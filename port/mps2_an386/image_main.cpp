@@ -6,6 +6,7 @@
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
 #include "eta/model/geometry.hpp"
+#include "eta/planner/planner.hpp"
 #include "eta/port/null_port.hpp"
 
 namespace {
@@ -16,6 +17,7 @@ eta::milp::Workspace<eta::Scalar, eta::kMilpMaxRows, eta::kMilpMaxCols,
 eta::RingBuffer<std::uint8_t, 64> g_rx;
 eta::model::World<eta::Scalar> g_world;
 eta::model::PathWorkspace<eta::Scalar> g_paths;
+eta::planner::Planner<eta::planner::DefaultConfig> g_planner;  // the firmware's planner, static
 volatile eta::Scalar g_sink;
 volatile std::int64_t g_score;
 }  // namespace
@@ -48,6 +50,18 @@ int main() {
   g_score = eta::model::evaluate(wv, eta::Span<const eta::model::Point<Scalar>>(at, 1),
                                  eta::model::lexicographic_weights(1, 0)).weighted;
   const eta::port::Radio radio = eta::port::null_radio();
+  // One planning period of the default planner, as firmware runs it.
+  if (g_planner.init(radio, eta::planner::PlannerSettings{}) != eta::Status::Ok) return 2;
+  if (g_planner.begin_period(1, g_world.robots[0], g_world.box, g_world.tau) != eta::Status::Ok) return 3;
+  (void)g_planner.observe_target(g_world.targets[0]);
+  (void)g_planner.observe_obstacle(g_world.obstacles[0]);
+  (void)g_planner.share();
+  (void)g_planner.receive();
+  (void)g_planner.plan();
+  (void)g_planner.exchange();
+  (void)g_planner.receive();
+  (void)g_planner.update();
+  g_sink = g_planner.next_position().x;
   std::uint8_t byte = 0;
   (void)g_rx.push(static_cast<std::uint8_t>(radio.ops->now_us(radio.ctx)));
   (void)g_rx.pop(byte);

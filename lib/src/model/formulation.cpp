@@ -11,11 +11,18 @@ using milp::Entry;
 using milp::Index;
 using milp::kNoIndex;
 
-/// A 0/1 quantity of the connectivity encoding: a constant or a column.
+/// A 0/1 quantity of the connectivity encoding: a constant or a column, in 2 bytes (the
+/// n x n tables of them live on the stack).
 struct Term {
-  std::uint8_t kind = 0;  ///< 0: constant 0, 1: constant 1, 2: column
-  Index col = kNoIndex;
+  static constexpr Index kZero = 0xFFFE, kOne = 0xFFFD;  // never column indices (< kNoIndex - 2)
+  Index v = kZero;
+  constexpr Term() = default;
+  constexpr Term(std::uint8_t k, Index c) : v(k == 0 ? kZero : (k == 1 ? kOne : c)) {}
+  /// 0: constant 0, 1: constant 1, 2: column
+  constexpr std::uint8_t kind() const { return v == kZero ? 0 : (v == kOne ? 1 : 2); }
+  constexpr Index col() const { return v; }
 };
+static_assert(sizeof(Term) == 2, "compact terms");
 
 Term from_encoding(const Encoded& e) noexcept {
   if (e.decided == Decided::AlwaysTrue) return Term{1, kNoIndex};
@@ -31,8 +38,8 @@ bool add_cost(milp::ProblemView<T>& p, Index col, T c) noexcept {
 /// q <= t for a column q and a term t (t constant 1: nothing to add).
 template <typename T>
 void bound_by(milp::ProblemView<T>& p, Index q, const Term& t) noexcept {
-  if (t.kind != 2) return;
-  const Entry<T> row[] = {{q, T(1)}, {t.col, T(-1)}};
+  if (t.kind() != 2) return;
+  const Entry<T> row[] = {{q, T(1)}, {t.col(), T(-1)}};
   (void)p.add_row(row, -milp::infinity<T>(), T(0));
 }
 
@@ -278,16 +285,16 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       for (std::size_t j = i + 1; j < n; ++j) {
         Term terms[kMaxRobots];
         std::size_t nt = 0;
-        bool one = reach[i][j].kind == 1;
-        if (reach[i][j].kind == 2) terms[nt++] = reach[i][j];
+        bool one = reach[i][j].kind() == 1;
+        if (reach[i][j].kind() == 2) terms[nt++] = reach[i][j];
         for (std::size_t k = 0; k < n && !one; ++k) {
           if (k == i || k == j) continue;
           const Term a = link[i][k], b = reach[k][j];
-          if (a.kind == 0 || b.kind == 0) continue;
-          if (a.kind == 1 && b.kind == 1) {
+          if (a.kind() == 0 || b.kind() == 0) continue;
+          if (a.kind() == 1 && b.kind() == 1) {
             one = true;
-          } else if (a.kind == 1 || b.kind == 1) {
-            terms[nt++] = a.kind == 1 ? b : a;
+          } else if (a.kind() == 1 || b.kind() == 1) {
+            terms[nt++] = a.kind() == 1 ? b : a;
           } else {
             const Index q = p.add_col(0, 1, 0, ColType::Continuous);
             if (q == kNoIndex) return Status::CapacityExceeded;
@@ -307,7 +314,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
           if (v == kNoIndex) return Status::CapacityExceeded;
           Entry<T> row[kMaxRobots + 1];
           row[0] = Entry<T>{v, T(1)};
-          for (std::size_t q = 0; q < nt; ++q) row[q + 1] = Entry<T>{terms[q].col, T(-1)};
+          for (std::size_t q = 0; q < nt; ++q) row[q + 1] = Entry<T>{terms[q].col(), T(-1)};
           (void)p.add_row(Span<const Entry<T>>(row, nt + 1), -milp::infinity<T>(), T(0));
           next[i][j] = next[j][i] = Term{2, v};
         }
@@ -321,8 +328,8 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (reach[i][j].kind == 1) offset += beta;
-      if (reach[i][j].kind == 2) (void)add_cost(p, reach[i][j].col, beta);
+      if (reach[i][j].kind() == 1) offset += beta;
+      if (reach[i][j].kind() == 2) (void)add_cost(p, reach[i][j].col(), beta);
     }
   }
   p.set_objective_offset(offset);
