@@ -47,6 +47,7 @@ bench: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)
 	build/host-release/bin/eta_bench_milp
+	build/host-release/bin/eta_bench --json build/host-release/bench.json $$( [ -x build/cortex-m4f/bin/eta_m4_bench_planner ] && echo --m4-build build/cortex-m4f )
 
 bench-m4: deps
 	cmake --preset cortex-m4f >/dev/null

@@ -67,18 +67,26 @@ struct CbcRow {
   double eta_s = 0, cbc_s = 0, eta_obj = 0, cbc_obj = 0;
 };
 
-eta::sim::HostProblem g_problem;
-eta::sim::HostWorkspace g_workspace;
+// Large enough for the CGO MILPs of the paper scenario (about 1,000 rows); heap (host only).
+using BenchProblem = eta::milp::Problem<double, 3072, 4096, 65536>;
+using BenchWorkspace = eta::milp::Workspace<double, 3072, 4096, 1u << 16>;
+std::unique_ptr<BenchProblem> g_problem;
+std::unique_ptr<BenchWorkspace> g_workspace;
 
-std::vector<CbcRow> cbc_side_by_side(const std::string& dir, std::uint32_t node_limit) {
+std::vector<CbcRow> cbc_side_by_side(const std::string& dir, const std::string& pattern, std::uint32_t node_limit,
+                                     double cbc_seconds) {
   std::vector<CbcRow> rows;
-  const std::string list = run_capture("ls " + dir + "/*.mps 2>/dev/null");
+  const std::string list = run_capture("ls " + dir + "/" + pattern + " 2>/dev/null");
   std::istringstream in(list);
   std::string f;
   while (std::getline(in, f)) {
     HostMilp m;
     if (!read_mps_file(f, m).empty()) continue;
-    auto p = g_problem.view();
+    if (!g_problem) {
+      g_problem = std::make_unique<BenchProblem>();
+      g_workspace = std::make_unique<BenchWorkspace>();
+    }
+    auto p = g_problem->view();
     if (load(m, p) != eta::Status::Ok) continue;
     CbcRow r;
     r.name = f.substr(f.find_last_of('/') + 1);
@@ -87,10 +95,10 @@ std::vector<CbcRow> cbc_side_by_side(const std::string& dir, std::uint32_t node_
     eta::milp::Settings<double> s;
     s.max_nodes = node_limit;
     const double t0 = now_s();
-    const auto res = eta::milp::solve(p, g_workspace.view(), s);
+    const auto res = eta::milp::solve(p, g_workspace->view(), s);
     r.eta_s = now_s() - t0;
     r.eta_obj = res.objective;
-    const CbcOutcome c = solve_with_cbc(p, 60.0);
+    const CbcOutcome c = solve_with_cbc(p, cbc_seconds);
     r.cbc_s = c.seconds;
     r.cbc_obj = c.objective;
     r.both_optimal = c.ran && c.optimal && res.status == eta::milp::MilpStatus::Optimal;
@@ -202,7 +210,7 @@ int main(int argc, char** argv) {
   std::printf("  cgo_over_eta (median CGO time / median ETA per-robot time): %.0f\n\n", cgo_over_eta);
 
   // ---- eta's solver vs CBC on the same MILPs ----
-  std::optional<double> cbc_ratio, cbc_ratio_mcu;
+  std::optional<double> cbc_ratio, cbc_ratio_host;
   std::size_t cbc_compared = 0, cbc_agree = 0, cbc_total = 0;
   if (cbc_available()) {
     const std::string mcu_dir = tmp + "/mcu";
@@ -212,24 +220,37 @@ int main(int argc, char** argv) {
     om.export_dir = mcu_dir;
     MethodResult mr;
     (void)run_method(paper, Method::IntDirTgt, om, mr);
-    for (const auto& [label, dir] : {std::pair<std::string, std::string>{"host-profile local + CGO", tmp},
-                                     std::pair<std::string, std::string>{"MCU-profile local", mcu_dir}}) {
-      const auto rows = cbc_side_by_side(dir, 5000);
+    struct Set {
+      const char* label;
+      std::string dir, pattern;
+      std::uint32_t nodes;
+      double cbc_s;
+      std::optional<double>* ratio;
+    };
+    const Set sets[] = {{"MCU-profile local", mcu_dir, "*.mps", 20000, 60, &cbc_ratio},
+                        {"host-profile local (5 robots)", tmp, "step[135]_*robot*.mps", 1000, 10, &cbc_ratio_host},
+                        {"CGO (8 robots)", tmp, "*cgo*.mps", 100, 20, nullptr}};
+    for (const Set& set : sets) {
+      const auto rows = cbc_side_by_side(set.dir, set.pattern, set.nodes, set.cbc_s);
       std::vector<double> ratios;
-      std::size_t both = 0, agree = 0;
+      std::size_t both = 0, agree = 0, cbc_opt = 0;
+      double eta_time = 0, cbc_time = 0;
       for (const auto& r : rows) {
+        eta_time += r.eta_s;
+        cbc_time += r.cbc_s;
         if (!r.both_optimal) continue;
         ++both;
         agree += r.agree ? 1 : 0;
         if (r.eta_s > 0) ratios.push_back(r.cbc_s / r.eta_s);
       }
+      (void)cbc_opt;
       cbc_compared += both;
       cbc_agree += agree;
       cbc_total += rows.size();
-      const double ratio = median(ratios);
-      std::printf("eta vs CBC, %s MILPs: %zu exported, %zu proven optimal by both, %zu same optimum; median CBC time / eta time %.1f\n",
-                  label.c_str(), rows.size(), both, agree, ratio);
-      if (!ratios.empty()) (label[0] == 'h' ? cbc_ratio : cbc_ratio_mcu) = ratio;
+      std::printf("eta (%u-node limit) vs CBC, %s MILPs: %zu, proven optimal by both %zu, same optimum %zu; "
+                  "median CBC/eta time where both proved %.1f; total time eta %.1f s, CBC %.1f s\n",
+                  set.nodes, set.label, rows.size(), both, agree, median(ratios), eta_time, cbc_time);
+      if (set.ratio != nullptr && !ratios.empty()) *set.ratio = median(ratios);
     }
     std::printf("\n");
   } else {
@@ -239,6 +260,7 @@ int main(int argc, char** argv) {
 
   // ---- the emulated Cortex-M4 ----
   std::optional<double> m4_med, m4_max, m4_text, m4_data, m4_bss, m4_stack;
+  double planner_bytes = static_cast<double>(sizeof(eta::planner::Planner<eta::planner::DefaultConfig>));  // host
   if (!m4_dir.empty()) {
     const std::string root = std::string(ETA_SOURCE_DIR);
     const std::string rep = run_capture(root + "/cmake/qemu-m4-icount.sh " + m4_dir + "/bin/eta_m4_bench_planner 2>&1");
@@ -247,6 +269,7 @@ int main(int argc, char** argv) {
       m4_med = std::stod(mt[1]);
       m4_max = std::stod(mt[3]);
     }
+    if (std::regex_search(rep, mt, std::regex("sizeof\\(Planner<DefaultConfig>\\) (\\d+) bytes"))) planner_bytes = std::stod(mt[1]);  // on the M4
     std::printf("emulated Cortex-M4 (QEMU mps2-an386, -icount shift=0), Planner<DefaultConfig> replaying the paper scenario:\n%s",
                 rep.substr(rep.find("planning calls") == std::string::npos ? 0 : rep.find("planning calls")).c_str());
     const std::string size = run_capture("arm-none-eabi-size " + m4_dir + "/bin/eta_m4_image 2>&1");
@@ -325,10 +348,10 @@ int main(int argc, char** argv) {
     f << "{\n  \"eta_plan_us_median\": " << num_or_null(eta_med) << ",\n  \"eta_plan_us_p90\": " << num_or_null(pct(eta_r.plan_us, 0.9))
       << ",\n  \"eta_plan_us_max\": " << num_or_null(pct(eta_r.plan_us, 1.0)) << ",\n  \"cgo_us_median\": " << num_or_null(cgo_med)
       << ",\n  \"cgo_over_eta\": " << num_or_null(cgo_over_eta) << ",\n  \"cbc_over_eta_solver\": " << num_or_null(cbc_ratio)
-      << ",\n  \"cbc_over_eta_solver_mcu_profile\": " << num_or_null(cbc_ratio_mcu) << ",\n  \"cbc_instances\": " << cbc_total
+      << ",\n  \"cbc_over_eta_solver_host_profile\": " << num_or_null(cbc_ratio_host) << ",\n  \"cbc_instances\": " << cbc_total
       << ",\n  \"cbc_both_optimal\": " << cbc_compared << ",\n  \"cbc_same_optimum\": " << cbc_agree
       << ",\n  \"m4_instructions_median\": " << num_or_null(m4_med, 0) << ",\n  \"m4_instructions_max\": " << num_or_null(m4_max, 0)
-      << ",\n  \"footprint\": {\"planner_bytes\": " << sizeof(eta::planner::Planner<eta::planner::DefaultConfig>)
+      << ",\n  \"footprint\": {\"planner_bytes\": " << planner_bytes
       << ", \"m4_text\": " << num_or_null(m4_text, 0) << ", \"m4_data\": " << num_or_null(m4_data, 0) << ", \"m4_bss\": "
       << num_or_null(m4_bss, 0) << ", \"m4_stack_max\": " << num_or_null(m4_stack, 0) << "},\n  \"scaling\": [";
     for (std::size_t k = 0; k < scale.size(); ++k) {

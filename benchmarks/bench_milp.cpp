@@ -80,19 +80,19 @@ int main(int argc, char** argv) {
 
   std::printf("== Memory (bytes)\n");
   std::printf("%-46s %10s %10s\n", "configuration", "problem", "workspace");
-  std::printf("%-46s %10zu %10zu\n", "local, float (default MCU): R64 C128 N200 (+NZ768)", sizeof(LocalProblemF),
-              sizeof(LocalWorkspaceF));
+  std::printf("local, float (default MCU): R%zu C%zu N%zu (+NZ%zu)%*s %10zu %10zu\n", eta::kMilpMaxRows, eta::kMilpMaxCols,
+              eta::kMilpMaxNodes, eta::kMilpMaxNnz, 4, "", sizeof(LocalProblemF), sizeof(LocalWorkspaceF));
   std::printf("%-46s %10zu %10zu\n", "local, double", sizeof(LocalProblemD), sizeof(LocalWorkspaceD));
   std::printf("%-46s %10zu %10zu\n", "host tools, double: R512 C1024 N262144", sizeof(eta::sim::HostProblem),
               sizeof(eta::sim::HostWorkspace));
   std::printf("%-46s %10zu %10zu\n", "model: World<float> / PathWorkspace<float>", sizeof(eta::model::World<float>),
               sizeof(eta::model::PathWorkspace<float>));
 
-  std::printf("float workspace by row capacity (C = 2R columns, 200 nodes):");
+  std::printf("float workspace by row capacity (C = 2R columns, 100 nodes):");
   std::printf(" R32 %zu, R64 %zu, R96 %zu, R128 %zu, R192 %zu, R256 %zu\n",
-              sizeof(eta::milp::Workspace<float, 32, 64, 200>), sizeof(eta::milp::Workspace<float, 64, 128, 200>),
-              sizeof(eta::milp::Workspace<float, 96, 192, 200>), sizeof(eta::milp::Workspace<float, 128, 256, 200>),
-              sizeof(eta::milp::Workspace<float, 192, 384, 200>), sizeof(eta::milp::Workspace<float, 256, 512, 200>));
+              sizeof(eta::milp::Workspace<float, 32, 64, 100>), sizeof(eta::milp::Workspace<float, 64, 128, 100>),
+              sizeof(eta::milp::Workspace<float, 96, 192, 100>), sizeof(eta::milp::Workspace<float, 128, 256, 100>),
+              sizeof(eta::milp::Workspace<float, 192, 384, 100>), sizeof(eta::milp::Workspace<float, 256, 512, 100>));
 
   // Random local-shaped MILPs: eta float / eta double / CBC.
   std::vector<double> tf, td, tc, ratio, nodes, pivots;
