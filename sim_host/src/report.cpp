@@ -124,6 +124,7 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"covered\": " << list([](const StepRecord& s) { return s.covered; }) << ", ";
     os << "\"known\": " << list([](const StepRecord& s) { return s.known; }) << ", ";
     os << "\"objective\": " << list([](const StepRecord& s) { return s.objective; }) << ", ";
+    os << "\"connected\": " << list([](const StepRecord& s) { return s.connected; }) << ", ";
     os << "\"plan_time_us_median\": " << fmt(median(m.plan_us), 1) << ", \"plan_time_us_max\": " << fmt(max_of(m.plan_us), 1)
        << ", ";
     os << "\"violations\": " << m.violations << ", \"conflicts\": " << m.conflicts << ", \"blocked\": " << m.blocked << ", ";

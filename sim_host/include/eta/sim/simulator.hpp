@@ -42,6 +42,7 @@ struct StepRecord {
   int covered = 0;
   int known = 0;                 ///< targets some robot senses at the start of the step
   std::int64_t objective = 0;    ///< exact evaluator, whole team, known targets, lexicographic
+  int connected = 0;             ///< robot pairs connected through the link graph at the end
   int violations = 0;
   int conflicts = 0;             ///< claims beyond a target's requirement
   int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know
