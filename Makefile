@@ -1,5 +1,5 @@
 # Thin wrappers over the CMake presets. `make demo` and `make test` set up everything they need.
-.PHONY: deps demo test test-host-release test-host-debug test-m4 test-determinism clean
+.PHONY: deps demo test test-host-release test-host-debug test-m4 test-determinism test-fuzz clean
 
 JOBS ?= 2
 
@@ -30,7 +30,13 @@ test-m4: deps
 test-determinism: test-host-release test-m4
 	bash cmake/compare_determinism.sh build/host-release build/cortex-m4f
 
-test: test-host-release test-m4 test-determinism test-host-debug  # ends on a ctest summary
+# libFuzzer targets (clang), 60 s each from the seed corpus in tests/fuzz/corpus.
+test-fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	ctest --preset fuzz
+
+test: test-host-release test-m4 test-determinism test-fuzz test-host-debug  # ends on a ctest summary
 
 clean:
 	rm -rf build

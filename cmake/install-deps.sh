@@ -2,7 +2,7 @@
 # Installs the Debian packages eta needs, if any is missing. Runs apt-get as root, or through
 # sudo; otherwise prints the exact command and fails.
 set -euo pipefail
-PACKAGES=(cmake make g++ clang valgrind python3 libeigen3-dev doctest-dev pkg-config
+PACKAGES=(cmake make g++ clang libclang-rt-14-dev valgrind python3 libeigen3-dev doctest-dev pkg-config
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   coinor-cbc coinor-libcbc-dev)
 missing=()

@@ -27,11 +27,12 @@ if(NOT CMAKE_CROSSCOMPILING)
   include(doctest)
   target_sources(eta_tests PRIVATE support/alloc_guard.cpp
     sim_host/test_milp_io.cpp sim_host/test_public_instances.cpp sim_host/test_cbc_crosscheck.cpp
-    sim_host/test_sim.cpp)
+    sim_host/test_sim.cpp sim_host/test_bad_inputs.cpp)
   target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
-    ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>")
+    ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>"
+    ETA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_executable(eta_digest determinism/digest.cpp)
   target_link_libraries(eta_digest PRIVATE eta::sim_host)
   eta_strict_warnings(eta_digest)

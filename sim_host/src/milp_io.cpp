@@ -72,6 +72,7 @@ std::string read_mps(const std::string& text, HostMilp& out) {
     if (!raw.empty() && raw.back() == '\r') raw.pop_back();
     if (raw.empty() || raw[0] == '*') continue;
     if (raw.find_first_not_of(" \t") == std::string::npos) continue;
+    if (split(raw).empty()) continue;  // only other white space (\v, \f): a blank line
     if (raw[0] != ' ' && raw[0] != '\t') {
       const auto t = split(raw);
       const std::string& s = t[0];

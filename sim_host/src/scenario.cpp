@@ -133,11 +133,11 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
       t.speed = std::strtod(tok[2].c_str(), &end);
       if (*end != '\0' || !finite(t.speed) || t.speed < 0) return fail("target: SPEED must be a number >= 0");
       const long appear = std::strtol(tok[3].c_str(), &end, 10);
-      if (*end != '\0' || appear < 1) return fail("target: APPEAR must be a step >= 1");
+      if (*end != '\0' || appear < 1 || appear > 1000000) return fail("target: APPEAR must be a step in [1, 1000000]");
       long leave = -1;
       if (tok[4] != "-") {
         leave = std::strtol(tok[4].c_str(), &end, 10);
-        if (*end != '\0' || leave <= appear) return fail("target: LEAVE must be '-' or a step after APPEAR");
+        if (*end != '\0' || leave <= appear || leave > 1000001) return fail("target: LEAVE must be '-' or a step after APPEAR");
       }
       t.id = static_cast<std::uint8_t>(id);
       t.required = static_cast<std::uint8_t>(req);

@@ -1,0 +1,10 @@
+NAME X
+ROWS
+ N  OBJ
+
+ L  R1
+COLUMNS
+    X  OBJ  1  R1  1
+RHS
+    RHS  R1  4
+ENDATA

@@ -1,0 +1,16 @@
+# libFuzzer targets (clang, preset `fuzz`): the frame decoder and a planner's receive path, the
+# scenario parser, the MPS reader with load and solve. Each ctest runs one target for
+# ETA_FUZZ_SECONDS (default 60) from its seed corpus; a finding fails the test.
+set(ETA_FUZZ_SECONDS 60 CACHE STRING "seconds per fuzz target in ctest")
+foreach(name frame scenario mps)
+  add_executable(eta_fuzz_${name} fuzz_${name}.cpp)
+  target_link_libraries(eta_fuzz_${name} PRIVATE eta::sim_host)
+  target_compile_options(eta_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(eta_fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus_${name})
+  file(MAKE_DIRECTORY ${work})
+  add_test(NAME eta.fuzz.${name}
+    COMMAND eta_fuzz_${name} -max_total_time=${ETA_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+            ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set_tests_properties(eta.fuzz.${name} PROPERTIES TIMEOUT 900)
+endforeach()

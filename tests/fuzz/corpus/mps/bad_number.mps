@@ -1,0 +1,9 @@
+NAME BAD
+ROWS
+ N  OBJ
+ L  R1
+COLUMNS
+    X  OBJ  1.0  R1  2.0e
+RHS
+    RHS R1 1
+ENDATA

@@ -1,0 +1,8 @@
+NAME T
+ROWS
+ N OBJ
+ L R1
+COLUMNS
+    X OBJ 1 R1 1
+RHS
+    RHS R1 1
