@@ -110,6 +110,14 @@ if(NOT CMAKE_CROSSCOMPILING)
   # End-to-end: the paper's experiment through eta_sim (Table II, pictures, determinism, loss,
   # bad flags) and the exported MILPs against CBC. Release builds only: under the sanitizers the
   # same code runs in the doctest simulation cases, and this run would take many minutes.
+  if(ETA_SANITIZE)
+    # The paper's scenario, every method, under ASan + UBSan (two periods: about a minute).
+    add_test(NAME eta.sim.paper_under_sanitizers COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:eta_sim>
+      "-DARGS=--scenario;paper;--method;all;--steps;2;--quiet;--loss;bernoulli:0.2;--loss;corrupt:0.1"
+      -DEXPECT_RC=0 -DEXPECT_STREAM=stdout "-DEXPECT_REGEX=Invariant violations[^\n]*: 0\n"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
+    set_tests_properties(eta.sim.paper_under_sanitizers PROPERTIES TIMEOUT 1200)
+  endif()
   if(NOT ETA_SANITIZE)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
     find_program(ETA_CBC_EXE cbc)

@@ -77,7 +77,7 @@ std::string parse_loss(const std::string& spec, LossModel& m) {
 
 Medium::Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box)
     : seed_(seed), loss_(loss), box_(box), slots_(robots), ids_(robots), pos_(robots), comm_(robots), counter_(robots),
-      inbox_(robots), inbox_head_(robots) {
+      muted_(robots, false), inbox_(robots), inbox_head_(robots) {
   for (std::size_t i = 0; i < robots; ++i) slots_[i] = Slot{this, i};
 }
 
@@ -110,6 +110,7 @@ std::int32_t Medium::send(std::size_t from, std::uint16_t dest, const std::uint8
   bytes_sent_ += len;
   max_frame_ = std::max(max_frame_, len);
   const std::uint16_t s = ids_[from];
+  if (muted_[from]) return static_cast<std::int32_t>(len);  // accepted by the radio, heard by nobody
   const double mid = 0.5 * (box_.lo.x + box_.hi.x);
   for (std::size_t to = 0; to < ids_.size(); ++to) {
     if (to == from || (dest != port::kBroadcastId && dest != ids_[to])) continue;

@@ -439,12 +439,25 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
     };
   }
   const auto name = std::string(method_name(m));
+  auto has_fault = [&o, &s](std::size_t i, Fault::Kind k, int step) {
+    for (const Fault& f : o.faults) {
+      if (f.robot == s.robots[i].id && f.kind == k && (k == Fault::Skew || (k == Fault::Restart ? step == f.step : step >= f.step))) {
+        return true;
+      }
+    }
+    return false;
+  };
+  std::vector<bool> down(n, false);
   for (int step = 1; step <= o.steps; ++step) {
     StepRecord rec;
     rec.step = step;
     rec.before = tr.pos;
     medium.set_step(step);
-    const auto round = static_cast<std::uint16_t>(step);
+    for (std::size_t i = 0; i < n; ++i) {
+      down[i] = has_fault(i, Fault::Crash, step);
+      medium.mute(i, has_fault(i, Fault::Silent, step) || down[i]);
+      if (has_fault(i, Fault::Restart, step) && robots[i]->init(medium.radio(i), ps) != Status::Ok) return "restart failed";
+    }
     std::vector<bool> known(s.targets.size(), false);
     tape.phase = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -457,8 +470,10 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         if (recording) tape.calls[tape.current[i]].obs.push_back(Recording::Obs{kind, id, req, x0, y0, x1, y1});
       };
       medium.place(i, r.id, tr.pos[i], r.comm);
+      if (down[i]) continue;  // crashed: no sensing, no planning, no radio
       tr.sense_obstacles(i);
       auto& p = *robots[i];
+      const auto round = static_cast<std::uint16_t>(step + (has_fault(i, Fault::Skew, step) ? 1 : 0));
       const model::Robot<T> self{r.id, to_t(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing), static_cast<T>(r.comm)};
       if (p.begin_period(round, self, to_t(s.box), static_cast<T>(s.tau)) != Status::Ok) return "begin_period refused a valid state";
       if (step == 1) {
@@ -484,10 +499,13 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       }
     }
     for (std::size_t k = 0; k < s.targets.size(); ++k) rec.known += known[k] ? 1 : 0;
-    for (std::size_t i = 0; i < n; ++i) (void)robots[i]->share();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!down[i]) (void)robots[i]->share();
+    }
     medium.advance();
     std::vector<double> spent(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
+      if (down[i]) continue;
       (void)robots[i]->receive();
       const double t0 = now_us();
       (void)robots[i]->plan();
@@ -521,9 +539,12 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
     }
     tape.phase = 1;
     for (int rnd = 0; rnd < o.rounds; ++rnd) {
-      for (std::size_t i = 0; i < n; ++i) (void)robots[i]->exchange();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!down[i]) (void)robots[i]->exchange();
+      }
       medium.advance();
       for (std::size_t i = 0; i < n; ++i) {
+        if (down[i]) continue;
         (void)robots[i]->receive();
         const double t0 = now_us();
         (void)robots[i]->update();
@@ -541,6 +562,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
     // Claims beyond each target's requirement.
     std::map<int, int> claimers;
     for (std::size_t i = 0; i < n; ++i) {
+      if (down[i]) continue;
       for (std::uint8_t id : robots[i]->claims()) ++claimers[id];
     }
     for (const auto& t : s.targets) {
@@ -552,7 +574,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         tape.calls[tape.current[i]].out_x = static_cast<float>(robots[i]->next_position().x);
         tape.calls[tape.current[i]].out_y = static_cast<float>(robots[i]->next_position().y);
       }
-      const P plan = to_d(robots[i]->next_position());
+      const P plan = down[i] ? tr.pos[i] : to_d(robots[i]->next_position());
       if (!tr.move(i, plan)) ++rec.blocked;
       rec.violations += tr.violations(i, rec.before[i]);
       tr.mark_explored(i);
@@ -585,6 +607,35 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
 }
 
 }  // namespace
+
+std::string parse_fault(const std::string& spec, Fault& out) {
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) return "bad fault '" + spec + "' (expected KIND:ID@STEP or skew:ID)";
+  const std::string kind = spec.substr(0, colon), rest = spec.substr(colon + 1);
+  Fault f;
+  if (kind == "crash") f.kind = Fault::Crash;
+  else if (kind == "restart") f.kind = Fault::Restart;
+  else if (kind == "silent") f.kind = Fault::Silent;
+  else if (kind == "skew") f.kind = Fault::Skew;
+  else return "unknown fault '" + kind + "' (crash, restart, silent, skew)";
+  const auto at = rest.find('@');
+  char* end = nullptr;
+  const std::string id = rest.substr(0, at);
+  const long v = std::strtol(id.c_str(), &end, 10);
+  if (id.empty() || *end != '\0' || v < 0 || v > 65534) return "fault: bad robot id in '" + spec + "'";
+  f.robot = static_cast<std::uint16_t>(v);
+  if (f.kind != Fault::Skew) {
+    if (at == std::string::npos) return "fault: expected " + kind + ":ID@STEP";
+    const std::string st = rest.substr(at + 1);
+    const long step = std::strtol(st.c_str(), &end, 10);
+    if (st.empty() || *end != '\0' || step < 1) return "fault: bad step in '" + spec + "'";
+    f.step = static_cast<int>(step);
+  } else if (at != std::string::npos) {
+    return "fault: skew takes no step (skew:ID)";
+  }
+  out = f;
+  return "";
+}
 
 const char* method_name(Method m) {
   switch (m) {

@@ -20,6 +20,7 @@ const char* kUsage =
     "  --rounds R              exchange rounds per period (default: 1)\n"
     "  --loss MODEL            bernoulli:P | burst:PGB,PBG[,LB] | distance:P | partition:A-B | delay:P | dup:P |\n"
     "                          corrupt:P; repeat the flag to combine models\n"
+    "  --fault F               crash:ID@STEP | restart:ID@STEP | silent:ID@STEP | skew:ID (repeatable; ETA)\n"
     "  --eta-nodes N           node limit of each ETA local MILP (default: 50)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
     "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
@@ -97,6 +98,12 @@ int main(int argc, char** argv) {
       if (!value(svg_dir)) return usage_error("--svg needs a directory");
     } else if (a == "--json") {
       if (!value(json_file)) return usage_error("--json needs a file");
+    } else if (a == "--fault") {
+      if (!value(v)) return usage_error("--fault needs KIND:ID@STEP or skew:ID");
+      eta::sim::Fault f;
+      const std::string e = eta::sim::parse_fault(v, f);
+      if (!e.empty()) return usage_error(e);
+      opt.faults.push_back(f);
     } else if (a == "--record") {
       if (!value(opt.record_file)) return usage_error("--record needs a file");
     } else if (a == "--export-milp") {

@@ -6,6 +6,7 @@
 #include "eta/sim/report.hpp"
 #include "eta/sim/scenario.hpp"
 #include "eta/sim/simulator.hpp"
+#include "eta/wire/codec.hpp"
 
 using namespace eta::sim;
 
@@ -196,6 +197,72 @@ TEST_SUITE("sim") {
     REQUIRE(run_method(s, Method::IntDirTgt, cut, c) == "");
     CHECK(c.violations == 0);
     CHECK(c.link_total.delivered == 0);
+  }
+
+  TEST_CASE("faults: crash, restart, silence, a skewed round; safety always, the rest goes on, stale data expires") {
+    Scenario s;
+    REQUIRE(parse_scenario(kSmall, s) == "");
+    SimOptions o;
+    o.steps = 4;
+    o.eta_nodes = 40;
+    Fault f;
+    CHECK(parse_fault("crash:1@2", f) == "");
+    CHECK(f.kind == Fault::Crash);
+    CHECK(f.robot == 1);
+    CHECK(f.step == 2);
+    CHECK(parse_fault("skew:2@3", f) == "fault: skew takes no step (skew:ID)");
+    CHECK(parse_fault("melt:1@2", f) == "unknown fault 'melt' (crash, restart, silent, skew)");
+    CHECK(parse_fault("crash:x@2", f) == "fault: bad robot id in 'crash:x@2'");
+    CHECK(parse_fault("restart:1", f) == "fault: expected restart:ID@STEP");
+
+    // A crash: the robot stops where it is; the others keep planning, nobody violates anything.
+    SimOptions crash = o;
+    REQUIRE(parse_fault("crash:1@2", f) == "");
+    crash.faults.push_back(f);
+    MethodResult rc;
+    REQUIRE(run_method(s, Method::IntDirTgt, crash, rc) == "");
+    CHECK(rc.violations == 0);
+    for (std::size_t k = 1; k < rc.steps.size(); ++k) {
+      CHECK(rc.steps[k].after[1].x == rc.steps[k].before[1].x);
+      CHECK(rc.steps[k].after[1].y == rc.steps[k].before[1].y);
+    }
+    int covered = 0;
+    for (const auto& st : rc.steps) covered += st.covered;
+    CHECK(covered >= 1);
+    // Nothing from the crashed robot reaches anybody after it stops.
+    MethodResult from_start;
+    SimOptions crash1 = o;
+    REQUIRE(parse_fault("crash:1@1", f) == "");
+    crash1.faults.push_back(f);
+    REQUIRE(run_method(s, Method::IntDirTgt, crash1, from_start) == "");
+    for (const auto& [link, st] : from_start.links) {
+      if (link.first == 1) CHECK(st.delivered == 0);
+    }
+    // A silent robot still plans and moves safely; its frames are not delivered.
+    SimOptions silent = o;
+    REQUIRE(parse_fault("silent:0@1", f) == "");
+    silent.faults.push_back(f);
+    MethodResult rs;
+    REQUIRE(run_method(s, Method::IntDirTgt, silent, rs) == "");
+    CHECK(rs.violations == 0);
+    for (const auto& [link, st] : rs.links) {
+      if (link.first == 0) CHECK(st.delivered == 0);
+    }
+    // A restart with empty knowledge at step 3: safe, and it talks again.
+    SimOptions restart = o;
+    REQUIRE(parse_fault("restart:2@3", f) == "");
+    restart.faults.push_back(f);
+    MethodResult rr;
+    REQUIRE(run_method(s, Method::IntDirTgt, restart, rr) == "");
+    CHECK(rr.violations == 0);
+    // A round off by one: everybody drops its frames as stale (and it theirs), nothing unsafe.
+    SimOptions skew = o;
+    REQUIRE(parse_fault("skew:0", f) == "");
+    skew.faults.push_back(f);
+    MethodResult rk;
+    REQUIRE(run_method(s, Method::IntDirTgt, skew, rk) == "");
+    CHECK(rk.violations == 0);
+    CHECK(rk.frames_dropped[static_cast<std::size_t>(eta::wire::Drop::Stale)] > 0);
   }
 
   TEST_CASE("the picture of a step has the environment, obstacles, robots, targets and links") {

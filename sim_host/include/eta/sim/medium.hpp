@@ -49,6 +49,8 @@ class Medium {
   Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box);
   void place(std::size_t i, std::uint16_t id, model::Point<double> pos, double comm);
   void set_step(int step) { step_ = step; }
+  /// A muted robot's frames reach nobody (a silent or crashed robot); it still receives.
+  void mute(std::size_t i, bool on) { muted_[i] = on; }
   port::Radio radio(std::size_t i) { return port::Radio{&ops(), &slots_[i]}; }
   /// Phase boundary: frames due now become receivable.
   void advance();
@@ -88,6 +90,7 @@ class Medium {
   std::vector<model::Point<double>> pos_;
   std::vector<double> comm_;
   std::vector<std::uint64_t> counter_;  ///< frames sent per robot
+  std::vector<bool> muted_;
   std::vector<Pending> pending_;
   std::vector<std::vector<Pending>> inbox_;
   std::vector<std::size_t> inbox_head_;

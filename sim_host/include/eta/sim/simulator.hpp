@@ -21,6 +21,17 @@ enum class Method { Cgo, Int, Dir, IntDir, IntDirTgt };
 const char* method_name(Method m);
 bool parse_method(const std::string& s, Method& m);
 
+/// A robot fault injected into an ETA run (--fault KIND:ID@STEP, skew:ID).
+struct Fault {
+  enum Kind { Crash, Restart, Silent, Skew } kind = Crash;
+  std::uint16_t robot = 0;  ///< robot id
+  int step = 1;             ///< first step it applies to (Restart: the step it restarts at)
+};
+/// Parses "crash:ID@STEP" (stops for good: no sensing, planning or radio; stays put),
+/// "restart:ID@STEP" (its planner starts over with empty knowledge), "silent:ID@STEP" (plans but
+/// nothing it sends is delivered), "skew:ID" (its planning round is one ahead of the team's).
+std::string parse_fault(const std::string& spec, Fault& out);
+
 struct SimOptions {
   int steps = 5;
   std::uint64_t seed = 1;
@@ -32,6 +43,7 @@ struct SimOptions {
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
   bool mcu_profile = false;        ///< ETA local MILPs in the MCU default capacity (config.hpp)
+  std::vector<Fault> faults;
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
                                    ///< C++ include for replay on the MCU (benchmarks/m4)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
