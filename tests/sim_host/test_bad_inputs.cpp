@@ -4,12 +4,17 @@
 
 #include <dirent.h>
 
+#include <cstdio>
+
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "../support/test_bus.hpp"
+#include "eta/planner/planner.hpp"
 #include "eta/sim/milp_io.hpp"
 #include "eta/sim/scenario.hpp"
+#include "eta/sim/simulator.hpp"
 
 namespace {
 std::vector<std::string> files_with(const std::string& dir, const std::string& ext) {
@@ -39,6 +44,54 @@ TEST_SUITE("bad input") {
       CHECK(eta::sim::load_scenario(f, s) == f + ": " + expect);
       CHECK(s.name == "untouched");  // no partial state on failure
     }
+  }
+
+  TEST_CASE("every malformed frame in the corpus is dropped for its reason and changes nothing") {
+    const auto files = files_with(ETA_TEST_DATA_DIR "/bad_frames", ".frame");
+    REQUIRE(files.size() >= 15);
+    static eta::test::TestBus<2> bus;
+    static eta::planner::Planner<eta::planner::DefaultConfig> planner;
+    using T = eta::planner::T;
+    for (const auto& f : files) {
+      CAPTURE(f);
+      std::string bytes;
+      if (FILE* in = std::fopen(f.c_str(), "rb")) {
+        char buf[512];
+        const std::size_t n = std::fread(buf, 1, sizeof buf, in);
+        bytes.assign(buf, n);
+        std::fclose(in);
+      }
+      std::ifstream e(f.substr(0, f.size() - 6) + ".expect");
+      std::string expect;
+      REQUIRE(std::getline(e, expect));
+      REQUIRE(planner.init(bus.radio(0), eta::planner::PlannerSettings{}) == eta::Status::Ok);
+      REQUIRE(planner.begin_period(1, eta::model::Robot<T>{0, {1, 1}, 1, 1, 4}, eta::model::Rect<T>{{0, 0}, {12, 12}}, 4) ==
+              eta::Status::Ok);
+      REQUIRE(bus.inject(0, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()));
+      CHECK(planner.receive() == 0);
+      std::size_t reason = 0, total = 0;
+      for (std::size_t d = 0; d < static_cast<std::size_t>(eta::wire::Drop::kCount); ++d) {
+        total += planner.telemetry().dropped[d];
+        if (planner.telemetry().dropped[d] != 0) reason = d;
+      }
+      CHECK(total == 1);
+      CHECK(std::string(eta::wire::to_string(static_cast<eta::wire::Drop>(reason))) == expect);
+      CHECK(planner.targets().size() == 0);
+      CHECK(planner.obstacles().size() == 0);
+      REQUIRE(planner.plan() == eta::Status::Ok);
+      CHECK(planner.neighbours().size() == 0);
+    }
+  }
+
+  TEST_CASE("a scenario over the compile-time capacity is refused with its reason") {
+    std::string text = "eta-scenario 1\nbox 0 0 100 100\nrobot 0 1 1 1 1 3\n";
+    for (int k = 0; k < 17; ++k) text += "obstacle " + std::to_string(5 * k + 3) + " 50 " + std::to_string(5 * k + 4) + " 51\n";
+    eta::sim::Scenario s;
+    REQUIRE(eta::sim::parse_scenario(text, s) == "");
+    eta::sim::MethodResult r;
+    CHECK(eta::sim::run_method(s, eta::sim::Method::IntDirTgt, eta::sim::SimOptions{}, r) ==
+          "more obstacles than the compile-time capacity (ETA_MAX_OBSTACLES)");
+    CHECK(r.steps.empty());
   }
 
   TEST_CASE("fuzz regressions: white space other than blanks and tabs is a blank line in MPS") {

@@ -255,6 +255,13 @@ TEST_SUITE("sim") {
     MethodResult rr;
     REQUIRE(run_method(s, Method::IntDirTgt, restart, rr) == "");
     CHECK(rr.violations == 0);
+    // A partition that splits the group in steps 1-2 and heals: safe, and links carry frames again.
+    SimOptions part = o;
+    REQUIRE(parse_loss("partition:1-2", part.loss) == "");
+    MethodResult rp;
+    REQUIRE(run_method(s, Method::IntDirTgt, part, rp) == "");
+    CHECK(rp.violations == 0);
+    CHECK(rp.link_total.delivered > 0);
     // A round off by one: everybody drops its frames as stale (and it theirs), nothing unsafe.
     SimOptions skew = o;
     REQUIRE(parse_fault("skew:0", f) == "");

@@ -253,10 +253,11 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
   wire::Drop d = wire::parse_frame(buf, len, f);
   if (d != wire::Drop::None) return drop(d);
   if (f.header.sender == self_.id || f.header.sender == port::kBroadcastId) return drop(wire::Drop::Malformed);
+  // A malformed payload is refused before anything about its sender is touched.
+  if ((d = wire::check_payload(f)) != wire::Drop::None) return drop(d);
   if (f.header.round != round_) return drop(wire::Drop::Stale);
-  const bool introduces = f.header.type == wire::MsgType::State || f.header.type == wire::MsgType::Intention;
-  Peer* p = peer(f.header.sender, introduces);
-  if (p == nullptr) return drop(introduces ? wire::Drop::Overflow : wire::Drop::Stale);
+  Peer* p = peer(f.header.sender, true);  // any valid frame introduces its sender
+  if (p == nullptr) return drop(wire::Drop::Overflow);
   // Parse before the replay window learns the sequence: a malformed frame must not burn it.
   switch (f.header.type) {
     case wire::MsgType::State:

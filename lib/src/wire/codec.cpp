@@ -213,11 +213,11 @@ Drop decode_observations(const FrameView& f, ObsItem* out, std::size_t cap, std:
     } else {
       return Drop::Malformed;
     }
-    if (n < cap) out[n] = item;
+    if (out != nullptr && n < cap) out[n] = item;
     ++n;
   }
   if (at != f.payload_len) return Drop::Malformed;
-  if (n > cap) return Drop::Overflow;
+  if (out != nullptr && n > cap) return Drop::Overflow;
   return Drop::None;
 }
 
@@ -230,10 +230,10 @@ Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out,
   score = ScoreTag{f.payload[0], f.payload[1], f.payload[2], f.payload[3]};
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint8_t* p = f.payload + 5 + k * kDirectiveEntryBytes;
-    if (n < cap) out[n] = DirectiveEntry{get_u16(p), Pt{get_pos(p + 2), get_pos(p + 4)}};
+    if (out != nullptr && n < cap) out[n] = DirectiveEntry{get_u16(p), Pt{get_pos(p + 2), get_pos(p + 4)}};
     ++n;
   }
-  return n > cap ? Drop::Overflow : Drop::None;
+  return out != nullptr && n > cap ? Drop::Overflow : Drop::None;
 }
 
 Drop decode_assignment(const FrameView& f, std::uint8_t* out, std::size_t cap, std::size_t& n) noexcept {
@@ -242,10 +242,28 @@ Drop decode_assignment(const FrameView& f, std::uint8_t* out, std::size_t cap, s
   const std::size_t count = f.payload[0];
   if (f.payload_len != 1 + count) return Drop::Malformed;
   for (std::size_t k = 0; k < count; ++k) {
-    if (n < cap) out[n] = f.payload[1 + k];
+    if (out != nullptr && n < cap) out[n] = f.payload[1 + k];
     ++n;
   }
-  return n > cap ? Drop::Overflow : Drop::None;
+  return out != nullptr && n > cap ? Drop::Overflow : Drop::None;
+}
+
+Drop check_payload(const FrameView& f) noexcept {
+  std::size_t n = 0;
+  switch (f.header.type) {
+    case MsgType::State:
+    case MsgType::Intention: {
+      StateMsg s;
+      return decode_state(f, s);
+    }
+    case MsgType::Observation: return decode_observations(f, nullptr, 0, n);
+    case MsgType::Directive: {
+      ScoreTag t;
+      return decode_directives(f, t, nullptr, 0, n);
+    }
+    case MsgType::Assignment: return decode_assignment(f, nullptr, 0, n);
+  }
+  return Drop::Type;
 }
 
 Drop ReplayWindow::accept(std::uint16_t seq) noexcept {

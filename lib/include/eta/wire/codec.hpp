@@ -127,13 +127,17 @@ struct FrameView {
 };
 Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexcept;
 
-// Payload decoders. Lists: up to `cap` items are written to out, `n` receives the count.
+// Payload decoders. Lists: up to `cap` items are written to out, `n` receives the count
+// (out == nullptr: only checked and counted).
 /// State and Intention frames.
 Drop decode_state(const FrameView& f, StateMsg& out) noexcept;
 Drop decode_observations(const FrameView& f, ObsItem* out, std::size_t cap, std::size_t& n) noexcept;
 Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out, std::size_t cap,
                        std::size_t& n) noexcept;
 Drop decode_assignment(const FrameView& f, std::uint8_t* out, std::size_t cap, std::size_t& n) noexcept;
+
+/// Checks a parsed frame's payload for its type without keeping anything (Drop::None: valid).
+Drop check_payload(const FrameView& f) noexcept;
 
 /// Per-sender replay protection: accepts each sequence number once, within a 32-frame window
 /// behind the newest seen; older frames are Stale, repeats Duplicate.
