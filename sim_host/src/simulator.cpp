@@ -202,7 +202,7 @@ std::string check_capacity(const Scenario& s) {
   return "";
 }
 
-void finish(Truth& tr, MethodResult& out, std::uint64_t medium_hash) {
+void finish(MethodResult& out, std::uint64_t medium_hash) {
   std::uint64_t h = 1469598103934665603ull;
   for (const auto& st : out.steps) {
     for (const auto& p : st.after) {
@@ -213,7 +213,6 @@ void finish(Truth& tr, MethodResult& out, std::uint64_t medium_hash) {
   }
   fnv(h, &medium_hash, sizeof medium_hash);
   out.trace_hash = h;
-  (void)tr;
 }
 
 std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
@@ -329,7 +328,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
     }
     out.steps.push_back(std::move(rec));
   }
-  finish(tr, out, 0);
+  finish(out, 0);
   return "";
 }
 
@@ -529,14 +528,6 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_" + name + "_robot" + std::to_string(s.robots[i].id), mem->problem.view());
       if (!e.empty()) return e;
     }
-    if (std::getenv("ETA_SIM_DEBUG") != nullptr) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& inf = robots[i]->info();
-        std::fprintf(stderr, "dbg step %d robot %u at (%.4f,%.4f) nbrs %zu plan (%.2f,%.2f) obj %.0f bound %.0f claims %zu world %s\n", step, s.robots[i].id,
-                     tr.pos[i].x, tr.pos[i].y, robots[i]->neighbours().size(), double(robots[i]->next_position().x), double(robots[i]->next_position().y),
-                     double(inf.objective), double(inf.bound), robots[i]->claims().size(), model::to_string(inf.world));
-      }
-    }
     tape.phase = 1;
     for (int rnd = 0; rnd < o.rounds; ++rnd) {
       for (std::size_t i = 0; i < n; ++i) {
@@ -549,14 +540,6 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         const double t0 = now_us();
         (void)robots[i]->update();
         spent[i] += now_us() - t0;
-      }
-    }
-    if (std::getenv("ETA_SIM_DEBUG") != nullptr) {
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& inf = robots[i]->info();
-        std::fprintf(stderr, "dbg step %d robot %u final (%.2f,%.2f) from %u alone %d claims %zu\n", step, s.robots[i].id,
-                     double(robots[i]->next_position().x), double(robots[i]->next_position().y), inf.chosen_from,
-                     int(inf.resolved_alone), robots[i]->claims().size());
       }
     }
     // Claims beyond each target's requirement.
@@ -601,7 +584,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
   for (const auto& r : robots) {
     for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount) && d < 16; ++d) out.frames_dropped[d] += r->telemetry().dropped[d];
   }
-  finish(tr, out, medium.hash());
+  finish(out, medium.hash());
   if (recording) return write_recording(tape, s, m, o);
   return "";
 }
