@@ -233,7 +233,7 @@ int main(int argc, char** argv) {
     for (const Set& set : sets) {
       const auto rows = cbc_side_by_side(set.dir, set.pattern, set.nodes, set.cbc_s);
       std::vector<double> ratios;
-      std::size_t both = 0, agree = 0, cbc_opt = 0;
+      std::size_t both = 0, agree = 0;
       double eta_time = 0, cbc_time = 0;
       for (const auto& r : rows) {
         eta_time += r.eta_s;
@@ -243,7 +243,6 @@ int main(int argc, char** argv) {
         agree += r.agree ? 1 : 0;
         if (r.eta_s > 0) ratios.push_back(r.cbc_s / r.eta_s);
       }
-      (void)cbc_opt;
       cbc_compared += both;
       cbc_agree += agree;
       cbc_total += rows.size();
