@@ -656,6 +656,7 @@ Status PlannerCore::update() noexcept {
     } else {
       ++tel_.fallbacks;
     }
+    compute_claims();
     return Status::Ok;
   }
   const model::Weights w = compare_weights(settings_.weights);
