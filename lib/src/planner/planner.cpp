@@ -111,6 +111,10 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
 Status PlannerCore::observe_target(const model::Target<T>& t) noexcept {
   if (!started_ || !finite_point(t.pos) || t.required == 0) return Status::InvalidArgument;
   if (seen_targets_.push_back(t) != Status::Ok) return Status::Full;
+  return learn_target(t);
+}
+
+Status PlannerCore::learn_target(const model::Target<T>& t) noexcept {
   for (KnownTarget& k : targets_) {
     if (k.target.id == t.id) {
       k = KnownTarget{t, round_};
@@ -138,6 +142,10 @@ Status PlannerCore::observe_obstacle(const Rect<T>& r) noexcept {
     if (near(o, r)) return Status::Ok;
   }
   if (seen_obstacles_.push_back(r) != Status::Ok) return Status::Full;
+  return learn_obstacle(r);
+}
+
+Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
   for (Rect<T>& o : obstacles_) {
     if (near(o, r)) {
       // Keep the union of both copies: never shrink an obstacle.
@@ -289,28 +297,9 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
       for (std::size_t k = 0; k < n; ++k) {
         const wire::ObsItem& it = items[k];
         if (it.kind == wire::ObsItem::Target) {
-          bool found = false;
-          for (KnownTarget& kt : targets_) {
-            if (kt.target.id == it.id) {
-              kt = KnownTarget{model::Target<T>{it.id, from_wire(it.a), it.required}, round_};
-              found = true;
-            }
-          }
-          if (!found && targets_.push_back(KnownTarget{model::Target<T>{it.id, from_wire(it.a), it.required}, round_}) !=
-                            Status::Ok) {
-            ++tel_.knowledge_full;
-          }
+          (void)learn_target(model::Target<T>{it.id, from_wire(it.a), it.required});
         } else if (it.kind == wire::ObsItem::Obstacle) {
-          const Rect<T> r{from_wire(it.a), from_wire(it.b)};
-          bool merged = false;
-          for (Rect<T>& o : obstacles_) {
-            if (near(o, r)) {
-              o = Rect<T>{{detail::min_of(o.lo.x, r.lo.x), detail::min_of(o.lo.y, r.lo.y)},
-                          {detail::max_of(o.hi.x, r.hi.x), detail::max_of(o.hi.y, r.hi.y)}};
-              merged = true;
-            }
-          }
-          if (!merged && obstacles_.push_back(r) != Status::Ok) ++tel_.knowledge_full;
+          (void)learn_obstacle(Rect<T>{from_wire(it.a), from_wire(it.b)});
         } else {
           const Rect<T> r{from_wire(it.a), from_wire(it.b)};
           if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) ++tel_.knowledge_full;

@@ -144,6 +144,10 @@ class PlannerCore {
 
  private:
   Peer* peer(std::uint16_t id, bool create) noexcept;
+  /// Knowledge from own sensing or a neighbour's report: a target by id (the stalest evicted
+  /// when full), an obstacle merged with a near copy (their union).
+  Status learn_target(const model::Target<T>& t) noexcept;
+  Status learn_obstacle(const Rect<T>& r) noexcept;
   void select_neighbours(bool with_intentions) noexcept;
   /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
