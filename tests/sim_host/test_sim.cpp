@@ -215,13 +215,24 @@ TEST_SUITE("sim") {
     CHECK(parse_fault("crash:x@2", f) == "fault: bad robot id in 'crash:x@2'");
     CHECK(parse_fault("restart:1", f) == "fault: expected restart:ID@STEP");
 
+    // One run of the target-assignment mode with one fault.
+    auto with_fault = [&](const char* spec) {
+      SimOptions fo = o;
+      Fault ff;
+      REQUIRE(parse_fault(spec, ff) == "");
+      fo.faults.push_back(ff);
+      MethodResult r;
+      REQUIRE(run_method(s, Method::IntDirTgt, fo, r) == "");
+      CHECK(r.violations == 0);
+      return r;
+    };
+    auto heard_from = [](const MethodResult& r, std::uint16_t id) {
+      std::uint64_t delivered = 0;
+      for (const auto& [link, st] : r.links) delivered += link.first == id ? st.delivered : 0;
+      return delivered;
+    };
     // A crash: the robot stops where it is; the others keep planning, nobody violates anything.
-    SimOptions crash = o;
-    REQUIRE(parse_fault("crash:1@2", f) == "");
-    crash.faults.push_back(f);
-    MethodResult rc;
-    REQUIRE(run_method(s, Method::IntDirTgt, crash, rc) == "");
-    CHECK(rc.violations == 0);
+    const MethodResult rc = with_fault("crash:1@2");
     for (std::size_t k = 1; k < rc.steps.size(); ++k) {
       CHECK(rc.steps[k].after[1].x == rc.steps[k].before[1].x);
       CHECK(rc.steps[k].after[1].y == rc.steps[k].before[1].y);
@@ -229,32 +240,11 @@ TEST_SUITE("sim") {
     int covered = 0;
     for (const auto& st : rc.steps) covered += st.covered;
     CHECK(covered >= 1);
-    // Nothing from the crashed robot reaches anybody after it stops.
-    MethodResult from_start;
-    SimOptions crash1 = o;
-    REQUIRE(parse_fault("crash:1@1", f) == "");
-    crash1.faults.push_back(f);
-    REQUIRE(run_method(s, Method::IntDirTgt, crash1, from_start) == "");
-    for (const auto& [link, st] : from_start.links) {
-      if (link.first == 1) CHECK(st.delivered == 0);
-    }
-    // A silent robot still plans and moves safely; its frames are not delivered.
-    SimOptions silent = o;
-    REQUIRE(parse_fault("silent:0@1", f) == "");
-    silent.faults.push_back(f);
-    MethodResult rs;
-    REQUIRE(run_method(s, Method::IntDirTgt, silent, rs) == "");
-    CHECK(rs.violations == 0);
-    for (const auto& [link, st] : rs.links) {
-      if (link.first == 0) CHECK(st.delivered == 0);
-    }
+    // Nothing from a robot crashed from the start, or silent, reaches anybody.
+    CHECK(heard_from(with_fault("crash:1@1"), 1) == 0);
+    CHECK(heard_from(with_fault("silent:0@1"), 0) == 0);
     // A restart with empty knowledge at step 3: safe, and it talks again.
-    SimOptions restart = o;
-    REQUIRE(parse_fault("restart:2@3", f) == "");
-    restart.faults.push_back(f);
-    MethodResult rr;
-    REQUIRE(run_method(s, Method::IntDirTgt, restart, rr) == "");
-    CHECK(rr.violations == 0);
+    CHECK(heard_from(with_fault("restart:2@3"), 2) > 0);
     // A partition that splits the group in steps 1-2 and heals: safe, and links carry frames again.
     SimOptions part = o;
     REQUIRE(parse_loss("partition:1-2", part.loss) == "");
@@ -263,12 +253,7 @@ TEST_SUITE("sim") {
     CHECK(rp.violations == 0);
     CHECK(rp.link_total.delivered > 0);
     // A round off by one: everybody drops its frames as stale (and it theirs), nothing unsafe.
-    SimOptions skew = o;
-    REQUIRE(parse_fault("skew:0", f) == "");
-    skew.faults.push_back(f);
-    MethodResult rk;
-    REQUIRE(run_method(s, Method::IntDirTgt, skew, rk) == "");
-    CHECK(rk.violations == 0);
+    const MethodResult rk = with_fault("skew:0");
     CHECK(rk.frames_dropped[static_cast<std::size_t>(eta::wire::Drop::Stale)] > 0);
   }
 
