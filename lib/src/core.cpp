@@ -30,6 +30,7 @@ const char* to_string(Status s) noexcept {
     case Status::NoBufs: return "no_bufs";
     case Status::CapacityExceeded: return "capacity_exceeded";
     case Status::Corrupt: return "corrupt";
+    case Status::Unavailable: return "unavailable";
     case Status::kCount: break;
   }
   return "unknown";

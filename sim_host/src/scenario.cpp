@@ -187,6 +187,14 @@ std::string load_scenario(const std::string& path, Scenario& out) {
 
 const char* paper_scenario_text() { return kPaperText; }
 
+std::string load_scenario_arg(const std::string& arg, Scenario& out) {
+  if (arg != "paper") return load_scenario(arg, out);
+  const std::string e = parse_scenario(kPaperText, out);
+  if (!e.empty()) return "paper (built in): " + e;
+  out.name = "paper";
+  return "";
+}
+
 Scenario generated_scenario(std::size_t robots, std::uint64_t seed) {
   std::uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
   auto next = [&state]() {  // SplitMix64

@@ -14,6 +14,7 @@
 #include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
 #include "eta/sim/milp_io.hpp"
+#include "eta/sim/truth.hpp"
 
 namespace eta::sim {
 namespace {
@@ -22,21 +23,10 @@ using T = eta::Scalar;
 using TP = model::Point<T>;
 using TR = model::Rect<T>;
 
-// Capacities of the simulator's solver memory (host: megabytes are fine). One local-problem
-// memory is shared by every robot's planner, which use it one call at a time.
-constexpr std::size_t kLocalRows = 768, kLocalCols = 1024, kLocalNnz = 16384, kLocalNodes = 8192;
+// Capacities of CGO's solver memory (host: megabytes are fine). One local-problem memory
+// (truth.hpp) is shared by every robot's planner, which use it one call at a time.
 constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65536, kCgoNodes = 8192;
 
-template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>
-struct LocalMemory {
-  milp::Problem<T, Rows, Cols, Nnz> problem;
-  milp::Workspace<T, Rows, Cols, Nodes> workspace;
-  model::PathWorkspace<T> paths;
-  model::StartWorkspace<T, Cols, Nnz> start;
-};
-using HostLocal = LocalMemory<kLocalRows, kLocalCols, kLocalNnz, kLocalNodes>;
-/// What Planner<DefaultConfig> has on the MCU.
-using McuLocal = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 struct CgoMemory {
   milp::Problem<T, kCgoRows, kCgoCols, kCgoNnz> problem;
   milp::Workspace<T, kCgoRows, kCgoCols, kCgoNodes> workspace;
@@ -48,139 +38,11 @@ double now_us() {
   using namespace std::chrono;
   return static_cast<double>(duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count()) / 1000.0;
 }
-double dist(const P& a, const P& b) { return std::hypot(a.x - b.x, a.y - b.y); }
-double dist_to_rect(const P& p, const R& r) {
-  const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);
-  const double dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : 0.0);
-  return std::hypot(dx, dy);
-}
-TP to_t(const P& p) { return TP{static_cast<T>(p.x), static_cast<T>(p.y)}; }
-P to_d(const TP& p) { return P{static_cast<double>(p.x), static_cast<double>(p.y)}; }
-TR to_t(const R& r) { return TR{to_t(r.lo), to_t(r.hi)}; }
-
 void fnv(std::uint64_t& h, const void* data, std::size_t n) {
   const auto* b = static_cast<const std::uint8_t*>(data);
   for (std::size_t i = 0; i < n; ++i) {
     h ^= b[i];
     h *= 1099511628211ull;
-  }
-}
-
-/// Ground truth shared by both architectures.
-struct Truth {
-  const Scenario& s;
-  std::vector<P> pos;
-  std::vector<std::vector<bool>> knows_obstacle;   ///< [robot][obstacle]
-  std::vector<model::World<double, 1>> explored;   ///< per robot: its explored rectangles (bounded)
-  model::PathWorkspace<double> paths;
-  explicit Truth(const Scenario& sc) : s(sc) {
-    for (const auto& r : sc.robots) pos.push_back(r.start);
-    knows_obstacle.assign(sc.robots.size(), std::vector<bool>(sc.obstacles.size(), false));
-    explored.resize(sc.robots.size());
-    for (auto& e : explored) {
-      for (const auto& r : sc.explored) (void)model::add_explored(e.explored.view(), r);
-    }
-  }
-  double budget(std::size_t i) const { return s.robots[i].speed * s.tau; }
-  bool senses(std::size_t i, const ScenarioTarget& t, int step) const {
-    return t.exists(step) && dist(pos[i], t.at((step - 1) * s.tau, s.tau)) <= s.robots[i].sensing;
-  }
-  void sense_obstacles(std::size_t i) {
-    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-      if (dist_to_rect(pos[i], s.obstacles[k]) <= s.robots[i].sensing) knows_obstacle[i][k] = true;
-    }
-  }
-  void mark_explored(std::size_t i) {
-    const double h = s.robots[i].sensing * 0.70710678;
-    R sq{{std::max(s.box.lo.x, pos[i].x - h), std::max(s.box.lo.y, pos[i].y - h)},
-         {std::min(s.box.hi.x, pos[i].x + h), std::min(s.box.hi.y, pos[i].y + h)}};
-    if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::add_explored(explored[i].explored.view(), sq);
-  }
-  /// Moves robot i to `plan` if a true rectilinear path within its budget exists. Otherwise
-  /// (an obstacle it did not know is in the way) it goes along the straight segment towards
-  /// the plan as far as it can without entering any obstacle. @return false in that case.
-  bool move(std::size_t i, const P& plan) {
-    const Span<const R> all(s.obstacles.data(), s.obstacles.size());
-    const double d = model::rectilinear_distance(pos[i], plan, s.box, all, paths);
-    if (d <= budget(i) * (1 + 1e-4) + 1e-4) {
-      pos[i] = plan;
-      return true;
-    }
-    const P from = pos[i];
-    constexpr int kSamples = 200;
-    for (int k = 1; k <= kSamples; ++k) {
-      const double f = static_cast<double>(k) / kSamples;
-      const P p{from.x + f * (plan.x - from.x), from.y + f * (plan.y - from.y)};
-      bool inside = false;
-      for (const auto& o : s.obstacles) {
-        // Keep the clearance the planner keeps (2 cm) from the obstacle that stopped it.
-        const R grown{{o.lo.x - 0.02, o.lo.y - 0.02}, {o.hi.x + 0.02, o.hi.y + 0.02}};
-        inside = inside || grown.interior_contains(p);
-      }
-      if (inside || !(model::rectilinear_distance(from, p, s.box, all, paths) <= budget(i))) break;
-      pos[i] = p;
-    }
-    return false;
-  }
-  int violations(std::size_t i, const P& before) {
-    int v = 0;
-    if (!s.box.contains(pos[i])) ++v;
-    for (const auto& o : s.obstacles) {
-      if (o.interior_contains(pos[i])) ++v;
-    }
-    const double d = model::rectilinear_distance(before, pos[i], s.box, Span<const R>(s.obstacles.data(), s.obstacles.size()), paths);
-    if (!(d <= budget(i) * (1 + 1e-4) + 1e-4)) ++v;
-    return v;
-  }
-};
-
-/// Metrics of the configuration after step `step` (targets at step * tau, the end of the step).
-void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec) {
-  const Scenario& s = tr.s;
-  model::World<double> w;
-  w.box = s.box;
-  w.tau = s.tau;
-  for (std::size_t i = 0; i < s.robots.size() && i < kMaxRobots; ++i) {
-    const auto& r = s.robots[i];
-    (void)w.robots.push_back(model::Robot<double>{r.id, tr.pos[i], r.speed, r.sensing, r.comm});
-  }
-  std::vector<std::size_t> idx;
-  for (std::size_t k = 0; k < s.targets.size(); ++k) {
-    const auto& t = s.targets[k];
-    if (!t.exists(step)) continue;
-    const P at = t.at(step * s.tau, s.tau);
-    rec.target_pos.push_back(at);
-    rec.target_id.push_back(t.id);
-    rec.target_required.push_back(t.required);
-    rec.target_known.push_back(known[k]);
-    int n = 0;
-    for (std::size_t i = 0; i < s.robots.size(); ++i) n += dist(tr.pos[i], at) <= s.robots[i].sensing ? 1 : 0;
-    const bool covered = n >= t.required;
-    rec.target_covered.push_back(covered);
-    if (known[k] && covered) ++rec.covered;
-    if (known[k] && w.targets.size() < kMaxTargets) (void)w.targets.push_back(model::Target<double>{t.id, at, t.required});
-  }
-  // The team's explored union (bounded like the robots' own stores).
-  model::World<double, 1> all;
-  for (const auto& e : tr.explored) {
-    for (const auto& r : e.explored) (void)model::add_explored(all.explored.view(), r);
-  }
-  for (const auto& r : all.explored) {
-    rec.explored.push_back(r);
-    (void)w.explored.push_back(r);
-  }
-  rec.obstacle_known.assign(s.obstacles.size(), false);
-  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-    for (std::size_t i = 0; i < s.robots.size(); ++i) {
-      if (tr.knows_obstacle[i][k]) rec.obstacle_known[k] = true;
-    }
-  }
-  if (w.robots.size() == s.robots.size()) {
-    const auto wt = s.weights.alpha != 0 ? s.weights : model::lexicographic_weights(w.robots.size(), w.explored.size());
-    std::vector<model::Point<double>> at(tr.pos.begin(), tr.pos.end());
-    const model::Score sc = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt);
-    rec.objective = sc.weighted;
-    rec.connected = static_cast<int>(sc.connected);
   }
 }
 
@@ -231,11 +93,11 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       rec.known += known[k] ? 1 : 0;
     }
     model::World<T> w;
-    w.box = to_t(s.box);
+    w.box = to_scalar(s.box);
     w.tau = static_cast<T>(s.tau);
     for (std::size_t i = 0; i < n; ++i) {
       const auto& r = s.robots[i];
-      (void)w.robots.push_back(model::Robot<T>{r.id, to_t(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
+      (void)w.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
                                                static_cast<T>(r.comm)});
     }
     std::uint8_t group[kMaxRobots];
@@ -256,12 +118,12 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       for (std::size_t k = 0; k < s.targets.size(); ++k) {
         bool seen = false;
         for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
-        if (seen) (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_t(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
+        if (seen) (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
       }
       for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
         bool kn = false;
         for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
-        if (kn) (void)gw.obstacles.push_back(to_t(s.obstacles[k]));
+        if (kn) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
       }
       // The group's explored union, then the cgo_explored rectangles closest to its centroid.
       model::World<T> all;
@@ -269,12 +131,12 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       for (std::size_t i : members) {
         centre.x += tr.pos[i].x / static_cast<double>(members.size());
         centre.y += tr.pos[i].y / static_cast<double>(members.size());
-        for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_t(r));
+        for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_scalar(r));
       }
       std::vector<std::pair<double, std::size_t>> by_distance;
       for (std::size_t q = 0; q < all.explored.size(); ++q) {
         const TR& r = all.explored[q];
-        by_distance.emplace_back(dist_to_rect(centre, R{to_d(r.lo), to_d(r.hi)}), q);
+        by_distance.emplace_back(dist_to_rect(centre, R{to_double(r.lo), to_double(r.hi)}), q);
       }
       std::stable_sort(by_distance.begin(), by_distance.end());
       for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
@@ -310,7 +172,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       out.solves.push_back(gs);
       out.plan_us.push_back(t1 - t0);
       rec.plan_us.push_back(t1 - t0);
-      for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_d(at[q]);
+      for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_double(at[q]);
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (!tr.move(i, plan[i])) ++rec.blocked;
@@ -413,17 +275,10 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
   Truth tr(s);
   const std::size_t n = s.robots.size();
   auto mem = std::make_unique<Memory>();
-  const planner::PlannerMemory view{mem->problem.view(), mem->workspace.view(), &mem->paths, mem->start.view()};
+  const planner::PlannerMemory view = mem->view();
   std::vector<std::unique_ptr<planner::PlannerCore>> robots;
   Medium medium(n, o.seed, o.loss, s.box);
-  planner::PlannerSettings ps;
-  ps.mode = m == Method::Int      ? planner::Mode::Intentions
-            : m == Method::Dir    ? planner::Mode::Directives
-            : m == Method::IntDir ? planner::Mode::IntentionsDirectives
-                                  : planner::Mode::IntentionsDirectivesTargets;
-  ps.rounds = static_cast<std::uint8_t>(o.rounds);
-  ps.max_nodes = o.eta_nodes;
-  ps.weights = s.weights;
+  const planner::PlannerSettings ps = planner_settings(s, m, o);
   for (std::size_t i = 0; i < n; ++i) {
     robots.push_back(std::make_unique<planner::PlannerCore>(view));
     if (robots.back()->init(medium.radio(i), ps) != Status::Ok) return "planner init failed";
@@ -470,32 +325,9 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       };
       medium.place(i, r.id, tr.pos[i], r.comm);
       if (down[i]) continue;  // crashed: no sensing, no planning, no radio
-      tr.sense_obstacles(i);
-      auto& p = *robots[i];
       const auto round = static_cast<std::uint16_t>(step + (has_fault(i, Fault::Skew, step) ? 1 : 0));
-      const model::Robot<T> self{r.id, to_t(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing), static_cast<T>(r.comm)};
-      if (p.begin_period(round, self, to_t(s.box), static_cast<T>(s.tau)) != Status::Ok) return "begin_period refused a valid state";
-      if (step == 1) {
-        for (const auto& e : s.explored) {
-          (void)p.observe_explored(to_t(e));  // known to everyone at the start
-          record_obs(3, 0, 0, e.lo.x, e.lo.y, e.hi.x, e.hi.y);
-        }
-      }
-      for (std::size_t k = 0; k < s.targets.size(); ++k) {
-        if (!tr.senses(i, s.targets[k], step)) continue;
-        known[k] = true;
-        const auto& t = s.targets[k];
-        const P at = t.at(step * s.tau, s.tau);
-        (void)p.observe_target(model::Target<T>{t.id, to_t(at), t.required});
-        record_obs(1, t.id, t.required, at.x, at.y, 0, 0);
-      }
-      for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-        if (dist_to_rect(tr.pos[i], s.obstacles[k]) <= r.sensing) {
-          (void)p.observe_obstacle(to_t(s.obstacles[k]));
-          const R& ob = s.obstacles[k];
-          record_obs(2, 0, 0, ob.lo.x, ob.lo.y, ob.hi.x, ob.hi.y);
-        }
-      }
+      const std::string e = begin_robot_period(tr, i, step, round, *robots[i], known, recording ? ObservationHook(record_obs) : nullptr);
+      if (!e.empty()) return e;
     }
     for (std::size_t k = 0; k < s.targets.size(); ++k) rec.known += known[k] ? 1 : 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -557,7 +389,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         tape.calls[tape.current[i]].out_x = static_cast<float>(robots[i]->next_position().x);
         tape.calls[tape.current[i]].out_y = static_cast<float>(robots[i]->next_position().y);
       }
-      const P plan = down[i] ? tr.pos[i] : to_d(robots[i]->next_position());
+      const P plan = down[i] ? tr.pos[i] : to_double(robots[i]->next_position());
       if (!tr.move(i, plan)) ++rec.blocked;
       rec.violations += tr.violations(i, rec.before[i]);
       tr.mark_explored(i);

@@ -125,13 +125,11 @@ int main(int argc, char** argv) {
     return usage_error("--record needs one ETA method (int, dir, intdir or intdirtgt)");
   }
   eta::sim::Scenario sc;
-  const std::string err = scenario_arg == "paper" ? eta::sim::parse_scenario(eta::sim::paper_scenario_text(), sc)
-                                                  : eta::sim::load_scenario(scenario_arg, sc);
+  const std::string err = eta::sim::load_scenario_arg(scenario_arg, sc);
   if (!err.empty()) {
-    std::cerr << "eta_sim: scenario " << (scenario_arg == "paper" ? "paper (built in): " : "") << err << "\n";
+    std::cerr << "eta_sim: scenario " << err << "\n";
     return 2;
   }
-  if (scenario_arg == "paper") sc.name = "paper";
   for (const std::string* d : {&svg_dir, &opt.export_dir}) {
     if (!d->empty() && !make_dir(*d)) {
       std::cerr << "eta_sim: cannot create directory " << *d << "\n";

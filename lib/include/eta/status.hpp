@@ -15,7 +15,8 @@ enum class [[nodiscard]] Status : std::int8_t {
   NoBufs = -7,           ///< the caller's buffer is too small
   CapacityExceeded = -8, ///< the instance is larger than the compile-time capacity
   Corrupt = -9,          ///< a frame or file failed its integrity check
-  kCount = 10            ///< number of statuses (sentinel, not a status)
+  Unavailable = -10,     ///< a platform resource (socket, middleware) could not be opened or used
+  kCount = 11            ///< number of statuses (sentinel, not a status)
 };
 
 /// Static name of a status ("ok", "full", ...); "unknown" for values outside the enum.

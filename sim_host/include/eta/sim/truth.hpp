@@ -1,0 +1,81 @@
+// Ground truth of a run, shared by the simulator (all robots in one process) and eta_node (one
+// robot per process, each computing the same truth from the shared scenario file): robot
+// positions, what each robot senses, true-path motion, the explored record and the per-step
+// metrics. Positions are doubles; planners see them as eta::Scalar.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "eta/model/explored.hpp"
+#include "eta/model/formulation.hpp"
+#include "eta/model/geometry.hpp"
+#include "eta/planner/planner.hpp"
+#include "eta/sim/scenario.hpp"
+#include "eta/sim/simulator.hpp"
+
+namespace eta::sim {
+
+/// A robot's planner memory in a host process (host: megabytes are fine).
+template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>
+struct LocalMemory {
+  milp::Problem<Scalar, Rows, Cols, Nnz> problem;
+  milp::Workspace<Scalar, Rows, Cols, Nodes> workspace;
+  model::PathWorkspace<Scalar> paths;
+  model::StartWorkspace<Scalar, Cols, Nnz> start;
+  planner::PlannerMemory view() {
+    return planner::PlannerMemory{problem.view(), workspace.view(), &paths, start.view()};
+  }
+};
+/// The host profile (eta_sim's default): room for the whole local problem of the paper's teams.
+using HostLocal = LocalMemory<768, 1024, 16384, 8192>;
+/// What Planner<DefaultConfig> has on the MCU (--profile mcu).
+using McuLocal = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+
+double dist(const P& a, const P& b);
+double dist_to_rect(const P& p, const R& r);
+model::Point<Scalar> to_scalar(const P& p);
+model::Rect<Scalar> to_scalar(const R& r);
+P to_double(const model::Point<Scalar>& p);
+
+struct Truth {
+  const Scenario& s;
+  std::vector<P> pos;
+  std::vector<std::vector<bool>> knows_obstacle;   ///< [robot][obstacle]
+  std::vector<model::World<double, 1>> explored;   ///< per robot: its explored rectangles (bounded)
+  model::PathWorkspace<double> paths;
+  explicit Truth(const Scenario& sc);
+  double budget(std::size_t i) const { return s.robots[i].speed * s.tau; }
+  /// Robot i senses target t at the start of step (targets at (step - 1) tau).
+  bool senses(std::size_t i, const ScenarioTarget& t, int step) const;
+  void sense_obstacles(std::size_t i);
+  /// Adds the square inscribed in robot i's sensing disc at its position to its explored record.
+  void mark_explored(std::size_t i);
+  /// Moves robot i to `plan` if a true rectilinear path within its budget exists. Otherwise
+  /// (an obstacle it did not know is in the way) it goes along the straight segment towards
+  /// the plan as far as it can without entering any obstacle. @return false in that case.
+  bool move(std::size_t i, const P& plan);
+  /// Invariant violations of robot i's move from `before`: outside the box, inside an obstacle,
+  /// over the speed budget.
+  int violations(std::size_t i, const P& before);
+};
+
+/// Metrics of the configuration after step `step` (targets at step * tau, the end of the step),
+/// with tr.pos the positions after the move. known[k]: target k sensed by someone this step.
+void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec);
+
+/// The planner settings of an ETA method (not Cgo) under options o.
+planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o);
+
+/// Called with each observation a robot makes: kind 1 target (x0, y0 = position), 2 obstacle,
+/// 3 explored (rectangles).
+using ObservationHook = std::function<void(int kind, int id, int required, double x0, double y0, double x1, double y1)>;
+
+/// Robot i's start of step: senses obstacles, begin_period(round) at its true position, the
+/// initial explored area at step 1, the targets and obstacles it senses now. Sets known[k] for
+/// each target it senses. @return empty, else why the planner refused.
+std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t round, planner::PlannerCore& p,
+                               std::vector<bool>& known, const ObservationHook& hook = nullptr);
+
+}  // namespace eta::sim

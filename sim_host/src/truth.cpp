@@ -1,0 +1,176 @@
+#include "eta/sim/truth.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace eta::sim {
+
+double dist(const P& a, const P& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double dist_to_rect(const P& p, const R& r) {
+  const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);
+  const double dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : 0.0);
+  return std::hypot(dx, dy);
+}
+model::Point<Scalar> to_scalar(const P& p) { return {static_cast<Scalar>(p.x), static_cast<Scalar>(p.y)}; }
+model::Rect<Scalar> to_scalar(const R& r) { return {to_scalar(r.lo), to_scalar(r.hi)}; }
+P to_double(const model::Point<Scalar>& p) { return P{static_cast<double>(p.x), static_cast<double>(p.y)}; }
+
+Truth::Truth(const Scenario& sc) : s(sc) {
+  for (const auto& r : sc.robots) pos.push_back(r.start);
+  knows_obstacle.assign(sc.robots.size(), std::vector<bool>(sc.obstacles.size(), false));
+  explored.resize(sc.robots.size());
+  for (auto& e : explored) {
+    for (const auto& r : sc.explored) (void)model::add_explored(e.explored.view(), r);
+  }
+}
+
+bool Truth::senses(std::size_t i, const ScenarioTarget& t, int step) const {
+  return t.exists(step) && dist(pos[i], t.at((step - 1) * s.tau, s.tau)) <= s.robots[i].sensing;
+}
+
+void Truth::sense_obstacles(std::size_t i) {
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    if (dist_to_rect(pos[i], s.obstacles[k]) <= s.robots[i].sensing) knows_obstacle[i][k] = true;
+  }
+}
+
+void Truth::mark_explored(std::size_t i) {
+  const double h = s.robots[i].sensing * 0.70710678;
+  R sq{{std::max(s.box.lo.x, pos[i].x - h), std::max(s.box.lo.y, pos[i].y - h)},
+       {std::min(s.box.hi.x, pos[i].x + h), std::min(s.box.hi.y, pos[i].y + h)}};
+  if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::add_explored(explored[i].explored.view(), sq);
+}
+
+bool Truth::move(std::size_t i, const P& plan) {
+  const Span<const R> all(s.obstacles.data(), s.obstacles.size());
+  const double d = model::rectilinear_distance(pos[i], plan, s.box, all, paths);
+  if (d <= budget(i) * (1 + 1e-4) + 1e-4) {
+    pos[i] = plan;
+    return true;
+  }
+  const P from = pos[i];
+  constexpr int kSamples = 200;
+  for (int k = 1; k <= kSamples; ++k) {
+    const double f = static_cast<double>(k) / kSamples;
+    const P p{from.x + f * (plan.x - from.x), from.y + f * (plan.y - from.y)};
+    bool inside = false;
+    for (const auto& o : s.obstacles) {
+      // Keep the clearance the planner keeps (2 cm) from the obstacle that stopped it.
+      const R grown{{o.lo.x - 0.02, o.lo.y - 0.02}, {o.hi.x + 0.02, o.hi.y + 0.02}};
+      inside = inside || grown.interior_contains(p);
+    }
+    if (inside || !(model::rectilinear_distance(from, p, s.box, all, paths) <= budget(i))) break;
+    pos[i] = p;
+  }
+  return false;
+}
+
+int Truth::violations(std::size_t i, const P& before) {
+  int v = 0;
+  if (!s.box.contains(pos[i])) ++v;
+  for (const auto& o : s.obstacles) {
+    if (o.interior_contains(pos[i])) ++v;
+  }
+  const double d = model::rectilinear_distance(before, pos[i], s.box, Span<const R>(s.obstacles.data(), s.obstacles.size()), paths);
+  if (!(d <= budget(i) * (1 + 1e-4) + 1e-4)) ++v;
+  return v;
+}
+
+void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec) {
+  const Scenario& s = tr.s;
+  model::World<double> w;
+  w.box = s.box;
+  w.tau = s.tau;
+  for (std::size_t i = 0; i < s.robots.size() && i < kMaxRobots; ++i) {
+    const auto& r = s.robots[i];
+    (void)w.robots.push_back(model::Robot<double>{r.id, tr.pos[i], r.speed, r.sensing, r.comm});
+  }
+  for (std::size_t k = 0; k < s.targets.size(); ++k) {
+    const auto& t = s.targets[k];
+    if (!t.exists(step)) continue;
+    const P at = t.at(step * s.tau, s.tau);
+    rec.target_pos.push_back(at);
+    rec.target_id.push_back(t.id);
+    rec.target_required.push_back(t.required);
+    rec.target_known.push_back(known[k]);
+    int n = 0;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) n += dist(tr.pos[i], at) <= s.robots[i].sensing ? 1 : 0;
+    const bool covered = n >= t.required;
+    rec.target_covered.push_back(covered);
+    if (known[k] && covered) ++rec.covered;
+    if (known[k] && w.targets.size() < kMaxTargets) (void)w.targets.push_back(model::Target<double>{t.id, at, t.required});
+  }
+  // The team's explored union (bounded like the robots' own stores).
+  model::World<double, 1> all;
+  for (const auto& e : tr.explored) {
+    for (const auto& r : e.explored) (void)model::add_explored(all.explored.view(), r);
+  }
+  for (const auto& r : all.explored) {
+    rec.explored.push_back(r);
+    (void)w.explored.push_back(r);
+  }
+  rec.obstacle_known.assign(s.obstacles.size(), false);
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      if (tr.knows_obstacle[i][k]) rec.obstacle_known[k] = true;
+    }
+  }
+  if (w.robots.size() == s.robots.size()) {
+    const auto wt = s.weights.alpha != 0 ? s.weights : model::lexicographic_weights(w.robots.size(), w.explored.size());
+    std::vector<model::Point<double>> at(tr.pos.begin(), tr.pos.end());
+    const model::Score sc = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt);
+    rec.objective = sc.weighted;
+    rec.connected = static_cast<int>(sc.connected);
+  }
+}
+
+planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o) {
+  planner::PlannerSettings ps;
+  ps.mode = m == Method::Int      ? planner::Mode::Intentions
+            : m == Method::Dir    ? planner::Mode::Directives
+            : m == Method::IntDir ? planner::Mode::IntentionsDirectives
+                                  : planner::Mode::IntentionsDirectivesTargets;
+  ps.rounds = static_cast<std::uint8_t>(o.rounds);
+  ps.max_nodes = o.eta_nodes;
+  ps.weights = s.weights;
+  return ps;
+}
+
+std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t round, planner::PlannerCore& p,
+                               std::vector<bool>& known, const ObservationHook& hook) {
+  const Scenario& s = tr.s;
+  const auto& r = s.robots[i];
+  auto record = [&hook](int kind, int id, int req, double x0, double y0, double x1, double y1) {
+    if (hook) hook(kind, id, req, x0, y0, x1, y1);
+  };
+  tr.sense_obstacles(i);
+  const model::Robot<Scalar> self{r.id, to_scalar(tr.pos[i]), static_cast<Scalar>(r.speed), static_cast<Scalar>(r.sensing),
+                                  static_cast<Scalar>(r.comm)};
+  if (p.begin_period(round, self, to_scalar(s.box), static_cast<Scalar>(s.tau)) != Status::Ok) {
+    return "begin_period refused a valid state";
+  }
+  if (step == 1) {
+    for (const auto& e : s.explored) {
+      (void)p.observe_explored(to_scalar(e));  // known to everyone at the start
+      record(3, 0, 0, e.lo.x, e.lo.y, e.hi.x, e.hi.y);
+    }
+  }
+  for (std::size_t k = 0; k < s.targets.size(); ++k) {
+    if (!tr.senses(i, s.targets[k], step)) continue;
+    known[k] = true;
+    const auto& t = s.targets[k];
+    const P at = t.at(step * s.tau, s.tau);
+    (void)p.observe_target(model::Target<Scalar>{t.id, to_scalar(at), t.required});
+    record(1, t.id, t.required, at.x, at.y, 0, 0);
+  }
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    if (dist_to_rect(tr.pos[i], s.obstacles[k]) <= r.sensing) {
+      (void)p.observe_obstacle(to_scalar(s.obstacles[k]));
+      const R& ob = s.obstacles[k];
+      record(2, 0, 0, ob.lo.x, ob.lo.y, ob.hi.x, ob.hi.y);
+    }
+  }
+  return "";
+}
+
+}  // namespace eta::sim

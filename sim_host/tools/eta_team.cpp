@@ -1,0 +1,429 @@
+// eta_team: runs a team as one eta_node process per robot over a real port on this machine,
+// collects each node's log, stops every process it started, and prints eta_sim's tables.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "eta/sim/report.hpp"
+#include "eta/sim/team.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: eta_team [options]\n"
+    "  --port udp|dds          the network port of every node (default: udp)\n"
+    "  --scenario paper|FILE   scenario (default: paper)\n"
+    "  --method M              int|dir|intdir|intdirtgt (default: intdirtgt)\n"
+    "  --steps N               periods (default: 5)\n"
+    "  --rounds R              exchange rounds per period (default: 1)\n"
+    "  --eta-nodes N           node limit of each local MILP (default: 50)\n"
+    "  --profile host|mcu      capacity of each local MILP (default: host)\n"
+    "  --period-ms P           real-time period of every node [ms] (default: 1000)\n"
+    "  --udp-base PORT         UDP: robot j listens on 127.0.0.1:PORT+j (default: 47400)\n"
+    "  --dds-domain D          DDS: domain id (default: 0)\n"
+    "  --dds-config FILE       DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the\n"
+    "                          loopback-only port/cyclonedds/loopback.xml of this source tree)\n"
+    "  --no-range-gate         nodes hear every team member, not only those within radio range\n"
+    "  --logs DIR              where each node's log and stderr go (default: eta_team_logs)\n"
+    "  --json FILE             the results as JSON (eta_sim's format)\n"
+    "  --check-sim             also run eta_sim's simulation in process (no loss) and require the\n"
+    "                          same allocation: every position bit for bit, covered/known per step\n"
+    "  --node PATH             the eta_node binary (default: next to eta_team)\n"
+    "  --timeout-s T           stop everything after T s past the last period (default: 30)\n";
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+int usage_error(const std::string& what) {
+  std::cerr << "eta_team: " << what << " (see --help)\n";
+  return 2;
+}
+
+bool to_long(const std::string& s, long lo, long hi, long& out) {
+  char* end = nullptr;
+  out = std::strtol(s.c_str(), &end, 10);
+  return !s.empty() && *end == '\0' && out >= lo && out <= hi;
+}
+
+std::uint64_t now_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
+}
+
+std::string self_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = '\0';
+  std::string s(buf);
+  return s.substr(0, s.rfind('/'));
+}
+
+struct Child {
+  std::uint16_t id = 0;
+  pid_t pid = -1;
+  int in = -1, out = -1;  ///< its stdin (we write), its stdout (we read)
+  std::string out_text;
+  bool ready = false, exited = false;
+  int status = 0;
+};
+
+/// Starts one node. @return empty, else the error.
+std::string spawn(Child& c, const std::string& node, const std::vector<std::string>& args, const std::string& err_file) {
+  int to_child[2], from_child[2];
+  if (pipe2(to_child, O_CLOEXEC) != 0) return std::string("pipe: ") + std::strerror(errno);
+  if (pipe2(from_child, O_CLOEXEC) != 0) {
+    close(to_child[0]);
+    close(to_child[1]);
+    return std::string("pipe: ") + std::strerror(errno);
+  }
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(node.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return std::string("fork: ") + std::strerror(errno);
+  if (pid == 0) {
+    const int err = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(to_child[0], 0);
+    dup2(from_child[1], 1);
+    if (err >= 0) dup2(err, 2);
+    execv(node.c_str(), argv.data());
+    _exit(127);
+  }
+  close(to_child[0]);
+  close(from_child[1]);
+  c.pid = pid;
+  c.in = to_child[1];
+  c.out = from_child[0];
+  return "";
+}
+
+/// Reaps children that have exited. @return how many are still running.
+std::size_t reap(std::vector<Child>& kids) {
+  std::size_t running = 0;
+  for (Child& c : kids) {
+    if (c.pid <= 0 || c.exited) continue;
+    int st = 0;
+    const pid_t r = waitpid(c.pid, &st, WNOHANG);
+    if (r == c.pid) {
+      c.exited = true;
+      c.status = st;
+    } else {
+      ++running;
+    }
+  }
+  return running;
+}
+
+/// Stops every child still running: SIGTERM, then SIGKILL after 2 s. @return how many were killed.
+int stop_all(std::vector<Child>& kids) {
+  int killed = 0;
+  for (Child& c : kids) {
+    if (c.pid > 0 && !c.exited) {
+      kill(c.pid, SIGTERM);
+      ++killed;
+    }
+  }
+  const std::uint64_t until = now_us() + 2000000u;
+  while (reap(kids) > 0 && now_us() < until) usleep(10000);
+  for (Child& c : kids) {
+    if (c.pid > 0 && !c.exited) kill(c.pid, SIGKILL);
+  }
+  for (Child& c : kids) {
+    if (c.pid > 0 && !c.exited) {
+      int st = 0;
+      waitpid(c.pid, &st, 0);
+      c.exited = true;
+      c.status = st;
+    }
+    if (c.in >= 0) close(c.in);
+    if (c.out >= 0) close(c.out);
+    c.in = c.out = -1;
+  }
+  return killed;
+}
+
+bool make_dir(const std::string& d) {
+  struct stat st {};
+  if (stat(d.c_str(), &st) == 0) return S_ISDIR(st.st_mode);
+  return mkdir(d.c_str(), 0755) == 0;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace eta::sim;
+  std::string port = "udp", scenario_arg = "paper", method_arg = "intdirtgt", profile = "host", logs = "eta_team_logs";
+  std::string json_file, node, dds_config;
+  long period_ms = 1000, udp_base = 47400, dds_domain = 0, timeout_s = 30;
+  bool check_sim = false, range_gate = true;
+  SimOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string v;
+    auto value = [&]() {
+      if (i + 1 >= argc) return false;
+      v = argv[++i];
+      return true;
+    };
+    long n = 0;
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--port") {
+      if (!value() || (v != "udp" && v != "dds")) return usage_error("--port needs udp or dds");
+      port = v;
+    } else if (a == "--scenario") {
+      if (!value()) return usage_error("--scenario needs a value");
+      scenario_arg = v;
+    } else if (a == "--method") {
+      if (!value()) return usage_error("--method needs a value");
+      method_arg = v;
+    } else if (a == "--steps") {
+      if (!value() || !to_long(v, 1, 100000, n)) return usage_error("--steps needs an integer in [1, 100000]");
+      opt.steps = static_cast<int>(n);
+    } else if (a == "--rounds") {
+      if (!value() || !to_long(v, 1, 255, n)) return usage_error("--rounds needs an integer in [1, 255]");
+      opt.rounds = static_cast<int>(n);
+    } else if (a == "--eta-nodes") {
+      if (!value() || !to_long(v, 1, 10000000, n)) return usage_error("--eta-nodes needs an integer in [1, 10000000]");
+      opt.eta_nodes = static_cast<std::uint32_t>(n);
+    } else if (a == "--profile") {
+      if (!value() || (v != "host" && v != "mcu")) return usage_error("--profile needs host or mcu");
+      profile = v;
+      opt.mcu_profile = v == "mcu";
+    } else if (a == "--period-ms") {
+      if (!value() || !to_long(v, 10, 3600000, period_ms)) return usage_error("--period-ms needs an integer in [10, 3600000]");
+    } else if (a == "--udp-base") {
+      if (!value() || !to_long(v, 1024, 65000, udp_base)) return usage_error("--udp-base needs a port in [1024, 65000]");
+    } else if (a == "--dds-domain") {
+      if (!value() || !to_long(v, 0, 230, dds_domain)) return usage_error("--dds-domain needs an integer in [0, 230]");
+    } else if (a == "--dds-config") {
+      if (!value()) return usage_error("--dds-config needs a file");
+      dds_config = v;
+    } else if (a == "--no-range-gate") {
+      range_gate = false;
+    } else if (a == "--logs") {
+      if (!value()) return usage_error("--logs needs a directory");
+      logs = v;
+    } else if (a == "--json") {
+      if (!value()) return usage_error("--json needs a file");
+      json_file = v;
+    } else if (a == "--check-sim") {
+      check_sim = true;
+    } else if (a == "--node") {
+      if (!value()) return usage_error("--node needs a path");
+      node = v;
+    } else if (a == "--timeout-s") {
+      if (!value() || !to_long(v, 1, 86400, timeout_s)) return usage_error("--timeout-s needs an integer in [1, 86400]");
+    } else {
+      return usage_error("unknown option '" + a + "'");
+    }
+  }
+  Method method;
+  if (!parse_method(method_arg, method) || method == Method::Cgo) return usage_error("--method needs int, dir, intdir or intdirtgt");
+  Scenario sc;
+  const std::string err = load_scenario_arg(scenario_arg, sc);
+  if (!err.empty()) {
+    std::cerr << "eta_team: scenario " << err << "\n";
+    return 2;
+  }
+  if (sc.robots.empty()) return usage_error("the scenario has no robots");
+  if (!make_dir(logs)) {
+    std::cerr << "eta_team: cannot create directory " << logs << "\n";
+    return 2;
+  }
+  if (node.empty()) node = self_dir() + "/eta_node";
+  if (access(node.c_str(), X_OK) != 0) {
+    std::cerr << "eta_team: no eta_node at " << node << " (use --node)\n";
+    return 2;
+  }
+  if (port == "dds") {
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    if (uri == nullptr || *uri == '\0') {
+      std::string cfg = dds_config.empty() ? std::string(ETA_CYCLONEDDS_CONFIG) : dds_config;
+      char abs[PATH_MAX];
+      if (realpath(cfg.c_str(), abs) == nullptr) {
+        std::cerr << "eta_team: no Cyclone DDS config at " << cfg << "\n";
+        return 2;
+      }
+      setenv("CYCLONEDDS_URI", (std::string("file://") + abs).c_str(), 1);
+    }
+    std::cerr << "eta_team: CYCLONEDDS_URI=" << std::getenv("CYCLONEDDS_URI") << "\n";
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  // Start every node.
+  std::vector<Child> kids(sc.robots.size());
+  std::string failure;
+  for (std::size_t j = 0; j < sc.robots.size() && failure.empty(); ++j) {
+    Child& c = kids[j];
+    c.id = sc.robots[j].id;
+    const std::string base = logs + "/node" + std::to_string(c.id);
+    std::vector<std::string> args = {"--id", std::to_string(c.id), "--scenario", scenario_arg, "--port", port, "--method", method_arg,
+                                     "--steps", std::to_string(opt.steps), "--rounds", std::to_string(opt.rounds), "--eta-nodes",
+                                     std::to_string(opt.eta_nodes), "--profile", profile, "--period-ms", std::to_string(period_ms),
+                                     "--udp-base", std::to_string(udp_base), "--dds-domain", std::to_string(dds_domain), "--log",
+                                     base + ".log"};
+    if (!range_gate) args.push_back("--no-range-gate");
+    (void)std::remove((base + ".log").c_str());
+    failure = spawn(c, node, args, base + ".err");
+  }
+  // Wait until every node says READY (its port is up; DDS: every peer matched).
+  const std::uint64_t ready_by = now_us() + 60000000u;
+  std::size_t ready = 0;
+  while (failure.empty() && ready < kids.size()) {
+    if (g_stop) failure = "interrupted";
+    if (now_us() > ready_by) failure = "nodes not ready after 60 s";
+    std::vector<pollfd> fds;
+    std::vector<Child*> who;
+    for (Child& c : kids) {
+      if (!c.ready && c.out >= 0) {
+        fds.push_back(pollfd{c.out, POLLIN, 0});
+        who.push_back(&c);
+      }
+    }
+    if (poll(fds.data(), fds.size(), 50) < 0 && errno != EINTR) failure = "poll failed";
+    for (std::size_t k = 0; k < fds.size() && failure.empty(); ++k) {
+      if ((fds[k].revents & (POLLIN | POLLHUP)) == 0) continue;
+      char buf[256];
+      const ssize_t n = read(fds[k].fd, buf, sizeof buf);
+      if (n <= 0) {
+        failure = "node " + std::to_string(who[k]->id) + " exited before it was ready (see " + logs + "/node" +
+                  std::to_string(who[k]->id) + ".err)";
+        break;
+      }
+      who[k]->out_text.append(buf, static_cast<std::size_t>(n));
+      if (who[k]->out_text.find("READY") != std::string::npos) {
+        who[k]->ready = true;
+        ++ready;
+      }
+    }
+  }
+  std::uint64_t start = 0;
+  if (failure.empty()) {
+    // Period 1 starts a little later on the shared CLOCK_MONOTONIC (DDS: a settle time after
+    // the last match, so the first best-effort samples are not lost).
+    start = now_us() + (port == "dds" ? 300000u : 100000u);
+    const std::string line = "START " + std::to_string(start) + "\n";
+    for (Child& c : kids) {
+      if (write(c.in, line.data(), line.size()) != static_cast<ssize_t>(line.size())) failure = "cannot start node " + std::to_string(c.id);
+      close(c.in);
+      c.in = -1;
+    }
+  }
+  // Run: until every node has exited, or the deadline.
+  const std::uint64_t end_by = start + static_cast<std::uint64_t>(opt.steps) * static_cast<std::uint64_t>(period_ms) * 1000u +
+                               static_cast<std::uint64_t>(timeout_s) * 1000000u;
+  while (failure.empty() && reap(kids) > 0) {
+    if (g_stop) failure = "interrupted";
+    if (now_us() > end_by) failure = "nodes still running " + std::to_string(timeout_s) + " s after the last period";
+    usleep(20000);
+  }
+  const int killed = stop_all(kids);
+  int clean = 0;
+  for (const Child& c : kids) clean += c.exited && WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0 ? 1 : 0;
+  std::cerr << "eta_team: " << kids.size() << " node processes over " << port << ": " << clean << " exited cleanly, " << killed
+            << " stopped by eta_team; logs in " << logs << "\n";
+  if (!failure.empty()) {
+    std::cerr << "eta_team: " << failure << "\n";
+    return 1;
+  }
+  for (const Child& c : kids) {
+    if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+      std::cerr << "eta_team: node " << c.id << " failed (see " << logs << "/node" << c.id << ".err)\n";
+      return 1;
+    }
+  }
+
+  // Collect and score.
+  std::vector<NodeLog> node_logs(kids.size());
+  int misses = 0;
+  std::uint64_t gated = 0, no_state = 0, port_errors = 0;
+  for (std::size_t j = 0; j < kids.size(); ++j) {
+    const std::string path = logs + "/node" + std::to_string(kids[j].id) + ".log";
+    const std::string e = parse_node_log(read_file(path), node_logs[j]);
+    if (!e.empty() || !node_logs[j].complete) {
+      std::cerr << "eta_team: " << path << ": " << (e.empty() ? "incomplete" : e) << "\n";
+      return 1;
+    }
+    for (const auto& st : node_logs[j].steps) misses += st.deadline_misses;
+    gated += node_logs[j].out_of_range;
+    no_state += node_logs[j].no_state;
+    port_errors += node_logs[j].port_errors;
+  }
+  RunReport report;
+  report.scenario = &sc;
+  report.options = opt;
+  report.loss_spec = port;
+  MethodResult team;
+  const std::string e = assemble_team(sc, method, opt, node_logs, team);
+  if (!e.empty()) {
+    std::cerr << "eta_team: " << e << "\n";
+    return 1;
+  }
+  report.trace_hash = team.trace_hash;
+  report.methods.push_back(team);
+  std::cout << "eta_team: " << kids.size() << " processes over " << port << ", " << opt.steps << " periods of " << period_ms
+            << " ms, " << opt.rounds << " round(s)\n\n";
+  print_tables(report, std::cout);
+  std::cout << "Network: frames out of radio range (range gate) " << gated << ", senders without a State " << no_state
+            << ", port errors " << port_errors << "; period deadline misses " << misses << "\n";
+  int rc = 0;
+  if (check_sim) {
+    MethodResult sim;
+    SimOptions so = opt;
+    const std::string se = run_method(sc, method, so, sim);
+    if (!se.empty()) {
+      std::cerr << "eta_team: eta_sim: " << se << "\n";
+      return 1;
+    }
+    const std::string diff = compare_allocation(sc, team, sim);
+    const std::size_t positions = team.steps.size() * sc.robots.size();
+    if (diff.empty()) {
+      std::cout << "Allocation vs eta_sim (no loss): identical (" << positions << " positions bit for bit, covered/known in all "
+                << team.steps.size() << " steps)\n";
+    } else {
+      std::cout << "Allocation vs eta_sim (no loss): DIFFERENT\n" << diff;
+      rc = 1;
+    }
+  }
+  if (!json_file.empty()) {
+    std::ofstream f(json_file);
+    if (!f) {
+      std::cerr << "eta_team: cannot write " << json_file << "\n";
+      return 1;
+    }
+    write_json(report, f);
+  }
+  if (team.violations != 0) rc = 3;
+  return rc;
+}
