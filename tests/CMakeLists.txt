@@ -140,3 +140,46 @@ if(NOT CMAKE_CROSSCOMPILING)
   eta_cli_test(eta_milp_unknown_flag 2 stderr "unknown option '--frobnicate'" ${bad}/bad_number.mps --frobnicate)
   eta_cli_test(eta_milp_bad_node_limit 2 stderr "--node-limit needs a positive count" ${bad}/bad_number.mps --node-limit x)
 endif()
+
+# The network ports and the team as one process per robot (POSIX hosts).
+if(NOT CMAKE_CROSSCOMPILING AND UNIX)
+  set(ETA_NET_TEST_SOURCES support/test_main.cpp port/test_udp_port.cpp)
+  if(ETA_HAVE_CYCLONEDDS)
+    list(APPEND ETA_NET_TEST_SOURCES port/test_dds_port.cpp)
+  endif()
+  add_executable(eta_net_tests ${ETA_NET_TEST_SOURCES})
+  target_link_libraries(eta_net_tests PRIVATE eta::core eta::port_posix_udp doctest::doctest)
+  if(ETA_HAVE_CYCLONEDDS)
+    target_link_libraries(eta_net_tests PRIVATE eta::port_cyclonedds)
+    target_compile_definitions(eta_net_tests PRIVATE ETA_CYCLONEDDS_CONFIG="${ETA_CYCLONEDDS_CONFIG}")
+  endif()
+  eta_strict_warnings(eta_net_tests)
+  doctest_discover_tests(eta_net_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 120
+    ENVIRONMENT "CYCLONEDDS_URI=file://${ETA_CYCLONEDDS_CONFIG};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
+  # The paper's scenario as 8 eta_node processes over each port on loopback (inside a private
+  # network namespace with only lo when run as root), checked against eta_sim with no loss.
+  # Real time: the period leaves each phase room for 8 planners on 2 cores (sanitizers: ~10x).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  if(ETA_SANITIZE)
+    set(ETA_TEAM_PERIOD_MS 9000)
+  else()
+    set(ETA_TEAM_PERIOD_MS 900)
+  endif()
+  set(team_driver ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/net/team_test.py $<TARGET_FILE:eta_team>)
+  set(team_logs ${CMAKE_CURRENT_BINARY_DIR}/team_logs)
+  add_test(NAME eta.net.udp.paper_team_matches_sim
+    COMMAND ${team_driver} --port udp --udp-base 47400 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp)
+  add_test(NAME eta.net.udp.every_node_stopped_when_one_fails
+    COMMAND ${team_driver} --port udp --udp-base 47500 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp_fail
+            --occupy 3)
+  set(team_tests eta.net.udp.paper_team_matches_sim eta.net.udp.every_node_stopped_when_one_fails)
+  if(ETA_HAVE_CYCLONEDDS)
+    add_test(NAME eta.net.dds.paper_team_matches_sim
+      COMMAND ${team_driver} --port dds --dds-domain 7 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/dds)
+    list(APPEND team_tests eta.net.dds.paper_team_matches_sim)
+  endif()
+  # Alone on the machine: real-time phases must not compete with other tests for the 2 cores.
+  set_tests_properties(${team_tests} PROPERTIES RUN_SERIAL ON TIMEOUT 600
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()

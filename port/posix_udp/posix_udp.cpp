@@ -32,7 +32,7 @@ Status udp_init(void* ctx) noexcept {
   auto& p = *static_cast<UdpPort*>(ctx);
   udp_close(p);
   p.stats = UdpStats{};
-  if (p.self.udp_port == 0 || p.self.id == kBroadcastId) return Status::InvalidArgument;
+  if (p.self.id == kBroadcastId) return Status::InvalidArgument;
   const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd < 0) {
     p.stats.last_errno = errno;
@@ -44,6 +44,9 @@ Status udp_init(void* ctx) noexcept {
     ::close(fd);
     return Status::Unavailable;
   }
+  sockaddr_in bound{};
+  socklen_t bound_len = sizeof bound;
+  if (::getsockname(fd, reinterpret_cast<sockaddr*>(&bound), &bound_len) == 0) p.self.udp_port = ntohs(bound.sin_port);
   p.fd = fd;
   return Status::Ok;
 }

@@ -134,6 +134,7 @@ std::size_t reap(std::vector<Child>& kids) {
 
 /// Stops every child still running: SIGTERM, then SIGKILL after 2 s. @return how many were killed.
 int stop_all(std::vector<Child>& kids) {
+  (void)reap(kids);
   int killed = 0;
   for (Child& c : kids) {
     if (c.pid > 0 && !c.exited) {

@@ -43,8 +43,9 @@ struct UdpPort {
 /// Adds a team member. @retval Full past kUdpMaxPeers, InvalidArgument for a duplicate id, the
 /// broadcast id, or port 0 (the team is unchanged then).
 Status udp_add_peer(UdpPort& p, const UdpEndpoint& e) noexcept;
-/// The operations: init binds a non-blocking socket on `self` (Unavailable when the system
-/// refuses: the errno is in stats.last_errno); send/recv before init return -Unavailable.
+/// The operations: init binds a non-blocking socket on `self` (udp_port 0: the system picks
+/// one and init writes it back; Unavailable when the system refuses: the errno is in
+/// stats.last_errno); send/recv before init return -Unavailable.
 const RadioOps& posix_udp_ops() noexcept;
 inline Radio udp_radio(UdpPort& p) noexcept { return Radio{&posix_udp_ops(), &p}; }
 /// Closes the socket (idempotent).

@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""Runs the paper's scenario as one eta_node process per robot through eta_team and checks:
+eta_team succeeds, the allocation equals eta_sim's with no loss (--check-sim), every node
+exited cleanly, and no process it started is left. With --occupy J, robot J's UDP port is
+taken first: then eta_team must fail, say why, and still stop every node it started.
+
+As root, the whole check runs inside a private network namespace that has only `lo` (no
+packet can leave the machine whatever the middleware does); otherwise on the host's loopback
+with the loopback-only configuration of the ports."""
+import argparse
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+
+def can_unshare():
+    if os.geteuid() != 0 or shutil.which("unshare") is None or shutil.which("ip") is None:
+        return False
+    return subprocess.run(["unshare", "-n", "true"], capture_output=True).returncode == 0
+
+
+def leftovers(marker):
+    """Processes whose command line mentions marker (the run's unique log folder)."""
+    found = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if marker in cmd and "team_test.py" not in cmd:
+            found.append(f"{pid}: {cmd}")
+    return found
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("eta_team")
+    ap.add_argument("--port", required=True, choices=["udp", "dds"])
+    ap.add_argument("--period-ms", type=int, default=900)
+    ap.add_argument("--steps", type=int, default=5)
+    ap.add_argument("--method", default="intdirtgt")
+    ap.add_argument("--udp-base", type=int, default=47400)
+    ap.add_argument("--dds-domain", type=int, default=7)
+    ap.add_argument("--logs", required=True)
+    ap.add_argument("--occupy", type=int, default=-1, help="take robot J's UDP port first (failure path)")
+    ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
+    a = ap.parse_args()
+
+    if not a.inside and can_unshare():
+        cmd = [sys.executable, os.path.abspath(__file__), "--inside"] + sys.argv[1:]
+        r = subprocess.run(["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$@"', "sh"] + cmd)
+        return r.returncode
+    print("fence:", "private network namespace (only lo)" if a.inside else "loopback-only port configuration (not root: no namespace)")
+
+    os.makedirs(a.logs, exist_ok=True)
+    marker = os.path.abspath(a.logs)
+    blocker = None
+    if a.occupy >= 0:
+        blocker = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        blocker.bind(("127.0.0.1", a.udp_base + a.occupy))
+    cmd = [a.eta_team, "--port", a.port, "--method", a.method, "--steps", str(a.steps), "--period-ms", str(a.period_ms),
+           "--udp-base", str(a.udp_base), "--dds-domain", str(a.dds_domain), "--logs", marker, "--check-sim"]
+    print("$", " ".join(cmd), flush=True)
+    limit = a.steps * a.period_ms / 1000.0 + 240
+    t0 = time.monotonic()
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        out, err = p.communicate(timeout=limit)
+    except subprocess.TimeoutExpired:
+        os.killpg(p.pid, 9)
+        out, err = p.communicate()
+        print(out, err)
+        print(f"FAIL: eta_team still running after {limit:.0f} s")
+        return 1
+    elapsed = time.monotonic() - t0
+    print(out)
+    print(err)
+    print(f"eta_team took {elapsed:.1f} s, exit code {p.returncode}")
+    failures = []
+    left = leftovers(marker)
+    if left:
+        failures.append("processes left running:\n  " + "\n  ".join(left))
+        for line in left:
+            try:
+                os.kill(int(line.split(":")[0]), 9)
+            except OSError:
+                pass
+    if a.occupy >= 0:
+        if p.returncode == 0:
+            failures.append("eta_team succeeded although a node could not bind its port")
+        if "exited before it was ready" not in err:
+            failures.append("eta_team did not say which node failed")
+        if "cannot bind 127.0.0.1:%d" % (a.udp_base + a.occupy) not in open(os.path.join(marker, "node%d.err" % a.occupy)).read():
+            failures.append("the failing node did not say why")
+    else:
+        if p.returncode != 0:
+            failures.append(f"eta_team exited with {p.returncode}")
+        if "Allocation vs eta_sim (no loss): identical" not in out:
+            failures.append("the team's allocation is not eta_sim's")
+        if "exited cleanly, 0 stopped by eta_team" not in err:
+            failures.append("not every node exited cleanly by itself")
+        if "Table II" not in out:
+            failures.append("no Table II")
+    if blocker is not None:
+        blocker.close()
+    for f in failures:
+        print("FAIL:", f)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
