@@ -27,7 +27,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   include(doctest)
   target_sources(eta_tests PRIVATE support/alloc_guard.cpp
     sim_host/test_milp_io.cpp sim_host/test_public_instances.cpp sim_host/test_cbc_crosscheck.cpp
-    sim_host/test_sim.cpp sim_host/test_bad_inputs.cpp)
+    sim_host/test_sim.cpp sim_host/test_bad_inputs.cpp sim_host/test_team.cpp)
   target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
@@ -159,12 +159,12 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
 
   # The paper's scenario as 8 eta_node processes over each port on loopback (inside a private
   # network namespace with only lo when run as root), checked against eta_sim with no loss.
-  # Real time: the period leaves each phase room for 8 planners on 2 cores (sanitizers: ~10x).
+  # Real time: each phase (a third of the period) leaves 3-5x the time 8 planners take on 2 cores.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   if(ETA_SANITIZE)
-    set(ETA_TEAM_PERIOD_MS 9000)
+    set(ETA_TEAM_PERIOD_MS 4500)  # about 340 ms per call for 8 planners on 2 cores: 1.5 s phases
   else()
-    set(ETA_TEAM_PERIOD_MS 900)
+    set(ETA_TEAM_PERIOD_MS 1500)  # about 100 ms per call for 8 planners on 2 cores: 0.5 s phases
   endif()
   set(team_driver ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/net/team_test.py $<TARGET_FILE:eta_team>)
   set(team_logs ${CMAKE_CURRENT_BINARY_DIR}/team_logs)

@@ -299,7 +299,8 @@ int main(int argc, char** argv) {
     failure = spawn(c, node, args, base + ".err");
   }
   // Wait until every node says READY (its port is up; DDS: every peer matched).
-  const std::uint64_t ready_by = now_us() + 60000000u;
+  const std::uint64_t launched = now_us();
+  const std::uint64_t ready_by = launched + 60000000u;
   std::size_t ready = 0;
   while (failure.empty() && ready < kids.size()) {
     if (g_stop) failure = "interrupted";
@@ -333,6 +334,7 @@ int main(int argc, char** argv) {
   if (failure.empty()) {
     // Period 1 starts a little later on the shared CLOCK_MONOTONIC (DDS: a settle time after
     // the last match, so the first best-effort samples are not lost).
+    std::cerr << "eta_team: all " << kids.size() << " nodes ready " << (now_us() - launched) / 1000 << " ms after launch\n";
     start = now_us() + (port == "dds" ? 300000u : 100000u);
     const std::string line = "START " + std::to_string(start) + "\n";
     for (Child& c : kids) {

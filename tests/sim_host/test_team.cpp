@@ -1,0 +1,288 @@
+// The pieces of a team run as processes: the phase radio (hold, sort, range gate), node logs,
+// and scoring a team from its logs with the simulator's ground truth.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "eta/sim/team.hpp"
+#include "eta/sim/truth.hpp"
+#include "eta/wire/codec.hpp"
+
+using namespace eta::sim;
+
+namespace {
+
+/// A port whose receive queue the test fills.
+struct FakePort {
+  struct Frame {
+    std::uint16_t sender;
+    std::vector<std::uint8_t> bytes;
+  };
+  std::deque<Frame> queue;
+  std::vector<std::vector<std::uint8_t>> sent;
+  static const eta::port::RadioOps& ops() {
+    static const eta::port::RadioOps t{
+        nullptr,
+        [](void* c, std::uint16_t, const std::uint8_t* f, std::size_t n) {
+          static_cast<FakePort*>(c)->sent.emplace_back(f, f + n);
+          return static_cast<std::int32_t>(n);
+        },
+        [](void* c, std::uint8_t* buf, std::size_t cap, eta::port::RxMeta* meta) -> std::int32_t {
+          auto* p = static_cast<FakePort*>(c);
+          if (p->queue.empty()) return 0;
+          Frame f = p->queue.front();
+          p->queue.pop_front();
+          if (f.bytes.size() > cap) return eta::port::error_code(eta::Status::NoBufs);
+          for (std::size_t k = 0; k < f.bytes.size(); ++k) buf[k] = f.bytes[k];
+          if (meta != nullptr) *meta = eta::port::RxMeta{f.sender, 0, 1};
+          return static_cast<std::int32_t>(f.bytes.size());
+        },
+        [](void*) { return std::uint64_t{42}; },
+        [](void*) { return eta::port::RadioCaps{0, 1}; }};
+    return t;
+  }
+  eta::port::Radio radio() { return eta::port::Radio{&ops(), this}; }
+};
+
+std::vector<std::uint8_t> state_frame(std::uint16_t sender, std::uint16_t seq, std::uint16_t round, float x, float y, float comm) {
+  std::uint8_t buf[64];
+  eta::wire::FrameWriter w(buf, sizeof buf);
+  w.begin(eta::wire::Header{eta::wire::kVersion, eta::wire::MsgType::State, sender, seq, round});
+  REQUIRE(w.put_state(eta::wire::StateMsg{eta::wire::Pt{x, y}, 1.0f, 1.0f, comm}));
+  const std::size_t n = w.finish();
+  return std::vector<std::uint8_t>(buf, buf + n);
+}
+
+std::vector<std::uint8_t> obs_frame(std::uint16_t sender, std::uint16_t seq, std::uint16_t round, std::uint8_t target) {
+  std::uint8_t buf[64];
+  eta::wire::FrameWriter w(buf, sizeof buf);
+  w.begin(eta::wire::Header{eta::wire::kVersion, eta::wire::MsgType::Observation, sender, seq, round});
+  REQUIRE(w.begin_list());
+  eta::wire::ObsItem it;
+  it.kind = eta::wire::ObsItem::Target;
+  it.id = target;
+  it.a = eta::wire::Pt{1.0f, 1.0f};
+  REQUIRE(w.put_obs(it));
+  const std::size_t n = w.finish();
+  return std::vector<std::uint8_t>(buf, buf + n);
+}
+
+/// Everything the planner side can read now: (sender, sequence number) in order.
+std::vector<std::pair<int, int>> drain(PhaseRadio& r) {
+  std::vector<std::pair<int, int>> out;
+  std::uint8_t buf[256];
+  eta::port::RxMeta meta{};
+  const eta::port::Radio rr = r.radio();
+  for (;;) {
+    const std::int32_t n = rr.ops->recv(rr.ctx, buf, sizeof buf, &meta);
+    if (n <= 0) break;
+    eta::wire::FrameView f;
+    REQUIRE(eta::wire::parse_frame(buf, static_cast<std::size_t>(n), f) == eta::wire::Drop::None);
+    CHECK(f.header.sender == meta.sender);
+    out.emplace_back(meta.sender, f.header.seq);
+  }
+  return out;
+}
+
+const char* kSmall = R"(eta-scenario 1
+box 0 0 8 8
+tau 2
+k 4
+weights auto
+obstacle 3 3 5 5
+explored 0 0 1 1
+robot 0 1 1 1 1 3
+robot 1 2 1 1 1 3
+robot 2 1 2 1 1.2 3
+target 1 1 0.2 1 - 2 2 4 2
+target 2 2 0.1 1 - 1.5 1.5 1.5 3
+)";
+
+/// The node logs a team would write for the simulator's run `sim` (sensing from the truth).
+std::vector<NodeLog> logs_of(const Scenario& s, const MethodResult& sim) {
+  std::vector<NodeLog> logs(s.robots.size());
+  Truth tr(s);
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    logs[i].id = s.robots[i].id;
+    logs[i].method = "intdirtgt";
+    logs[i].complete = true;
+  }
+  for (const StepRecord& st : sim.steps) {
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      NodeStep ns;
+      ns.step = st.step;
+      ns.before = st.before[i];
+      ns.after = st.after[i];
+      tr.pos[i] = st.before[i];
+      for (std::size_t k = 0; k < s.targets.size(); ++k) {
+        if (tr.senses(i, s.targets[k], st.step)) ns.sensed.push_back(static_cast<int>(k));
+      }
+      logs[i].steps.push_back(ns);
+    }
+  }
+  return logs;
+}
+
+}  // namespace
+
+TEST_SUITE("sim") {
+  TEST_CASE("phase radio: frames wait for the phase boundary and come sorted by sender") {
+    FakePort port;
+    PhaseRadio r(port.radio(), false);
+    r.begin_period(3, 0, 0, 3);
+    port.queue.push_back({5, state_frame(5, 1, 3, 1, 0, 3)});
+    port.queue.push_back({2, state_frame(2, 7, 3, 1, 1, 3)});
+    r.poll();
+    port.queue.push_back({5, obs_frame(5, 2, 3, 1)});
+    port.queue.push_back({2, obs_frame(2, 8, 3, 1)});
+    CHECK(drain(r).empty());  // nothing before the boundary
+    r.release();
+    const std::vector<std::pair<int, int>> want = {{2, 7}, {2, 8}, {5, 1}, {5, 2}};
+    CHECK(drain(r) == want);
+    CHECK(r.stats().received == 4);
+    CHECK(r.stats().delivered == 4);
+    CHECK(drain(r).empty());
+    // Sending passes straight through and records the longest frame.
+    const eta::port::Radio rr = r.radio();
+    const std::uint8_t f[9] = {};
+    CHECK(rr.ops->send(rr.ctx, 4, f, sizeof f) == 9);
+    CHECK(port.sent.size() == 1);
+    CHECK(r.stats().max_sent == 9);
+    CHECK(rr.ops->now_us(rr.ctx) == 42);
+  }
+
+  TEST_CASE("phase radio: the range gate keeps the robots within min(comm) by this period's State") {
+    FakePort port;
+    PhaseRadio r(port.radio(), true);
+    r.begin_period(4, 0, 0, 3);
+    port.queue.push_back({1, state_frame(1, 1, 4, 2.0f, 0, 5)});     // 2 m, range min(3, 5) = 3: heard
+    port.queue.push_back({2, state_frame(2, 1, 4, 2.0f, 2.0f, 2)});  // 2.83 m, range 2: not heard
+    port.queue.push_back({3, state_frame(3, 1, 3, 0.5f, 0, 5)});     // last period's State: position unknown
+    port.queue.push_back({4, obs_frame(4, 1, 4, 1)});                // no State at all
+    port.queue.push_back({1, obs_frame(1, 2, 4, 1)});
+    port.queue.push_back({2, obs_frame(2, 2, 4, 1)});
+    r.release();
+    const std::vector<std::pair<int, int>> want = {{1, 1}, {1, 2}};
+    CHECK(drain(r) == want);
+    CHECK(r.stats().out_of_range == 2);
+    CHECK(r.stats().no_state == 2);
+    // Positions are per period: in the next one, sender 1 must report again.
+    r.begin_period(5, 0, 0, 3);
+    port.queue.push_back({1, obs_frame(1, 3, 5, 1)});
+    r.release();
+    CHECK(drain(r).empty());
+    CHECK(r.stats().no_state == 3);
+    // A buffer too small for the frame: NoBufs, as the contract says.
+    port.queue.push_back({1, state_frame(1, 4, 5, 1, 0, 5)});
+    r.release();
+    std::uint8_t tiny[4];
+    const eta::port::Radio rr = r.radio();
+    CHECK(rr.ops->recv(rr.ctx, tiny, sizeof tiny, nullptr) == eta::port::error_code(eta::Status::NoBufs));
+  }
+
+  TEST_CASE("node logs: exact round trip, and malformed logs refused with the line") {
+    NodeLog log;
+    log.id = 7;
+    log.method = "intdir";
+    NodeStep s1;
+    s1.step = 1;
+    s1.before = P{0.1, 1.0 / 3.0};
+    s1.after = P{std::nextafter(2.0, 3.0), -0.0};
+    s1.blocked = true;
+    s1.violations = 0;
+    s1.plan_us = 1234.5678;
+    s1.deadline_misses = 2;
+    s1.sensed = {0, 3};
+    s1.claims = {5};
+    s1.frames_in = 17;
+    NodeStep s2 = s1;
+    s2.step = 2;
+    s2.sensed.clear();
+    s2.claims.clear();
+    log.frames_sent = 12;
+    log.bytes_sent = 345;
+    log.max_frame = 32;
+    log.dropped[6] = 3;
+    log.out_of_range = 9;
+    std::string text = format_node_header(7, "intdir", 2, 1) + format_node_step(s1) + format_node_step(s2) + format_node_footer(log);
+    NodeLog back;
+    REQUIRE(parse_node_log(text, back) == "");
+    CHECK(back.complete);
+    CHECK(back.id == 7);
+    CHECK(back.method == "intdir");
+    REQUIRE(back.steps.size() == 2);
+    CHECK(std::memcmp(&back.steps[0].before, &s1.before, sizeof(P)) == 0);
+    CHECK(std::memcmp(&back.steps[0].after, &s1.after, sizeof(P)) == 0);
+    CHECK(back.steps[0].plan_us == s1.plan_us);
+    CHECK(back.steps[0].blocked);
+    CHECK(back.steps[0].deadline_misses == 2);
+    CHECK(back.steps[0].sensed == s1.sensed);
+    CHECK(back.steps[0].claims == s1.claims);
+    CHECK(back.steps[0].frames_in == 17);
+    CHECK(back.steps[1].sensed.empty());
+    CHECK(back.frames_sent == 12);
+    CHECK(back.bytes_sent == 345);
+    CHECK(back.max_frame == 32);
+    CHECK(back.dropped[6] == 3);
+    CHECK(back.out_of_range == 9);
+    // A log cut short is parsed but not complete.
+    NodeLog cut;
+    CHECK(parse_node_log(format_node_header(7, "intdir", 2, 1) + format_node_step(s1), cut) == "");
+    CHECK_FALSE(cut.complete);
+    // Malformed logs: the line and what is wrong.
+    const std::string head = format_node_header(7, "intdir", 2, 1);
+    CHECK(parse_node_log("", cut) == "empty log");
+    CHECK(parse_node_log("eta_node_log 2 id 7 method intdir steps 2 rounds 1\n", cut).rfind("line 1: expected", 0) == 0);
+    CHECK(parse_node_log(head + format_node_step(s2), cut) == "line 2: steps out of order");
+    CHECK(parse_node_log(head + "step 1 before nan 0 after 0 0\n", cut) == "line 2: malformed step record");
+    std::string bad = format_node_step(s1);
+    bad.replace(bad.find("sensed 2"), 8, "sensed 5");  // claims more items than it has
+    CHECK(parse_node_log(head + bad, cut) == "line 2: malformed step record");
+    CHECK(parse_node_log(head + "frobnicate 1\n", cut) == "line 2: unknown record");
+    CHECK(parse_node_log(head + "end\nstep 1\n", cut) == "line 3: text after 'end'");
+    CHECK(parse_node_log(head + "telemetry frames_sent 1\n", cut) == "line 2: malformed telemetry record");
+  }
+
+  TEST_CASE("team: a team scored from its nodes' logs is the simulator's run; one ulp apart is a difference") {
+    Scenario s;
+    REQUIRE(parse_scenario(kSmall, s) == "");
+    SimOptions o;
+    o.steps = 3;
+    MethodResult sim;
+    REQUIRE(run_method(s, Method::IntDirTgt, o, sim) == "");
+    std::vector<NodeLog> logs = logs_of(s, sim);
+    MethodResult team;
+    REQUIRE(assemble_team(s, Method::IntDirTgt, o, logs, team) == "");
+    CHECK(compare_allocation(s, team, sim) == "");
+    for (std::size_t k = 0; k < sim.steps.size(); ++k) {
+      CHECK(team.steps[k].covered == sim.steps[k].covered);
+      CHECK(team.steps[k].known == sim.steps[k].known);
+      CHECK(team.steps[k].objective == sim.steps[k].objective);
+      CHECK(team.steps[k].connected == sim.steps[k].connected);
+      CHECK(team.steps[k].explored.size() == sim.steps[k].explored.size());
+    }
+    // One robot one ulp elsewhere after step 2.
+    MethodResult moved = team;
+    moved.steps[1].after[2].x = std::nextafter(moved.steps[1].after[2].x, 100.0);
+    CHECK(compare_allocation(s, moved, sim).find("step 2 robot 2") != std::string::npos);
+    // Logs that do not make a team.
+    std::vector<NodeLog> missing(logs.begin(), logs.begin() + 2);
+    CHECK(assemble_team(s, Method::IntDirTgt, o, missing, team) == "no log of robot 2");
+    std::vector<NodeLog> twice = logs;
+    twice[2] = logs[1];
+    CHECK(assemble_team(s, Method::IntDirTgt, o, twice, team) == "two logs of robot 1");
+    std::vector<NodeLog> stranger = logs;
+    stranger[0].id = 99;
+    CHECK(assemble_team(s, Method::IntDirTgt, o, stranger, team) == "a log of robot 99, which the scenario does not have");
+    std::vector<NodeLog> short_log = logs;
+    short_log[1].steps.pop_back();
+    CHECK(assemble_team(s, Method::IntDirTgt, o, short_log, team) == "robot 1 logged 2 of 3 periods");
+    std::vector<NodeLog> bad_index = logs;
+    bad_index[0].steps[0].sensed.push_back(17);
+    CHECK(assemble_team(s, Method::IntDirTgt, o, bad_index, team) == "robot 0: bad target index");
+  }
+}
