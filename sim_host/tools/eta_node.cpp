@@ -156,6 +156,8 @@ int main(int argc, char** argv) {
     if (radio.ops->init(radio.ctx) != eta::Status::Ok) {
       return fail("cannot bind 127.0.0.1:" + std::to_string(udp.self.udp_port) + " (errno " + std::to_string(udp.stats.last_errno) + ")", 1);
     }
+    std::cerr << "eta_node " << id << ": udp port 127.0.0.1:" << udp.self.udp_port << ", " << udp.peer_count
+              << " team members, port context " << sizeof udp << " bytes\n";
   } else {
 #if ETA_HAVE_CYCLONEDDS
     dds.self_id = me;
@@ -174,6 +176,8 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
+    std::cerr << "eta_node " << id << ": dds domain " << dds_domain << ", " << want << " peers matched, port context " << sizeof dds
+              << " bytes\n";
 #else
     return fail("this build has no Cyclone DDS port (install cyclonedds-dev and cyclonedds-tools, reconfigure)");
 #endif
