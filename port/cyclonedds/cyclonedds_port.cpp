@@ -59,7 +59,7 @@ std::int32_t dds_port_send(void* ctx, std::uint16_t dest, const std::uint8_t* fr
   s.dest = dest;
   s.payload._maximum = static_cast<std::uint32_t>(len);
   s.payload._length = static_cast<std::uint32_t>(len);
-  s.payload._buffer = const_cast<std::uint8_t*>(frame);  // only read by dds_write
+  s.payload._buffer = const_cast<std::uint8_t*>(frame);  // DEV-003: only read by dds_write
   s.payload._release = false;
   const dds_return_t rc = dds_write(p.writer, &s);
   if (rc < 0) {

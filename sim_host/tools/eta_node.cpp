@@ -2,8 +2,6 @@
 // Ground truth comes from the shared scenario file: every node computes the targets' motion
 // and its own sensing and motion from it (see eta/sim/team.hpp); nothing but eta frames
 // crosses the network. Runs the planner's period loop on the schedule of team.hpp.
-#include <time.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +14,7 @@
 #include "eta/port/posix_udp.hpp"
 #include "eta/sim/team.hpp"
 #include "eta/sim/truth.hpp"
+#include "tool_support.hpp"
 #if ETA_HAVE_CYCLONEDDS
 #include "eta/port/cyclonedds.hpp"
 #endif
@@ -25,37 +24,15 @@ namespace {
 const char* kUsage =
     "usage: eta_node --id ID [options]\n"
     "  --id ID                 this robot's id (one of the scenario's robots)\n"
-    "  --scenario paper|FILE   the team's scenario (default: paper); every node reads the same one\n"
-    "  --port udp|dds          the network port (default: udp; dds when built with Cyclone DDS)\n"
-    "  --method M              int|dir|intdir|intdirtgt (default: intdirtgt)\n"
-    "  --steps N               periods to run (default: 5)\n"
-    "  --rounds R              exchange rounds per period (default: 1)\n"
-    "  --eta-nodes N           node limit of each local MILP (default: 50)\n"
-    "  --profile host|mcu      capacity of the local MILP (as eta_sim; default host)\n"
-    "  --period-ms P           real-time period [ms] (default: 1000)\n"
     "  --start-us T            period 1 starts at CLOCK_MONOTONIC time T [us]; without it the node\n"
     "                          prints 'READY ID' when its port is up and reads 'START T' from stdin\n"
-    "  --udp-base PORT         UDP: the robot at scenario index j uses 127.0.0.1:PORT+j (default 47400)\n"
-    "  --dds-domain D          DDS: domain id (default 0); configure with CYCLONEDDS_URI\n"
-    "  --discovery-timeout-ms T  DDS: wait at most T for every peer to match (default 20000)\n"
-    "  --no-range-gate         hear every team member (default: only those within radio range)\n"
+    "  --discovery-timeout-ms T  DDS: wait at most T for every peer to match (default 20000);\n"
+    "                          configure Cyclone DDS with CYCLONEDDS_URI\n"
     "  --log FILE              the node's log (default: node<ID>.log)\n";
 
 int fail(const std::string& what, int code = 2) {
   std::cerr << "eta_node: " << what << "\n";
   return code;
-}
-
-bool to_long(const std::string& s, long lo, long hi, long& out) {
-  char* end = nullptr;
-  out = std::strtol(s.c_str(), &end, 10);
-  return !s.empty() && *end == '\0' && out >= lo && out <= hi;
-}
-
-std::uint64_t now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
 }
 
 double wall_us() {
@@ -67,13 +44,18 @@ double wall_us() {
 
 int main(int argc, char** argv) {
   using namespace eta::sim;
-  long id = -1, udp_base = 47400, dds_domain = 0, period_ms = 1000, discovery_ms = 20000;
+  using tools::monotonic_us;
+  using tools::to_long;
+  long id = -1, discovery_ms = 20000;
   long long start_us = -1;
-  std::string scenario_arg = "paper", port_arg = "udp", method_arg = "intdirtgt", log_file;
-  bool range_gate = true, mcu = false;
-  SimOptions opt;
+  std::string log_file;
+  tools::TeamFlags flags;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    std::string error;
+    const int team = tools::parse_team_flag(argc, argv, i, flags, error);
+    if (team < 0) return fail(error);
+    if (team > 0) continue;
     std::string v;
     auto value = [&]() {
       if (i + 1 >= argc) return false;
@@ -82,44 +64,15 @@ int main(int argc, char** argv) {
     };
     long n = 0;
     if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
+      std::cout << kUsage << tools::kTeamFlagsUsage;
       return 0;
     } else if (a == "--id") {
       if (!value() || !to_long(v, 0, 65534, id)) return fail("--id needs an integer in [0, 65534]");
-    } else if (a == "--scenario") {
-      if (!value()) return fail("--scenario needs a value");
-      scenario_arg = v;
-    } else if (a == "--port") {
-      if (!value() || (v != "udp" && v != "dds")) return fail("--port needs udp or dds");
-      port_arg = v;
-    } else if (a == "--method") {
-      if (!value()) return fail("--method needs a value");
-      method_arg = v;
-    } else if (a == "--steps") {
-      if (!value() || !to_long(v, 1, 100000, n)) return fail("--steps needs an integer in [1, 100000]");
-      opt.steps = static_cast<int>(n);
-    } else if (a == "--rounds") {
-      if (!value() || !to_long(v, 1, 255, n)) return fail("--rounds needs an integer in [1, 255]");
-      opt.rounds = static_cast<int>(n);
-    } else if (a == "--eta-nodes") {
-      if (!value() || !to_long(v, 1, 10000000, n)) return fail("--eta-nodes needs an integer in [1, 10000000]");
-      opt.eta_nodes = static_cast<std::uint32_t>(n);
-    } else if (a == "--profile") {
-      if (!value() || (v != "host" && v != "mcu")) return fail("--profile needs host or mcu");
-      mcu = v == "mcu";
-    } else if (a == "--period-ms") {
-      if (!value() || !to_long(v, 10, 3600000, period_ms)) return fail("--period-ms needs an integer in [10, 3600000]");
     } else if (a == "--start-us") {
       if (!value() || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return fail("--start-us needs a non-negative integer");
       start_us = n;
-    } else if (a == "--udp-base") {
-      if (!value() || !to_long(v, 1024, 65000, udp_base)) return fail("--udp-base needs a port in [1024, 65000]");
-    } else if (a == "--dds-domain") {
-      if (!value() || !to_long(v, 0, 230, dds_domain)) return fail("--dds-domain needs an integer in [0, 230]");
     } else if (a == "--discovery-timeout-ms") {
       if (!value() || !to_long(v, 1, 600000, discovery_ms)) return fail("--discovery-timeout-ms needs an integer in [1, 600000]");
-    } else if (a == "--no-range-gate") {
-      range_gate = false;
     } else if (a == "--log") {
       if (!value()) return fail("--log needs a file");
       log_file = v;
@@ -127,11 +80,13 @@ int main(int argc, char** argv) {
       return fail("unknown option '" + a + "' (see --help)");
     }
   }
+  const SimOptions& opt = flags.opt;
+  const long udp_base = flags.udp_base, dds_domain = flags.dds_domain, period_ms = flags.period_ms;
   if (id < 0) return fail("--id is required (see --help)");
   Method method;
-  if (!parse_method(method_arg, method) || method == Method::Cgo) return fail("--method needs int, dir, intdir or intdirtgt");
+  if (!parse_method(flags.method, method) || method == Method::Cgo) return fail("--method needs int, dir, intdir or intdirtgt");
   Scenario sc;
-  const std::string err = load_scenario_arg(scenario_arg, sc);
+  const std::string err = load_scenario_arg(flags.scenario, sc);
   if (!err.empty()) return fail("scenario " + err);
   std::size_t self = 0;
   while (self < sc.robots.size() && sc.robots[self].id != id) ++self;
@@ -146,7 +101,7 @@ int main(int argc, char** argv) {
 #if ETA_HAVE_CYCLONEDDS
   eta::port::DdsPort dds;
 #endif
-  if (port_arg == "udp") {
+  if (flags.port == "udp") {
     udp.self = eta::port::UdpEndpoint{me, eta::port::kIpv4Loopback, static_cast<std::uint16_t>(udp_base + static_cast<long>(self))};
     for (std::size_t j = 0; j < sc.robots.size(); ++j) {
       const eta::port::UdpEndpoint e{sc.robots[j].id, eta::port::kIpv4Loopback, static_cast<std::uint16_t>(udp_base + static_cast<long>(j))};
@@ -167,10 +122,10 @@ int main(int argc, char** argv) {
       return fail("Cyclone DDS refused to start (code " + std::to_string(dds.stats.last_error) + ")", 1);
     }
     // Best effort: wait until every peer has matched both ways before the first frame.
-    const std::uint64_t give_up = now_us() + static_cast<std::uint64_t>(discovery_ms) * 1000u;
+    const std::uint64_t give_up = monotonic_us() + static_cast<std::uint64_t>(discovery_ms) * 1000u;
     const auto want = static_cast<std::int32_t>(sc.robots.size() - 1);
     while (eta::port::cyclonedds_matched(dds) < want) {
-      if (now_us() > give_up) {
+      if (monotonic_us() > give_up) {
         return fail("DDS discovery: " + std::to_string(eta::port::cyclonedds_matched(dds)) + " of " + std::to_string(want) +
                         " peers matched in " + std::to_string(discovery_ms) + " ms", 1);
       }
@@ -196,20 +151,20 @@ int main(int argc, char** argv) {
   Truth tr(sc);
   std::unique_ptr<HostLocal> host_mem;
   std::unique_ptr<McuLocal> mcu_mem;
-  if (mcu) {
+  if (opt.mcu_profile) {
     mcu_mem = std::make_unique<McuLocal>();
   } else {
     host_mem = std::make_unique<HostLocal>();
   }
-  eta::planner::PlannerCore planner(mcu ? mcu_mem->view() : host_mem->view());
-  PhaseRadio phases(radio, range_gate);
+  eta::planner::PlannerCore planner(opt.mcu_profile ? mcu_mem->view() : host_mem->view());
+  PhaseRadio phases(radio, flags.range_gate);
   if (planner.init(phases.radio(), planner_settings(sc, method, opt)) != eta::Status::Ok) return fail("planner init failed", 1);
 
   const Schedule sched{static_cast<std::uint64_t>(start_us), static_cast<std::uint64_t>(period_ms) * 1000u, opt.rounds};
   auto wait_until = [&phases](std::uint64_t t) {
     for (;;) {
       phases.poll();
-      const std::uint64_t now = now_us();
+      const std::uint64_t now = monotonic_us();
       if (now >= t) return;
       const std::uint64_t left = t - now;
       std::this_thread::sleep_for(std::chrono::microseconds(left < 1000 ? left : 1000));
@@ -230,7 +185,7 @@ int main(int argc, char** argv) {
     }
     phases.begin_period(static_cast<std::uint16_t>(step), rec.before.x, rec.before.y, sc.robots[self].comm);
     (void)planner.share();
-    if (now_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
+    if (monotonic_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
     for (int k = 0; k <= opt.rounds; ++k) {
       wait_until(sched.boundary(step, k));
       phases.release();
@@ -239,7 +194,7 @@ int main(int argc, char** argv) {
       (void)(k == 0 ? planner.plan() : planner.update());
       rec.plan_us += wall_us() - t0;
       if (k < opt.rounds) (void)planner.exchange();
-      if (now_us() > sched.due(step, k)) ++rec.deadline_misses;
+      if (monotonic_us() > sched.due(step, k)) ++rec.deadline_misses;
     }
     const P plan = to_double(planner.next_position());
     rec.blocked = !tr.move(self, plan);

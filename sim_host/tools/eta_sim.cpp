@@ -1,5 +1,4 @@
 // eta_sim: the paper's experiment end to end (see --help).
-#include <sys/stat.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +7,7 @@
 #include <string>
 
 #include "eta/sim/report.hpp"
+#include "tool_support.hpp"
 
 namespace {
 
@@ -37,17 +37,8 @@ int usage_error(const std::string& what) {
   return 2;
 }
 
-bool to_long(const std::string& s, long lo, long hi, long& out) {
-  char* end = nullptr;
-  out = std::strtol(s.c_str(), &end, 10);
-  return !s.empty() && *end == '\0' && out >= lo && out <= hi;
-}
-
-bool make_dir(const std::string& d) {
-  struct stat st {};
-  if (stat(d.c_str(), &st) == 0) return S_ISDIR(st.st_mode);
-  return mkdir(d.c_str(), 0755) == 0;
-}
+using eta::sim::tools::to_long;
+using eta::sim::tools::make_dir;
 
 }  // namespace
 

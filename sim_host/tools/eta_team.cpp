@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -21,28 +20,21 @@
 
 #include "eta/sim/report.hpp"
 #include "eta/sim/team.hpp"
+#include "tool_support.hpp"
 
 namespace {
 
+using eta::sim::tools::monotonic_us;
+using eta::sim::tools::make_dir;
+
 const char* kUsage =
-    "usage: eta_team [options]\n"
-    "  --port udp|dds          the network port of every node (default: udp)\n"
-    "  --scenario paper|FILE   scenario (default: paper)\n"
-    "  --method M              int|dir|intdir|intdirtgt (default: intdirtgt)\n"
-    "  --steps N               periods (default: 5)\n"
-    "  --rounds R              exchange rounds per period (default: 1)\n"
-    "  --eta-nodes N           node limit of each local MILP (default: 50)\n"
-    "  --profile host|mcu      capacity of each local MILP (default: host)\n"
-    "  --period-ms P           real-time period of every node [ms] (default: 1000)\n"
-    "  --udp-base PORT         UDP: robot j listens on 127.0.0.1:PORT+j (default: 47400)\n"
-    "  --dds-domain D          DDS: domain id (default: 0)\n"
-    "  --dds-config FILE       DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the\n"
-    "                          loopback-only port/cyclonedds/loopback.xml of this source tree)\n"
-    "  --no-range-gate         nodes hear every team member, not only those within radio range\n"
+    "usage: eta_team [options]: the team flags below go to every node\n"
     "  --logs DIR              where each node's log and stderr go (default: eta_team_logs)\n"
     "  --json FILE             the results as JSON (eta_sim's format)\n"
     "  --check-sim             also run eta_sim's simulation in process (no loss) and require the\n"
     "                          same allocation: every position bit for bit, covered/known per step\n"
+    "  --dds-config FILE       DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the\n"
+    "                          loopback-only port/cyclonedds/loopback.xml of this source tree)\n"
     "  --node PATH             the eta_node binary (default: next to eta_team)\n"
     "  --timeout-s T           stop everything after T s past the last period (default: 30)\n";
 
@@ -52,18 +44,6 @@ void on_signal(int) { g_stop = 1; }
 int usage_error(const std::string& what) {
   std::cerr << "eta_team: " << what << " (see --help)\n";
   return 2;
-}
-
-bool to_long(const std::string& s, long lo, long hi, long& out) {
-  char* end = nullptr;
-  out = std::strtol(s.c_str(), &end, 10);
-  return !s.empty() && *end == '\0' && out >= lo && out <= hi;
-}
-
-std::uint64_t now_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
 }
 
 std::string self_dir() {
@@ -142,8 +122,8 @@ int stop_all(std::vector<Child>& kids) {
       ++killed;
     }
   }
-  const std::uint64_t until = now_us() + 2000000u;
-  while (reap(kids) > 0 && now_us() < until) usleep(10000);
+  const std::uint64_t until = monotonic_us() + 2000000u;
+  while (reap(kids) > 0 && monotonic_us() < until) usleep(10000);
   for (Child& c : kids) {
     if (c.pid > 0 && !c.exited) kill(c.pid, SIGKILL);
   }
@@ -161,12 +141,6 @@ int stop_all(std::vector<Child>& kids) {
   return killed;
 }
 
-bool make_dir(const std::string& d) {
-  struct stat st {};
-  if (stat(d.c_str(), &st) == 0) return S_ISDIR(st.st_mode);
-  return mkdir(d.c_str(), 0755) == 0;
-}
-
 std::string read_file(const std::string& path) {
   std::ifstream f(path);
   std::stringstream ss;
@@ -178,56 +152,28 @@ std::string read_file(const std::string& path) {
 
 int main(int argc, char** argv) {
   using namespace eta::sim;
-  std::string port = "udp", scenario_arg = "paper", method_arg = "intdirtgt", profile = "host", logs = "eta_team_logs";
-  std::string json_file, node, dds_config;
-  long period_ms = 1000, udp_base = 47400, dds_domain = 0, timeout_s = 30;
-  bool check_sim = false, range_gate = true;
-  SimOptions opt;
+  std::string logs = "eta_team_logs", json_file, node, dds_config;
+  long timeout_s = 30;
+  bool check_sim = false;
+  tools::TeamFlags flags;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    std::string error;
+    const int team = tools::parse_team_flag(argc, argv, i, flags, error);
+    if (team < 0) return usage_error(error);
+    if (team > 0) continue;
     std::string v;
     auto value = [&]() {
       if (i + 1 >= argc) return false;
       v = argv[++i];
       return true;
     };
-    long n = 0;
     if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
+      std::cout << kUsage << tools::kTeamFlagsUsage;
       return 0;
-    } else if (a == "--port") {
-      if (!value() || (v != "udp" && v != "dds")) return usage_error("--port needs udp or dds");
-      port = v;
-    } else if (a == "--scenario") {
-      if (!value()) return usage_error("--scenario needs a value");
-      scenario_arg = v;
-    } else if (a == "--method") {
-      if (!value()) return usage_error("--method needs a value");
-      method_arg = v;
-    } else if (a == "--steps") {
-      if (!value() || !to_long(v, 1, 100000, n)) return usage_error("--steps needs an integer in [1, 100000]");
-      opt.steps = static_cast<int>(n);
-    } else if (a == "--rounds") {
-      if (!value() || !to_long(v, 1, 255, n)) return usage_error("--rounds needs an integer in [1, 255]");
-      opt.rounds = static_cast<int>(n);
-    } else if (a == "--eta-nodes") {
-      if (!value() || !to_long(v, 1, 10000000, n)) return usage_error("--eta-nodes needs an integer in [1, 10000000]");
-      opt.eta_nodes = static_cast<std::uint32_t>(n);
-    } else if (a == "--profile") {
-      if (!value() || (v != "host" && v != "mcu")) return usage_error("--profile needs host or mcu");
-      profile = v;
-      opt.mcu_profile = v == "mcu";
-    } else if (a == "--period-ms") {
-      if (!value() || !to_long(v, 10, 3600000, period_ms)) return usage_error("--period-ms needs an integer in [10, 3600000]");
-    } else if (a == "--udp-base") {
-      if (!value() || !to_long(v, 1024, 65000, udp_base)) return usage_error("--udp-base needs a port in [1024, 65000]");
-    } else if (a == "--dds-domain") {
-      if (!value() || !to_long(v, 0, 230, dds_domain)) return usage_error("--dds-domain needs an integer in [0, 230]");
     } else if (a == "--dds-config") {
       if (!value()) return usage_error("--dds-config needs a file");
       dds_config = v;
-    } else if (a == "--no-range-gate") {
-      range_gate = false;
     } else if (a == "--logs") {
       if (!value()) return usage_error("--logs needs a directory");
       logs = v;
@@ -240,15 +186,18 @@ int main(int argc, char** argv) {
       if (!value()) return usage_error("--node needs a path");
       node = v;
     } else if (a == "--timeout-s") {
-      if (!value() || !to_long(v, 1, 86400, timeout_s)) return usage_error("--timeout-s needs an integer in [1, 86400]");
+      if (!value() || !tools::to_long(v, 1, 86400, timeout_s)) return usage_error("--timeout-s needs an integer in [1, 86400]");
     } else {
       return usage_error("unknown option '" + a + "'");
     }
   }
+  const SimOptions& opt = flags.opt;
+  const std::string& port = flags.port;
+  const long period_ms = flags.period_ms;
   Method method;
-  if (!parse_method(method_arg, method) || method == Method::Cgo) return usage_error("--method needs int, dir, intdir or intdirtgt");
+  if (!parse_method(flags.method, method) || method == Method::Cgo) return usage_error("--method needs int, dir, intdir or intdirtgt");
   Scenario sc;
-  const std::string err = load_scenario_arg(scenario_arg, sc);
+  const std::string err = load_scenario_arg(flags.scenario, sc);
   if (!err.empty()) {
     std::cerr << "eta_team: scenario " << err << "\n";
     return 2;
@@ -289,22 +238,18 @@ int main(int argc, char** argv) {
     Child& c = kids[j];
     c.id = sc.robots[j].id;
     const std::string base = logs + "/node" + std::to_string(c.id);
-    std::vector<std::string> args = {"--id", std::to_string(c.id), "--scenario", scenario_arg, "--port", port, "--method", method_arg,
-                                     "--steps", std::to_string(opt.steps), "--rounds", std::to_string(opt.rounds), "--eta-nodes",
-                                     std::to_string(opt.eta_nodes), "--profile", profile, "--period-ms", std::to_string(period_ms),
-                                     "--udp-base", std::to_string(udp_base), "--dds-domain", std::to_string(dds_domain), "--log",
-                                     base + ".log"};
-    if (!range_gate) args.push_back("--no-range-gate");
+    std::vector<std::string> args = flags.args();
+    for (const std::string& x : {std::string("--id"), std::to_string(c.id), std::string("--log"), base + ".log"}) args.push_back(x);
     (void)std::remove((base + ".log").c_str());
     failure = spawn(c, node, args, base + ".err");
   }
   // Wait until every node says READY (its port is up; DDS: every peer matched).
-  const std::uint64_t launched = now_us();
+  const std::uint64_t launched = monotonic_us();
   const std::uint64_t ready_by = launched + 60000000u;
   std::size_t ready = 0;
   while (failure.empty() && ready < kids.size()) {
     if (g_stop) failure = "interrupted";
-    if (now_us() > ready_by) failure = "nodes not ready after 60 s";
+    if (monotonic_us() > ready_by) failure = "nodes not ready after 60 s";
     std::vector<pollfd> fds;
     std::vector<Child*> who;
     for (Child& c : kids) {
@@ -334,8 +279,8 @@ int main(int argc, char** argv) {
   if (failure.empty()) {
     // Period 1 starts a little later on the shared CLOCK_MONOTONIC (DDS: a settle time after
     // the last match, so the first best-effort samples are not lost).
-    std::cerr << "eta_team: all " << kids.size() << " nodes ready " << (now_us() - launched) / 1000 << " ms after launch\n";
-    start = now_us() + (port == "dds" ? 300000u : 100000u);
+    std::cerr << "eta_team: all " << kids.size() << " nodes ready " << (monotonic_us() - launched) / 1000 << " ms after launch\n";
+    start = monotonic_us() + (port == "dds" ? 300000u : 100000u);
     const std::string line = "START " + std::to_string(start) + "\n";
     for (Child& c : kids) {
       if (write(c.in, line.data(), line.size()) != static_cast<ssize_t>(line.size())) failure = "cannot start node " + std::to_string(c.id);
@@ -348,7 +293,7 @@ int main(int argc, char** argv) {
                                static_cast<std::uint64_t>(timeout_s) * 1000000u;
   while (failure.empty() && reap(kids) > 0) {
     if (g_stop) failure = "interrupted";
-    if (now_us() > end_by) failure = "nodes still running " + std::to_string(timeout_s) + " s after the last period";
+    if (monotonic_us() > end_by) failure = "nodes still running " + std::to_string(timeout_s) + " s after the last period";
     usleep(20000);
   }
   const int killed = stop_all(kids);

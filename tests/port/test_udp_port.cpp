@@ -8,6 +8,7 @@
 
 #include "eta/port/posix_udp.hpp"
 #include "port_contract.hpp"
+#include "../support/test_profile.hpp"
 
 namespace {
 
@@ -111,5 +112,37 @@ TEST_SUITE("port") {
     eta::port::udp_close(b);
     eta::port::udp_close(b);  // idempotent
     CHECK(b.fd < 0);
+  }
+
+  TEST_CASE("udp port: no heap allocation from init to close") {
+    static UdpPort a, b;
+    a = UdpPort{};
+    b = UdpPort{};
+    a.self = UdpEndpoint{1, eta::port::kIpv4Loopback, 0};
+    b.self = UdpEndpoint{2, eta::port::kIpv4Loopback, 0};
+    static std::uint8_t frame[64] = {3}, buf[256];
+    eta::port::RxMeta meta{};
+    std::int32_t got = 0;
+    const std::uint64_t before = eta::test::heap_calls();
+    const Status sa = eta::port::posix_udp_ops().init(&a), sb = eta::port::posix_udp_ops().init(&b);
+    const Status pa = eta::port::udp_add_peer(a, b.self), pb = eta::port::udp_add_peer(b, a.self);
+    const std::int32_t sent = eta::port::posix_udp_ops().send(&a, eta::port::kBroadcastId, frame, sizeof frame);
+    for (int k = 0; k < 200 && got == 0; ++k) {
+      got = eta::port::posix_udp_ops().recv(&b, buf, sizeof buf, &meta);
+      if (got == 0) sleep_1ms(nullptr);
+    }
+    const std::uint64_t now = eta::port::posix_udp_ops().now_us(&a);
+    eta::port::udp_close(a);
+    eta::port::udp_close(b);
+    const std::uint64_t after = eta::test::heap_calls();
+    REQUIRE(eta::test::heap_counting_enabled());
+    CHECK(after == before);
+    CHECK(sa == Status::Ok);
+    CHECK(sb == Status::Ok);
+    CHECK(pa == Status::Ok);
+    CHECK(pb == Status::Ok);
+    CHECK(sent == 64);
+    CHECK(got == 64);
+    CHECK(now > 0);
   }
 }

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "../port/port_contract.hpp"
+#include "small_scenario.hpp"
 #include "eta/sim/report.hpp"
 #include "eta/sim/scenario.hpp"
 #include "eta/sim/simulator.hpp"
@@ -12,20 +13,7 @@ using namespace eta::sim;
 
 namespace {
 
-const char* kSmall = R"(eta-scenario 1
-# three robots, two targets (one needs two robots), one obstacle
-box 0 0 8 8
-tau 2
-k 4
-weights auto
-obstacle 3 3 5 5
-explored 0 0 1 1
-robot 0 1 1 1 1 3
-robot 1 2 1 1 1 3
-robot 2 1 2 1 1.2 3
-target 1 1 0.2 1 - 2 2 4 2
-target 2 2 0.1 1 - 1.5 1.5 1.5 3
-)";
+const char* const kSmall = eta::test::kSmallScenario;
 
 std::string parse_error(const std::string& text) {
   Scenario s;

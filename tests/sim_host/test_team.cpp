@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "small_scenario.hpp"
 #include "eta/sim/team.hpp"
 #include "eta/sim/truth.hpp"
 #include "eta/wire/codec.hpp"
@@ -88,19 +89,7 @@ std::vector<std::pair<int, int>> drain(PhaseRadio& r) {
   return out;
 }
 
-const char* kSmall = R"(eta-scenario 1
-box 0 0 8 8
-tau 2
-k 4
-weights auto
-obstacle 3 3 5 5
-explored 0 0 1 1
-robot 0 1 1 1 1 3
-robot 1 2 1 1 1 3
-robot 2 1 2 1 1.2 3
-target 1 1 0.2 1 - 2 2 4 2
-target 2 2 0.1 1 - 1.5 1.5 1.5 3
-)";
+const char* const kSmall = eta::test::kSmallScenario;
 
 /// The node logs a team would write for the simulator's run `sim` (sensing from the truth).
 std::vector<NodeLog> logs_of(const Scenario& s, const MethodResult& sim) {

@@ -12,7 +12,7 @@
 // cyclonedds_matched() reaches the team size - 1 (plus a short settle) before the first period.
 // Loopback only: run with CYCLONEDDS_URI=file://<repo>/port/cyclonedds/loopback.xml.
 // Clock: CLOCK_MONOTONIC [us]. eta's code here allocates nothing; Cyclone DDS allocates
-// internally (host-class port).
+// internally (host-class port; DEV-004).
 #pragma once
 #include <cstdint>
 

@@ -1,0 +1,115 @@
+// Command-line pieces the host tools share: integer parsing, directories, the ports' clock, and
+// the flags of a team run that eta_team and eta_node both take (eta_team hands them to every node).
+#pragma once
+#include <sys/stat.h>
+#include <time.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "eta/sim/simulator.hpp"
+
+namespace eta::sim::tools {
+
+/// s as an integer in [lo, hi] (the whole string).
+inline bool to_long(const std::string& s, long lo, long hi, long& out) {
+  char* end = nullptr;
+  out = std::strtol(s.c_str(), &end, 10);
+  return !s.empty() && *end == '\0' && out >= lo && out <= hi;
+}
+
+/// Creates directory d unless it exists. @return false if it cannot, or d is not a directory.
+inline bool make_dir(const std::string& d) {
+  struct stat st {};
+  if (stat(d.c_str(), &st) == 0) return S_ISDIR(st.st_mode);
+  return mkdir(d.c_str(), 0755) == 0;
+}
+
+/// CLOCK_MONOTONIC [us]: the clock of the network ports, one for every process on a machine.
+inline std::uint64_t monotonic_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
+}
+
+struct TeamFlags {
+  std::string scenario = "paper", port = "udp", method = "intdirtgt", profile = "host";
+  SimOptions opt;  ///< steps, rounds, eta_nodes, mcu_profile
+  long period_ms = 1000, udp_base = 47400, dds_domain = 0;
+  bool range_gate = true;
+
+  /// The same flags as arguments (what eta_team passes to each node).
+  std::vector<std::string> args() const {
+    std::vector<std::string> a = {"--scenario", scenario, "--port", port, "--method", method, "--steps", std::to_string(opt.steps),
+                                  "--rounds", std::to_string(opt.rounds), "--eta-nodes", std::to_string(opt.eta_nodes),
+                                  "--profile", profile, "--period-ms", std::to_string(period_ms), "--udp-base",
+                                  std::to_string(udp_base), "--dds-domain", std::to_string(dds_domain)};
+    if (!range_gate) a.push_back("--no-range-gate");
+    return a;
+  }
+};
+
+inline constexpr const char* kTeamFlagsUsage =
+    "  --scenario paper|FILE   the team's scenario (default: paper); every node reads the same one\n"
+    "  --port udp|dds          the network port (default: udp)\n"
+    "  --method M              int|dir|intdir|intdirtgt (default: intdirtgt)\n"
+    "  --steps N               periods (default: 5)\n"
+    "  --rounds R              exchange rounds per period (default: 1)\n"
+    "  --eta-nodes N           node limit of each local MILP (default: 50)\n"
+    "  --profile host|mcu      capacity of each local MILP, as eta_sim (default: host)\n"
+    "  --period-ms P           real-time period [ms] (default: 1000)\n"
+    "  --udp-base PORT         UDP: the robot at scenario index j uses 127.0.0.1:PORT+j (default: 47400)\n"
+    "  --dds-domain D          DDS: domain id (default: 0)\n"
+    "  --no-range-gate         nodes hear every team member, not only those within radio range\n";
+
+/// If argv[i] is a team flag, consumes it and its value (advancing i).
+/// @return 1 taken, 0 not a team flag, -1 a bad or missing value (error says which).
+inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::string& error) {
+  const std::string a = argv[i];
+  std::string v;
+  auto value = [&]() {
+    if (i + 1 >= argc) return false;
+    v = argv[++i];
+    return true;
+  };
+  auto bad = [&error](const std::string& e) {
+    error = e;
+    return -1;
+  };
+  long n = 0;
+  if (a == "--no-range-gate") {
+    f.range_gate = false;
+  } else if (a == "--scenario" || a == "--method") {
+    if (!value()) return bad(a + " needs a value");
+    (a == "--scenario" ? f.scenario : f.method) = v;
+  } else if (a == "--port") {
+    if (!value() || (v != "udp" && v != "dds")) return bad("--port needs udp or dds");
+    f.port = v;
+  } else if (a == "--profile") {
+    if (!value() || (v != "host" && v != "mcu")) return bad("--profile needs host or mcu");
+    f.profile = v;
+    f.opt.mcu_profile = v == "mcu";
+  } else if (a == "--steps") {
+    if (!value() || !to_long(v, 1, 100000, n)) return bad("--steps needs an integer in [1, 100000]");
+    f.opt.steps = static_cast<int>(n);
+  } else if (a == "--rounds") {
+    if (!value() || !to_long(v, 1, 255, n)) return bad("--rounds needs an integer in [1, 255]");
+    f.opt.rounds = static_cast<int>(n);
+  } else if (a == "--eta-nodes") {
+    if (!value() || !to_long(v, 1, 10000000, n)) return bad("--eta-nodes needs an integer in [1, 10000000]");
+    f.opt.eta_nodes = static_cast<std::uint32_t>(n);
+  } else if (a == "--period-ms") {
+    if (!value() || !to_long(v, 10, 3600000, f.period_ms)) return bad("--period-ms needs an integer in [10, 3600000]");
+  } else if (a == "--udp-base") {
+    if (!value() || !to_long(v, 1024, 65000, f.udp_base)) return bad("--udp-base needs a port in [1024, 65000]");
+  } else if (a == "--dds-domain") {
+    if (!value() || !to_long(v, 0, 230, f.dds_domain)) return bad("--dds-domain needs an integer in [0, 230]");
+  } else {
+    return 0;
+  }
+  return 1;
+}
+
+}  // namespace eta::sim::tools
