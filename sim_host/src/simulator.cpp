@@ -241,7 +241,7 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
       if (c.robot != robot) continue;
       f << "  {" << c.robot << ", " << c.step << ", " << hf(c.x) << ", " << hf(c.y) << ", " << obs.size() << ", " << c.obs.size() << ", "
         << frames.size() << ", " << c.share.size() << ", " << frames.size() + c.share.size() << ", " << c.exchange.size() << ", ";
-      f << hf(c.out_x) << ", " << hf(c.out_y) << "},\n";
+      f << hf(static_cast<double>(c.out_x)) << ", " << hf(static_cast<double>(c.out_y)) << "},\n";
       obs.insert(obs.end(), c.obs.begin(), c.obs.end());
       frames.insert(frames.end(), c.share.begin(), c.share.end());
       frames.insert(frames.end(), c.exchange.begin(), c.exchange.end());
