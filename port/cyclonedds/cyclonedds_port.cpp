@@ -1,9 +1,8 @@
 #include "eta/port/cyclonedds.hpp"
 
-#include <time.h>
-
 #include <type_traits>
 
+#include "../posix/posix_clock.hpp"
 #include "dds/dds.h"
 #include "eta_frame.h"
 
@@ -14,11 +13,7 @@ static_assert(std::is_same<dds_entity_t, std::int32_t>::value, "DdsPort stores d
 constexpr std::uint32_t kMaxPayload = 255;  ///< the IDL bound: the largest frame any eta MTU allows
 constexpr std::int32_t kHistoryDepth = 32;
 
-std::uint64_t dds_port_now(void*) noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
-}
+std::uint64_t dds_port_now(void*) noexcept { return posix::monotonic_us(); }
 
 Status fail(DdsPort& p, dds_return_t rc) noexcept {
   p.stats.last_error = rc;
@@ -97,7 +92,8 @@ std::int32_t dds_port_recv(void* ctx, std::uint8_t* buf, std::size_t cap, RxMeta
       for (std::uint32_t k = 0; k < s->payload._length; ++k) buf[k] = s->payload._buffer[k];
       result = static_cast<std::int32_t>(s->payload._length);
       ++p.stats.rx_frames;
-      if (meta != nullptr) *meta = RxMeta{s->sender, 0, dds_port_now(nullptr)};
+      // DDS has no reception time: the writer's source timestamp (CLOCK_REALTIME) on this clock.
+      if (meta != nullptr) *meta = RxMeta{s->sender, 0, posix::realtime_to_monotonic_us(info[0].source_timestamp)};
     }
     (void)dds_return_loan(p.reader, samples, n);
     if (result != 0) return result;

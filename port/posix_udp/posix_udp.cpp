@@ -3,11 +3,12 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+
+#include "../posix/posix_clock.hpp"
 
 namespace eta::port {
 namespace {
@@ -22,11 +23,7 @@ sockaddr_in address_of(const UdpEndpoint& e) noexcept {
   return a;
 }
 
-std::uint64_t udp_now(void*) noexcept {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
-}
+std::uint64_t udp_now(void*) noexcept { return posix::monotonic_us(); }
 
 Status udp_init(void* ctx) noexcept {
   auto& p = *static_cast<UdpPort*>(ctx);
@@ -38,6 +35,9 @@ Status udp_init(void* ctx) noexcept {
     p.stats.last_errno = errno;
     return Status::Unavailable;
   }
+  // Kernel receive timestamps: rx_time_us is when the datagram arrived, not when it was read.
+  const int on = 1;
+  (void)::setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on);
   const sockaddr_in a = address_of(p.self);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     p.stats.last_errno = errno;
@@ -84,8 +84,16 @@ std::int32_t udp_recv(void* ctx, std::uint8_t* buf, std::size_t cap, RxMeta* met
   if (p.fd < 0) return error_code(Status::Unavailable);
   for (;;) {
     sockaddr_in from{};
-    socklen_t from_len = sizeof from;
-    const ssize_t n = ::recvfrom(p.fd, buf, cap, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &from_len);
+    iovec iov{buf, cap};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+    msghdr msg{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = ::recvmsg(p.fd, &msg, MSG_TRUNC);
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;
       if (errno == EINTR) continue;
@@ -107,7 +115,17 @@ std::int32_t udp_recv(void* ctx, std::uint8_t* buf, std::size_t cap, RxMeta* met
       return error_code(Status::NoBufs);
     }
     ++p.stats.rx_frames;
-    if (meta != nullptr) *meta = RxMeta{src->id, 0, udp_now(nullptr)};
+    if (meta != nullptr) {
+      std::uint64_t at = udp_now(nullptr);
+      for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+          timespec ts{};
+          std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+          at = posix::realtime_to_monotonic_us(static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec);
+        }
+      }
+      *meta = RxMeta{src->id, 0, at};
+    }
     return static_cast<std::int32_t>(n);
   }
 }

@@ -35,14 +35,19 @@ void PhaseRadio::poll() {
       return;
     }
     ++stats_.received;
-    held_.push_back(Held{meta.sender, std::vector<std::uint8_t>(buf, buf + n)});
+    held_.push_back(Held{meta.sender, meta.rx_time_us, std::vector<std::uint8_t>(buf, buf + n)});
   }
 }
 
-void PhaseRadio::release() {
+void PhaseRadio::release(std::uint64_t boundary_us) {
   poll();
+  // This phase's frames: received before the boundary (a frame that arrived later belongs to
+  // the next phase, however soon this robot got round to reading it).
+  std::vector<Held> now, later;
+  for (Held& h : held_) (h.rx_us < boundary_us ? now : later).push_back(std::move(h));
+  held_ = std::move(later);
   // This phase's States first: they place their senders for the range gate.
-  for (const Held& h : held_) {
+  for (const Held& h : now) {
     wire::FrameView f;
     wire::StateMsg st;
     if (wire::parse_frame(h.bytes.data(), h.bytes.size(), f) != wire::Drop::None) continue;
@@ -51,10 +56,10 @@ void PhaseRadio::release() {
     positions_.push_back(Position{h.sender, static_cast<double>(st.pos.x), static_cast<double>(st.pos.y),
                                   static_cast<double>(st.comm)});
   }
-  std::stable_sort(held_.begin(), held_.end(), [](const Held& a, const Held& b) { return a.sender < b.sender; });
+  std::stable_sort(now.begin(), now.end(), [](const Held& a, const Held& b) { return a.sender < b.sender; });
   ready_.erase(ready_.begin(), ready_.begin() + static_cast<std::ptrdiff_t>(next_));
   next_ = 0;
-  for (Held& h : held_) {
+  for (Held& h : now) {
     if (gate_) {
       const auto it = std::find_if(positions_.begin(), positions_.end(), [&h](const Position& p) { return p.id == h.sender; });
       if (it == positions_.end()) {
@@ -69,7 +74,6 @@ void PhaseRadio::release() {
     }
     ready_.push_back(std::move(h));
   }
-  held_.clear();
 }
 
 const port::RadioOps& PhaseRadio::ops() {

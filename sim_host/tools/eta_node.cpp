@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
     if (monotonic_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
     for (int k = 0; k <= opt.rounds; ++k) {
       wait_until(sched.boundary(step, k));
-      phases.release();
+      phases.release(sched.boundary(step, k));
       (void)planner.receive();
       const double t0 = wall_us();
       (void)(k == 0 ? planner.plan() : planner.update());

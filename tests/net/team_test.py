@@ -45,6 +45,7 @@ def main():
     ap.add_argument("--period-ms", type=int, default=900)
     ap.add_argument("--steps", type=int, default=5)
     ap.add_argument("--method", default="intdirtgt")
+    ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--udp-base", type=int, default=47400)
     ap.add_argument("--dds-domain", type=int, default=7)
     ap.add_argument("--logs", required=True)
@@ -64,7 +65,7 @@ def main():
     if a.occupy >= 0:
         blocker = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         blocker.bind(("127.0.0.1", a.udp_base + a.occupy))
-    cmd = [a.eta_team, "--port", a.port, "--method", a.method, "--steps", str(a.steps), "--period-ms", str(a.period_ms),
+    cmd = [a.eta_team, "--port", a.port, "--method", a.method, "--steps", str(a.steps), "--rounds", str(a.rounds), "--period-ms", str(a.period_ms),
            "--udp-base", str(a.udp_base), "--dds-domain", str(a.dds_domain), "--logs", marker, "--check-sim"]
     print("$", " ".join(cmd), flush=True)
     limit = a.steps * a.period_ms / 1000.0 + 240

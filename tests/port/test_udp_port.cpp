@@ -69,15 +69,20 @@ TEST_SUITE("port") {
     }
     REQUIRE(eta::port::udp_add_peer(stranger, b.self) == Status::Ok);  // it knows b; b does not know it
     const std::uint8_t frame[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+    const std::uint64_t sent_at = eta::port::posix_udp_ops().now_us(&a);
     REQUIRE(eta::port::posix_udp_ops().send(&stranger, 2, frame, sizeof frame) == 8);
     REQUIRE(eta::port::posix_udp_ops().send(&a, 2, frame, sizeof frame) == 8);
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    const std::uint64_t read_at = eta::port::posix_udp_ops().now_us(&a);
     std::uint8_t buf[64];
     eta::port::RxMeta meta{};
     CHECK(poll_recv(b, buf, sizeof buf, &meta) == 8);
     CHECK(meta.sender == 1);  // the stranger's datagram was skipped, a's delivered
     CHECK(b.stats.rx_unknown_source == 1);
     CHECK(b.stats.rx_frames == 1);
-    CHECK(meta.rx_time_us > 0);
+    // The kernel's arrival time on the port clock: after the send, well before it was read.
+    CHECK(meta.rx_time_us + 2000 >= sent_at);  // (the realtime -> monotonic mapping: within 2 ms)
+    CHECK(meta.rx_time_us + 20000 <= read_at);
     for (UdpPort* p : {&a, &b, &stranger}) eta::port::udp_close(*p);
   }
 

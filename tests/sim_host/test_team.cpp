@@ -22,6 +22,7 @@ struct FakePort {
   struct Frame {
     std::uint16_t sender;
     std::vector<std::uint8_t> bytes;
+    std::uint64_t rx_us = 1;  ///< when the port received it
   };
   std::deque<Frame> queue;
   std::vector<std::vector<std::uint8_t>> sent;
@@ -39,7 +40,7 @@ struct FakePort {
           p->queue.pop_front();
           if (f.bytes.size() > cap) return eta::port::error_code(eta::Status::NoBufs);
           for (std::size_t k = 0; k < f.bytes.size(); ++k) buf[k] = f.bytes[k];
-          if (meta != nullptr) *meta = eta::port::RxMeta{f.sender, 0, 1};
+          if (meta != nullptr) *meta = eta::port::RxMeta{f.sender, 0, f.rx_us};
           return static_cast<std::int32_t>(f.bytes.size());
         },
         [](void*) { return std::uint64_t{42}; },
@@ -119,7 +120,7 @@ std::vector<NodeLog> logs_of(const Scenario& s, const MethodResult& sim) {
 }  // namespace
 
 TEST_SUITE("sim") {
-  TEST_CASE("phase radio: frames wait for the phase boundary and come sorted by sender") {
+  TEST_CASE("phase radio: frames wait for the boundary after their arrival and come sorted by sender") {
     FakePort port;
     PhaseRadio r(port.radio(), false);
     r.begin_period(3, 0, 0, 3);
@@ -129,12 +130,21 @@ TEST_SUITE("sim") {
     port.queue.push_back({5, obs_frame(5, 2, 3, 1)});
     port.queue.push_back({2, obs_frame(2, 8, 3, 1)});
     CHECK(drain(r).empty());  // nothing before the boundary
-    r.release();
+    r.release(100);
     const std::vector<std::pair<int, int>> want = {{2, 7}, {2, 8}, {5, 1}, {5, 2}};
     CHECK(drain(r) == want);
     CHECK(r.stats().received == 4);
     CHECK(r.stats().delivered == 4);
     CHECK(drain(r).empty());
+    // A frame received after the boundary waits for the next one, even if read before it.
+    port.queue.push_back({2, obs_frame(2, 9, 3, 1), 150});
+    port.queue.push_back({5, obs_frame(5, 3, 3, 1), 90});
+    r.release(100);
+    const std::vector<std::pair<int, int>> on_time = {{5, 3}};
+    CHECK(drain(r) == on_time);
+    r.release(200);
+    const std::vector<std::pair<int, int>> late = {{2, 9}};
+    CHECK(drain(r) == late);
     // Sending passes straight through and records the longest frame.
     const eta::port::Radio rr = r.radio();
     const std::uint8_t f[9] = {};
@@ -154,7 +164,7 @@ TEST_SUITE("sim") {
     port.queue.push_back({4, obs_frame(4, 1, 4, 1)});                // no State at all
     port.queue.push_back({1, obs_frame(1, 2, 4, 1)});
     port.queue.push_back({2, obs_frame(2, 2, 4, 1)});
-    r.release();
+    r.release(100);
     const std::vector<std::pair<int, int>> want = {{1, 1}, {1, 2}};
     CHECK(drain(r) == want);
     CHECK(r.stats().out_of_range == 2);
@@ -162,12 +172,12 @@ TEST_SUITE("sim") {
     // Positions are per period: in the next one, sender 1 must report again.
     r.begin_period(5, 0, 0, 3);
     port.queue.push_back({1, obs_frame(1, 3, 5, 1)});
-    r.release();
+    r.release(100);
     CHECK(drain(r).empty());
     CHECK(r.stats().no_state == 3);
     // A buffer too small for the frame: NoBufs, as the contract says.
     port.queue.push_back({1, state_frame(1, 4, 5, 1, 0, 5)});
-    r.release();
+    r.release(100);
     std::uint8_t tiny[4];
     const eta::port::Radio rr = r.radio();
     CHECK(rr.ops->recv(rr.ctx, tiny, sizeof tiny, nullptr) == eta::port::error_code(eta::Status::NoBufs));

@@ -11,7 +11,8 @@
 // Best effort drops what is written before the reader has discovered the writer: wait until
 // cyclonedds_matched() reaches the team size - 1 (plus a short settle) before the first period.
 // Loopback only: run with CYCLONEDDS_URI=file://<repo>/port/cyclonedds/loopback.xml.
-// Clock: CLOCK_MONOTONIC [us]. eta's code here allocates nothing; Cyclone DDS allocates
+// Clock: CLOCK_MONOTONIC [us]; a frame's rx_time_us is its source timestamp (DDS gives no
+// reception time) on that clock. eta's code here allocates nothing; Cyclone DDS allocates
 // internally (host-class port; DEV-004).
 #pragma once
 #include <cstdint>

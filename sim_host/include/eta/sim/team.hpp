@@ -37,8 +37,9 @@ struct Schedule {
 };
 
 /// Between a network port and a planner (eta_node). Holds the frames that arrive during a phase
-/// and hands them over at the phase boundary, sorted by sender (arrival order within a sender):
-/// what the simulator's medium does. A wired network has no radio range, so with `range_gate`
+/// (by the port's rx_time_us, so a robot that reads late still sorts each frame into the phase
+/// it arrived in) and hands them over at the phase boundary, sorted by sender (arrival order
+/// within a sender): what the simulator's medium does. A wired network has no radio range, so with `range_gate`
 /// a frame is handed over only if its sender's State frame of this period puts it within
 /// min(own comm, sender's comm) of this robot (positions as the State frame carries them,
 /// 1/128 m); frames of senders without a State this period are held back too.
@@ -59,8 +60,9 @@ class PhaseRadio {
   void begin_period(std::uint16_t round, double x, double y, double comm);
   /// Reads every frame the port has now into the held list.
   void poll();
-  /// Phase boundary: the held frames become the planner's (sorted, gated).
-  void release();
+  /// Phase boundary at boundary_us (port clock): the frames received before it become the
+  /// planner's (sorted, gated); later ones stay held for the next boundary.
+  void release(std::uint64_t boundary_us);
   /// The radio to give the planner: send goes to the port; recv serves released frames.
   port::Radio radio() { return port::Radio{&ops(), this}; }
   const Stats& stats() const { return stats_; }
@@ -68,6 +70,7 @@ class PhaseRadio {
  private:
   struct Held {
     std::uint16_t sender;
+    std::uint64_t rx_us;
     std::vector<std::uint8_t> bytes;
   };
   struct Position {
