@@ -35,11 +35,6 @@ int fail(const std::string& what, int code = 2) {
   return code;
 }
 
-double wall_us() {
-  using namespace std::chrono;
-  return static_cast<double>(duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count()) / 1000.0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,9 +185,9 @@ int main(int argc, char** argv) {
       wait_until(sched.boundary(step, k));
       phases.release(sched.boundary(step, k));
       (void)planner.receive();
-      const double t0 = wall_us();
+      const std::uint64_t t0 = monotonic_us();
       (void)(k == 0 ? planner.plan() : planner.update());
-      rec.plan_us += wall_us() - t0;
+      rec.plan_us += static_cast<double>(monotonic_us() - t0);
       if (k < opt.rounds) (void)planner.exchange();
       if (monotonic_us() > sched.due(step, k)) ++rec.deadline_misses;
     }
