@@ -174,12 +174,15 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
   add_test(NAME eta.net.udp.every_node_stopped_when_one_fails
     COMMAND ${team_driver} --port udp --udp-base 47500 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp_fail
             --occupy 3)
+  add_test(NAME eta.net.udp.every_node_stopped_when_they_overrun
+    COMMAND ${team_driver} --port udp --udp-base 47700 --steps 1 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp_stuck
+            --node ${CMAKE_CURRENT_SOURCE_DIR}/net/stuck_node.sh)
   # Two exchange rounds: phases whose work is short (update) must not take the next phase's frames.
   math(EXPR team_period_2r "${ETA_TEAM_PERIOD_MS} * 4 / 3")
   add_test(NAME eta.net.udp.two_rounds_team_matches_sim
     COMMAND ${team_driver} --port udp --udp-base 47600 --rounds 2 --period-ms ${team_period_2r} --logs ${team_logs}/udp_2r)
   set(team_tests eta.net.udp.paper_team_matches_sim eta.net.udp.every_node_stopped_when_one_fails
-    eta.net.udp.two_rounds_team_matches_sim)
+    eta.net.udp.every_node_stopped_when_they_overrun eta.net.udp.two_rounds_team_matches_sim)
   if(ETA_HAVE_CYCLONEDDS)
     add_test(NAME eta.net.dds.paper_team_matches_sim
       COMMAND ${team_driver} --port dds --dds-domain 7 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/dds)

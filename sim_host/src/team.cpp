@@ -35,6 +35,10 @@ void PhaseRadio::poll() {
       return;
     }
     ++stats_.received;
+    if (held_.size() >= kMaxHeld) {
+      ++stats_.overflow;
+      continue;
+    }
     held_.push_back(Held{meta.sender, meta.rx_time_us, std::vector<std::uint8_t>(buf, buf + n)});
   }
 }
@@ -109,7 +113,7 @@ const port::RadioOps& PhaseRadio::ops() {
 // Format (text, one record per line, fields separated by single spaces):
 //   eta_node_log 1 id ID method M steps S rounds R
 //   step N before X Y after X Y blocked B violations V plan_us U late L frames F sensed K i.. claims C id..
-//   telemetry frames_sent F bytes_sent B max_frame M dropped D0..D15 out_of_range O no_state N port_errors E
+//   telemetry frames_sent F bytes_sent B max_frame M dropped D0..D15 out_of_range O no_state N port_errors E overflow V
 //   end
 // X, Y are hexadecimal floating-point literals (%a): exact.
 
@@ -202,7 +206,8 @@ std::string format_node_footer(const NodeLog& t) {
   std::ostringstream os;
   os << "telemetry frames_sent " << t.frames_sent << " bytes_sent " << t.bytes_sent << " max_frame " << t.max_frame << " dropped";
   for (std::uint64_t d : t.dropped) os << ' ' << d;
-  os << " out_of_range " << t.out_of_range << " no_state " << t.no_state << " port_errors " << t.port_errors << "\nend\n";
+  os << " out_of_range " << t.out_of_range << " no_state " << t.no_state << " port_errors " << t.port_errors << " overflow " << t.overflow
+     << "\nend\n";
   return os.str();
 }
 
@@ -243,7 +248,7 @@ std::string parse_node_log(const std::string& text, NodeLog& out) {
                 f.named("bytes_sent", out.bytes_sent, 0, kBig) && f.named("max_frame", out.max_frame, 0, 255) && f.word("dropped");
       for (std::uint64_t& d : out.dropped) ok = ok && f.integer(d, 0, kBig);
       ok = ok && f.named("out_of_range", out.out_of_range, 0, kBig) && f.named("no_state", out.no_state, 0, kBig) &&
-           f.named("port_errors", out.port_errors, 0, kBig) && f.done();
+           f.named("port_errors", out.port_errors, 0, kBig) && f.named("overflow", out.overflow, 0, kBig) && f.done();
       if (!ok) return where + "malformed telemetry record";
     } else if (line == "end") {
       out.complete = true;

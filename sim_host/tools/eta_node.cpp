@@ -210,6 +210,7 @@ int main(int argc, char** argv) {
   totals.out_of_range = phases.stats().out_of_range;
   totals.no_state = phases.stats().no_state;
   totals.port_errors = phases.stats().port_errors;
+  totals.overflow = phases.stats().overflow;
   log << format_node_footer(totals) << std::flush;
 #if ETA_HAVE_CYCLONEDDS
   eta::port::cyclonedds_close(dds);

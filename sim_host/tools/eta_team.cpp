@@ -315,7 +315,7 @@ int main(int argc, char** argv) {
   // Collect and score.
   std::vector<NodeLog> node_logs(kids.size());
   int misses = 0;
-  std::uint64_t gated = 0, no_state = 0, port_errors = 0;
+  std::uint64_t gated = 0, no_state = 0, port_errors = 0, overflow = 0;
   for (std::size_t j = 0; j < kids.size(); ++j) {
     const std::string path = logs + "/node" + std::to_string(kids[j].id) + ".log";
     const std::string e = parse_node_log(read_file(path), node_logs[j]);
@@ -327,6 +327,7 @@ int main(int argc, char** argv) {
     gated += node_logs[j].out_of_range;
     no_state += node_logs[j].no_state;
     port_errors += node_logs[j].port_errors;
+    overflow += node_logs[j].overflow;
   }
   RunReport report;
   report.scenario = &sc;
@@ -344,7 +345,8 @@ int main(int argc, char** argv) {
             << " ms, " << opt.rounds << " round(s)\n\n";
   print_tables(report, std::cout);
   std::cout << "Network: frames out of radio range (range gate) " << gated << ", senders without a State " << no_state
-            << ", port errors " << port_errors << "; period deadline misses " << misses << "\n";
+            << ", port errors " << port_errors << ", frames dropped by full phase buffers " << overflow
+            << "; period deadline misses " << misses << "\n";
   int rc = 0;
   if (check_sim) {
     MethodResult sim;

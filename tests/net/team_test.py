@@ -2,7 +2,8 @@
 """Runs the paper's scenario as one eta_node process per robot through eta_team and checks:
 eta_team succeeds, the allocation equals eta_sim's with no loss (--check-sim), every node
 exited cleanly, and no process it started is left. With --occupy J, robot J's UDP port is
-taken first: then eta_team must fail, say why, and still stop every node it started.
+taken first: then eta_team must fail, say why, and still stop every node it started. With
+--node STUCK, the nodes never finish: eta_team must stop them all after its timeout.
 
 As root, the whole check runs inside a private network namespace that has only `lo` (no
 packet can leave the machine whatever the middleware does); otherwise on the host's loopback
@@ -50,6 +51,7 @@ def main():
     ap.add_argument("--dds-domain", type=int, default=7)
     ap.add_argument("--logs", required=True)
     ap.add_argument("--occupy", type=int, default=-1, help="take robot J's UDP port first (failure path)")
+    ap.add_argument("--node", help="a stand-in for eta_node that never finishes (timeout path)")
     ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
 
@@ -67,6 +69,8 @@ def main():
         blocker.bind(("127.0.0.1", a.udp_base + a.occupy))
     cmd = [a.eta_team, "--port", a.port, "--method", a.method, "--steps", str(a.steps), "--rounds", str(a.rounds), "--period-ms", str(a.period_ms),
            "--udp-base", str(a.udp_base), "--dds-domain", str(a.dds_domain), "--logs", marker, "--check-sim"]
+    if a.node:
+        cmd += ["--node", a.node, "--timeout-s", "2"]
     print("$", " ".join(cmd), flush=True)
     limit = a.steps * a.period_ms / 1000.0 + 240
     t0 = time.monotonic()
@@ -92,7 +96,14 @@ def main():
                 os.kill(int(line.split(":")[0]), 9)
             except OSError:
                 pass
-    if a.occupy >= 0:
+    if a.node:
+        if p.returncode == 0:
+            failures.append("eta_team succeeded although no node finished")
+        if "still running 2 s after the last period" not in err:
+            failures.append("eta_team did not say that the nodes overran")
+        if "0 exited cleanly, 8 stopped by eta_team" not in err:
+            failures.append("eta_team did not stop all 8 nodes")
+    elif a.occupy >= 0:
         if p.returncode == 0:
             failures.append("eta_team succeeded although a node could not bind its port")
         if "exited before it was ready" not in err:

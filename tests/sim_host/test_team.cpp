@@ -183,6 +183,19 @@ TEST_SUITE("sim") {
     CHECK(rr.ops->recv(rr.ctx, tiny, sizeof tiny, nullptr) == eta::port::error_code(eta::Status::NoBufs));
   }
 
+  TEST_CASE("phase radio: a flood of frames is bounded, dropped and counted") {
+    FakePort port;
+    PhaseRadio r(port.radio(), false);
+    r.begin_period(1, 0, 0, 3);
+    const std::vector<std::uint8_t> f = obs_frame(2, 1, 1, 1);
+    for (std::size_t k = 0; k < PhaseRadio::kMaxHeld + 10; ++k) port.queue.push_back({2, f});
+    r.poll();
+    CHECK(r.stats().received == PhaseRadio::kMaxHeld + 10);
+    CHECK(r.stats().overflow == 10);
+    r.release(100);
+    CHECK(drain(r).size() == PhaseRadio::kMaxHeld);
+  }
+
   TEST_CASE("node logs: exact round trip, and malformed logs refused with the line") {
     NodeLog log;
     log.id = 7;
@@ -207,6 +220,7 @@ TEST_SUITE("sim") {
     log.max_frame = 32;
     log.dropped[6] = 3;
     log.out_of_range = 9;
+    log.overflow = 4;
     std::string text = format_node_header(7, "intdir", 2, 1) + format_node_step(s1) + format_node_step(s2) + format_node_footer(log);
     NodeLog back;
     REQUIRE(parse_node_log(text, back) == "");
@@ -228,6 +242,7 @@ TEST_SUITE("sim") {
     CHECK(back.max_frame == 32);
     CHECK(back.dropped[6] == 3);
     CHECK(back.out_of_range == 9);
+    CHECK(back.overflow == 4);
     // A log cut short is parsed but not complete.
     NodeLog cut;
     CHECK(parse_node_log(format_node_header(7, "intdir", 2, 1) + format_node_step(s1), cut) == "");

@@ -51,8 +51,11 @@ class PhaseRadio {
     std::uint64_t out_of_range = 0;  ///< range gate: sender too far
     std::uint64_t no_state = 0;      ///< range gate: sender's position unknown this period
     std::uint64_t port_errors = 0;   ///< negative returns of the port's recv
+    std::uint64_t overflow = 0;      ///< frames dropped because kMaxHeld were already waiting
     std::size_t max_sent = 0;        ///< longest frame sent [bytes]
   };
+  /// Frames that may wait for a boundary: a flood beyond that is dropped and counted.
+  static constexpr std::size_t kMaxHeld = 4096;
   PhaseRadio(port::Radio inner, bool range_gate) : inner_(inner), gate_(range_gate) {}
   PhaseRadio(const PhaseRadio&) = delete;
   PhaseRadio& operator=(const PhaseRadio&) = delete;
@@ -107,7 +110,7 @@ struct NodeLog {
   std::vector<NodeStep> steps;
   std::uint64_t frames_sent = 0, bytes_sent = 0, max_frame = 0;
   std::uint64_t dropped[16] = {};  ///< by eta::wire::Drop reason
-  std::uint64_t out_of_range = 0, no_state = 0, port_errors = 0;
+  std::uint64_t out_of_range = 0, no_state = 0, port_errors = 0, overflow = 0;
   bool complete = false;           ///< the node wrote its final line
 };
 
