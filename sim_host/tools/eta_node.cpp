@@ -45,41 +45,29 @@ int main(int argc, char** argv) {
   long long start_us = -1;
   std::string log_file;
   tools::TeamFlags flags;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    std::string error;
-    const int team = tools::parse_team_flag(argc, argv, i, flags, error);
-    if (team < 0) return fail(error);
-    if (team > 0) continue;
+  const std::string parsed = tools::parse_args(argc, argv, flags, kUsage, [&](const std::string& a, auto value) -> std::string {
     std::string v;
-    auto value = [&]() {
-      if (i + 1 >= argc) return false;
-      v = argv[++i];
-      return true;
-    };
     long n = 0;
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << tools::kTeamFlagsUsage;
-      return 0;
-    } else if (a == "--id") {
-      if (!value() || !to_long(v, 0, 65534, id)) return fail("--id needs an integer in [0, 65534]");
+    if (a == "--id") {
+      if (!value(v) || !to_long(v, 0, 65534, id)) return "--id needs an integer in [0, 65534]";
     } else if (a == "--start-us") {
-      if (!value() || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return fail("--start-us needs a non-negative integer");
+      if (!value(v) || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return "--start-us needs a non-negative integer";
       start_us = n;
     } else if (a == "--discovery-timeout-ms") {
-      if (!value() || !to_long(v, 1, 600000, discovery_ms)) return fail("--discovery-timeout-ms needs an integer in [1, 600000]");
+      if (!value(v) || !to_long(v, 1, 600000, discovery_ms)) return "--discovery-timeout-ms needs an integer in [1, 600000]";
     } else if (a == "--log") {
-      if (!value()) return fail("--log needs a file");
-      log_file = v;
+      if (!value(log_file)) return "--log needs a file";
     } else {
-      return fail("unknown option '" + a + "' (see --help)");
+      return "unknown option '" + a + "' (see --help)";
     }
-  }
+    return "";
+  });
+  if (parsed == "help") return 0;
+  if (!parsed.empty()) return fail(parsed);
   const SimOptions& opt = flags.opt;
   const long udp_base = flags.udp_base, dds_domain = flags.dds_domain, period_ms = flags.period_ms;
   if (id < 0) return fail("--id is required (see --help)");
-  Method method;
-  if (!parse_method(flags.method, method) || method == Method::Cgo) return fail("--method needs int, dir, intdir or intdirtgt");
+  const Method method = flags.method_id;
   Scenario sc;
   const std::string err = load_scenario_arg(flags.scenario, sc);
   if (!err.empty()) return fail("scenario " + err);

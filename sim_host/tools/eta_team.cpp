@@ -156,46 +156,31 @@ int main(int argc, char** argv) {
   long timeout_s = 30;
   bool check_sim = false;
   tools::TeamFlags flags;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    std::string error;
-    const int team = tools::parse_team_flag(argc, argv, i, flags, error);
-    if (team < 0) return usage_error(error);
-    if (team > 0) continue;
+  const std::string parsed = tools::parse_args(argc, argv, flags, kUsage, [&](const std::string& a, auto value) -> std::string {
     std::string v;
-    auto value = [&]() {
-      if (i + 1 >= argc) return false;
-      v = argv[++i];
-      return true;
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << tools::kTeamFlagsUsage;
-      return 0;
-    } else if (a == "--dds-config") {
-      if (!value()) return usage_error("--dds-config needs a file");
-      dds_config = v;
+    if (a == "--dds-config") {
+      if (!value(dds_config)) return "--dds-config needs a file";
     } else if (a == "--logs") {
-      if (!value()) return usage_error("--logs needs a directory");
-      logs = v;
+      if (!value(logs)) return "--logs needs a directory";
     } else if (a == "--json") {
-      if (!value()) return usage_error("--json needs a file");
-      json_file = v;
+      if (!value(json_file)) return "--json needs a file";
     } else if (a == "--check-sim") {
       check_sim = true;
     } else if (a == "--node") {
-      if (!value()) return usage_error("--node needs a path");
-      node = v;
+      if (!value(node)) return "--node needs a path";
     } else if (a == "--timeout-s") {
-      if (!value() || !tools::to_long(v, 1, 86400, timeout_s)) return usage_error("--timeout-s needs an integer in [1, 86400]");
+      if (!value(v) || !tools::to_long(v, 1, 86400, timeout_s)) return "--timeout-s needs an integer in [1, 86400]";
     } else {
-      return usage_error("unknown option '" + a + "'");
+      return "unknown option '" + a + "'";
     }
-  }
+    return "";
+  });
+  if (parsed == "help") return 0;
+  if (!parsed.empty()) return usage_error(parsed);
   const SimOptions& opt = flags.opt;
   const std::string& port = flags.port;
   const long period_ms = flags.period_ms;
-  Method method;
-  if (!parse_method(flags.method, method) || method == Method::Cgo) return usage_error("--method needs int, dir, intdir or intdirtgt");
+  const Method method = flags.method_id;
   Scenario sc;
   const std::string err = load_scenario_arg(flags.scenario, sc);
   if (!err.empty()) {

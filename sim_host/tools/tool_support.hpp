@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,7 @@ inline std::uint64_t monotonic_us() {
 
 struct TeamFlags {
   std::string scenario = "paper", port = "udp", method = "intdirtgt", profile = "host";
+  Method method_id = Method::IntDirTgt;  ///< `method`, parsed
   SimOptions opt;  ///< steps, rounds, eta_nodes, mcu_profile
   long period_ms = 1000, udp_base = 47400, dds_domain = 0;
   bool range_gate = true;
@@ -81,9 +83,14 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
   long n = 0;
   if (a == "--no-range-gate") {
     f.range_gate = false;
-  } else if (a == "--scenario" || a == "--method") {
-    if (!value()) return bad(a + " needs a value");
-    (a == "--scenario" ? f.scenario : f.method) = v;
+  } else if (a == "--scenario") {
+    if (!value()) return bad("--scenario needs a value");
+    f.scenario = v;
+  } else if (a == "--method") {
+    if (!value() || !parse_method(v, f.method_id) || f.method_id == Method::Cgo) {
+      return bad("--method needs int, dir, intdir or intdirtgt");
+    }
+    f.method = v;
   } else if (a == "--port") {
     if (!value() || (v != "udp" && v != "dds")) return bad("--port needs udp or dds");
     f.port = v;
@@ -110,6 +117,33 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
     return 0;
   }
   return 1;
+}
+
+/// Walks the command line: team flags into f, any other flag to other(flag, value), where
+/// value(v) takes the flag's argument into v; other returns "" when it took the flag, else the
+/// error. --help / -h prints usage and the team flags.
+/// @return "" to go on, "help" after --help, else the first error.
+template <typename Other>
+std::string parse_args(int argc, char** argv, TeamFlags& f, const char* usage, Other other) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << usage << kTeamFlagsUsage;
+      return "help";
+    }
+    std::string error;
+    const int team = parse_team_flag(argc, argv, i, f, error);
+    if (team < 0) return error;
+    if (team > 0) continue;
+    auto value = [&](std::string& v) {
+      if (i + 1 >= argc) return false;
+      v = argv[++i];
+      return true;
+    };
+    error = other(a, value);
+    if (!error.empty()) return error;
+  }
+  return "";
 }
 
 }  // namespace eta::sim::tools
