@@ -188,6 +188,21 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
       COMMAND ${team_driver} --port dds --dds-domain 7 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/dds)
     list(APPEND team_tests eta.net.dds.paper_team_matches_sim)
   endif()
+  # The tools' refusals: one line that says what is wrong, and the exit code.
+  function(eta_net_cli_test name tool expect_rc regex)
+    add_test(NAME eta.net.${name} COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:${tool}> "-DARGS=${ARGN}"
+      -DEXPECT_RC=${expect_rc} -DEXPECT_STREAM=stderr "-DEXPECT_REGEX=${regex}"
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
+    set_tests_properties(eta.net.${name} PROPERTIES ENVIRONMENT "CYCLONEDDS_URI=file://${ETA_CYCLONEDDS_CONFIG}")
+  endfunction()
+  eta_net_cli_test(udp.node_refuses_a_robot_not_in_the_scenario eta_node 2 "robot 99 is not in the scenario" --id 99)
+  eta_net_cli_test(udp.node_needs_an_id eta_node 2 "--id is required" --port udp)
+  eta_net_cli_test(udp.team_refuses_a_missing_node eta_team 2 "no eta_node at /nonexistent" --node /nonexistent)
+  eta_net_cli_test(udp.team_refuses_a_bad_period eta_team 2 "--period-ms needs an integer in \\[10, 3600000\\]" --period-ms 5)
+  if(ETA_HAVE_CYCLONEDDS)
+    eta_net_cli_test(dds.node_reports_a_discovery_timeout eta_node 1 "DDS discovery: 0 of 7 peers matched in 300 ms"
+      --id 0 --port dds --dds-domain 11 --discovery-timeout-ms 300)
+  endif()
   # Alone on the machine: real-time phases must not compete with other tests for the 2 cores.
   set_tests_properties(${team_tests} PROPERTIES RUN_SERIAL ON TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
