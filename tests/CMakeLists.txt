@@ -203,6 +203,10 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
     eta_net_cli_test(dds.node_reports_a_discovery_timeout eta_node 1 "DDS discovery: 0 of 7 peers matched in 300 ms"
       --id 0 --port dds --dds-domain 11 --discovery-timeout-ms 300)
   endif()
+  # Every doctest case of the host binaries is a ctest test that runs it.
+  add_test(NAME eta.tests.every_doctest_case_runs_under_ctest
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_discovered.py ${CMAKE_CTEST_COMMAND}
+            ${CMAKE_BINARY_DIR} "eta." $<TARGET_FILE:eta_tests> $<TARGET_FILE:eta_net_tests>)
   # Alone on the machine: real-time phases must not compete with other tests for the 2 cores.
   set_tests_properties(${team_tests} PROPERTIES RUN_SERIAL ON TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")

@@ -68,6 +68,8 @@ TEST_SUITE("port") {
       REQUIRE(eta::port::udp_add_peer(*p, b.self) == Status::Ok);
     }
     REQUIRE(eta::port::udp_add_peer(stranger, b.self) == Status::Ok);  // it knows b; b does not know it
+    // Linux switches receive timestamps on asynchronously: give it a moment after init.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const std::uint8_t frame[8] = {1, 2, 3, 4, 5, 6, 7, 8};
     const std::uint64_t sent_at = eta::port::posix_udp_ops().now_us(&a);
     REQUIRE(eta::port::posix_udp_ops().send(&stranger, 2, frame, sizeof frame) == 8);

@@ -149,7 +149,7 @@ TEST_SUITE("sim") {
     CHECK(parse_loss("gremlins:0.1", m).find("unknown loss model 'gremlins'") == 0);
   }
 
-  TEST_CASE("simulation: no invariant violation with no loss, 50% loss and all links cut; deterministic traces") {
+  TEST_CASE("simulation: no invariant violation with no loss, 50% loss and all links cut, and deterministic traces") {
     Scenario s;
     REQUIRE(parse_scenario(kSmall, s) == "");
     SimOptions o;
@@ -187,7 +187,7 @@ TEST_SUITE("sim") {
     CHECK(c.link_total.delivered == 0);
   }
 
-  TEST_CASE("faults: crash, restart, silence, a skewed round; safety always, the rest goes on, stale data expires") {
+  TEST_CASE("faults: crash, restart, silence, a skewed round: safety always, the rest goes on, stale data expires") {
     Scenario s;
     REQUIRE(parse_scenario(kSmall, s) == "");
     SimOptions o;

@@ -261,7 +261,7 @@ TEST_SUITE("sim") {
     CHECK(parse_node_log(head + "telemetry frames_sent 1\n", cut) == "line 2: malformed telemetry record");
   }
 
-  TEST_CASE("team: a team scored from its nodes' logs is the simulator's run; one ulp apart is a difference") {
+  TEST_CASE("team: a team scored from its nodes' logs is the simulator's run, and one ulp apart is a difference") {
     Scenario s;
     REQUIRE(parse_scenario(kSmall, s) == "");
     SimOptions o;

@@ -4,7 +4,9 @@
 // A datagram is one eta frame, unchanged. The link-layer sender id of a received frame is the
 // id whose address:port the datagram came from; datagrams from unknown sources are dropped and
 // counted. Clock: CLOCK_MONOTONIC [us] (one clock for every process on a machine); a frame's
-// rx_time_us is the kernel's arrival timestamp on that clock, not the time recv read it.
+// rx_time_us is the kernel's arrival timestamp on that clock, not the time recv read it (Linux
+// turns receive timestamps on asynchronously: frames in the first milliseconds after the first
+// timestamping socket of the system opens are stamped when read).
 // No heap: the context below is plain data the caller owns; socket headers stay in the .cpp.
 #pragma once
 #include <cstddef>
