@@ -21,6 +21,8 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
 
   # Cyclone DDS: optional; built when the package (cyclonedds-dev, idlc from cyclonedds-tools)
   # is present. ETA_REQUIRE_CYCLONEDDS=ON makes its absence an error (CI installs it).
+  # The loopback-only Cyclone DDS configuration of eta_team and the tests.
+  set(ETA_CYCLONEDDS_CONFIG ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds/loopback.xml PARENT_SCOPE)
   option(ETA_REQUIRE_CYCLONEDDS "Fail the configure step when Cyclone DDS is missing" OFF)
   find_package(CycloneDDS QUIET)
   find_program(ETA_IDLC idlc)
@@ -31,7 +33,6 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
     target_link_libraries(eta_port_cyclonedds PUBLIC eta::port_api PRIVATE eta_dds_frame CycloneDDS::ddsc)
     eta_embedded_profile(eta_port_cyclonedds)
     set(ETA_HAVE_CYCLONEDDS ON PARENT_SCOPE)
-    set(ETA_CYCLONEDDS_CONFIG ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds/loopback.xml PARENT_SCOPE)
     message(STATUS "eta: Cyclone DDS ${CycloneDDS_VERSION} found: the DDS port, its tests and eta_node --port dds are built")
   elseif(ETA_REQUIRE_CYCLONEDDS)
     message(FATAL_ERROR "eta: Cyclone DDS not found (apt-get install cyclonedds-dev cyclonedds-tools)")

@@ -64,19 +64,6 @@ std::string check_capacity(const Scenario& s) {
   return "";
 }
 
-void finish(MethodResult& out, std::uint64_t medium_hash) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const auto& st : out.steps) {
-    for (const auto& p : st.after) {
-      fnv(h, &p.x, sizeof p.x);
-      fnv(h, &p.y, sizeof p.y);
-    }
-    fnv(h, &st.covered, sizeof st.covered);
-  }
-  fnv(h, &medium_hash, sizeof medium_hash);
-  out.trace_hash = h;
-}
-
 std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
   Truth tr(s);
   auto mem = std::make_unique<CgoMemory>();
@@ -190,7 +177,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
     }
     out.steps.push_back(std::move(rec));
   }
-  finish(out, 0);
+  out.trace_hash = trace_hash(out, 0);
   return "";
 }
 
@@ -374,16 +361,12 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         spent[i] += now_us() - t0;
       }
     }
-    // Claims beyond each target's requirement.
     std::map<int, int> claimers;
     for (std::size_t i = 0; i < n; ++i) {
       if (down[i]) continue;
       for (std::uint8_t id : robots[i]->claims()) ++claimers[id];
     }
-    for (const auto& t : s.targets) {
-      const auto it = claimers.find(t.id);
-      if (it != claimers.end() && it->second > t.required) rec.conflicts += it->second - t.required;
-    }
+    rec.conflicts = claim_conflicts(s, claimers);
     for (std::size_t i = 0; i < n; ++i) {
       if (recording) {
         tape.calls[tape.current[i]].out_x = static_cast<float>(robots[i]->next_position().x);
@@ -416,12 +399,25 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
   for (const auto& r : robots) {
     for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount) && d < 16; ++d) out.frames_dropped[d] += r->telemetry().dropped[d];
   }
-  finish(out, medium.hash());
+  out.trace_hash = trace_hash(out, medium.hash());
   if (recording) return write_recording(tape, s, m, o);
   return "";
 }
 
 }  // namespace
+
+std::uint64_t trace_hash(const MethodResult& r, std::uint64_t medium_hash) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& st : r.steps) {
+    for (const auto& p : st.after) {
+      fnv(h, &p.x, sizeof p.x);
+      fnv(h, &p.y, sizeof p.y);
+    }
+    fnv(h, &st.covered, sizeof st.covered);
+  }
+  fnv(h, &medium_hash, sizeof medium_hash);
+  return h;
+}
 
 std::string parse_fault(const std::string& spec, Fault& out) {
   const auto colon = spec.find(':');

@@ -289,7 +289,6 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
     out.max_frame_bytes = std::max<std::size_t>(out.max_frame_bytes, of[i]->max_frame);
     for (std::size_t d = 0; d < 16; ++d) out.frames_dropped[d] += of[i]->dropped[d];
   }
-  std::uint64_t h = 1469598103934665603ull;
   for (int step = 1; step <= o.steps; ++step) {
     StepRecord rec;
     rec.step = step;
@@ -312,16 +311,11 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
       out.plan_us.push_back(ns.plan_us);
       out.link_total.delivered += ns.frames_in;
     }
-    for (const auto& t : s.targets) {
-      const auto it = claimers.find(t.id);
-      if (it != claimers.end() && it->second > t.required) rec.conflicts += it->second - t.required;
-    }
+    rec.conflicts = claim_conflicts(s, claimers);
     for (std::size_t k = 0; k < known.size(); ++k) rec.known += known[k] ? 1 : 0;
     for (std::size_t i = 0; i < n; ++i) {
       tr.pos[i] = rec.after[i];
       tr.mark_explored(i);
-      h = (h ^ static_cast<std::uint64_t>(std::llround(rec.after[i].x * 1e6))) * 1099511628211ull;
-      h = (h ^ static_cast<std::uint64_t>(std::llround(rec.after[i].y * 1e6))) * 1099511628211ull;
     }
     score_step(tr, step, known, rec);
     out.violations += rec.violations;
@@ -332,7 +326,7 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
   out.link_total.sent = out.link_total.delivered;
   out.frames_per_robot_period = static_cast<double>(frames) / static_cast<double>(n * static_cast<std::size_t>(o.steps));
   out.bytes_per_robot_period = static_cast<double>(bytes) / static_cast<double>(n * static_cast<std::size_t>(o.steps));
-  out.trace_hash = h;
+  out.trace_hash = trace_hash(out, 0);
   return "";
 }
 

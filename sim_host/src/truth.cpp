@@ -124,6 +124,15 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
   }
 }
 
+int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers) {
+  int conflicts = 0;
+  for (const auto& t : s.targets) {
+    const auto it = claimers.find(t.id);
+    if (it != claimers.end() && it->second > t.required) conflicts += it->second - t.required;
+  }
+  return conflicts;
+}
+
 planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o) {
   planner::PlannerSettings ps;
   ps.mode = m == Method::Int      ? planner::Mode::Intentions

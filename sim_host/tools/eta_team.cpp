@@ -335,8 +335,7 @@ int main(int argc, char** argv) {
   int rc = 0;
   if (check_sim) {
     MethodResult sim;
-    SimOptions so = opt;
-    const std::string se = run_method(sc, method, so, sim);
+    const std::string se = run_method(sc, method, opt, sim);
     if (!se.empty()) {
       std::cerr << "eta_team: eta_sim: " << se << "\n";
       return 1;

@@ -93,4 +93,8 @@ std::string run_method(const Scenario& s, Method m, const SimOptions& o, MethodR
 
 double median(std::vector<double> v);
 
+/// FNV-1a over every position after every step and the covered counts, then medium_hash (the
+/// delivered frames; 0 where there is no simulated medium): same run, same hash.
+std::uint64_t trace_hash(const MethodResult& r, std::uint64_t medium_hash);
+
 }  // namespace eta::sim

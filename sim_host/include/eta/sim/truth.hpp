@@ -5,6 +5,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,9 @@ struct Truth {
 /// Metrics of the configuration after step `step` (targets at step * tau, the end of the step),
 /// with tr.pos the positions after the move. known[k]: target k sensed by someone this step.
 void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec);
+
+/// Claims beyond each target's requirement, from how many robots claim each target id.
+int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers);
 
 /// The planner settings of an ETA method (not Cgo) under options o.
 planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o);
