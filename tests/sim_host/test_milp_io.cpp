@@ -103,6 +103,11 @@ TEST_SUITE("milp_io") {
     CHECK(eta::sim::read_mps("ROWS\n N OBJ\nCOLUMNS\n    X OBJ 1\nBOUNDS\n SC BND X 1\nENDATA\n", m) ==
           "line 6: unsupported bound type 'SC'");
     CHECK(eta::sim::read_mps("ROWS\n N OBJ\nCOLUMNS\n    X OBJ nan\nENDATA\n", m) == "line 4: bad number 'nan'");
+    // Found by the fuzzer: one short field in BOUNDS (its fixed-format reading has no fields at all).
+    CHECK(eta::sim::read_mps("ROWS\n N OBJ\nCOLUMNS\n    X OBJ 1\nBOUNDS\n   1\nENDATA\n", m) ==
+          "line 6: BOUNDS line needs a type, a column and a value");
+    CHECK(eta::sim::read_mps("ROWS\n N OBJ\nCOLUMNS\n    X OBJ 1\nRHS\n   1\nENDATA\n", m) ==
+          "line 6: RHS/RANGES line needs (row, value) pairs");
     CHECK(eta::sim::read_mps("GARBAGE\n", m) == "line 1: unknown section 'GARBAGE'");
     CHECK(eta::sim::read_mps_file("/nonexistent/x.mps", m) == "/nonexistent/x.mps: cannot open");
   }
