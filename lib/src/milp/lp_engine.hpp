@@ -53,6 +53,8 @@ class LpEngine {
   void ftran(std::uint32_t q, T* out) const noexcept;
   void pivot_row(std::uint32_t r) noexcept;
   void update_inverse(std::uint32_t r, const T* alpha) noexcept;
+  /// v[0..m) *= scale, and w_.nz[0..result) = the positions where v is nonzero.
+  std::uint32_t scale_and_index(T* v, T scale) noexcept;
   void set_basic(std::uint32_t r, std::uint32_t entering, std::uint32_t leaving) noexcept;
   bool make_dual_feasible() noexcept;
   void perturb_bounds(std::uint32_t round) noexcept;

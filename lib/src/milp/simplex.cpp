@@ -80,6 +80,19 @@ T LpEngine<T>::infeasibility(std::uint32_t j) const noexcept {
 /// inverse (fewer: the product of so few eliminations is accurate enough to trust).
 constexpr std::uint32_t kConfirmAfter = 16;
 
+// Eliminations and products below run over a vector's nonzeros only. Leaving out the terms of
+// exact zeros gives the same bits: x - f*(+-0) == x and acc + (+-0) == acc for the finite
+// values here, except that -0 - (-0) would have given +0 (a sign of zero no comparison sees).
+template <typename T>
+std::uint32_t LpEngine<T>::scale_and_index(T* v, T scale) noexcept {
+  std::uint32_t nnz = 0;
+  for (std::uint32_t i = 0; i < m_; ++i) {
+    v[i] *= scale;  // exact for scale 1
+    if (v[i] != T(0)) w_.nz[nnz++] = static_cast<Index>(i);
+  }
+  return nnz;
+}
+
 template <typename T>
 bool LpEngine<T>::refactor() noexcept {
   const std::uint32_t m = m_;
@@ -134,13 +147,15 @@ bool LpEngine<T>::refactor() noexcept {
     }
     const T inv = T(1) / b[col * m + col];
     b[col * m + col] = T(1);
-    for (std::uint32_t j = 0; j < m; ++j) b[col * m + j] *= inv;
+    T* const prow = b + col * m;
+    const std::uint32_t nnz = scale_and_index(prow, inv);
     for (std::uint32_t i = 0; i < m; ++i) {
       if (i == col) continue;
       const T f = b[i * m + col];
       if (f == T(0)) continue;
       b[i * m + col] = T(0);
-      for (std::uint32_t j = 0; j < m; ++j) b[i * m + j] -= f * b[col * m + j];
+      T* const row = b + i * m;
+      for (std::uint32_t t = 0; t < nnz; ++t) row[w_.nz[t]] -= f * prow[w_.nz[t]];
     }
   }
   for (std::uint32_t col = m; col-- > 0;) {
@@ -170,10 +185,11 @@ void LpEngine<T>::compute_primal() noexcept {
     }
     rhs[i] = acc;
   }
+  const std::uint32_t nnz = scale_and_index(rhs, T(1));
   for (std::uint32_t k = 0; k < m; ++k) {
     const T* row = w_.binv + k * m;
     T acc = T(0);
-    for (std::uint32_t i = 0; i < m; ++i) acc += row[i] * rhs[i];
+    for (std::uint32_t t = 0; t < nnz; ++t) acc += row[w_.nz[t]] * rhs[w_.nz[t]];
     w_.x[w_.head[k]] = acc;
   }
 }
@@ -256,13 +272,14 @@ template <typename T>
 void LpEngine<T>::update_inverse(std::uint32_t r, const T* alpha) noexcept {
   const std::uint32_t m = m_;
   T* b = w_.binv;
-  const T inv = T(1) / alpha[r];
-  for (std::uint32_t i = 0; i < m; ++i) b[r * m + i] *= inv;
+  T* const prow = b + r * m;
+  const std::uint32_t nnz = scale_and_index(prow, T(1) / alpha[r]);
   for (std::uint32_t k = 0; k < m; ++k) {
     if (k == r) continue;
     const T f = alpha[k];
     if (f == T(0)) continue;
-    for (std::uint32_t i = 0; i < m; ++i) b[k * m + i] -= f * b[r * m + i];
+    T* const row = b + k * m;
+    for (std::uint32_t t = 0; t < nnz; ++t) row[w_.nz[t]] -= f * prow[w_.nz[t]];
   }
   ++updates_;
 }

@@ -116,6 +116,7 @@ struct WorkspaceView {
   Index* head;               // [R] basic variable of each basis position
   Index* pos;                // [C] basis position of each basic column, kNoIndex if nonbasic
   Index* perm;               // [R] pivot rows of the last inversion
+  Index* nz;                 // [R] scratch: positions of a dense vector's nonzeros
   T* binv;                   // [R*R] explicit basis inverse, row k = basis position k
   T* work_col;               // [R]
   T* work_y;                 // [R]
@@ -143,7 +144,7 @@ class Workspace {
   WorkspaceView<T> view() noexcept {
     return WorkspaceView<T>{static_cast<Index>(R), static_cast<Index>(C),
                             static_cast<std::uint32_t>(Nodes), lb_, ub_, lb_save_, ub_save_, x_, d_,
-                            c_, var_state_, head_, pos_, perm_, binv_, work_col_, work_y_, alpha_row_,
+                            c_, var_state_, head_, pos_, perm_, nz_, binv_, work_col_, work_y_, alpha_row_,
                             root_lb_, root_ub_, root_d_, incumbent_, trial_, pc_sum_, pc_count_, nodes_};
   }
 
@@ -159,6 +160,7 @@ class Workspace {
   Index head_[R]{};
   Index pos_[C]{};
   Index perm_[R]{};
+  Index nz_[R]{};
   T binv_[R * R]{};
   T work_col_[R]{};
   T work_y_[R]{};
