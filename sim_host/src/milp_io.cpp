@@ -112,7 +112,7 @@ std::string read_mps(const std::string& text, HostMilp& out) {
     }
     // A data line is read as free MPS first, then (names with blanks) as fixed MPS.
     auto handle = [&](std::vector<std::string> t) -> std::string {
-      if (t.empty()) return err("empty data line");  // e.g. fixed fields of a line of blanks and digits past column 3
+      if (t.empty()) return err("empty data line");  // "   1" read as fixed MPS: columns 2-3 blank, no field 2
       switch (sec) {
         case kRows: {
           if (t.size() != 2) return err("ROWS needs a type and a name");
