@@ -3,10 +3,13 @@
 // each robot's state, sensing and received frames per period, and the position the host chose).
 // Counts instructions per planning call with SysTick under -icount shift=0 (see bench_m4.cpp),
 // and checks that every output is bit-identical to the host's: exit code 1 on a mismatch.
+// Built for the host too (eta_bench_planner_replay: nanoseconds instead of instructions), so
+// the same calls can be profiled there and the recording checked against the host planner.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 
 #include "eta/planner/planner.hpp"
 
@@ -33,8 +36,6 @@ struct RecFrame {
 #include "paper_calls.inc"
 
 constexpr std::size_t kCallCount = sizeof kCalls / sizeof kCalls[0];
-constexpr std::uint32_t kInstrPerTick = 40;
-
 /// A port that serves recorded frames and swallows what the planner sends.
 struct ReplayPort {
   unsigned next = 0, end = 0;
@@ -64,6 +65,10 @@ eta::planner::Planner<eta::planner::DefaultConfig> g_planner;
 std::uint64_t g_plan[kCallCount];
 std::uint64_t g_period[kCallCount];
 
+#if defined(__arm__)
+// SysTick on the processor clock: one tick per kInstrPerTick instructions under -icount shift=0.
+constexpr std::uint32_t kInstrPerTick = 40;
+constexpr const char* kUnit = "instructions";
 volatile std::uint32_t g_wraps = 0;
 volatile std::uint32_t& reg(std::uintptr_t a) { return *reinterpret_cast<volatile std::uint32_t*>(a); }
 void systick_start() {
@@ -80,6 +85,17 @@ std::uint64_t ticks() {
     if (w == g_wraps) return (static_cast<std::uint64_t>(w) << 24) + (0x00FFFFFFu - cvr);
   }
 }
+#else
+// Host build (eta_bench_planner_replay, for profilers such as callgrind): CLOCK_MONOTONIC ns.
+constexpr std::uint32_t kInstrPerTick = 1;
+constexpr const char* kUnit = "ns";
+void systick_start() {}
+std::uint64_t ticks() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000u + static_cast<std::uint64_t>(t.tv_nsec);
+}
+#endif
 std::uint32_t bits(float f) {
   std::uint32_t u;
   std::memcpy(&u, &f, sizeof u);
@@ -92,7 +108,9 @@ std::uint64_t percentile(std::uint64_t* v, std::size_t n, std::size_t pct) {
 
 }  // namespace
 
+#if defined(__arm__)
 extern "C" void SysTick_Handler() { g_wraps = g_wraps + 1; }
+#endif
 
 int main() {
   systick_start();
@@ -152,9 +170,9 @@ int main() {
   const std::uint64_t qmed = percentile(g_period, n, 50);
   std::printf("planning calls %lu, outputs bit-identical to the host: %lu, mismatches %u\n", static_cast<unsigned long>(n),
               static_cast<unsigned long>(n - mismatches), mismatches);
-  std::printf("instructions per planning call (plan + exchange + update): median %lu p90 %lu max %lu\n",
+  std::printf("%s per planning call (plan + exchange + update): median %lu p90 %lu max %lu\n", kUnit,
               static_cast<unsigned long>(pmed), static_cast<unsigned long>(p90), static_cast<unsigned long>(pmax));
-  std::printf("instructions per period (all phases): median %lu max %lu\n", static_cast<unsigned long>(qmed),
+  std::printf("%s per period (all phases): median %lu max %lu\n", kUnit, static_cast<unsigned long>(qmed),
               static_cast<unsigned long>(qmax));
   std::printf("frames sent per robot period %lu.%02lu, bytes %lu\n", static_cast<unsigned long>(g_port.sent / n),
               static_cast<unsigned long>((g_port.sent % n) * 100 / n), static_cast<unsigned long>(g_port.bytes / n));
