@@ -53,7 +53,7 @@ loss-sweep: deps
 record-m4: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS) --target eta_sim
-	build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --profile mcu --quiet \
+	build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --quiet \
 	  --record benchmarks/m4/paper_calls.inc
 bench: deps
 	cmake --preset host-release >/dev/null

@@ -69,7 +69,7 @@ struct CbcRow {
 
 // Large enough for the CGO MILPs of the paper scenario (about 1,000 rows); heap (host only).
 using BenchProblem = eta::milp::Problem<double, 3072, 4096, 65536>;
-using BenchWorkspace = eta::milp::Workspace<double, 3072, 4096, 1u << 16>;
+using BenchWorkspace = eta::milp::Workspace<double, 3072, 4096, 65536, 1u << 16>;
 std::unique_ptr<BenchProblem> g_problem;
 std::unique_ptr<BenchWorkspace> g_workspace;
 
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
     ++status_hist[static_cast<int>(g.status)];
   }
   const double eta_med = median(eta_r.plan_us), cgo_med = median(cgo_r.plan_us);
-  std::printf("paper scenario, %d periods, ETA with target assignment (host profile) and CGO, same run:\n", o.steps);
+  std::printf("paper scenario, %d periods, ETA with target assignment (Planner<DefaultConfig> capacity) and CGO, same run:\n", o.steps);
   std::printf("  ETA per-robot planning (local solve + update): median %.0f us, p90 %.0f us, max %.0f us (%zu calls)\n", eta_med,
               pct(eta_r.plan_us, 0.9), pct(eta_r.plan_us, 1.0), eta_r.plan_us.size());
   std::printf("  local solves: nodes median %.0f max %.0f, pivots median %.0f max %.0f; status:", median(nodes), pct(nodes, 1.0),
@@ -210,16 +210,9 @@ int main(int argc, char** argv) {
   std::printf("  cgo_over_eta (median CGO time / median ETA per-robot time): %.0f\n\n", cgo_over_eta);
 
   // ---- eta's solver vs CBC on the same MILPs ----
-  std::optional<double> cbc_ratio, cbc_ratio_host;
+  std::optional<double> cbc_ratio;
   std::size_t cbc_compared = 0, cbc_agree = 0, cbc_total = 0;
   if (cbc_available()) {
-    const std::string mcu_dir = tmp + "/mcu";
-    mkdir(mcu_dir.c_str(), 0755);
-    SimOptions om = o;
-    om.mcu_profile = true;
-    om.export_dir = mcu_dir;
-    MethodResult mr;
-    (void)run_method(paper, Method::IntDirTgt, om, mr);
     struct Set {
       const char* label;
       std::string dir, pattern;
@@ -227,8 +220,7 @@ int main(int argc, char** argv) {
       double cbc_s;
       std::optional<double>* ratio;
     };
-    const Set sets[] = {{"MCU-profile local", mcu_dir, "*.mps", 20000, 60, &cbc_ratio},
-                        {"host-profile local (5 robots)", tmp, "step[135]_*robot*.mps", 1000, 10, &cbc_ratio_host},
+    const Set sets[] = {{"local (full local problem, steps 1, 3, 5)", tmp, "step[135]_*robot*.mps", 1000, 10, &cbc_ratio},
                         {"CGO (8 robots)", tmp, "*cgo*.mps", 100, 20, nullptr}};
     for (const Set& set : sets) {
       const auto rows = cbc_side_by_side(set.dir, set.pattern, set.nodes, set.cbc_s);
@@ -303,7 +295,6 @@ int main(int argc, char** argv) {
     const Scenario g = generated_scenario(static_cast<std::size_t>(n), 1);
     SimOptions so;
     so.steps = quick ? 3 : 5;
-    so.mcu_profile = true;
     MethodResult r;
     const double t0 = now_s();
     const std::string e = run_method(g, Method::IntDirTgt, so, r);
@@ -326,7 +317,6 @@ int main(int argc, char** argv) {
     const Scenario g = generated_scenario(1024, 1);
     SimOptions so;
     so.steps = 20;
-    so.mcu_profile = true;
     MethodResult r;
     const double t0 = now_s();
     if (run_method(g, Method::IntDirTgt, so, r).empty()) wall_1024 = now_s() - t0;
@@ -347,7 +337,7 @@ int main(int argc, char** argv) {
     f << "{\n  \"eta_plan_us_median\": " << num_or_null(eta_med) << ",\n  \"eta_plan_us_p90\": " << num_or_null(pct(eta_r.plan_us, 0.9))
       << ",\n  \"eta_plan_us_max\": " << num_or_null(pct(eta_r.plan_us, 1.0)) << ",\n  \"cgo_us_median\": " << num_or_null(cgo_med)
       << ",\n  \"cgo_over_eta\": " << num_or_null(cgo_over_eta) << ",\n  \"cbc_over_eta_solver\": " << num_or_null(cbc_ratio)
-      << ",\n  \"cbc_over_eta_solver_host_profile\": " << num_or_null(cbc_ratio_host) << ",\n  \"cbc_instances\": " << cbc_total
+      << ",\n  \"cbc_instances\": " << cbc_total
       << ",\n  \"cbc_both_optimal\": " << cbc_compared << ",\n  \"cbc_same_optimum\": " << cbc_agree
       << ",\n  \"m4_instructions_median\": " << num_or_null(m4_med, 0) << ",\n  \"m4_instructions_max\": " << num_or_null(m4_max, 0)
       << ",\n  \"footprint\": {\"planner_bytes\": " << planner_bytes

@@ -25,10 +25,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using LocalProblemF = eta::milp::Problem<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz>;
 using LocalWorkspaceF =
-    eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNodes>;
+    eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes>;
 using LocalProblemD = eta::milp::Problem<double, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz>;
 using LocalWorkspaceD =
-    eta::milp::Workspace<double, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNodes>;
+    eta::milp::Workspace<double, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes>;
 
 LocalProblemF g_pf;
 LocalWorkspaceF g_wf;
@@ -88,11 +88,11 @@ int main(int argc, char** argv) {
   std::printf("%-46s %10zu %10zu\n", "model: World<float> / PathWorkspace<float>", sizeof(eta::model::World<float>),
               sizeof(eta::model::PathWorkspace<float>));
 
-  std::printf("float workspace by row capacity (C = 2R columns, 100 nodes):");
-  std::printf(" R32 %zu, R64 %zu, R96 %zu, R128 %zu, R192 %zu, R256 %zu\n",
-              sizeof(eta::milp::Workspace<float, 32, 64, 100>), sizeof(eta::milp::Workspace<float, 64, 128, 100>),
-              sizeof(eta::milp::Workspace<float, 96, 192, 100>), sizeof(eta::milp::Workspace<float, 128, 256, 100>),
-              sizeof(eta::milp::Workspace<float, 192, 384, 100>), sizeof(eta::milp::Workspace<float, 256, 512, 100>));
+  std::printf("float workspace by row capacity (C = R/2 columns, NZ = 4R nonzeros, 100 nodes):");
+  std::printf(" R64 %zu, R128 %zu, R256 %zu, R512 %zu, R1024 %zu\n",
+              sizeof(eta::milp::Workspace<float, 64, 32, 256, 100>), sizeof(eta::milp::Workspace<float, 128, 64, 512, 100>),
+              sizeof(eta::milp::Workspace<float, 256, 128, 1024, 100>), sizeof(eta::milp::Workspace<float, 512, 256, 2048, 100>),
+              sizeof(eta::milp::Workspace<float, 1024, 512, 4096, 100>));
 
   // Random local-shaped MILPs: eta float / eta double / CBC.
   std::vector<double> tf, td, tc, ratio, nodes, pivots;

@@ -1,5 +1,6 @@
 add_library(eta_core STATIC
   src/core.cpp
+  src/milp/basis_factor.cpp
   src/milp/simplex.cpp
   src/milp/branch_and_bound.cpp
   src/model/world.cpp

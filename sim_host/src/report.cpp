@@ -131,6 +131,8 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"frames_per_robot_period\": " << fmt(m.frames_per_robot_period, 3)
        << ", \"bytes_per_robot_period\": " << fmt(m.bytes_per_robot_period, 3) << ", \"max_frame_bytes\": " << m.max_frame_bytes
        << ", \"trace_hash\": \"" << hex(m.trace_hash) << "\", ";
+    os << "\"shrinks\": " << m.shrinks << ", \"factorizations\": " << m.factorizations
+       << ", \"forced_factorizations\": " << m.forced_factorizations << ", \"factor_peak\": " << m.factor_peak << ", ";
     os << "\"solves\": [";
     for (std::size_t k = 0; k < m.solves.size(); ++k) {
       const auto& g = m.solves[k];

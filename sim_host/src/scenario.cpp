@@ -188,6 +188,20 @@ std::string load_scenario(const std::string& path, Scenario& out) {
 const char* paper_scenario_text() { return kPaperText; }
 
 std::string load_scenario_arg(const std::string& arg, Scenario& out) {
+  if (arg.rfind("generated:", 0) == 0) {
+    // generated:ROBOTS[:SEED]
+    const std::string spec = arg.substr(10);
+    const std::size_t colon = spec.find(':');
+    const std::string n = spec.substr(0, colon), seed = colon == std::string::npos ? "1" : spec.substr(colon + 1);
+    const auto digits = [](const std::string& v) {
+      return !v.empty() && v.size() <= 9 && v.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!digits(n) || !digits(seed) || std::stoul(n) < 2 || std::stoul(n) > 4096) {
+      return "generated:ROBOTS[:SEED] needs 2..4096 robots and a decimal seed, got '" + arg + "'";
+    }
+    out = generated_scenario(std::stoul(n), std::stoull(seed));
+    return "";
+  }
   if (arg != "paper") return load_scenario(arg, out);
   const std::string e = parse_scenario(kPaperText, out);
   if (!e.empty()) return "paper (built in): " + e;

@@ -142,6 +142,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   ps.rounds = static_cast<std::uint8_t>(o.rounds);
   ps.max_nodes = o.eta_nodes;
   ps.weights = s.weights;
+  ps.neighbours = static_cast<std::uint8_t>(s.k);
   return ps;
 }
 

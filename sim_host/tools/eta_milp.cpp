@@ -1,6 +1,7 @@
-// eta_milp: solve an MPS file with eta's solver (large host capacity, double).
-//   eta_milp FILE.mps [--node-limit N] [--write-mps OUT] [--write-lp OUT]
+// eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
+//   eta_milp FILE.mps [--node-limit N] [--float] [--write-mps OUT] [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
+//         factorizations <n> forced <n> factor_peak <entries>
 // Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.
 #include <chrono>
 #include <cstdio>
@@ -15,10 +16,13 @@
 namespace {
 eta::sim::HostProblem g_problem;
 eta::sim::HostWorkspace g_workspace;
+eta::milp::Problem<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::kHostNnz> g_problem_f;
+eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::kHostNnz, eta::sim::kHostNodes>
+    g_workspace_f;
 
 int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--write-mps OUT] [--write-lp OUT]\n";
+            << "usage: eta_milp FILE.mps [--node-limit N] [--float] [--write-mps OUT] [--write-lp OUT]\n";
   return 2;
 }
 
@@ -29,17 +33,28 @@ bool parse_count(const char* s, std::uint32_t* out) {
   *out = static_cast<std::uint32_t>(v);
   return true;
 }
+
+template <typename T>
+void report(const eta::milp::Result<T>& r, long long us) {
+  std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld factorizations %u forced %u "
+              "factor_peak %u\n",
+              eta::milp::to_string(r.status), static_cast<double>(r.objective), static_cast<double>(r.best_bound),
+              r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string file, out_mps, out_lp;
   eta::milp::Settings<double> settings;
+  bool use_float = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
     if (a == "--node-limit") {
       const char* v = value();
       if (v == nullptr || !parse_count(v, &settings.max_nodes)) return usage("--node-limit needs a positive count");
+    } else if (a == "--float") {
+      use_float = true;
     } else if (a == "--write-mps") {
       const char* v = value();
       if (v == nullptr) return usage("--write-mps needs a file");
@@ -79,12 +94,23 @@ int main(int argc, char** argv) {
     eta::sim::write_lp(static_cast<const eta::milp::ProblemView<double>&>(p), os, &model);
     if (!os) return usage("cannot write " + out_lp);
   }
+  if (use_float) {
+    auto pf = g_problem_f.view();
+    if (eta::sim::load(model, pf) != eta::Status::Ok) {
+      std::cerr << "eta_milp: " << file << ": does not fit the host capacity in float\n";
+      return 2;
+    }
+    eta::milp::Settings<float> sf;
+    sf.max_nodes = settings.max_nodes;
+    const auto t0 = std::chrono::steady_clock::now();
+    const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
+    const auto t1 = std::chrono::steady_clock::now();
+    report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
+    return 0;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const eta::milp::Result<double> r = eta::milp::solve(p, g_workspace.view(), settings);
   const auto t1 = std::chrono::steady_clock::now();
-  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count();
-  std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld\n",
-              eta::milp::to_string(r.status), r.objective, r.best_bound, r.nodes, r.iterations,
-              static_cast<long long>(us));
+  report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
   return 0;
 }

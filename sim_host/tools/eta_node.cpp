@@ -132,14 +132,8 @@ int main(int argc, char** argv) {
   if (!log) return fail("cannot write " + log_file, 1);
 
   Truth tr(sc);
-  std::unique_ptr<HostLocal> host_mem;
-  std::unique_ptr<McuLocal> mcu_mem;
-  if (opt.mcu_profile) {
-    mcu_mem = std::make_unique<McuLocal>();
-  } else {
-    host_mem = std::make_unique<HostLocal>();
-  }
-  eta::planner::PlannerCore planner(opt.mcu_profile ? mcu_mem->view() : host_mem->view());
+  const auto mem = std::make_unique<RobotMemory>();
+  eta::planner::PlannerCore planner(mem->view());
   PhaseRadio phases(radio, flags.range_gate);
   if (planner.init(phases.radio(), planner_settings(sc, method, opt)) != eta::Status::Ok) return fail("planner init failed", 1);
 

@@ -26,8 +26,8 @@ const char* kUsage =
     "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
     "  --json FILE             the results as JSON\n"
     "  --export-milp DIR       every MILP solved, in MPS (stepN_METHOD_robotID.mps, stepN_cgo_groupG.mps)\n"
-    "  --profile host|mcu      capacity of each robot's local MILP: host (768 rows, default) or the MCU\n"
-    "                          default of config.hpp (what Planner<DefaultConfig> fits on a Cortex-M4)\n"
+    "  --profile mcu           (the only profile, kept for scripts) every robot plans in the capacity of\n"
+    "                          Planner<DefaultConfig> (config.hpp), which holds the whole local problem\n"
     "  --record FILE           (one ETA method) every planner input and output as a C++ include, for the\n"
     "                          replay benchmark on the emulated Cortex-M4 (benchmarks/m4)\n"
     "  --quiet                 no progress lines on stderr\n";
@@ -62,8 +62,9 @@ int main(int argc, char** argv) {
     } else if (a == "--quiet") {
       quiet = true;
     } else if (a == "--profile") {
-      if (!value(v) || (v != "host" && v != "mcu")) return usage_error("--profile needs host or mcu");
-      opt.mcu_profile = v == "mcu";
+      if (!value(v) || v != "mcu") {
+        return usage_error("--profile needs mcu (the host profile is gone: the MCU capacity holds the whole local problem)");
+      }
     } else if (a == "--scenario") {
       if (!value(scenario_arg)) return usage_error("--scenario needs a value");
     } else if (a == "--method") {

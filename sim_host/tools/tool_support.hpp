@@ -36,9 +36,9 @@ inline std::uint64_t monotonic_us() {
 }
 
 struct TeamFlags {
-  std::string scenario = "paper", port = "udp", method = "intdirtgt", profile = "host";
+  std::string scenario = "paper", port = "udp", method = "intdirtgt", profile = "mcu";
   Method method_id = Method::IntDirTgt;  ///< `method`, parsed
-  SimOptions opt;  ///< steps, rounds, eta_nodes, mcu_profile
+  SimOptions opt;  ///< steps, rounds, eta_nodes
   long period_ms = 1000, udp_base = 47400, dds_domain = 0;
   bool range_gate = true;
 
@@ -60,7 +60,7 @@ inline constexpr const char* kTeamFlagsUsage =
     "  --steps N               periods (default: 5)\n"
     "  --rounds R              exchange rounds per period (default: 1)\n"
     "  --eta-nodes N           node limit of each local MILP (default: 50)\n"
-    "  --profile host|mcu      capacity of each local MILP, as eta_sim (default: host)\n"
+    "  --profile mcu           as eta_sim (the only profile)\n"
     "  --period-ms P           real-time period [ms] (default: 1000)\n"
     "  --udp-base PORT         UDP: the robot at scenario index j uses 127.0.0.1:PORT+j (default: 47400)\n"
     "  --dds-domain D          DDS: domain id (default: 0)\n"
@@ -95,9 +95,8 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
     if (!value() || (v != "udp" && v != "dds")) return bad("--port needs udp or dds");
     f.port = v;
   } else if (a == "--profile") {
-    if (!value() || (v != "host" && v != "mcu")) return bad("--profile needs host or mcu");
+    if (!value() || v != "mcu") return bad("--profile needs mcu (the host profile is gone)");
     f.profile = v;
-    f.opt.mcu_profile = v == "mcu";
   } else if (a == "--steps") {
     if (!value() || !to_long(v, 1, 100000, n)) return bad("--steps needs an integer in [1, 100000]");
     f.opt.steps = static_cast<int>(n);

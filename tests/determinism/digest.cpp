@@ -13,7 +13,7 @@
 
 namespace {
 eta::milp::Problem<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz> g_problem;
-eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNodes> g_workspace;
+eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes> g_workspace;
 eta::model::PathWorkspace<float> g_paths;
 eta::model::World<float> g_world;
 

@@ -9,7 +9,7 @@
 
 namespace {
 eta::milp::Problem<double, 64, 128, 1024> g_problem;
-eta::milp::Workspace<double, 64, 128, 64> g_workspace;
+eta::milp::Workspace<double, 64, 128, 1024, 64> g_workspace;
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

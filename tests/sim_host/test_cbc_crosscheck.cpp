@@ -10,7 +10,7 @@
 
 namespace {
 eta::milp::Problem<double, 64, 128, 1024> g_problem;
-eta::milp::Workspace<double, 64, 128, 20000> g_workspace;
+eta::milp::Workspace<double, 64, 128, 1024, 20000> g_workspace;
 }  // namespace
 
 TEST_SUITE("cbc") {

@@ -12,7 +12,7 @@ template <typename T>
 struct MilpFixture {
   static constexpr std::size_t kRows = 40, kCols = 64, kNnz = 640, kNodes = 4096;
   using ProblemT = eta::milp::Problem<T, kRows, kCols, kNnz>;
-  using WorkspaceT = eta::milp::Workspace<T, kRows, kCols, kNodes>;
+  using WorkspaceT = eta::milp::Workspace<T, kRows, kCols, kNnz, kNodes>;
   static ProblemT& problem() {
     static ProblemT p;
     return p;

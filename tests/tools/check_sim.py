@@ -23,6 +23,7 @@ import xml.etree.ElementTree as ET
 
 SIM, MILP, CBC = sys.argv[1], sys.argv[2], (sys.argv[3] if len(sys.argv) > 3 else "")
 WORK = tempfile.mkdtemp(prefix="eta_check_sim_")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 failures = []
 
 
@@ -116,7 +117,7 @@ for args, pattern in ((["--frobnicate"], "unknown option '--frobnicate'"), (["--
     check(len(lines) == 1 and pattern in lines[0], "%s: one-line error '%s'" % (" ".join(args), pattern))
 
 # 5. The exported MILPs: eta's solver against CBC, and presolve statistics.
-print("\npresolve statistics of the local problems (k = 4, paper scenario, step 1-5, host profile):")
+print("\npresolve statistics of the local problems (k = 4, paper scenario, step 1-5, Planner<DefaultConfig> capacity):")
 print("%-10s %6s %6s %6s %6s %6s" % ("method", "robots", "naive", "binary", "rows", "cols"))
 for name in ("int", "dir", "intdir", "intdirtgt", "cgo"):
     s = methods[name]["solves"]
@@ -124,12 +125,19 @@ for name in ("int", "dir", "intdir", "intdirtgt", "cgo"):
     if full:
         avg = lambda k: sum(x[k] for x in full) / len(full)
         print("%-10s %6.1f %6.1f %6.1f %6.1f %6.1f" % (name, avg("robots"), avg("binaries_naive"), avg("binaries"), avg("rows"), avg("cols")))
-# The MCU profile's local problems are small enough for both solvers to prove optimality.
-mcu = os.path.join(WORK, "milp_mcu")
-sim(["--scenario", "paper", "--method", "intdirtgt", "--steps", "5", "--profile", "mcu", "--export-milp", mcu, "--quiet"])
-# All of the MCU profile's, and the host profile's first step (most of those are too large for
-# eta's generic branch and bound to prove within the limit; they are counted, not compared).
-instances = [(f, 20000) for f in sorted(glob.glob(os.path.join(mcu, "*.mps")))]
+# The cross-check needs MILPs that eta's generic branch and bound (no planner heuristic) proves:
+# the same scenario with k = 1 (local problems of self + one neighbour). The full local problems
+# (k = 4) of step 1 are tried too (most are too large to prove within the limit; they are
+# counted, not compared).
+small = os.path.join(WORK, "milp_k1")
+k1 = os.path.join(WORK, "paper_k1.scn")
+with open(os.path.join(ROOT, "sim_host", "scenarios", "paper.scn")) as fh:
+    text = fh.read()
+check(re.search(r"^k 4$", text, re.M) is not None, "paper.scn has 'k 4'")
+with open(k1, "w") as fh:
+    fh.write(re.sub(r"^k 4$", "k 1", text, flags=re.M))
+sim(["--scenario", k1, "--method", "intdirtgt", "--steps", "5", "--export-milp", small, "--quiet"])
+instances = [(f, 20000) for f in sorted(glob.glob(os.path.join(small, "*.mps")))]
 instances += [(f, 2000) for f in sorted(glob.glob(os.path.join(exp, "step1_*.mps")))]
 compared = agreed = 0
 for f, limit in instances:

@@ -20,14 +20,17 @@
 #ifndef ETA_MAX_EXPLORED          // explored rectangles kept in memory
 #define ETA_MAX_EXPLORED 16
 #endif
+// The local MILP of self + 4 neighbours, 4 targets, 2 explored rectangles and every known
+// obstacle: the paper's scenario needs up to 434 rows, 210 columns, 1,382 nonzeros; generated
+// scenarios of the same density up to 480 / 222 / 1,522 (README, planner section).
 #ifndef ETA_MILP_MAX_ROWS         // rows of the local MILP
-#define ETA_MILP_MAX_ROWS 64
+#define ETA_MILP_MAX_ROWS 480
 #endif
 #ifndef ETA_MILP_MAX_COLS         // columns of the local MILP
-#define ETA_MILP_MAX_COLS 128
+#define ETA_MILP_MAX_COLS 240
 #endif
 #ifndef ETA_MILP_MAX_NNZ          // nonzeros of the local MILP's constraint matrix
-#define ETA_MILP_MAX_NNZ 768
+#define ETA_MILP_MAX_NNZ 1664
 #endif
 #ifndef ETA_MILP_MAX_NODES        // branch-and-bound node pool
 #define ETA_MILP_MAX_NODES 100

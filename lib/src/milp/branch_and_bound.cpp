@@ -78,7 +78,7 @@ class BranchAndBound {
  public:
   BranchAndBound(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& s) noexcept
       : p_(p), w_(ws), s_(s), n_(p.cols()), m_(p.rows()),
-        lp_(p, ws, s, &res_.iterations, &res_.refactorizations) {}
+        lp_(p, ws, s, &res_) {}
 
   Result<T> run() noexcept;
 
@@ -322,6 +322,8 @@ std::int32_t BranchAndBound<T>::select_open() noexcept {
 
 template <typename T>
 Result<T> BranchAndBound<T>::finish(MilpStatus st, T bound) noexcept {
+  // LPs lost because a basis factorization did not fit the factor pool: a capacity verdict.
+  if (st == MilpStatus::Numerical && lp_.factor_full()) st = MilpStatus::CapacityExceeded;
   res_.status = st;
   if (has_incumbent_) {
     res_.x = w_.incumbent;
@@ -358,7 +360,6 @@ Result<T> BranchAndBound<T>::run() noexcept {
   for (Index i = 0; i < m_; ++i) {
     w_.lb[n_ + i] = p_.row_lo(i);
     w_.ub[n_ + i] = p_.row_hi(i);
-    w_.c[n_ + i] = T(0);
   }
   for (std::uint32_t k = 0; k < 2u * n_; ++k) w_.pc_count[k] = 0;
   free_head_ = -1;
@@ -495,7 +496,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
 
 template <typename T>
 bool fits(const ProblemView<T>& p, const WorkspaceView<T>& ws) noexcept {
-  return p.rows() <= ws.max_rows && p.cols() <= ws.max_cols;
+  return p.rows() <= ws.max_rows && p.cols() <= ws.max_cols && p.nnz() <= ws.max_nnz;
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// Bounded-variable simplex on an explicit dense basis inverse (private to lib/src/milp).
+// Bounded-variable simplex on a sparse LU factorization of the basis with product-form updates
+// (basis_factor.hpp; private to lib/src/milp).
 //
 // Variables 0..n-1 are the problem's columns, n..n+m-1 the logicals r_i = (A x)_i, so that the
 // constraints read [A | -I] (x, r) = 0 with every restriction expressed as a variable bound.
@@ -6,6 +7,7 @@
 #pragma once
 #include <cstdint>
 
+#include "basis_factor.hpp"
 #include "eta/milp/solver.hpp"
 
 namespace eta::milp::detail {
@@ -25,9 +27,10 @@ enum class LpStatus : std::uint8_t {
 template <typename T>
 class LpEngine {
  public:
-  /// A is read from p by rows (no copy). @pre p fits the workspace.
+  /// A is read from p by rows, and copied by columns into the workspace. @pre p fits the
+  /// workspace. Counters (pivots, factorizations, factor pool peak) go to `counters`.
   LpEngine(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& settings,
-           std::uint32_t* iterations, std::uint32_t* refactorizations) noexcept;
+           Result<T>* counters) noexcept;
 
   /// All logicals basic, columns nonbasic at a finite bound (or at zero when free).
   void set_slack_basis() noexcept;
@@ -42,19 +45,21 @@ class LpEngine {
   /// c'x over the columns (internal minimising costs).
   T objective() const noexcept;
 
+  /// True once a factorization did not fit the factor pool (sticky for this solve).
+  bool factor_full() const noexcept { return factor_full_; }
   Index rows() const noexcept { return m_; }
   Index cols() const noexcept { return n_; }
 
  private:
   std::uint32_t nvars() const noexcept { return std::uint32_t{n_} + m_; }
   bool refactor() noexcept;
+  /// The factorization must be rebuilt before the next solve with it (update count or pool).
+  bool needs_refactor() const noexcept { return stale_ || updates_ >= s_.refactor_period; }
   void compute_primal() noexcept;
   void compute_duals(bool phase1) noexcept;
-  void ftran(std::uint32_t q, T* out) const noexcept;
+  void ftran(std::uint32_t q, T* out) noexcept;
   void pivot_row(std::uint32_t r) noexcept;
-  void update_inverse(std::uint32_t r, const T* alpha) noexcept;
-  /// v[0..m) *= scale, and w_.nz[0..result) = the positions where v is nonzero.
-  std::uint32_t scale_and_index(T* v, T scale) noexcept;
+  void update_basis(std::uint32_t r, const T* alpha) noexcept;
   void set_basic(std::uint32_t r, std::uint32_t entering, std::uint32_t leaving) noexcept;
   bool make_dual_feasible() noexcept;
   void perturb_bounds(std::uint32_t round) noexcept;
@@ -64,17 +69,24 @@ class LpEngine {
   T infeasibility(std::uint32_t j) const noexcept;
   T primal_ratio(std::uint32_t j, T delta, bool phase1, T slack, bool* to_upper) const noexcept;
   T dual_pivot(std::uint32_t j, bool below) const noexcept;  ///< >0 below lb, <0 above ub, 0 inside
-  bool budget_left() const noexcept { return *iterations_ < iteration_limit_; }
+  /// Entry j of the pivot row (after pivot_row): columns stored, logicals from rho.
+  T alpha_at(std::uint32_t j) const noexcept { return j < n_ ? w_.alpha_row[j] : -w_.work_y[j - n_]; }
+  /// True bounds while the primal simplex perturbs the working ones (logicals: the row's).
+  T true_lb(std::uint32_t j) const noexcept { return j < n_ ? w_.lb_save[j] : p_.row_lo(static_cast<Index>(j - n_)); }
+  T true_ub(std::uint32_t j) const noexcept { return j < n_ ? w_.ub_save[j] : p_.row_hi(static_cast<Index>(j - n_)); }
+  bool budget_left() const noexcept { return counters_->iterations < iteration_limit_; }
 
   const ProblemView<T>& p_;
   WorkspaceView<T> w_;
   const Settings<T>& s_;
   Index m_;
   Index n_;
-  std::uint32_t* iterations_;
-  std::uint32_t* refactorizations_;
+  Result<T>* counters_;
+  BasisFactor<T> factor_;
   std::uint32_t iteration_limit_;
-  std::uint32_t updates_ = 0;  ///< basis updates since the last inversion
+  std::uint32_t updates_ = 0;  ///< basis updates since the last factorization
+  bool stale_ = true;          ///< the factorization does not describe the current basis
+  bool factor_full_ = false;
   bool duals_fresh_ = false;   ///< d holds the phase-2 reduced costs of the current basis
 };
 

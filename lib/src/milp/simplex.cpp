@@ -11,9 +11,11 @@ using eta::detail::finite;
 
 template <typename T>
 LpEngine<T>::LpEngine(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& settings,
-                      std::uint32_t* iterations, std::uint32_t* refactorizations) noexcept
-    : p_(p), w_(ws), s_(settings), m_(p.rows()), n_(p.cols()), iterations_(iterations),
-      refactorizations_(refactorizations), iteration_limit_(settings.max_iterations) {}
+                      Result<T>* counters) noexcept
+    : p_(p), w_(ws), s_(settings), m_(p.rows()), n_(p.cols()), counters_(counters), factor_(p, ws),
+      iteration_limit_(settings.max_iterations) {
+  factor_.load_columns();
+}
 
 template <typename T>
 T LpEngine<T>::nonbasic_value(std::uint32_t j) const noexcept {
@@ -46,7 +48,7 @@ void LpEngine<T>::set_slack_basis() noexcept {
     w_.head[i] = static_cast<Index>(n_ + i);
     w_.var_state[n_ + i] = kBasic;
   }
-  updates_ = 0xFFFF;  // force an inversion before use
+  stale_ = true;  // factorize before use
   duals_fresh_ = false;
 }
 
@@ -80,96 +82,18 @@ T LpEngine<T>::infeasibility(std::uint32_t j) const noexcept {
 /// inverse (fewer: the product of so few eliminations is accurate enough to trust).
 constexpr std::uint32_t kConfirmAfter = 16;
 
-// Eliminations and products below run over a vector's nonzeros only. Leaving out the terms of
-// exact zeros gives the same bits: x - f*(+-0) == x and acc + (+-0) == acc for the finite
-// values here, except that -0 - (-0) would have given +0 (a sign of zero no comparison sees).
-template <typename T>
-std::uint32_t LpEngine<T>::scale_and_index(T* v, T scale) noexcept {
-  std::uint32_t nnz = 0;
-  for (std::uint32_t i = 0; i < m_; ++i) {
-    v[i] *= scale;  // exact for scale 1
-    if (v[i] != T(0)) w_.nz[nnz++] = static_cast<Index>(i);
-  }
-  return nnz;
-}
-
 template <typename T>
 bool LpEngine<T>::refactor() noexcept {
-  const std::uint32_t m = m_;
-  T* b = w_.binv;
-  // Basis positions with a logical first: their columns are unit vectors, which the
-  // elimination below then never fills in, so an inversion costs O(s m^2) for s structural
-  // columns instead of O(m^3). (Positions carry no other meaning between iterations.)
-  {
-    std::uint32_t at = 0;
-    for (std::uint32_t k = 0; k < m; ++k) {
-      if (w_.head[k] >= n_) w_.perm[at++] = w_.head[k];  // perm is scratch until the elimination
-    }
-    for (std::uint32_t k = 0; k < m; ++k) {
-      if (w_.head[k] < n_) w_.perm[at++] = w_.head[k];
-    }
-    for (std::uint32_t k = 0; k < m; ++k) {
-      w_.head[k] = w_.perm[k];
-      if (w_.head[k] < n_) w_.pos[w_.head[k]] = static_cast<Index>(k);
-    }
-  }
-  for (std::uint32_t k = 0; k < m * m; ++k) b[k] = T(0);
-  // B[i][k] = column head[k] of [A | -I], stored row-major; A is read by rows.
-  for (std::uint32_t i = 0; i < m; ++i) {
-    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
-      const Index k = w_.pos[p_.entry_col(e)];
-      if (k != kNoIndex) b[i * m + k] = p_.entry_value(e);
-    }
-  }
-  for (std::uint32_t k = 0; k < m; ++k) {
-    const std::uint32_t j = w_.head[k];
-    if (j >= n_) b[(j - n_) * m + k] = T(-1);
-  }
-  // In-place Gauss-Jordan inversion with partial (row) pivoting.
-  for (std::uint32_t col = 0; col < m; ++col) {
-    std::uint32_t p = col;
-    T best = abs_of(b[col * m + col]);
-    for (std::uint32_t i = col + 1; i < m; ++i) {
-      const T v = abs_of(b[i * m + col]);
-      if (v > best) {
-        best = v;
-        p = i;
-      }
-    }
-    if (!(best > s_.pivot_tol)) return false;
-    w_.perm[col] = static_cast<Index>(p);
-    if (p != col) {
-      for (std::uint32_t j = 0; j < m; ++j) {
-        const T t = b[p * m + j];
-        b[p * m + j] = b[col * m + j];
-        b[col * m + j] = t;
-      }
-    }
-    const T inv = T(1) / b[col * m + col];
-    b[col * m + col] = T(1);
-    T* const prow = b + col * m;
-    const std::uint32_t nnz = scale_and_index(prow, inv);
-    for (std::uint32_t i = 0; i < m; ++i) {
-      if (i == col) continue;
-      const T f = b[i * m + col];
-      if (f == T(0)) continue;
-      b[i * m + col] = T(0);
-      T* const row = b + i * m;
-      for (std::uint32_t t = 0; t < nnz; ++t) row[w_.nz[t]] -= f * prow[w_.nz[t]];
-    }
-  }
-  for (std::uint32_t col = m; col-- > 0;) {
-    const std::uint32_t p = w_.perm[col];
-    if (p == col) continue;
-    for (std::uint32_t i = 0; i < m; ++i) {
-      const T t = b[i * m + p];
-      b[i * m + p] = b[i * m + col];
-      b[i * m + col] = t;
-    }
-  }
+  const FactorStatus st = factor_.factor(w_.head, s_.pivot_tol);
+  ++counters_->refactorizations;
+  if (factor_.peak() > counters_->factor_nnz_max) counters_->factor_nnz_max = factor_.peak();
+  if (st == FactorStatus::Full) factor_full_ = true;
+#ifdef ETA_LP_TRACE
+  std::fprintf(stderr, "factor m %u lu %u peak %u\n", unsigned(m_), factor_.lu_entries(), factor_.peak());
+#endif
+  stale_ = st != FactorStatus::Ok;
   updates_ = 0;
-  ++*refactorizations_;
-  return true;
+  return !stale_;
 }
 
 template <typename T>
@@ -185,33 +109,24 @@ void LpEngine<T>::compute_primal() noexcept {
     }
     rhs[i] = acc;
   }
-  const std::uint32_t nnz = scale_and_index(rhs, T(1));
-  for (std::uint32_t k = 0; k < m; ++k) {
-    const T* row = w_.binv + k * m;
-    T acc = T(0);
-    for (std::uint32_t t = 0; t < nnz; ++t) acc += row[w_.nz[t]] * rhs[w_.nz[t]];
-    w_.x[w_.head[k]] = acc;
-  }
+  factor_.ftran(rhs, rhs);
+  for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] = rhs[k];
 }
 
 template <typename T>
 void LpEngine<T>::compute_duals(bool phase1) noexcept {
   const std::uint32_t m = m_;
   T* y = w_.work_y;
-  for (std::uint32_t i = 0; i < m; ++i) y[i] = T(0);
   for (std::uint32_t k = 0; k < m; ++k) {
     const std::uint32_t j = w_.head[k];
-    T cb;
     if (phase1) {
       const T inf = infeasibility(j);
-      cb = inf > T(0) ? T(-1) : (inf < T(0) ? T(1) : T(0));
+      y[k] = inf > T(0) ? T(-1) : (inf < T(0) ? T(1) : T(0));
     } else {
-      cb = w_.c[j];
+      y[k] = j < n_ ? w_.c[j] : T(0);  // logicals cost nothing
     }
-    if (cb == T(0)) continue;
-    const T* row = w_.binv + k * m;
-    for (std::uint32_t i = 0; i < m; ++i) y[i] += cb * row[i];
   }
+  factor_.btran(y, y);
   for (std::uint32_t j = 0; j < n_; ++j) w_.d[j] = phase1 ? T(0) : w_.c[j];
   for (std::uint32_t i = 0; i < m; ++i) {
     const T yi = y[i];
@@ -226,38 +141,26 @@ void LpEngine<T>::compute_duals(bool phase1) noexcept {
 }
 
 template <typename T>
-void LpEngine<T>::ftran(std::uint32_t q, T* out) const noexcept {
-  const std::uint32_t m = m_;
-  if (q < n_) {
-    for (std::uint32_t k = 0; k < m; ++k) out[k] = T(0);
-    for (std::uint32_t i = 0; i < m; ++i) {
-      for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
-        if (p_.entry_col(e) != q) continue;
-        const T v = p_.entry_value(e);
-        for (std::uint32_t k = 0; k < m; ++k) out[k] += w_.binv[k * m + i] * v;
-        break;  // a column appears at most once per row
-      }
-    }
-  } else {
-    const std::uint32_t i = q - n_;
-    for (std::uint32_t k = 0; k < m; ++k) out[k] = -w_.binv[k * m + i];
-  }
+void LpEngine<T>::ftran(std::uint32_t q, T* out) noexcept {
+  factor_.ftran_column(q, out);
 }
 
 template <typename T>
 void LpEngine<T>::pivot_row(std::uint32_t r) noexcept {
   const std::uint32_t m = m_;
-  const T* rho = w_.binv + r * m;
+  T* const rho = w_.work_y;  // row r of B^-1, by row; the logicals' entries are -rho (alpha_at)
+  factor_.btran_unit(r, rho);
   for (std::uint32_t j = 0; j < n_; ++j) w_.alpha_row[j] = T(0);
   for (std::uint32_t i = 0; i < m; ++i) {
     const T ri = rho[i];
-    w_.alpha_row[n_ + i] = -ri;
     if (ri == T(0)) continue;
     for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
       w_.alpha_row[p_.entry_col(e)] += ri * p_.entry_value(e);
     }
   }
-  for (std::uint32_t k = 0; k < m; ++k) w_.alpha_row[w_.head[k]] = T(0);
+  for (std::uint32_t k = 0; k < m; ++k) {
+    if (w_.head[k] < n_) w_.alpha_row[w_.head[k]] = T(0);
+  }
 }
 
 template <typename T>
@@ -269,18 +172,8 @@ void LpEngine<T>::set_basic(std::uint32_t r, std::uint32_t entering, std::uint32
 }
 
 template <typename T>
-void LpEngine<T>::update_inverse(std::uint32_t r, const T* alpha) noexcept {
-  const std::uint32_t m = m_;
-  T* b = w_.binv;
-  T* const prow = b + r * m;
-  const std::uint32_t nnz = scale_and_index(prow, T(1) / alpha[r]);
-  for (std::uint32_t k = 0; k < m; ++k) {
-    if (k == r) continue;
-    const T f = alpha[k];
-    if (f == T(0)) continue;
-    T* const row = b + k * m;
-    for (std::uint32_t t = 0; t < nnz; ++t) row[w_.nz[t]] -= f * prow[w_.nz[t]];
-  }
+void LpEngine<T>::update_basis(std::uint32_t r, const T* alpha) noexcept {
+  if (!factor_.update(r, alpha)) stale_ = true;  // no room: re-factorize before the next solve
   ++updates_;
 }
 
@@ -295,8 +188,8 @@ T LpEngine<T>::objective() const noexcept {
 // index-dependent amounts, so that ties between ratios disappear.
 template <typename T>
 void LpEngine<T>::perturb_bounds(std::uint32_t round) noexcept {
-  if (round == 0) {
-    for (std::uint32_t j = 0; j < nvars(); ++j) {
+  if (round == 0) {  // the logicals' true bounds are the problem's row bounds
+    for (std::uint32_t j = 0; j < n_; ++j) {
       w_.lb_save[j] = w_.lb[j];
       w_.ub_save[j] = w_.ub[j];
     }
@@ -307,16 +200,16 @@ void LpEngine<T>::perturb_bounds(std::uint32_t round) noexcept {
     std::uint32_t h = (j + 1u) * 2654435761u;
     h ^= h >> 13;
     const T u = T(1) + static_cast<T>(h % 1024u) / T(1024);
-    if (finite(w_.lb[j])) w_.lb[j] -= base * u * (T(1) + abs_of(w_.lb_save[j]));
-    if (finite(w_.ub[j])) w_.ub[j] += base * u * (T(1) + abs_of(w_.ub_save[j]));
+    if (finite(w_.lb[j])) w_.lb[j] -= base * u * (T(1) + abs_of(true_lb(j)));
+    if (finite(w_.ub[j])) w_.ub[j] += base * u * (T(1) + abs_of(true_ub(j)));
   }
 }
 
 template <typename T>
 void LpEngine<T>::restore_bounds() noexcept {
   for (std::uint32_t j = 0; j < nvars(); ++j) {
-    w_.lb[j] = w_.lb_save[j];
-    w_.ub[j] = w_.ub_save[j];
+    w_.lb[j] = true_lb(j);
+    w_.ub[j] = true_ub(j);
     if (w_.var_state[j] != kBasic) w_.x[j] = nonbasic_value(j);
   }
   compute_primal();
@@ -349,7 +242,7 @@ T LpEngine<T>::dual_pivot(std::uint32_t j, bool below) const noexcept {
   // |alpha_rj| if x_j may enter and move x_leaving towards its violated bound, else 0.
   const std::uint8_t st = w_.var_state[j];
   if (st == kBasic || !(w_.lb[j] < w_.ub[j])) return T(0);
-  const T a = below ? w_.alpha_row[j] : -w_.alpha_row[j];
+  const T a = below ? alpha_at(j) : -alpha_at(j);
   const bool ok = ((st == kAtLower || st == kAtZero) && a < -s_.pivot_tol) ||
                   ((st == kAtUpper || st == kAtZero) && a > s_.pivot_tol);
   return ok ? abs_of(a) : T(0);
@@ -379,7 +272,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
       if (perturbed) restore_bounds();
       return LpStatus::Numerical;
     }
-    if (updates_ >= s_.refactor_period) {
+    if (needs_refactor()) {
       if (!refactor()) {
         if (perturbed) restore_bounds();
         return LpStatus::Numerical;
@@ -487,7 +380,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     if (t != T(0)) {
       for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] -= dir * t * alpha[k];
     }
-    ++*iterations_;
+    ++counters_->iterations;
     if (flip) {
       w_.var_state[q] = dir > 0 ? kAtUpper : kAtLower;
       w_.x[q] = nonbasic_value(q);
@@ -497,7 +390,7 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     w_.var_state[leaving] = to_upper ? kAtUpper : kAtLower;
     w_.x[leaving] = nonbasic_value(leaving);
     set_basic(r, q, leaving);
-    update_inverse(r, alpha);
+    update_basis(r, alpha);
     duals_fresh_ = false;  // the primal simplex recomputes d each iteration instead of updating it
   }
 }
@@ -534,7 +427,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
   bool retried_refactor = false;
   // A warm start keeps the inverse and the reduced costs of the previous solve: only bounds
   // changed since, and reduced costs do not depend on bounds.
-  if (updates_ >= s_.refactor_period && !refactor()) return LpStatus::NeedPrimal;
+  if (needs_refactor() && !refactor()) return LpStatus::NeedPrimal;
   compute_primal();
   if (!duals_fresh_) compute_duals(false);
   if (!make_dual_feasible()) return LpStatus::NeedPrimal;
@@ -542,7 +435,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
   for (;;) {
     if (!budget_left()) return LpStatus::IterationLimit;
     if (++lp_iters > lp_cap) return LpStatus::Numerical;
-    if (updates_ >= s_.refactor_period) {
+    if (needs_refactor()) {
       if (!refactor()) return LpStatus::NeedPrimal;
       compute_primal();
       compute_duals(false);
@@ -605,10 +498,11 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
       }
     }
     ftran(q, alpha);
-    const T arq = w_.alpha_row[q];
+    const T arq = alpha_at(q);
     const T diff = abs_of(alpha[r] - arq);
     if (diff > T(1e-3) * (T(1) + abs_of(arq)) || abs_of(alpha[r]) <= s_.pivot_tol) {
       if (updates_ == 0) return LpStatus::Numerical;
+      ++counters_->forced_refactorizations;
       if (!refactor()) return LpStatus::NeedPrimal;
       compute_primal();
       compute_duals(false);
@@ -621,7 +515,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     if ((stq == kAtLower && dq < 0) || (stq == kAtUpper && dq > 0) || stq == kAtZero) dq = T(0);
     const T theta = dq / arq;
     for (std::uint32_t j = 0; j < nvars(); ++j) {
-      if (w_.var_state[j] != kBasic) w_.d[j] -= theta * w_.alpha_row[j];
+      if (w_.var_state[j] != kBasic) w_.d[j] -= theta * alpha_at(j);
     }
     w_.d[q] = T(0);
     w_.d[leaving] = -theta;
@@ -632,8 +526,8 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     w_.var_state[leaving] = below ? kAtLower : kAtUpper;
     w_.x[leaving] = target;
     set_basic(r, q, leaving);
-    update_inverse(r, alpha);
-    ++*iterations_;
+    update_basis(r, alpha);
+    ++counters_->iterations;
   }
 }
 

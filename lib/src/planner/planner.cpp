@@ -60,7 +60,8 @@ const char* to_string(Mode m) noexcept {
 
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
-      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.max_nodes < 1) {
+      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.max_nodes < 1 || settings.neighbours < 1 ||
+      settings.neighbours > kMaxNeighbours) {
     return Status::InvalidArgument;
   }
   radio_ = radio;
@@ -374,15 +375,16 @@ void PlannerCore::select_neighbours(bool with_intentions) noexcept {
       if (dq < d || (dq == d && q->id < p.id)) break;
       --at;
     }
-    if (at >= kMaxNeighbours) continue;
-    const std::size_t last = nbr_count_ < kMaxNeighbours ? nbr_count_ : kMaxNeighbours - 1;
-    for (std::size_t k = last; k > at; --k) {
-      nbr_ids_[k] = nbr_ids_[k - 1];
-      nbr_idx_[k] = nbr_idx_[k - 1];
+    const std::size_t k = settings_.neighbours;
+    if (at >= k) continue;
+    const std::size_t last = nbr_count_ < k ? nbr_count_ : k - 1;
+    for (std::size_t q = last; q > at; --q) {
+      nbr_ids_[q] = nbr_ids_[q - 1];
+      nbr_idx_[q] = nbr_idx_[q - 1];
     }
     nbr_ids_[at] = p.id;
     nbr_idx_[at] = static_cast<std::uint8_t>(&p - peers_);
-    if (nbr_count_ < kMaxNeighbours) ++nbr_count_;
+    if (nbr_count_ < k) ++nbr_count_;
   }
 }
 
@@ -503,6 +505,9 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       tel_.pivots_total += r.iterations;
       tel_.nodes_max = detail::max_of(tel_.nodes_max, r.nodes);
       tel_.pivots_max = detail::max_of(tel_.pivots_max, r.iterations);
+      tel_.factorizations += r.refactorizations;
+      tel_.forced_factorizations += r.forced_refactorizations;
+      tel_.factor_peak = detail::max_of(tel_.factor_peak, r.factor_nnz_max);
       info_.nodes += r.nodes;
       info_.pivots += r.iterations;
       info_.objective = r.objective;
@@ -512,7 +517,8 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       if (r.has_incumbent()) {
         for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = Point<T>{r.x[f.x[i]], r.x[f.y[i]]};
       }
-      return r.status;
+      // A basis factorization that did not fit the factor pool: shrink like a full problem.
+      if (r.status != milp::MilpStatus::CapacityExceeded) return r.status;
     }
     // CapacityExceeded: leave out what matters least first (lexicographic order): the farthest
     // explored rectangle, then the farthest neighbour down to one, then the farthest target,

@@ -7,7 +7,7 @@ using eta::model::Rect;
 
 namespace {
 eta::milp::Problem<double, 160, 160, 2048> g_problem;
-eta::milp::Workspace<double, 160, 160, 4096> g_workspace;
+eta::milp::Workspace<double, 160, 160, 2048, 4096> g_workspace;
 eta::model::PathWorkspace<double> g_paths;
 }  // namespace
 

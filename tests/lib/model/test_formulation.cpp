@@ -19,7 +19,7 @@ namespace {
 using World = eta::model::World<double>;
 eta::model::PathWorkspace<double> g_paths;
 eta::milp::Problem<double, 160, 160, 2048> g_problem;
-eta::milp::Workspace<double, 160, 160, 4096> g_workspace;
+eta::milp::Workspace<double, 160, 160, 2048, 4096> g_workspace;
 
 World random_world(eta::sim::SplitMix64& rng, int robots) {
   World w;

@@ -1,8 +1,9 @@
-// eta's MILP solver: a bounded-variable primal/dual simplex on an explicit dense basis inverse,
-// inside a branch and bound with a fixed node pool (no recursion, no heap).
+// eta's MILP solver: a bounded-variable primal/dual simplex on a sparse LU factorization of the
+// basis with product-form updates, inside a branch and bound with a fixed node pool (no
+// recursion, no heap).
 //
 //   static eta::milp::Problem<float, 64, 128, 768> problem;          // the caller owns all memory
-//   static eta::milp::Workspace<float, 64, 128, 200> workspace;
+//   static eta::milp::Workspace<float, 64, 128, 768, 200> workspace; // rows, cols, nonzeros, nodes
 //   ... build problem.view() ...
 //   eta::milp::Result<float> r = eta::milp::solve(problem.view(), workspace.view(), settings);
 //   if (r.has_incumbent()) use(r.x);   // also after a node, iteration or time limit
@@ -78,7 +79,9 @@ struct Result {
   T gap = 0;                   ///< |objective - best_bound| (inf without incumbent)
   std::uint32_t nodes = 0;     ///< B&B nodes solved
   std::uint32_t iterations = 0;  ///< simplex pivots + bound flips
-  std::uint32_t refactorizations = 0;
+  std::uint32_t refactorizations = 0;      ///< basis factorizations, all causes
+  std::uint32_t forced_refactorizations = 0;  ///< of those, forced by a failed stability check
+  std::uint32_t factor_nnz_max = 0;        ///< peak use of the factor pool (LU + updates) [entries]
   std::uint32_t max_open_nodes = 0;  ///< peak node pool use
   std::uint32_t incumbent_updates = 0;
   const T* x = nullptr;        ///< incumbent, ncols values, in the workspace (valid until reuse)
@@ -99,80 +102,177 @@ struct Node {
   T value;                 ///< the bound the branching sets
 };
 
+/// Position in the factor pool.
+using FactorIndex = std::uint16_t;
+inline constexpr std::size_t kMaxFactorNnz = 0xFFFF;
 /// Pointers into a Workspace's storage: what the solver works on, free of capacities.
 template <typename T>
 struct WorkspaceView {
-  Index max_rows, max_cols;
-  std::uint32_t max_nodes;
+  Index max_rows = 0, max_cols = 0;
+  std::uint32_t max_nnz = 0;         ///< nonzeros of A the column copy holds
+  std::uint32_t max_factor_nnz = 0;  ///< entries of the factor pool (LU of the basis + updates)
+  std::uint32_t max_nodes = 0;
   // Variables 0..n-1 are columns, n..n+m-1 are row activities r = A x ("logicals").
-  T* lb;                     // [C+R] working bounds
-  T* ub;                     // [C+R]
-  T* lb_save;                // [C+R] true bounds while the primal simplex runs on perturbed ones
-  T* ub_save;                // [C+R]
-  T* x;                      // [C+R] values
-  T* d;                      // [C+R] reduced costs
-  T* c;                      // [C+R] internal (minimising) costs
-  std::uint8_t* var_state;   // [C+R]
-  Index* head;               // [R] basic variable of each basis position
-  Index* pos;                // [C] basis position of each basic column, kNoIndex if nonbasic
-  Index* perm;               // [R] pivot rows of the last inversion
-  Index* nz;                 // [R] scratch: positions of a dense vector's nonzeros
-  T* binv;                   // [R*R] explicit basis inverse, row k = basis position k
-  T* work_col;               // [R]
-  T* work_y;                 // [R]
-  T* alpha_row;              // [C+R]
-  T* root_lb;                // [C] bounds valid for the whole tree (tightened by reduced costs)
-  T* root_ub;                // [C]
-  T* root_d;                 // [C] reduced costs of the root LP
-  T* incumbent;              // [C]
-  T* trial;                  // [C]
-  T* pc_sum;                 // [2C] pseudocost sums (down, up)
-  std::uint8_t* pc_count;    // [2C] observations per pseudocost (saturates at 255)
-  Node<T>* nodes;            // [Nodes]
+  T* lb = nullptr;                     // [C+R] working bounds
+  T* ub = nullptr;                     // [C+R]
+  T* lb_save = nullptr;                // [C] true bounds while the primal simplex runs on perturbed ones
+  T* ub_save = nullptr;                // [C]
+  T* x = nullptr;                      // [C+R] values
+  T* d = nullptr;                      // [C+R] reduced costs
+  T* c = nullptr;                      // [C] internal (minimising) costs (logicals: 0)
+  std::uint8_t* var_state = nullptr;   // [C+R]
+  Index* head = nullptr;               // [R] basic variable of each basis position
+  Index* pos = nullptr;                // [C] basis position of each basic column, kNoIndex if nonbasic
+  T* work_col = nullptr;               // [R]
+  T* work_y = nullptr;                 // [R]
+  T* alpha_row = nullptr;              // [C] pivot row, columns (logicals: -work_y)
+  T* root_lb = nullptr;                // [C] bounds valid for the whole tree (tightened by reduced costs)
+  T* root_ub = nullptr;                // [C]
+  T* root_d = nullptr;                 // [C] reduced costs of the root LP
+  T* incumbent = nullptr;              // [C]
+  T* trial = nullptr;                  // [C]
+  T* pc_sum = nullptr;                 // [2C] pseudocost sums (down, up)
+  std::uint8_t* pc_count = nullptr;    // [2C] observations per pseudocost (saturates at 255)
+  Node<T>* nodes = nullptr;            // [Nodes]
+  // A by columns (copied from the Problem's rows once per solve).
+  std::uint32_t* col_start = nullptr;  // [C+1]
+  Index* col_row = nullptr;            // [NZ]
+  T* col_val = nullptr;                // [NZ]
+  // The basis factorization (see lib/src/milp/basis_factor.hpp).
+  Index* row_pos = nullptr;            // [R] basis position of row i's logical, kNoIndex if nonbasic
+  Index* row_step = nullptr;           // [R] LU step that pivoted kernel row i
+  Index* step_row = nullptr;           // [R] pivot row of each LU step
+  Index* step_pos = nullptr;           // [R] basis position of each LU step's column
+  Index* step_col = nullptr;           // [R] that column (as it was when factorized)
+  Index* row_count = nullptr;          // [R] scratch: nonzeros per kernel row (Markowitz)
+  Index* pattern = nullptr;            // [R] scratch: rows of a sparse column being factored
+  std::uint8_t* mark = nullptr;        // [R] scratch: row in pattern
+  FactorIndex* step_begin = nullptr;   // [2R+1] step t: U entries [2t, 2t+1), L entries [2t+1, 2t+2)
+  T* step_diag = nullptr;              // [R] U's diagonal per step
+  T* fwork = nullptr;                  // [R] scratch of the solves, by row
+  T* bwork = nullptr;                  // [R] scratch of the solves, by position
+  Index* eta_pos = nullptr;            // [E] basis position each product-form update replaced
+  T* eta_pivot = nullptr;              // [E] its pivot element
+  FactorIndex* eta_begin = nullptr;    // [E+1] its entries in the pool
+  Index* pool_index = nullptr;         // [F] factor pool: row, step or position of each entry
+  T* pool_value = nullptr;             // [F]
 };
 
-/// All solver memory for problems up to R rows and C columns (any number of nonzeros: A is read
-/// from the Problem), with a pool of Nodes branch-and-bound nodes. Static storage is the
-/// intended home (it is large).
-template <typename T, std::size_t R, std::size_t C, std::size_t Nodes>
+/// Product-form updates kept between factorizations (each also needs room in the factor pool).
+inline constexpr std::size_t kMaxBasisUpdates = 64;
+/// Default factor pool: the LU of the basis and the updates after it, in entries.
+constexpr std::size_t default_factor_nnz(std::size_t rows, std::size_t nnz) noexcept {
+  return nnz / 2 + rows > kMaxFactorNnz ? kMaxFactorNnz : nnz / 2 + rows;
+}
+
+/// All solver memory for problems up to R rows, C columns and NZ nonzeros, with a pool of Nodes
+/// branch-and-bound nodes and a factor pool of F entries (the basis LU and its updates: when the
+/// updates fill it the basis is re-factorized; a factorization that does not fit is reported as
+/// capacity_exceeded). Static storage is the intended home (it is large).
+template <typename T, std::size_t R, std::size_t C, std::size_t NZ, std::size_t Nodes,
+          std::size_t F = default_factor_nnz(R, NZ)>
 class Workspace {
   static_assert(R >= 1 && C >= 1 && R + C < kNoIndex, "16-bit indices");
+  static_assert(NZ >= 1 && NZ <= 0xFFFFFFFFu, "32-bit nonzero count");
+  static_assert(F >= R && F <= kMaxFactorNnz, "factor pool: 16-bit entry indices");
   static_assert(Nodes >= 2 && Nodes < 0x7FFFFFFF, "node pool size");
+  static constexpr std::size_t E = kMaxBasisUpdates;
 
  public:
   constexpr Workspace() noexcept = default;
   WorkspaceView<T> view() noexcept {
-    return WorkspaceView<T>{static_cast<Index>(R), static_cast<Index>(C),
-                            static_cast<std::uint32_t>(Nodes), lb_, ub_, lb_save_, ub_save_, x_, d_,
-                            c_, var_state_, head_, pos_, perm_, nz_, binv_, work_col_, work_y_, alpha_row_,
-                            root_lb_, root_ub_, root_d_, incumbent_, trial_, pc_sum_, pc_count_, nodes_};
+    WorkspaceView<T> v;
+    v.max_rows = static_cast<Index>(R);
+    v.max_cols = static_cast<Index>(C);
+    v.max_nnz = static_cast<std::uint32_t>(NZ);
+    v.max_factor_nnz = static_cast<std::uint32_t>(F);
+    v.max_nodes = static_cast<std::uint32_t>(Nodes);
+    v.lb = lb_;
+    v.ub = ub_;
+    v.lb_save = lb_save_;
+    v.ub_save = ub_save_;
+    v.x = x_;
+    v.d = d_;
+    v.c = c_;
+    v.var_state = var_state_;
+    v.head = head_;
+    v.pos = pos_;
+    v.work_col = work_col_;
+    v.work_y = work_y_;
+    v.alpha_row = alpha_row_;
+    v.root_lb = root_lb_;
+    v.root_ub = root_ub_;
+    v.root_d = root_d_;
+    v.incumbent = incumbent_;
+    v.trial = trial_;
+    v.pc_sum = pc_sum_;
+    v.pc_count = pc_count_;
+    v.nodes = nodes_;
+    v.col_start = col_start_;
+    v.col_row = col_row_;
+    v.col_val = col_val_;
+    v.row_pos = row_pos_;
+    v.row_step = row_step_;
+    v.step_row = step_row_;
+    v.step_pos = step_pos_;
+    v.step_col = step_col_;
+    v.row_count = row_count_;
+    v.pattern = pattern_;
+    v.mark = mark_;
+    v.step_begin = step_begin_;
+    v.step_diag = step_diag_;
+    v.fwork = fwork_;
+    v.bwork = bwork_;
+    v.eta_pos = eta_pos_;
+    v.eta_pivot = eta_pivot_;
+    v.eta_begin = eta_begin_;
+    v.pool_index = pool_index_;
+    v.pool_value = pool_value_;
+    return v;
   }
 
  private:
   T lb_[C + R]{};
   T ub_[C + R]{};
-  T lb_save_[C + R]{};
-  T ub_save_[C + R]{};
+  T lb_save_[C]{};
+  T ub_save_[C]{};
   T x_[C + R]{};
   T d_[C + R]{};
-  T c_[C + R]{};
-  std::uint8_t var_state_[C + R]{};
-  Index head_[R]{};
-  Index pos_[C]{};
-  Index perm_[R]{};
-  Index nz_[R]{};
-  T binv_[R * R]{};
+  T c_[C]{};
+  T alpha_row_[C]{};
   T work_col_[R]{};
   T work_y_[R]{};
-  T alpha_row_[C + R]{};
   T root_lb_[C]{};
   T root_ub_[C]{};
   T root_d_[C]{};
   T incumbent_[C]{};
   T trial_[C]{};
   T pc_sum_[2 * C]{};
-  std::uint8_t pc_count_[2 * C]{};
   Node<T> nodes_[Nodes]{};
+  std::uint32_t col_start_[C + 1]{};
+  T col_val_[NZ]{};
+  T step_diag_[R]{};
+  T fwork_[R]{};
+  T bwork_[R]{};
+  T eta_pivot_[E]{};
+  FactorIndex step_begin_[2 * R + 1]{};
+  FactorIndex eta_begin_[E + 1]{};
+  T pool_value_[F]{};
+  Index head_[R]{};
+  Index pos_[C]{};
+  Index col_row_[NZ]{};
+  Index row_pos_[R]{};
+  Index row_step_[R]{};
+  Index step_row_[R]{};
+  Index step_pos_[R]{};
+  Index step_col_[R]{};
+  Index row_count_[R]{};
+  Index pattern_[R]{};
+  Index eta_pos_[E]{};
+  Index pool_index_[F]{};
+  std::uint8_t var_state_[C + R]{};
+  std::uint8_t pc_count_[2 * C]{};
+  std::uint8_t mark_[R]{};
 };
 
 /// Solves p with the memory of ws. Never allocates, never recurses; on any input returns a

@@ -41,6 +41,7 @@ const char* to_string(Mode m) noexcept;
 struct PlannerSettings {
   Mode mode = Mode::IntentionsDirectivesTargets;
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
+  std::uint8_t neighbours = kMaxNeighbours;  ///< k: neighbours in the local MILP (1..ETA_MAX_NEIGHBOURS)
   std::uint32_t max_nodes = 50;  ///< branch-and-bound node limit per solve (at most the workspace's pool);
                                  ///< with the start incumbent and the LP-completion heuristic, more
                                  ///< nodes buy little on the paper's scenario (see README)
@@ -65,6 +66,9 @@ struct Telemetry {
   std::uint32_t nodes_total = 0, nodes_max = 0;
   std::uint32_t pivots_total = 0, pivots_max = 0;
   std::uint32_t shrinks = 0;     ///< items left out of a local MILP so that it fits the capacity
+  std::uint32_t factorizations = 0;         ///< basis factorizations in all solves
+  std::uint32_t forced_factorizations = 0;  ///< of those, forced by the solver's stability check
+  std::uint32_t factor_peak = 0;            ///< peak factor pool use of any solve [entries]
   std::uint32_t fallbacks = 0;   ///< planned positions refused by the exact reachability check
   std::uint32_t knowledge_full = 0;  ///< observations that found the knowledge store full
 };
@@ -207,7 +211,7 @@ namespace internal {
 template <typename Cfg>
 struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCore takes views of it
   milp::Problem<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz> problem;
-  milp::Workspace<T, Cfg::kRows, Cfg::kCols, Cfg::kNodes> workspace;
+  milp::Workspace<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz, Cfg::kNodes> workspace;
   /// Two scratch areas that are never live together share memory: the solver's start point and
   /// heuristic (only inside a solve) and the exact path search (only between solves).
   union Scratch {

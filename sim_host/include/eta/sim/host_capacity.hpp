@@ -6,5 +6,5 @@
 namespace eta::sim {
 inline constexpr std::size_t kHostRows = 512, kHostCols = 1024, kHostNnz = 16384, kHostNodes = 1u << 18;
 using HostProblem = eta::milp::Problem<double, kHostRows, kHostCols, kHostNnz>;
-using HostWorkspace = eta::milp::Workspace<double, kHostRows, kHostCols, kHostNodes>;
+using HostWorkspace = eta::milp::Workspace<double, kHostRows, kHostCols, kHostNnz, kHostNodes>;
 }  // namespace eta::sim

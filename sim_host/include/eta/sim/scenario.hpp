@@ -63,7 +63,8 @@ std::string load_scenario(const std::string& path, Scenario& out);
 /// The paper's experiment (section VI) with the invented parameters marked as such; the same
 /// text as sim_host/scenarios/paper.scn.
 const char* paper_scenario_text();
-/// "paper" (the built-in scenario) or a file name: the --scenario argument of the tools.
+/// "paper" (the built-in scenario), "generated:ROBOTS[:SEED]" (generated_scenario) or a file
+/// name: the --scenario argument of the tools.
 std::string load_scenario_arg(const std::string& arg, Scenario& out);
 /// A generated scenario of constant density for scaling runs: `robots` robots in a square whose
 /// area grows with them (the paper's 144 m^2 per 8 robots), one 2 x 2 obstacle per 8 robots

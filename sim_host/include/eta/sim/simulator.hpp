@@ -42,7 +42,6 @@ struct SimOptions {
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
-  bool mcu_profile = false;        ///< ETA local MILPs in the MCU default capacity (config.hpp)
   std::vector<Fault> faults;
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
                                    ///< C++ include for replay on the MCU (benchmarks/m4)
@@ -85,6 +84,9 @@ struct MethodResult {
   LinkStats link_total;
   std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats> links;
   std::uint64_t frames_dropped[16] = {};  ///< by eta::wire::Drop reason, summed over robots
+  std::uint64_t shrinks = 0;               ///< ETA: items left out of local MILPs to fit (planner telemetry)
+  std::uint64_t factorizations = 0, forced_factorizations = 0;  ///< ETA: basis factorizations, all robots
+  std::uint64_t factor_peak = 0;           ///< ETA: peak factor pool use of any robot [entries]
   std::uint64_t trace_hash = 0;
 };
 

@@ -22,17 +22,15 @@ namespace eta::sim {
 template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>
 struct LocalMemory {
   milp::Problem<Scalar, Rows, Cols, Nnz> problem;
-  milp::Workspace<Scalar, Rows, Cols, Nodes> workspace;
+  milp::Workspace<Scalar, Rows, Cols, Nnz, Nodes> workspace;
   model::PathWorkspace<Scalar> paths;
   model::StartWorkspace<Scalar, Cols, Nnz> start;
   planner::PlannerMemory view() {
     return planner::PlannerMemory{problem.view(), workspace.view(), &paths, start.view()};
   }
 };
-/// The host profile (eta_sim's default): room for the whole local problem of the paper's teams.
-using HostLocal = LocalMemory<768, 1024, 16384, 8192>;
-/// What Planner<DefaultConfig> has on the MCU (--profile mcu).
-using McuLocal = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+/// What Planner<DefaultConfig> has on the MCU: every simulated robot plans in that capacity.
+using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 
 double dist(const P& a, const P& b);
 double dist_to_rect(const P& p, const R& r);
