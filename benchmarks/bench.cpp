@@ -68,8 +68,8 @@ struct CbcRow {
 };
 
 // Large enough for the CGO MILPs of the paper scenario (about 1,000 rows); heap (host only).
-using BenchProblem = eta::milp::Problem<double, 3072, 4096, 65536>;
-using BenchWorkspace = eta::milp::Workspace<double, 3072, 4096, 65536, 1u << 16>;
+using BenchProblem = eta::milp::Problem<double, 3072, 4096, 65535>;
+using BenchWorkspace = eta::milp::Workspace<double, 3072, 4096, 65535, 1u << 16>;
 std::unique_ptr<BenchProblem> g_problem;
 std::unique_ptr<BenchWorkspace> g_workspace;
 

@@ -25,7 +25,7 @@ using TR = model::Rect<T>;
 
 // Capacities of CGO's solver memory (host: megabytes are fine). One local-problem memory
 // (LocalMemory in truth.hpp) is shared by every robot's planner, which use it one call at a time.
-constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65536, kCgoNodes = 8192;
+constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65535, kCgoNodes = 8192;
 
 struct CgoMemory {
   milp::Problem<T, kCgoRows, kCgoCols, kCgoNnz> problem;

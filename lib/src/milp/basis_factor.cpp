@@ -20,7 +20,7 @@ void BasisFactor<T>::load_columns() noexcept {
     for (std::uint32_t e = p_.row_begin(i); e < p_.row_end(i); ++e) {
       const std::uint32_t at = start[p_.entry_col(e)]++;
       w_.col_row[at] = i;
-      w_.col_val[at] = p_.entry_value(e);
+      w_.col_entry[at] = static_cast<Index>(e);
     }
   }
   for (std::uint32_t j = n_; j > 0; --j) start[j] = start[j - 1];
@@ -50,7 +50,9 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
     w_.row_count[i] = 0;
     w_.mark[i] = 0;
     w_.fwork[i] = T(0);
+    w_.bwork[i] = T(0);  // zero between solves (btran_unit clears what it used)
   }
+  for (std::uint32_t j = 0; j < n_; ++j) w_.col_step[j] = kNoIndex;
   // Logicals cover their rows; the structural columns form the kernel.
   std::uint32_t s = 0;
   for (std::uint32_t k = 0; k < m; ++k) {
@@ -59,6 +61,7 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
       const std::uint32_t i = j - n_;
       if (w_.row_pos[i] != kNoIndex) return FactorStatus::Singular;  // a logical twice
       w_.row_pos[i] = static_cast<Index>(k);
+      w_.pos_info[k] = static_cast<Index>(i);
     } else {
       w_.step_pos[s] = static_cast<Index>(k);
       w_.step_col[s] = static_cast<Index>(j);
@@ -94,21 +97,28 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
     w_.step_col[u] = sc;
   }
   steps_ = s;
+  for (std::uint32_t t = 0; t < s; ++t) {
+    w_.col_step[w_.step_col[t]] = static_cast<Index>(t);
+    w_.pos_info[w_.step_pos[t]] = static_cast<Index>(kKernelBit | t);
+  }
   FactorStatus status = FactorStatus::Ok;
   for (std::uint32_t t = 0; t < s && status == FactorStatus::Ok; ++t) {
     // Column t, scattered, then reduced by the L columns before it (left-looking).
     const std::uint32_t j = w_.step_col[t];
     std::uint32_t np = 0;
     T cmax = T(0);
+    std::uint32_t first = t;  // the earliest step whose pivot row the column touches: L columns
+                              // before it cannot reach the column (they only fill later rows)
     for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
       const Index i = w_.col_row[e];
       if (w_.row_pos[i] != kNoIndex) continue;
-      w_.fwork[i] = w_.col_val[e];
+      w_.fwork[i] = col_value(e);
       w_.mark[i] = 1;
       w_.pattern[np++] = i;
-      if (abs_of(w_.col_val[e]) > cmax) cmax = abs_of(w_.col_val[e]);
+      if (abs_of(col_value(e)) > cmax) cmax = abs_of(col_value(e));
+      if (w_.row_step[i] < first) first = w_.row_step[i];
     }
-    for (std::uint32_t u = 0; u < t; ++u) {
+    for (std::uint32_t u = first; u < t; ++u) {
       const T v = w_.fwork[w_.step_row[u]];
       if (v == T(0)) continue;
       for (std::uint32_t f = w_.step_begin[2 * u + 1]; f < w_.step_begin[2 * u + 2]; ++f) {
@@ -194,12 +204,8 @@ void BasisFactor<T>::apply_etas(T* out) const noexcept {
 
 template <typename T>
 void BasisFactor<T>::ftran_work(T* out) noexcept {
-  const std::uint32_t m = m_;
   T* const b = w_.fwork;
-  // Logical positions: a_p(i) = (A_i,S a_S) - b_i; the kernel passes never touch these rows.
-  for (std::uint32_t i = 0; i < m; ++i) {
-    if (w_.row_pos[i] != kNoIndex) out[w_.row_pos[i]] = -b[i];
-  }
+  // Logical positions (out already holds -b_i there): a_p(i) = (A_i,S a_S) - b_i.
   // L z = b (by columns, skipping zeros), then U a = z (by columns, backwards).
   for (std::uint32_t t = 0; t < steps_; ++t) {
     const T v = b[w_.step_row[t]];
@@ -218,7 +224,7 @@ void BasisFactor<T>::ftran_work(T* out) noexcept {
     const std::uint32_t j = w_.step_col[t];
     for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
       const Index p = w_.row_pos[w_.col_row[e]];
-      if (p != kNoIndex) out[p] += w_.col_val[e] * xt;
+      if (p != kNoIndex) out[p] += col_value(e) * xt;
     }
   }
   apply_etas(out);
@@ -227,25 +233,37 @@ void BasisFactor<T>::ftran_work(T* out) noexcept {
 template <typename T>
 void BasisFactor<T>::ftran(const T* rhs, T* out) noexcept {
   for (std::uint32_t i = 0; i < m_; ++i) w_.fwork[i] = rhs[i];
-  ftran_work(out);
-}
-
-template <typename T>
-void BasisFactor<T>::ftran_column(std::uint32_t q, T* out) noexcept {
-  for (std::uint32_t i = 0; i < m_; ++i) w_.fwork[i] = T(0);
-  if (q < n_) {
-    for (std::uint32_t e = w_.col_start[q]; e < w_.col_start[q + 1]; ++e) w_.fwork[w_.col_row[e]] = w_.col_val[e];
-  } else {
-    w_.fwork[q - n_] = T(-1);
+  for (std::uint32_t i = 0; i < m_; ++i) {  // from fwork: out may be rhs
+    if (w_.row_pos[i] != kNoIndex) out[w_.row_pos[i]] = -w_.fwork[i];
   }
   ftran_work(out);
 }
 
 template <typename T>
-void BasisFactor<T>::btran_work(T* y) noexcept {
-  const std::uint32_t m = m_;
+void BasisFactor<T>::ftran_column(std::uint32_t q, T* out) noexcept {
+  // The kernel rows of the column into fwork, minus its logical rows into out.
+  for (std::uint32_t i = 0; i < m_; ++i) {
+    w_.fwork[i] = T(0);
+    out[i] = T(0);
+  }
+  const auto put = [&](Index i, T v) {
+    if (w_.row_pos[i] != kNoIndex) {
+      out[w_.row_pos[i]] = -v;
+    } else {
+      w_.fwork[i] = v;
+    }
+  };
+  if (q < n_) {
+    for (std::uint32_t e = w_.col_start[q]; e < w_.col_start[q + 1]; ++e) put(w_.col_row[e], col_value(e));
+  } else {
+    put(static_cast<Index>(q - n_), T(-1));
+  }
+  ftran_work(out);
+}
+
+template <typename T>
+void BasisFactor<T>::btran_updates() noexcept {
   T* const c = w_.bwork;
-  // c' E_k^-1 ... E_1^-1: each update changes only its position's entry.
   for (std::uint32_t e = etas_; e-- > 0;) {
     const std::uint32_t r = w_.eta_pos[e];
     T acc = c[r];
@@ -254,19 +272,13 @@ void BasisFactor<T>::btran_work(T* y) noexcept {
     }
     c[r] = acc / w_.eta_pivot[e];
   }
-  // Logical rows: -y_i = c_p(i). Kernel: K'y_K = c_S - A_LS'y_L, i.e. U'g = that (forward, g in
-  // fwork by step), then L'y_K = g (backward).
-  for (std::uint32_t i = 0; i < m; ++i) {
-    if (w_.row_pos[i] != kNoIndex) y[i] = -c[w_.row_pos[i]];
-  }
+}
+
+template <typename T>
+void BasisFactor<T>::btran_kernel(T* y, Index* rows, std::uint32_t* count) noexcept {
   T* const g = w_.fwork;
   for (std::uint32_t t = 0; t < steps_; ++t) {
-    T acc = c[w_.step_pos[t]];
-    const std::uint32_t j = w_.step_col[t];
-    for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
-      const Index i = w_.col_row[e];
-      if (w_.row_pos[i] != kNoIndex) acc -= w_.col_val[e] * y[i];
-    }
+    T acc = g[t];
     for (std::uint32_t f = w_.step_begin[2 * t]; f < w_.step_begin[2 * t + 1]; ++f) {
       acc -= w_.pool_value[f] * g[w_.pool_index[f]];
     }
@@ -278,31 +290,79 @@ void BasisFactor<T>::btran_work(T* y) noexcept {
       acc -= w_.pool_value[f] * y[w_.pool_index[f]];
     }
     y[w_.step_row[t]] = acc;
+    if (rows != nullptr && acc != T(0)) rows[(*count)++] = w_.step_row[t];
   }
 }
 
+// B'y = c: logical rows -y_i = c_p(i); kernel K'y_K = c_S - A_LS'y_L (by the rows of the
+// nonzero y_i), solved by btran_kernel.
 template <typename T>
 void BasisFactor<T>::btran(const T* c, T* y) noexcept {
-  for (std::uint32_t k = 0; k < m_; ++k) w_.bwork[k] = c[k];
-  btran_work(y);
+  const std::uint32_t m = m_;
+  T* const b = w_.bwork;
+  for (std::uint32_t k = 0; k < m; ++k) b[k] = c[k];
+  btran_updates();
+  T* const g = w_.fwork;
+  for (std::uint32_t t = 0; t < steps_; ++t) g[t] = b[w_.step_pos[t]];
+  for (std::uint32_t i = 0; i < m; ++i) {
+    if (w_.row_pos[i] == kNoIndex) continue;
+    const T yi = -b[w_.row_pos[i]];
+    y[i] = yi;
+    if (yi == T(0)) continue;
+    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+      const Index t = w_.col_step[p_.entry_col(e)];
+      if (t != kNoIndex) g[t] -= p_.entry_value(e) * yi;
+    }
+  }
+  btran_kernel(y, nullptr, nullptr);
+  for (std::uint32_t k = 0; k < m; ++k) b[k] = T(0);
 }
 
 template <typename T>
-void BasisFactor<T>::btran_unit(std::uint32_t r, T* y) noexcept {
-  for (std::uint32_t k = 0; k < m_; ++k) w_.bwork[k] = T(0);
-  w_.bwork[r] = T(1);
-  btran_work(y);
+std::uint32_t BasisFactor<T>::btran_unit(std::uint32_t r, T* y, Index* rows) noexcept {
+  const std::uint32_t m = m_;
+  for (std::uint32_t i = 0; i < m; ++i) y[i] = T(0);
+  T* const b = w_.bwork;  // zero on entry
+  b[r] = T(1);
+  btran_updates();
+  // b is nonzero only at r and at the updated positions: only their logical rows can be.
+  T* const g = w_.fwork;
+  for (std::uint32_t t = 0; t < steps_; ++t) g[t] = b[w_.step_pos[t]];
+  std::uint32_t count = 0;
+  for (std::uint32_t e = 0; e <= etas_; ++e) {
+    const std::uint32_t k = e < etas_ ? w_.eta_pos[e] : r;
+    if (w_.mark[k] != 0) continue;  // a position updated twice
+    w_.mark[k] = 1;
+    const Index info = w_.pos_info[k];
+    if ((info & kKernelBit) != 0) continue;
+    const T yi = -b[k];
+    if (yi == T(0)) continue;
+    y[info] = yi;
+    rows[count++] = info;
+    for (std::uint32_t q = p_.row_begin(info); q < p_.row_end(info); ++q) {
+      const Index t = w_.col_step[p_.entry_col(q)];
+      if (t != kNoIndex) g[t] -= p_.entry_value(q) * yi;
+    }
+  }
+  btran_kernel(y, rows, &count);
+  for (std::uint32_t e = 0; e <= etas_; ++e) {
+    const std::uint32_t k = e < etas_ ? w_.eta_pos[e] : r;
+    b[k] = T(0);
+    w_.mark[k] = 0;
+  }
+  return count;
 }
 
 template <typename T>
 bool BasisFactor<T>::update(std::uint32_t r, const T* alpha) noexcept {
   if (etas_ >= kMaxBasisUpdates) return false;
-  std::uint32_t count = 0;
-  for (std::uint32_t k = 0; k < m_; ++k) count += (k != r && alpha[k] != T(0)) ? 1u : 0u;
-  if (count > w_.max_factor_nnz - used_) return false;
+  const std::uint32_t start = used_;
   w_.eta_begin[etas_] = static_cast<FactorIndex>(used_);
   for (std::uint32_t k = 0; k < m_; ++k) {
-    if (k != r && alpha[k] != T(0)) (void)push(static_cast<Index>(k), alpha[k]);
+    if (k != r && alpha[k] != T(0) && !push(static_cast<Index>(k), alpha[k])) {
+      used_ = start;  // no room: the caller re-factorizes
+      return false;
+    }
   }
   w_.eta_pos[etas_] = static_cast<Index>(r);
   w_.eta_pivot[etas_] = alpha[r];

@@ -43,8 +43,10 @@ class BasisFactor {
   void ftran_column(std::uint32_t q, T* out) noexcept;
   /// y' = c' B^-1. c by basis position (m values, unchanged), y by row.
   void btran(const T* c, T* y) noexcept;
-  /// y' = e_r' B^-1: row r of the inverse, by row.
-  void btran_unit(std::uint32_t r, T* y) noexcept;
+  /// y' = e_r' B^-1: row r of the inverse, by row (all m values written); rows[0..result) are
+  /// the rows where y is nonzero (at most m, no repeats). Costs O(updates + LU + the rows of A
+  /// the result touches), not O(m) beyond clearing y.
+  std::uint32_t btran_unit(std::uint32_t r, T* y, Index* rows) noexcept;
 
   /// Records that position r's column was replaced by the column whose ftran is alpha (by
   /// position). @return false when there is no room left: the caller must re-factorize.
@@ -62,11 +64,16 @@ class BasisFactor {
 
  private:
   bool push(Index idx, T val) noexcept;
-  /// Kernel solve and logical rows: from fwork (by row, consumed) into out (by position).
+  /// Kernel solve and logical rows: from fwork (by row, consumed; kernel rows) into out (by
+  /// position; holds -b_i at each logical row's position on entry).
   void ftran_work(T* out) noexcept;
   void apply_etas(T* out) const noexcept;
-  /// Updates and kernel solve: from bwork (by position, consumed) into y (by row).
-  void btran_work(T* y) noexcept;
+  /// c' E_k^-1 ... E_1^-1 on bwork (each update changes only its own position's entry).
+  void btran_updates() noexcept;
+  /// U'g = g then L'y_K = g over the kernel (g in fwork by step); nonzero rows go to rows
+  /// (when not null) at *count.
+  void btran_kernel(T* y, Index* rows, std::uint32_t* count) noexcept;
+  T col_value(std::uint32_t e) const noexcept { return p_.entry_value(w_.col_entry[e]); }
 
   const ProblemView<T>& p_;
   WorkspaceView<T> w_;

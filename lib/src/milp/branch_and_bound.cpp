@@ -315,7 +315,11 @@ std::int32_t BranchAndBound<T>::select_open() noexcept {
       release(i);
       continue;
     }
-    if (best < 0 || w_.nodes[i].bound < w_.nodes[best].bound) best = i;
+    // Best bound; on equal bounds the deepest node (nearer to an integer point).
+    if (best < 0 || w_.nodes[i].bound < w_.nodes[best].bound ||
+        (w_.nodes[i].bound == w_.nodes[best].bound && w_.nodes[i].depth > w_.nodes[best].depth)) {
+      best = i;
+    }
   }
   return best;
 }
@@ -366,9 +370,14 @@ Result<T> BranchAndBound<T>::run() noexcept {
   used_ = 0;
   if (s_.initial_solution != nullptr) try_incumbent(s_.initial_solution);
 
-  // Root.
+  // Root: the dual simplex from the slack basis (dual feasible once every column with a cost is
+  // at its better bound, which needs those bounds finite), else the primal simplex.
   lp_.set_slack_basis();
-  LpStatus st = lp_.solve_primal();
+  LpStatus st = lp_.solve_dual(infinity<T>());
+  if (st == LpStatus::NeedPrimal || st == LpStatus::Numerical) {
+    lp_.set_slack_basis();
+    st = lp_.solve_primal();
+  }
   res_.nodes = 1;
   switch (st) {
     case LpStatus::Optimal: break;

@@ -86,6 +86,7 @@ class LpEngine {
   std::uint32_t iteration_limit_;
   std::uint32_t updates_ = 0;  ///< basis updates since the last factorization
   bool stale_ = true;          ///< the factorization does not describe the current basis
+  std::uint32_t row_nnz_ = 0;  ///< pivot_row: nonbasic variables with a nonzero entry (in w_.pattern)
   bool factor_full_ = false;
   bool duals_fresh_ = false;   ///< d holds the phase-2 reduced costs of the current basis
 };

@@ -48,6 +48,7 @@ void LpEngine<T>::set_slack_basis() noexcept {
     w_.head[i] = static_cast<Index>(n_ + i);
     w_.var_state[n_ + i] = kBasic;
   }
+  for (Index k = 0; k < m_; ++k) w_.dual_weight[k] = T(1);  // exact for the slack basis
   stale_ = true;  // factorize before use
   duals_fresh_ = false;
 }
@@ -147,20 +148,31 @@ void LpEngine<T>::ftran(std::uint32_t q, T* out) noexcept {
 
 template <typename T>
 void LpEngine<T>::pivot_row(std::uint32_t r) noexcept {
-  const std::uint32_t m = m_;
-  T* const rho = w_.work_y;  // row r of B^-1, by row; the logicals' entries are -rho (alpha_at)
-  factor_.btran_unit(r, rho);
+  // rho = row r of B^-1 (by row; the logicals' entries of the pivot row are -rho, alpha_at),
+  // then the columns' entries rho'A over the rows where rho is nonzero. Entries of basic
+  // columns are left as computed: nothing reads them.
+  T* const rho = w_.work_y;
+  Index* const rows = w_.row_count;
+  const std::uint32_t nr = factor_.btran_unit(r, rho, rows);
   for (std::uint32_t j = 0; j < n_; ++j) w_.alpha_row[j] = T(0);
-  for (std::uint32_t i = 0; i < m; ++i) {
+  for (std::uint32_t t = 0; t < nr; ++t) {
+    const Index i = rows[t];
     const T ri = rho[i];
-    if (ri == T(0)) continue;
-    for (std::uint32_t e = p_.row_begin(static_cast<Index>(i)); e < p_.row_end(static_cast<Index>(i)); ++e) {
+    for (std::uint32_t e = p_.row_begin(i); e < p_.row_end(i); ++e) {
       w_.alpha_row[p_.entry_col(e)] += ri * p_.entry_value(e);
     }
   }
-  for (std::uint32_t k = 0; k < m; ++k) {
-    if (w_.head[k] < n_) w_.alpha_row[w_.head[k]] = T(0);
+  // The nonbasic variables with a nonzero entry (the dual ratio test and the reduced-cost
+  // update need no others).
+  Index* const list = w_.pattern;
+  std::uint32_t count = 0;
+  for (std::uint32_t j = 0; j < n_; ++j) {
+    if (w_.alpha_row[j] != T(0) && w_.var_state[j] != kBasic) list[count++] = static_cast<Index>(j);
   }
+  for (std::uint32_t t = 0; t < nr; ++t) {
+    if (w_.var_state[n_ + rows[t]] != kBasic) list[count++] = static_cast<Index>(n_ + rows[t]);
+  }
+  row_nnz_ = count;
 }
 
 template <typename T>
@@ -250,6 +262,7 @@ T LpEngine<T>::dual_pivot(std::uint32_t j, bool below) const noexcept {
 
 template <typename T>
 LpStatus LpEngine<T>::solve_primal() noexcept {
+  for (Index k = 0; k < m_; ++k) w_.dual_weight[k] = T(1);  // a new reference framework for the dual
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
   std::uint32_t lp_iters = 0;
@@ -441,13 +454,15 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
       compute_duals(false);
       if (!make_dual_feasible()) return LpStatus::NeedPrimal;
     }
-    // Leaving row: the largest bound violation.
+    // Leaving row: the largest bound violation relative to its dual Devex weight.
     std::uint32_t r = m;
     T worst = T(0);
     for (std::uint32_t k = 0; k < m; ++k) {
       const T inf = abs_of(infeasibility(w_.head[k]));
-      if (inf > worst) {
-        worst = inf;
+      if (inf == T(0)) continue;
+      const T score = inf * inf / w_.dual_weight[k];
+      if (r == m || score > worst) {  // any violated row, whatever its weight, can be chosen
+        worst = score;
         r = k;
       }
     }
@@ -469,9 +484,11 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     const bool below = infeasibility(leaving) > T(0);
     const T target = below ? w_.lb[leaving] : w_.ub[leaving];
     pivot_row(r);
+    const Index* const row_list = w_.pattern;
     // Eligible entering variables move x_leaving towards its violated bound.
     T tmax = infinity<T>();
-    for (std::uint32_t j = 0; j < nvars(); ++j) {
+    for (std::uint32_t t = 0; t < row_nnz_; ++t) {
+      const std::uint32_t j = row_list[t];
       const T a = dual_pivot(j, below);
       if (a == T(0)) continue;
       const T lim = (abs_of(w_.d[j]) + s_.dual_tol) / a;
@@ -489,7 +506,8 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     }
     std::uint32_t q = nvars();
     T best_piv = T(0);
-    for (std::uint32_t j = 0; j < nvars(); ++j) {
+    for (std::uint32_t t = 0; t < row_nnz_; ++t) {
+      const std::uint32_t j = row_list[t];
       const T a = dual_pivot(j, below);
       if (a == T(0)) continue;
       if (abs_of(w_.d[j]) / a <= tmax && a > best_piv) {
@@ -514,7 +532,8 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     const std::uint8_t stq = w_.var_state[q];
     if ((stq == kAtLower && dq < 0) || (stq == kAtUpper && dq > 0) || stq == kAtZero) dq = T(0);
     const T theta = dq / arq;
-    for (std::uint32_t j = 0; j < nvars(); ++j) {
+    for (std::uint32_t t = 0; t < row_nnz_; ++t) {
+      const std::uint32_t j = row_list[t];
       if (w_.var_state[j] != kBasic) w_.d[j] -= theta * alpha_at(j);
     }
     w_.d[q] = T(0);
@@ -522,9 +541,24 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     // Primal step: the entering variable moves so that x_leaving lands on its bound.
     const T step = (w_.x[leaving] - target) / alpha[r];
     w_.x[q] += step;
-    for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] -= step * alpha[k];
+    for (std::uint32_t k = 0; k < m; ++k) {
+      if (alpha[k] != T(0)) w_.x[w_.head[k]] -= step * alpha[k];
+    }
     w_.var_state[leaving] = below ? kAtLower : kAtUpper;
     w_.x[leaving] = target;
+    // Dual Devex reference weights (Forrest and Goldfarb): w_k >= (alpha_k / alpha_r)^2 w_r.
+    {
+      const T wr = w_.dual_weight[r];
+      const T ar = alpha[r];
+      for (std::uint32_t k = 0; k < m; ++k) {
+        if (k == r || alpha[k] == T(0)) continue;
+        const T ratio = alpha[k] / ar;
+        const T wk = ratio * ratio * wr;
+        if (wk > w_.dual_weight[k]) w_.dual_weight[k] = wk;
+      }
+      const T wn = wr / (ar * ar);
+      w_.dual_weight[r] = wn > T(1) ? wn : T(1);
+    }
     set_basic(r, q, leaving);
     update_basis(r, alpha);
     ++counters_->iterations;

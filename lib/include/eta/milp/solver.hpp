@@ -105,6 +105,8 @@ struct Node {
 /// Position in the factor pool.
 using FactorIndex = std::uint16_t;
 inline constexpr std::size_t kMaxFactorNnz = 0xFFFF;
+/// pos_info: set for a position in the kernel of the factorized basis (then the low bits: its step).
+inline constexpr Index kKernelBit = 0x8000;
 /// Pointers into a Workspace's storage: what the solver works on, free of capacities.
 template <typename T>
 struct WorkspaceView {
@@ -125,6 +127,7 @@ struct WorkspaceView {
   Index* pos = nullptr;                // [C] basis position of each basic column, kNoIndex if nonbasic
   T* work_col = nullptr;               // [R]
   T* work_y = nullptr;                 // [R]
+  T* dual_weight = nullptr;            // [R] dual Devex pricing weight of each basis position
   T* alpha_row = nullptr;              // [C] pivot row, columns (logicals: -work_y)
   T* root_lb = nullptr;                // [C] bounds valid for the whole tree (tightened by reduced costs)
   T* root_ub = nullptr;                // [C]
@@ -134,18 +137,23 @@ struct WorkspaceView {
   T* pc_sum = nullptr;                 // [2C] pseudocost sums (down, up)
   std::uint8_t* pc_count = nullptr;    // [2C] observations per pseudocost (saturates at 255)
   Node<T>* nodes = nullptr;            // [Nodes]
-  // A by columns (copied from the Problem's rows once per solve).
+  // A by columns (indexed once per solve): the row and the Problem's entry of each nonzero.
   std::uint32_t* col_start = nullptr;  // [C+1]
   Index* col_row = nullptr;            // [NZ]
-  T* col_val = nullptr;                // [NZ]
+  Index* col_entry = nullptr;          // [NZ]
   // The basis factorization (see lib/src/milp/basis_factor.hpp).
   Index* row_pos = nullptr;            // [R] basis position of row i's logical, kNoIndex if nonbasic
   Index* row_step = nullptr;           // [R] LU step that pivoted kernel row i
   Index* step_row = nullptr;           // [R] pivot row of each LU step
   Index* step_pos = nullptr;           // [R] basis position of each LU step's column
   Index* step_col = nullptr;           // [R] that column (as it was when factorized)
-  Index* row_count = nullptr;          // [R] scratch: nonzeros per kernel row (Markowitz)
-  Index* pattern = nullptr;            // [R] scratch: rows of a sparse column being factored
+  Index* row_count = nullptr;          // [R] scratch: nonzeros per kernel row (Markowitz) during a
+                                       //   factorization; the rows of btran_unit's nonzeros after one
+  Index* pos_info = nullptr;           // [R] per basis position of the factorized basis: the row of
+                                       //   its logical, or kKernelBit | its LU step
+  Index* pattern = nullptr;            // [C+R] scratch: rows of a column being factored (LU), and the
+                                       //   pivot row's nonzero variables during a dual iteration
+  Index* col_step = nullptr;           // [C] LU step of each kernel column, kNoIndex for the others
   std::uint8_t* mark = nullptr;        // [R] scratch: row in pattern
   FactorIndex* step_begin = nullptr;   // [2R+1] step t: U entries [2t, 2t+1), L entries [2t+1, 2t+2)
   T* step_diag = nullptr;              // [R] U's diagonal per step
@@ -172,8 +180,8 @@ constexpr std::size_t default_factor_nnz(std::size_t rows, std::size_t nnz) noex
 template <typename T, std::size_t R, std::size_t C, std::size_t NZ, std::size_t Nodes,
           std::size_t F = default_factor_nnz(R, NZ)>
 class Workspace {
-  static_assert(R >= 1 && C >= 1 && R + C < kNoIndex, "16-bit indices");
-  static_assert(NZ >= 1 && NZ <= 0xFFFFFFFFu, "32-bit nonzero count");
+  static_assert(R >= 1 && C >= 1 && R + C < kNoIndex && R < kKernelBit, "16-bit indices");
+  static_assert(NZ >= 1 && NZ <= kNoIndex, "the column copy indexes nonzeros in 16 bits");
   static_assert(F >= R && F <= kMaxFactorNnz, "factor pool: 16-bit entry indices");
   static_assert(Nodes >= 2 && Nodes < 0x7FFFFFFF, "node pool size");
   static constexpr std::size_t E = kMaxBasisUpdates;
@@ -199,6 +207,7 @@ class Workspace {
     v.pos = pos_;
     v.work_col = work_col_;
     v.work_y = work_y_;
+    v.dual_weight = dual_weight_;
     v.alpha_row = alpha_row_;
     v.root_lb = root_lb_;
     v.root_ub = root_ub_;
@@ -210,14 +219,16 @@ class Workspace {
     v.nodes = nodes_;
     v.col_start = col_start_;
     v.col_row = col_row_;
-    v.col_val = col_val_;
+    v.col_entry = col_entry_;
     v.row_pos = row_pos_;
     v.row_step = row_step_;
     v.step_row = step_row_;
     v.step_pos = step_pos_;
     v.step_col = step_col_;
     v.row_count = row_count_;
+    v.pos_info = pos_info_;
     v.pattern = pattern_;
+    v.col_step = col_step_;
     v.mark = mark_;
     v.step_begin = step_begin_;
     v.step_diag = step_diag_;
@@ -242,6 +253,7 @@ class Workspace {
   T alpha_row_[C]{};
   T work_col_[R]{};
   T work_y_[R]{};
+  T dual_weight_[R]{};
   T root_lb_[C]{};
   T root_ub_[C]{};
   T root_d_[C]{};
@@ -250,7 +262,6 @@ class Workspace {
   T pc_sum_[2 * C]{};
   Node<T> nodes_[Nodes]{};
   std::uint32_t col_start_[C + 1]{};
-  T col_val_[NZ]{};
   T step_diag_[R]{};
   T fwork_[R]{};
   T bwork_[R]{};
@@ -261,13 +272,16 @@ class Workspace {
   Index head_[R]{};
   Index pos_[C]{};
   Index col_row_[NZ]{};
+  Index col_entry_[NZ]{};
   Index row_pos_[R]{};
   Index row_step_[R]{};
   Index step_row_[R]{};
   Index step_pos_[R]{};
   Index step_col_[R]{};
   Index row_count_[R]{};
-  Index pattern_[R]{};
+  Index pos_info_[R]{};
+  Index pattern_[C + R]{};
+  Index col_step_[C]{};
   Index eta_pos_[E]{};
   Index pool_index_[F]{};
   std::uint8_t var_state_[C + R]{};
