@@ -547,7 +547,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     w_.var_state[leaving] = below ? kAtLower : kAtUpper;
     w_.x[leaving] = target;
     // Dual Devex reference weights (Forrest and Goldfarb): w_k >= (alpha_k / alpha_r)^2 w_r.
-    {
+    if (s_.dual_devex) {
       const T wr = w_.dual_weight[r];
       const T ar = alpha[r];
       for (std::uint32_t k = 0; k < m; ++k) {

@@ -467,6 +467,20 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
   }
 }
 
+void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {
+  ++tel_.solves;
+  ++tel_.status[static_cast<std::size_t>(r.status)];
+  tel_.nodes_total += r.nodes;
+  tel_.pivots_total += r.iterations;
+  tel_.nodes_max = detail::max_of(tel_.nodes_max, r.nodes);
+  tel_.pivots_max = detail::max_of(tel_.pivots_max, r.iterations);
+  tel_.factorizations += r.refactorizations;
+  tel_.forced_factorizations += r.forced_refactorizations;
+  tel_.factor_peak = detail::max_of(tel_.factor_peak, r.factor_nnz_max);
+  info_.nodes += r.nodes;
+  info_.pivots += r.iterations;
+}
+
 milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
   std::size_t robots = std::size_t{nbr_count_} + 1;
   std::size_t targets = settings_.local_targets;
@@ -499,17 +513,7 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       s.max_nodes = settings_.max_nodes;
       s.max_iterations = settings_.max_iterations;
       const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
-      ++tel_.solves;
-      ++tel_.status[static_cast<std::size_t>(r.status)];
-      tel_.nodes_total += r.nodes;
-      tel_.pivots_total += r.iterations;
-      tel_.nodes_max = detail::max_of(tel_.nodes_max, r.nodes);
-      tel_.pivots_max = detail::max_of(tel_.pivots_max, r.iterations);
-      tel_.factorizations += r.refactorizations;
-      tel_.forced_factorizations += r.forced_refactorizations;
-      tel_.factor_peak = detail::max_of(tel_.factor_peak, r.factor_nnz_max);
-      info_.nodes += r.nodes;
-      info_.pivots += r.iterations;
+      count_solve(r);
       info_.objective = r.objective;
       info_.bound = r.best_bound;
       info_.local_robots = static_cast<std::uint8_t>(local_.robots.size());

@@ -62,6 +62,8 @@ struct Settings {
   T opt_tol = sizeof(T) >= 8 ? T(1e-9) : T(1e-5);    ///< relative gap counted as proven optimal
   std::uint16_t refactor_period = 50;      ///< basis updates between re-inversions
   bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
+  bool dual_devex = false;                 ///< dual simplex pricing: Devex weights (else the largest
+                                           ///< violation); see the README for what each measured
   ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
   void* clock_ctx = nullptr;               ///< passed to clock
   std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP

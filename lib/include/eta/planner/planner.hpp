@@ -158,6 +158,7 @@ class PlannerCore {
   void build_local(bool fixed, bool claims, std::size_t robots, std::size_t targets, std::size_t explored) noexcept;
   /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot).
   milp::MilpStatus solve_local(bool fixed, bool claims) noexcept;
+  void count_solve(const milp::Result<T>& r) noexcept;
   std::int64_t score(const Point<T>& me, bool claims) noexcept;
   bool reachable_for_me(const Point<T>& p) noexcept;
   bool send(wire::FrameWriter& w) noexcept;
