@@ -48,7 +48,6 @@ void LpEngine<T>::set_slack_basis() noexcept {
     w_.head[i] = static_cast<Index>(n_ + i);
     w_.var_state[n_ + i] = kBasic;
   }
-  for (Index k = 0; k < m_; ++k) w_.dual_weight[k] = T(1);  // exact for the slack basis
   stale_ = true;  // factorize before use
   duals_fresh_ = false;
 }
@@ -262,7 +261,6 @@ T LpEngine<T>::dual_pivot(std::uint32_t j, bool below) const noexcept {
 
 template <typename T>
 LpStatus LpEngine<T>::solve_primal() noexcept {
-  for (Index k = 0; k < m_; ++k) w_.dual_weight[k] = T(1);  // a new reference framework for the dual
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
   std::uint32_t lp_iters = 0;
@@ -454,15 +452,13 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
       compute_duals(false);
       if (!make_dual_feasible()) return LpStatus::NeedPrimal;
     }
-    // Leaving row: the largest bound violation relative to its dual Devex weight.
+    // Leaving row: the largest bound violation.
     std::uint32_t r = m;
     T worst = T(0);
     for (std::uint32_t k = 0; k < m; ++k) {
       const T inf = abs_of(infeasibility(w_.head[k]));
-      if (inf == T(0)) continue;
-      const T score = inf * inf / w_.dual_weight[k];
-      if (r == m || score > worst) {  // any violated row, whatever its weight, can be chosen
-        worst = score;
+      if (inf > worst) {
+        worst = inf;
         r = k;
       }
     }
@@ -546,19 +542,6 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     }
     w_.var_state[leaving] = below ? kAtLower : kAtUpper;
     w_.x[leaving] = target;
-    // Dual Devex reference weights (Forrest and Goldfarb): w_k >= (alpha_k / alpha_r)^2 w_r.
-    if (s_.dual_devex) {
-      const T wr = w_.dual_weight[r];
-      const T ar = alpha[r];
-      for (std::uint32_t k = 0; k < m; ++k) {
-        if (k == r || alpha[k] == T(0)) continue;
-        const T ratio = alpha[k] / ar;
-        const T wk = ratio * ratio * wr;
-        if (wk > w_.dual_weight[k]) w_.dual_weight[k] = wk;
-      }
-      const T wn = wr / (ar * ar);
-      w_.dual_weight[r] = wn > T(1) ? wn : T(1);
-    }
     set_basic(r, q, leaving);
     update_basis(r, alpha);
     ++counters_->iterations;

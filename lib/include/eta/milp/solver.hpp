@@ -62,8 +62,6 @@ struct Settings {
   T opt_tol = sizeof(T) >= 8 ? T(1e-9) : T(1e-5);    ///< relative gap counted as proven optimal
   std::uint16_t refactor_period = 50;      ///< basis updates between re-inversions
   bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
-  bool dual_devex = false;                 ///< dual simplex pricing: Devex weights (else the largest
-                                           ///< violation); see the README for what each measured
   ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
   void* clock_ctx = nullptr;               ///< passed to clock
   std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
@@ -129,7 +127,6 @@ struct WorkspaceView {
   Index* pos = nullptr;                // [C] basis position of each basic column, kNoIndex if nonbasic
   T* work_col = nullptr;               // [R]
   T* work_y = nullptr;                 // [R]
-  T* dual_weight = nullptr;            // [R] dual Devex pricing weight of each basis position
   T* alpha_row = nullptr;              // [C] pivot row, columns (logicals: -work_y)
   T* root_lb = nullptr;                // [C] bounds valid for the whole tree (tightened by reduced costs)
   T* root_ub = nullptr;                // [C]
@@ -209,7 +206,6 @@ class Workspace {
     v.pos = pos_;
     v.work_col = work_col_;
     v.work_y = work_y_;
-    v.dual_weight = dual_weight_;
     v.alpha_row = alpha_row_;
     v.root_lb = root_lb_;
     v.root_ub = root_ub_;
@@ -255,7 +251,6 @@ class Workspace {
   T alpha_row_[C]{};
   T work_col_[R]{};
   T work_y_[R]{};
-  T dual_weight_[R]{};
   T root_lb_[C]{};
   T root_ub_[C]{};
   T root_d_[C]{};
