@@ -6,6 +6,7 @@ set(ETA_UNIT_TESTS
   lib/test_eigen.cpp
   lib/milp/test_solver_small.cpp
   lib/milp/test_solver_random.cpp
+  lib/milp/test_basis_factor.cpp
   lib/model/test_world.cpp
   lib/model/test_geometry.cpp
   lib/model/test_evaluator.cpp

@@ -329,6 +329,7 @@ Result<T> BranchAndBound<T>::finish(MilpStatus st, T bound) noexcept {
   // LPs lost because a basis factorization did not fit the factor pool: a capacity verdict.
   if (st == MilpStatus::Numerical && lp_.factor_full()) st = MilpStatus::CapacityExceeded;
   res_.status = st;
+  if (lp_.factor_peak() > res_.factor_nnz_max) res_.factor_nnz_max = lp_.factor_peak();
   if (has_incumbent_) {
     res_.x = w_.incumbent;
     res_.objective = external(incumbent_z_);

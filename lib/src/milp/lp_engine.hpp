@@ -47,6 +47,8 @@ class LpEngine {
 
   /// True once a factorization did not fit the factor pool (sticky for this solve).
   bool factor_full() const noexcept { return factor_full_; }
+  /// Peak use of the factor pool so far [entries].
+  std::uint32_t factor_peak() const noexcept { return factor_.peak(); }
   Index rows() const noexcept { return m_; }
   Index cols() const noexcept { return n_; }
 
