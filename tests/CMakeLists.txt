@@ -32,7 +32,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
-    ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>"
+    ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/public" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>"
     ETA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_executable(eta_digest determinism/digest.cpp)
   target_link_libraries(eta_digest PRIVATE eta::sim_host)
@@ -108,7 +108,7 @@ if(NOT CMAKE_CROSSCOMPILING)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
   endfunction()
   set(bad ${CMAKE_CURRENT_SOURCE_DIR}/data/mps_bad)
-  set(data ${CMAKE_SOURCE_DIR}/../shared/data)
+  set(data ${CMAKE_SOURCE_DIR}/tests/data/public)
   # End-to-end: the paper's experiment through eta_sim (Table II, pictures, determinism, loss,
   # bad flags) and the exported MILPs against CBC. Release builds only: under the sanitizers the
   # same code runs in the doctest simulation cases, and this run would take many minutes.

@@ -1,5 +1,5 @@
-// Every Netlib LP and MIPLIB 3 instance of ../shared/data against its reference optimum
-// (shared/data/README.md). Solved with the host capacity in double, under a node limit:
+// Every Netlib LP and MIPLIB 3 instance of tests/data/public against its reference optimum
+// (tests/data/public/README.md). Solved with the host capacity in double, under a node limit:
 // an instance reported optimal must match to 1e-6 relative; one stopped by the limit must say
 // so honestly (incumbent feasible and not better than the optimum, bound not above it).
 #include <doctest/doctest.h>
@@ -20,7 +20,7 @@ struct Reference {
   bool must_be_proven;  ///< solved to optimality well within the node limit today
 };
 
-// Reference optima as listed in shared/data/README.md.
+// Reference optima as listed in tests/data/public/README.md.
 constexpr Reference kNetlib[] = {
     {"afiro", "-464.7531429", true},     {"sc50a", "-64.57507706", true},     {"sc50b", "-70", true},
     {"sc105", "-52.20206121", true},     {"adlittle", "225494.9632", true},   {"blend", "-30.81214985", true},
@@ -67,8 +67,8 @@ double tolerance(const Reference& r) {
 }  // namespace
 
 TEST_SUITE("public_instances") {
-  TEST_CASE("the shared test data is present") {
-    INFO("expected the project's shared/ folder beside the checkout: " << data_dir());
+  TEST_CASE("the public test data is present") {
+    INFO("expected the public instances in the checkout: " << data_dir());
     CHECK(std::filesystem::exists(data_dir() + "/netlib/afiro.mps"));
     CHECK(std::filesystem::exists(data_dir() + "/miplib3/p0033.mps"));
   }
