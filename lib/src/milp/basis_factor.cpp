@@ -42,7 +42,6 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
   const std::uint32_t m = m_;
   etas_ = 0;
   used_ = 0;
-  lu_end_ = 0;
   steps_ = 0;
   for (std::uint32_t i = 0; i < m; ++i) {
     w_.row_pos[i] = kNoIndex;
@@ -184,7 +183,6 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
     used_ = 0;
     return status;
   }
-  lu_end_ = used_;
   w_.eta_begin[0] = static_cast<FactorIndex>(used_);
   return FactorStatus::Ok;
 }

@@ -56,8 +56,6 @@ class BasisFactor {
   /// Entries of the pool in use (LU + updates), and the peak since construction.
   std::uint32_t used() const noexcept { return used_; }
   std::uint32_t peak() const noexcept { return peak_; }
-  /// Entries of the last LU alone.
-  std::uint32_t lu_entries() const noexcept { return lu_end_; }
 
   /// Fraction of a column's largest candidate below which no pivot is taken (threshold pivoting).
   static constexpr T kPivotThreshold = T(0.1);
@@ -80,7 +78,6 @@ class BasisFactor {
   std::uint32_t m_ = 0;
   std::uint32_t n_ = 0;
   std::uint32_t steps_ = 0;   ///< kernel dimension
-  std::uint32_t lu_end_ = 0;  ///< pool entries of the LU
   std::uint32_t used_ = 0;    ///< pool entries in use
   std::uint32_t peak_ = 0;
   std::uint32_t etas_ = 0;

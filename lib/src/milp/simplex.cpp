@@ -88,9 +88,6 @@ bool LpEngine<T>::refactor() noexcept {
   ++counters_->refactorizations;
   if (factor_.peak() > counters_->factor_nnz_max) counters_->factor_nnz_max = factor_.peak();
   if (st == FactorStatus::Full) factor_full_ = true;
-#ifdef ETA_LP_TRACE
-  std::fprintf(stderr, "factor m %u lu %u peak %u\n", unsigned(m_), factor_.lu_entries(), factor_.peak());
-#endif
   stale_ = st != FactorStatus::Ok;
   updates_ = 0;
   return !stale_;
