@@ -85,8 +85,7 @@ constexpr std::uint32_t kConfirmAfter = 16;
 template <typename T>
 bool LpEngine<T>::refactor() noexcept {
   const FactorStatus st = factor_.factor(w_.head, s_.pivot_tol);
-  ++counters_->refactorizations;
-  if (factor_.peak() > counters_->factor_nnz_max) counters_->factor_nnz_max = factor_.peak();
+  ++counters_->refactorizations;  // the pool's peak is read once, when the solve finishes
   if (st == FactorStatus::Full) factor_full_ = true;
   stale_ = st != FactorStatus::Ok;
   updates_ = 0;
@@ -525,10 +524,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     const std::uint8_t stq = w_.var_state[q];
     if ((stq == kAtLower && dq < 0) || (stq == kAtUpper && dq > 0) || stq == kAtZero) dq = T(0);
     const T theta = dq / arq;
-    for (std::uint32_t t = 0; t < row_nnz_; ++t) {
-      const std::uint32_t j = row_list[t];
-      if (w_.var_state[j] != kBasic) w_.d[j] -= theta * alpha_at(j);
-    }
+    for (std::uint32_t t = 0; t < row_nnz_; ++t) w_.d[row_list[t]] -= theta * alpha_at(row_list[t]);  // all nonbasic
     w_.d[q] = T(0);
     w_.d[leaving] = -theta;
     // Primal step: the entering variable moves so that x_leaving lands on its bound.

@@ -272,8 +272,37 @@ TEST_SUITE("planner") {
     CHECK(dist(p, team.targets[0].pos) <= team.robots[0].sensing);
   }
 
+  TEST_CASE("k: the local MILP holds at most PlannerSettings::neighbours neighbours") {
+    Team team;
+    team.robots[0] = Robot{0, {5, 5}, 1, 1, 4};  // all three linked to each other
+    team.robots[1] = Robot{1, {6, 5}, 1, 1, 4};
+    team.robots[2] = Robot{2, {5, 7}, 1, 1, 4};
+    team.n = 3;
+    for (const std::uint8_t k : {std::uint8_t{1}, std::uint8_t{2}}) {
+      CAPTURE(int(k));
+      eta::planner::PlannerSettings s;
+      s.neighbours = k;
+      for (std::size_t i = 0; i < team.n; ++i) {
+        g_bus.place(i, team.robots[i].id, eta::model::Point<float>{static_cast<float>(team.robots[i].pos.x),
+                                                                   static_cast<float>(team.robots[i].pos.y)},
+                    static_cast<float>(team.robots[i].comm));
+        REQUIRE(g_planners[i].init(g_bus.radio(i), s) == eta::Status::Ok);
+      }
+      sense_and_share(team, 1);
+      REQUIRE(g_planners[0].plan() == eta::Status::Ok);
+      CHECK(g_planners[0].neighbours().size() == k);
+      CHECK(g_planners[0].neighbours()[0] == 1);  // the closest first
+      CHECK(g_planners[0].info().local_robots == k + 1);
+    }
+  }
+
   TEST_CASE("settings are checked") {
     eta::planner::PlannerSettings s;
+    s.neighbours = 0;
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.neighbours = static_cast<std::uint8_t>(eta::kMaxNeighbours + 1);
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.neighbours = 1;
     s.rounds = 0;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.rounds = 1;
