@@ -9,6 +9,7 @@ add_library(eta_core STATIC
   src/model/evaluator.cpp
   src/model/linearize.cpp
   src/model/formulation.cpp
+  src/model/position_search.cpp
   src/model/cgo.cpp
   src/wire/codec.cpp
   src/planner/planner.cpp

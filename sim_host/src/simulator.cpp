@@ -338,6 +338,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       gs.pivots = info.pivots;
       gs.objective = static_cast<double>(info.objective);
       gs.bound = static_cast<double>(info.bound);
+      gs.gap = std::fabs(gs.objective - gs.bound);  // inf (JSON null) without an incumbent
       gs.rows = info.stats.rows;
       gs.cols = info.stats.cols;
       gs.binaries = info.stats.binaries;

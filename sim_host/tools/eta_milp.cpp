@@ -1,7 +1,8 @@
 // eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
-//   eta_milp FILE.mps [--node-limit N] [--float] [--write-mps OUT] [--write-lp OUT]
+//   eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--float] [--write-mps OUT]
+//            [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
-//         factorizations <n> forced <n> factor_peak <entries>
+//         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
 // Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.
 #include <chrono>
 #include <cstdio>
@@ -22,7 +23,8 @@ eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::
 
 int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--float] [--write-mps OUT] [--write-lp OUT]\n";
+            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--float]\n"
+               "                         [--write-mps OUT] [--write-lp OUT]\n";
   return 2;
 }
 
@@ -37,9 +39,10 @@ bool parse_count(const char* s, std::uint32_t* out) {
 template <typename T>
 void report(const eta::milp::Result<T>& r, long long us) {
   std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld factorizations %u forced %u "
-              "factor_peak %u\n",
+              "factor_peak %u dives %u dive_lps %u dive_incumbents %u\n",
               eta::milp::to_string(r.status), static_cast<double>(r.objective), static_cast<double>(r.best_bound),
-              r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max);
+              r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max, r.dives,
+              r.dive_lps, r.dive_incumbents);
 }
 }  // namespace
 
@@ -53,6 +56,11 @@ int main(int argc, char** argv) {
     if (a == "--node-limit") {
       const char* v = value();
       if (v == nullptr || !parse_count(v, &settings.max_nodes)) return usage("--node-limit needs a positive count");
+    } else if (a == "--dive-period") {
+      const char* v = value();
+      if (v == nullptr || !parse_count(v, &settings.dive_period)) return usage("--dive-period needs a positive count");
+    } else if (a == "--no-dive") {
+      settings.dive_period = 0;
     } else if (a == "--float") {
       use_float = true;
     } else if (a == "--write-mps") {
@@ -102,6 +110,7 @@ int main(int argc, char** argv) {
     }
     eta::milp::Settings<float> sf;
     sf.max_nodes = settings.max_nodes;
+    sf.dive_period = settings.dive_period;
     const auto t0 = std::chrono::steady_clock::now();
     const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
     const auto t1 = std::chrono::steady_clock::now();

@@ -38,6 +38,10 @@ using eta::detail::max_of;
 using detail::LpStatus;
 
 enum NodeState : std::uint8_t { kFree = 0, kOpen = 1, kBranched = 2 };
+/// How a dive picks the next column to fix (see Settings::dive_period).
+enum class DiveRule : std::uint8_t { Coefficient, Guided, Fractional };
+/// Pivots added to the tree's when sharing them with the dives (small problems' roots take few).
+constexpr std::uint64_t kDiveBasePivots = 50;
 
 
 /// Feasibility of x (ncols values) for p, with tolerance tol scaled by each bound's magnitude.
@@ -110,6 +114,14 @@ class BranchAndBound {
   bool user_gap_prune(T bound) const noexcept { return bound < incumbent_z_ - proof_tol(); }
 
   bool try_incumbent(const T* x) noexcept;
+  bool try_simple_rounding() noexcept;
+  void count_locks(Index j, std::uint32_t* down, std::uint32_t* up) const noexcept;
+  Index choose_dive(DiveRule rule, bool* up, bool* all_roundable) const noexcept;
+  void dive(DiveRule rule) noexcept;
+  bool dive_budget_left() const noexcept {
+    const std::uint64_t tree = res_.iterations - dive_pivots_;
+    return std::uint64_t{dive_pivots_} * 100u < (tree + kDiveBasePivots) * s_.dive_pivot_percent;
+  }
   void tighten_from_root() noexcept;
   std::int32_t alloc_node() noexcept;
   void release(std::int32_t i) noexcept;
@@ -145,6 +157,7 @@ class BranchAndBound {
   std::uint32_t open_ = 0;
   std::uint32_t used_ = 0;  ///< pool slots ever handed out (scans stop here)
   std::uint64_t start_us_ = 0;
+  std::uint32_t dive_pivots_ = 0;  ///< pivots spent in dives
 };
 
 /// Rounds the integer columns of x and keeps it if feasible and better. @return feasible.
@@ -163,6 +176,143 @@ bool BranchAndBound<T>::try_incumbent(const T* x) noexcept {
   ++res_.incumbent_updates;
   if (root_solved_) tighten_from_root();
   return true;
+}
+
+/// Locks of column j: rows that rounding it down (up) could violate.
+template <typename T>
+void BranchAndBound<T>::count_locks(Index j, std::uint32_t* down, std::uint32_t* up) const noexcept {
+  *down = *up = 0;
+  for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
+    const Index i = w_.col_row[e];
+    const T a = p_.entry_value(w_.col_entry[e]);
+    const bool lo = finite(p_.row_lo(i)), hi = finite(p_.row_hi(i));
+    if (a > T(0)) {
+      *down += lo ? 1u : 0u;
+      *up += hi ? 1u : 0u;
+    } else if (a < T(0)) {
+      *down += hi ? 1u : 0u;
+      *up += lo ? 1u : 0u;
+    }
+  }
+}
+
+/// Rounds every fractional integer column of the LP point in a direction no row locks (by cost
+/// when both are free). @return an incumbent was found.
+template <typename T>
+bool BranchAndBound<T>::try_simple_rounding() noexcept {
+  for (Index j = 0; j < n_; ++j) {
+    const T v = w_.x[j];
+    w_.trial[j] = v;
+    if (!p_.is_integer(j)) continue;
+    const T f = v - floor_of(v);
+    if (f <= s_.int_tol || f >= T(1) - s_.int_tol) {
+      w_.trial[j] = floor_of(v + T(0.5));
+      continue;
+    }
+    std::uint32_t down = 0, up = 0;
+    count_locks(j, &down, &up);
+    if (down == 0 && (up != 0 || w_.c[j] >= T(0))) {
+      w_.trial[j] = floor_of(v);
+    } else if (up == 0) {
+      w_.trial[j] = floor_of(v) + T(1);
+    } else {
+      return false;
+    }
+  }
+  const bool had = has_incumbent_;
+  const T before = incumbent_z_;
+  if (!try_incumbent(w_.trial)) return false;
+  return !had || incumbent_z_ < before;
+}
+
+/// The column a dive fixes next and its direction; kNoIndex when the LP point is integral.
+/// all_roundable: every fractional column can be rounded one way without violating a row.
+template <typename T>
+Index BranchAndBound<T>::choose_dive(DiveRule rule, bool* up_out, bool* all_roundable) const noexcept {
+  Index best = kNoIndex;
+  T best_score = infinity<T>();
+  *all_roundable = true;
+  for (Index j = 0; j < n_; ++j) {
+    if (!p_.is_integer(j)) continue;
+    const T v = w_.x[j];
+    const T f = v - floor_of(v);
+    if (f <= s_.int_tol || f >= T(1) - s_.int_tol) continue;
+    std::uint32_t down = 0, up = 0;
+    count_locks(j, &down, &up);
+    const bool roundable = down == 0 || up == 0;
+    *all_roundable = *all_roundable && roundable;
+    bool dir_up;
+    T score;
+    switch (rule) {
+      case DiveRule::Guided: {
+        dir_up = w_.incumbent[j] > v;
+        score = dir_up ? T(1) - f : f;
+        break;
+      }
+      case DiveRule::Fractional: {
+        dir_up = f >= T(0.5);
+        score = dir_up ? T(1) - f : f;
+        break;
+      }
+      case DiveRule::Coefficient:
+      default: {
+        dir_up = up < down || (up == down && f >= T(0.5));
+        const T dist = dir_up ? T(1) - f : f;
+        score = static_cast<T>(dir_up ? up : down) + dist;  // fewest locks, then nearest
+        break;
+      }
+    }
+    // Columns that round without harm come last: simple rounding settles them.
+    if (roundable) score += T(1e6);
+    if (score < best_score) {
+      best_score = score;
+      best = j;
+      *up_out = dir_up;
+    }
+  }
+  return best;
+}
+
+/// Dives from the LP optimum of the current node (its bounds in w_.lb/ub); leaves the LP and
+/// the working bounds changed (the next node re-applies its own).
+template <typename T>
+void BranchAndBound<T>::dive(DiveRule rule) noexcept {
+  ++res_.dives;
+  const std::uint32_t found_before = res_.incumbent_updates;
+  for (Index depth = 0; depth < n_ && dive_budget_left(); ++depth) {
+    bool up = false, all_roundable = false;
+    const Index j = choose_dive(rule, &up, &all_roundable);
+    if (j == kNoIndex) {
+      (void)try_incumbent(w_.x);
+      break;
+    }
+    if (all_roundable && try_simple_rounding()) break;
+    const T v = w_.x[j];
+    const T old_lb = w_.lb[j], old_ub = w_.ub[j];
+    bool ok = false;
+    for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
+      w_.lb[j] = old_lb;
+      w_.ub[j] = old_ub;
+      if (up) {
+        w_.lb[j] = floor_of(v) + T(1);
+      } else {
+        w_.ub[j] = floor_of(v);
+      }
+      lp_.sync_nonbasic();
+      const std::uint32_t before = res_.iterations;
+      const LpStatus st = lp_.solve_dual(cutoff());
+      dive_pivots_ += res_.iterations - before;
+      ++res_.dive_lps;
+      if (st == LpStatus::Optimal && !prunable(lp_.objective())) {
+        ok = true;
+      } else if (st != LpStatus::Infeasible && st != LpStatus::Cutoff && st != LpStatus::Optimal) {
+        break;  // iteration limit or numerical trouble: the tree handles it
+      }
+      up = !up;  // one backtrack: the other side of the same column
+    }
+    if (!ok) break;
+  }
+  res_.dive_incumbents += res_.incumbent_updates - found_before;
 }
 
 template <typename T>
@@ -479,6 +629,12 @@ Result<T> BranchAndBound<T>::run() noexcept {
           un.bound = z;
           un.depth = depth;
           next = frac >= T(0.5) ? up : down;  // plunge towards the nearer integer
+          if (s_.dive_period != 0 && (res_.nodes == 1 || res_.nodes % s_.dive_period == 0)) {
+            // By turns; guided needs an incumbent.
+            DiveRule rule = static_cast<DiveRule>(res_.dives % 3u);
+            if (rule == DiveRule::Guided && !has_incumbent_) rule = DiveRule::Fractional;
+            dive(rule);
+          }
         }
       }
       current = next;

@@ -27,7 +27,7 @@ GroupResult<T> solve_group(const WorldView<T>& w, milp::ProblemView<T>& p, const
                                                        : milp::MilpStatus::InvalidInput;
     return out;
   }
-  if (start != nullptr && index_columns(p, f, n, *start)) {
+  if (start != nullptr && index_columns(p, f, w, *start)) {
     if (start_solution(*start, Span<const Point<T>>(positions, n), start->x)) settings.initial_solution = start->x;
     settings.heuristic = &complete_lp_positions<T>;
     settings.heuristic_ctx = start;

@@ -1,7 +1,11 @@
 #include "eta/model/formulation.hpp"
+#ifdef ETA_DEBUG_SEARCH
+#include <cstdio>
+#endif
 
 #include "eta/detail/numeric.hpp"
 #include "eta/model/linearize.hpp"
+#include "eta/model/position_search.hpp"
 
 namespace eta::model {
 namespace {
@@ -116,7 +120,7 @@ bool repair(const StartView<T>& sv, Index r, Index skip, T* x, Undo<T>& undo) no
 }  // namespace
 
 template <typename T>
-bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, std::size_t robots, StartView<T>& s) noexcept {
+bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, const WorldView<T>& w, StartView<T>& s) noexcept {
   s.problem = nullptr;
   if (p.cols() > s.max_cols || p.nnz() > s.max_nnz) return false;
   for (Index j = 0; j <= p.cols(); ++j) s.col_start[j] = 0;
@@ -130,7 +134,8 @@ bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, std::siz
   s.col_start[0] = 0;
   s.problem = &p;
   s.formulation = &f;
-  s.robots = robots;
+  s.world = w;
+  s.heuristic_calls = 0;
   return true;
 }
 
@@ -150,8 +155,31 @@ bool start_solution(const StartView<T>& sv, Span<const Point<T>> positions, T* x
     Undo<T> undo;
     if (!row_holds(p, r, x) && !repair(sv, r, kNoIndex, x, undo)) return false;
   }
-  // Greedy: raise each objective column (maximising) where repairs keep every row satisfied.
+  // Closure: every 0/1 column that does not lower the objective goes to 1 where all its rows
+  // still hold (links, then the reach columns they allow, side indicators, then the relations'
+  // indicators), until nothing changes; the positions stay.
   const bool maximize = p.sense() == milp::Sense::Maximize;
+  const auto is_position = [&](Index j) {
+    for (std::size_t i = 0; i < positions.size() && i < kMaxRobots; ++i) {
+      if (f.x[i] == j || f.y[i] == j) return true;
+    }
+    return false;
+  };
+  for (int pass = 0; pass < 4; ++pass) {
+    bool raised = false;
+    for (Index j = 0; j < p.cols(); ++j) {
+      const T c = maximize ? p.cost(j) : -p.cost(j);
+      if (!(c >= 0) || x[j] != T(0) || p.col_lb(j) != T(0) || p.col_ub(j) != T(1) || is_position(j)) continue;
+      x[j] = T(1);
+      if (rows_of_hold(sv, j, kNoIndex, x)) {
+        raised = true;
+      } else {
+        x[j] = T(0);
+      }
+    }
+    if (!raised) break;
+  }
+  // Greedy: raise each objective column (maximising) where repairs keep every row satisfied.
   for (Index j = 0; j < p.cols(); ++j) {
     const T c = maximize ? p.cost(j) : -p.cost(j);
     if (!(c > 0) || x[j] != T(0) || p.col_ub(j) < T(1)) continue;
@@ -171,11 +199,49 @@ bool start_solution(const StartView<T>& sv, Span<const Point<T>> positions, T* x
 
 template <typename T>
 const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
-  const auto* sv = static_cast<const StartView<T>*>(ctx);
-  if (sv == nullptr || sv->formulation == nullptr || sv->robots > kMaxRobots) return nullptr;
+  auto* sv = static_cast<StartView<T>*>(ctx);
+  if (sv == nullptr || sv->formulation == nullptr || sv->problem == nullptr) return nullptr;
+  const std::size_t n = sv->world.robots.size();
+  if (n > kMaxRobots) return nullptr;
+  const Formulation& f = *sv->formulation;
   Point<T> at[kMaxRobots];
-  for (std::size_t i = 0; i < sv->robots; ++i) at[i] = Point<T>{lp_x[sv->formulation->x[i]], lp_x[sv->formulation->y[i]]};
-  return start_solution(*sv, Span<const Point<T>>(at, sv->robots), sv->heuristic_x) ? sv->heuristic_x : nullptr;
+  const Span<Point<T>> span(at, n);
+  if (sv->search_evaluations == 0) {
+    for (std::size_t i = 0; i < n; ++i) at[i] = Point<T>{lp_x[f.x[i]], lp_x[f.y[i]]};
+  } else {
+    feasible_positions(sv->world, f, *sv->problem, lp_x, span);
+    const PositionScore<T> s = improve_positions(sv->world, f, *sv->problem, span, sv->search_evaluations);
+#ifdef ETA_DEBUG_SEARCH
+    std::fprintf(stderr, "call %u lp-search %lld sf %g\n", sv->heuristic_calls, (long long)s.weighted, (double)s.shortfall);
+#endif
+    if (sv->heuristic_calls == 0) {
+      Point<T> here[kMaxRobots];
+      for (std::size_t i = 0; i < n; ++i) here[i] = sv->world.robots[i].pos;
+      const PositionScore<T> h =
+          improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n), sv->search_evaluations);
+#ifdef ETA_DEBUG_SEARCH
+      Point<T> h0[kMaxRobots];
+      for (std::size_t i = 0; i < n; ++i) h0[i] = sv->world.robots[i].pos;
+      const PositionScore<T> s0 = score_positions(sv->world, f, Span<const Point<T>>(h0, n));
+      std::fprintf(stderr, "  here-search %lld sf %g (start %lld sf %g)\n", (long long)h.weighted, (double)h.shortfall,
+        (long long)s0.weighted, (double)s0.shortfall);
+#endif
+      if (h.weighted > s.weighted || (h.weighted == s.weighted && h.shortfall < s.shortfall)) {
+        for (std::size_t i = 0; i < n; ++i) at[i] = here[i];
+      }
+    }
+  }
+  ++sv->heuristic_calls;
+#ifdef ETA_DEBUG_SEARCH
+  {
+    const bool ok = start_solution(*sv, Span<const Point<T>>(at, n), sv->heuristic_x);
+    double z = sv->problem->objective_offset();
+    for (Index j = 0; j < sv->problem->cols(); ++j) z += sv->problem->cost(j) * sv->heuristic_x[j];
+    std::fprintf(stderr, "  final ok %d milp %g search %lld\n", ok, z,
+                 (long long)score_positions(sv->world, f, Span<const Point<T>>(at, n)).weighted);
+  }
+#endif
+  return start_solution(*sv, Span<const Point<T>>(at, n), sv->heuristic_x) ? sv->heuristic_x : nullptr;
 }
 
 template <typename T>
@@ -279,6 +345,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
     }
   }
   const std::size_t hops = max_hops == 0 || max_hops >= n ? n - 1 : max_hops;
+  out.hops = static_cast<std::uint8_t>(hops);
   for (std::size_t hop = 2; hop <= hops; ++hop) {
     Term next[kMaxRobots][kMaxRobots];
     for (std::size_t i = 0; i < n; ++i) {
@@ -360,8 +427,10 @@ template Status build_formulation(const WorldView<float>&, const Weights&, milp:
                                   Formulation&, std::uint8_t) noexcept;
 template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
                                   Formulation&, std::uint8_t) noexcept;
-template bool index_columns(const milp::ProblemView<float>&, const Formulation&, std::size_t, StartView<float>&) noexcept;
-template bool index_columns(const milp::ProblemView<double>&, const Formulation&, std::size_t, StartView<double>&) noexcept;
+template bool index_columns(const milp::ProblemView<float>&, const Formulation&, const WorldView<float>&,
+                            StartView<float>&) noexcept;
+template bool index_columns(const milp::ProblemView<double>&, const Formulation&, const WorldView<double>&,
+                            StartView<double>&) noexcept;
 template bool start_solution(const StartView<float>&, Span<const Point<float>>, float*) noexcept;
 template bool start_solution(const StartView<double>&, Span<const Point<double>>, double*) noexcept;
 template const float* complete_lp_positions(void*, const float*) noexcept;

@@ -274,6 +274,39 @@ Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rec
   return out;
 }
 
+template <typename T>
+T within_excess(const Point<T>& a, const Point<T>& b, T r_true) noexcept {
+  const T r = r_true - kRelationMargin<T>;
+  if (!(r > T(0))) return milp::infinity<T>();
+  const T h = static_cast<T>(kPolygon.apothem) * r;
+  const T dx = a.x - b.x, dy = a.y - b.y;
+  T most = -milp::infinity<T>();
+  for (std::size_t f = 0; f < kPolygonSides; ++f) {
+    most = detail::max_of(most, static_cast<T>(kPolygon.nx[f]) * dx + static_cast<T>(kPolygon.ny[f]) * dy);
+  }
+  return most - h;
+}
+
+template <typename T>
+T apart_shortfall(const Point<T>& a, const Point<T>& b, T dist_true) noexcept {
+  const T dist = dist_true + kRelationMargin<T>;
+  return dist - detail::max_of(detail::abs_of(a.x - b.x), detail::abs_of(a.y - b.y));
+}
+
+template <typename T>
+T outside_depth(const Point<T>& a, const Rect<T>& r, bool require) noexcept {
+  const T m = require ? kObstacleClearance<T> : margin<T>();
+  return detail::min_of(detail::min_of(a.x - (r.lo.x - m), (r.hi.x + m) - a.x),
+                        detail::min_of(a.y - (r.lo.y - m), (r.hi.y + m) - a.y));
+}
+
+template float within_excess(const Point<float>&, const Point<float>&, float) noexcept;
+template double within_excess(const Point<double>&, const Point<double>&, double) noexcept;
+template float apart_shortfall(const Point<float>&, const Point<float>&, float) noexcept;
+template double apart_shortfall(const Point<double>&, const Point<double>&, double) noexcept;
+template float outside_depth(const Point<float>&, const Rect<float>&, bool) noexcept;
+template double outside_depth(const Point<double>&, const Rect<double>&, bool) noexcept;
+
 template Encoded encode_within(milp::ProblemView<float>&, const PointTerm<float>&, const PointTerm<float>&, float) noexcept;
 template Encoded encode_within(milp::ProblemView<double>&, const PointTerm<double>&, const PointTerm<double>&,
                                double) noexcept;

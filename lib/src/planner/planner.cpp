@@ -502,7 +502,8 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       // heuristic completes the LP's positions at nodes.
       Point<T> here[kMaxLocalRobots];
       for (std::size_t i = 0; i < local_.robots.size(); ++i) here[i] = local_.robots[i].pos;
-      if (model::index_columns(mem_.problem, f, local_.robots.size(), mem_.start)) {
+      mem_.start.search_evaluations = settings_.search_evaluations;
+      if (model::index_columns(mem_.problem, f, model::view(local_), mem_.start)) {
         if (model::start_solution(mem_.start, Span<const Point<T>>(here, local_.robots.size()), mem_.start.x)) {
           s.initial_solution = mem_.start.x;
         }
@@ -512,6 +513,7 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       }
       s.max_nodes = settings_.max_nodes;
       s.max_iterations = settings_.max_iterations;
+      s.dive_period = settings_.dive_period;
       const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
       count_solve(r);
       info_.objective = r.objective;

@@ -146,6 +146,7 @@ TEST_SUITE("milp") {
     eta::milp::Settings<T> s;
     s.max_nodes = 1;  // only the root: the answer must come from the start point
     s.use_rounding_heuristic = false;
+    s.dive_period = 0;
     const T start[6] = {1, 0, 0, 0, 0, 0};  // weight 2, value 3
     s.initial_solution = start;
     const auto r = MilpFixture<T>::solve(s);
@@ -158,6 +159,41 @@ TEST_SUITE("milp") {
     const auto r2 = MilpFixture<T>::solve(s);
     CHECK(r2.status == MilpStatus::NodeLimitNoIncumbent);
     CHECK_FALSE(r2.has_incumbent());
+  }
+
+  TEST_CASE_TEMPLATE("the root dive finds an incumbent that rounding and the root alone do not", T, float, double) {
+    auto p = MilpFixture<T>::fresh();
+    Entry<T> row[6];
+    for (int i = 0; i < 6; ++i) {
+      const auto j = p.add_col(0, 1, static_cast<T>(3 + i), ColType::Binary);
+      row[i] = Entry<T>{j, static_cast<T>(2 + i)};
+    }
+    (void)p.add_row(row, 9, 10);  // 9 <= weight <= 10: each column locked both ways
+    p.set_sense(Sense::Maximize);
+    eta::milp::Settings<T> s;
+    s.max_nodes = 1;
+    s.use_rounding_heuristic = false;
+    s.dive_period = 0;
+    const auto none = MilpFixture<T>::solve(s);
+    CHECK(none.status == MilpStatus::NodeLimitNoIncumbent);
+    CHECK(none.dives == 0);
+    s.dive_period = 10;
+    const auto r = MilpFixture<T>::solve(s);
+    REQUIRE(r.has_incumbent());
+    CHECK(r.status == MilpStatus::NodeLimitFeasible);
+    CHECK(r.dives == 1);
+    CHECK(r.dive_lps >= 1);
+    CHECK(r.dive_incumbents >= 1);
+    CHECK(r.nodes == 1);  // dive LPs are not nodes
+    // The dive's point is feasible: weight within the capacity, values integral.
+    double weight = 0;
+    for (int i = 0; i < 6; ++i) {
+      const double v = static_cast<double>(r.x[i]);
+      CHECK((v == doctest::Approx(0.0) || v == doctest::Approx(1.0)));
+      weight += v * (2 + i);
+    }
+    CHECK(weight <= 10.0 + 1e-6);
+    CHECK(weight >= 9.0 - 1e-6);
   }
 
   TEST_CASE_TEMPLATE("limits: iterations, nodes, time, gap", T, float, double) {

@@ -62,6 +62,14 @@ struct Settings {
   T opt_tol = sizeof(T) >= 8 ? T(1e-9) : T(1e-5);    ///< relative gap counted as proven optimal
   std::uint16_t refactor_period = 50;      ///< basis updates between re-inversions
   bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
+  /// Diving: from a node's LP optimum, fix one fractional integer column per LP (rule by turns:
+  /// the fewest locks, towards the incumbent, the nearest integer), one backtrack per step,
+  /// until the LP is integral or worse than the incumbent. At the root, then every dive_period
+  /// nodes (0: never). Dive LPs are not B&B nodes; their pivots count in max_iterations.
+  std::uint32_t dive_period = 10;
+  /// Pivots all dives may take, in percent of the B&B pivots so far (the root's included, plus
+  /// 50); a dive stops when its share is spent.
+  std::uint32_t dive_pivot_percent = 100;
   ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
   void* clock_ctx = nullptr;               ///< passed to clock
   std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
@@ -84,6 +92,9 @@ struct Result {
   std::uint32_t factor_nnz_max = 0;        ///< peak use of the factor pool (LU + updates) [entries]
   std::uint32_t max_open_nodes = 0;  ///< peak node pool use
   std::uint32_t incumbent_updates = 0;
+  std::uint32_t dives = 0;           ///< dives started
+  std::uint32_t dive_lps = 0;        ///< LPs solved inside dives (not counted in nodes)
+  std::uint32_t dive_incumbents = 0; ///< incumbents the dives found
   const T* x = nullptr;        ///< incumbent, ncols values, in the workspace (valid until reuse)
   bool has_incumbent() const noexcept { return x != nullptr; }
 };

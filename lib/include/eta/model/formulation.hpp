@@ -29,6 +29,7 @@ struct Formulation {
   milp::Index x[kMaxRobots];  ///< column of robot i's x
   milp::Index y[kMaxRobots];
   Weights weights;
+  std::uint8_t hops = 0;  ///< C counts pairs connected through at most this many links
   FormulationStats stats;
 };
 
@@ -42,7 +43,8 @@ template <typename T>
 Status build_formulation(const WorldView<T>& w, const Weights& weights, milp::ProblemView<T>& p,
                          Formulation& out, std::uint8_t max_hops = 0) noexcept;
 
-/// Scratch for start_solution(): a column-wise index of the problem and two points.
+/// Scratch for start_solution(): a column-wise index of the problem and two points; and what
+/// complete_lp_positions() searches with.
 template <typename T>
 struct StartView {
   T* x;                      ///< [cols] the completed point
@@ -52,8 +54,11 @@ struct StartView {
   milp::Index max_cols;
   std::uint32_t max_nnz;
   const milp::ProblemView<T>* problem = nullptr;  ///< set by index_columns()
-  const Formulation* formulation = nullptr;
-  std::size_t robots = 0;
+  const Formulation* formulation = nullptr;       ///< set by index_columns()
+  WorldView<T> world{};                           ///< set by index_columns(): the world p encodes
+  /// Scorings improve_positions() may spend per heuristic call (0: the LP's positions as they are).
+  std::uint32_t search_evaluations = 0;
+  std::uint32_t heuristic_calls = 0;  ///< reset by index_columns()
 };
 template <typename T, std::size_t C, std::size_t NZ>
 struct StartWorkspace {
@@ -66,9 +71,9 @@ struct StartWorkspace {
   }
 };
 
-/// Indexes p by columns into s (after the problem is built). @return false when it does not fit.
+/// Indexes p (built from w as f) by columns into s. @return false when it does not fit.
 template <typename T>
-bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, std::size_t robots, StartView<T>& s) noexcept;
+bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, const WorldView<T>& w, StartView<T>& s) noexcept;
 
 /// A feasible point with the robots at `positions` (where they are now is always feasible):
 /// every binary 0 except what a hard constraint needs, then, greedily, each objective column
@@ -77,7 +82,9 @@ bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, std::siz
 template <typename T>
 bool start_solution(const StartView<T>& s, Span<const Point<T>> positions, T* x) noexcept;
 
-/// Settings::heuristic for a formulation: completes the LP's positions (ctx: a StartView).
+/// Settings::heuristic for a formulation (ctx: a StartView): the LP's positions, moved into the
+/// robots' feasible sets and improved by improve_positions() (the first call also searches from
+/// where the robots are), completed by start_solution().
 template <typename T>
 const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept;
 
@@ -90,9 +97,9 @@ extern template Status build_formulation(const WorldView<float>&, const Weights&
                                          Formulation&, std::uint8_t) noexcept;
 extern template Status build_formulation(const WorldView<double>&, const Weights&, milp::ProblemView<double>&,
                                          Formulation&, std::uint8_t) noexcept;
-extern template bool index_columns(const milp::ProblemView<float>&, const Formulation&, std::size_t,
+extern template bool index_columns(const milp::ProblemView<float>&, const Formulation&, const WorldView<float>&,
                                    StartView<float>&) noexcept;
-extern template bool index_columns(const milp::ProblemView<double>&, const Formulation&, std::size_t,
+extern template bool index_columns(const milp::ProblemView<double>&, const Formulation&, const WorldView<double>&,
                                    StartView<double>&) noexcept;
 extern template bool start_solution(const StartView<float>&, Span<const Point<float>>, float*) noexcept;
 extern template bool start_solution(const StartView<double>&, Span<const Point<double>>, double*) noexcept;

@@ -59,4 +59,16 @@ Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const Point
 template <typename T>
 Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect, bool require) noexcept;
 
+/// The same relations on fixed points, with the same polygon and margins as the encodings (a
+/// relation holds exactly when its value is <= 0; the value says by how far it misses) [m]:
+/// within: how far a - b lies outside the polygon of within(r) (+inf when r leaves no polygon);
+/// apart: how much |a - b|_inf falls short of apart(R)'s distance;
+/// outside: how deep a lies inside rect grown as outside(rect, require) grows it.
+template <typename T>
+T within_excess(const Point<T>& a, const Point<T>& b, T r) noexcept;
+template <typename T>
+T apart_shortfall(const Point<T>& a, const Point<T>& b, T dist) noexcept;
+template <typename T>
+T outside_depth(const Point<T>& a, const Rect<T>& rect, bool require) noexcept;
+
 }  // namespace eta::model

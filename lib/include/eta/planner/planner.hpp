@@ -46,6 +46,10 @@ struct PlannerSettings {
                                  ///< with the start incumbent and the LP-completion heuristic, more
                                  ///< nodes buy little on the paper's scenario (see README)
   std::uint32_t max_iterations = 200000;    ///< simplex pivots per solve
+  /// Scorings the position search (model/position_search.hpp) may spend per heuristic call of a
+  /// solve (0: the LP's positions are completed as they are).
+  std::uint32_t search_evaluations = 300;
+  std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
   std::uint8_t local_explored = 2;  ///< at most this many explored rectangles (closest first): E is
                                     ///< the lowest priority, and each costs up to 5 binaries per robot

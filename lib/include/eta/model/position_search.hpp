@@ -1,0 +1,61 @@
+// A local search over the robots' end positions that scores them the way the task-allocation
+// MILP does (formulation.hpp): the same polygons, margins, hop limit and weights, so a position
+// set it finds becomes a MILP point of the same objective once start_solution() completes it.
+// It is the planner's primal heuristic: the weak LP relaxation of the big-M relations (apart,
+// outside, within) rarely leads the tree to an integer point, while the geometry does.
+//
+// Moves: one robot at a time, towards each compass direction in steps of its motion budget
+// (b, b/2, ... b/16) and straight towards each target, clipped to the box and the L1 budget,
+// never inside a known obstacle (with the MILP's clearance). A move is kept when it raises the
+// weighted score alpha T + beta C + gamma A + delta E, or keeps it and shrinks the weighted
+// shortfall (how far the unmet relations are from holding), which leads across plateaus.
+// Deterministic; no allocation; cost O(evaluations x (targets x robots + robots^2) x sides).
+#pragma once
+#include <cstdint>
+
+#include "eta/milp/model.hpp"
+#include "eta/model/formulation.hpp"
+#include "eta/model/world.hpp"
+
+namespace eta::model {
+
+/// The MILP's view of a position set: the weighted score and how far unmet relations are off.
+template <typename T>
+struct PositionScore {
+  std::int64_t weighted = 0;  ///< alpha T + beta C + gamma A + delta E (offset included)
+  T shortfall = 0;            ///< weighted distance [m] the unmet relations miss by
+};
+
+/// Scores positions `at` (one per robot of w) as formulation f counts them.
+template <typename T>
+PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at) noexcept;
+
+/// Improves `at` in place (robots whose columns p bounds to one point do not move) within at
+/// most max_evaluations scorings. @pre at holds a position per robot of w, each inside its
+/// columns' bounds. @return the score of the final positions.
+template <typename T>
+PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
+                                   Span<Point<T>> at, std::uint32_t max_evaluations) noexcept;
+
+/// Moves p's LP positions into the robots' feasible sets (columns' bounds, L1 budget, outside
+/// known obstacles; a robot that cannot be placed so stays where it is). @return at.
+template <typename T>
+void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, const T* lp_x,
+                        Span<Point<T>> at) noexcept;
+
+extern template PositionScore<float> score_positions(const WorldView<float>&, const Formulation&,
+                                                     Span<const Point<float>>) noexcept;
+extern template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&,
+                                                      Span<const Point<double>>) noexcept;
+extern template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&,
+                                                       const milp::ProblemView<float>&, Span<Point<float>>,
+                                                       std::uint32_t) noexcept;
+extern template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
+                                                        const milp::ProblemView<double>&, Span<Point<double>>,
+                                                        std::uint32_t) noexcept;
+extern template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
+                                        const float*, Span<Point<float>>) noexcept;
+extern template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,
+                                        const double*, Span<Point<double>>) noexcept;
+
+}  // namespace eta::model
