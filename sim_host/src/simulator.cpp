@@ -26,6 +26,8 @@ using TR = model::Rect<T>;
 // Capacities of CGO's solver memory (host: megabytes are fine). One local-problem memory
 // (LocalMemory in truth.hpp) is shared by every robot's planner, which use it one call at a time.
 constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65535, kCgoNodes = 8192;
+/// Scorings of the position search per heuristic call of a group solve (the planner's: 500).
+constexpr std::uint32_t kCgoSearchEvaluations = 2000;
 
 struct CgoMemory {
   milp::Problem<T, kCgoRows, kCgoCols, kCgoNnz> problem;
@@ -132,10 +134,12 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       milp::Settings<T> st;
       st.max_nodes = o.cgo_nodes;
       st.max_iterations = 5000000;
+      st.dive_period = 0;  // the position search finds its incumbents; dives here cost 3x the time for nothing
       auto pv = mem->problem.view();
       TP at[kMaxRobots];
       const double t0 = now_us();
       auto sv = mem->start.view();
+      sv.search_evaluations = kCgoSearchEvaluations;
       const auto res = model::solve_group(model::view(gw), pv, mem->workspace.view(), st, mem->paths, at, &sv,
                                           static_cast<std::uint8_t>(o.cgo_hops));
       const double t1 = now_us();

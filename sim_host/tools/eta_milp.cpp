@@ -3,6 +3,7 @@
 //            [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
 //         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
+//         improvement_lps <n> improvements <n>
 // Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.
 #include <chrono>
 #include <cstdio>
@@ -39,10 +40,10 @@ bool parse_count(const char* s, std::uint32_t* out) {
 template <typename T>
 void report(const eta::milp::Result<T>& r, long long us) {
   std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld factorizations %u forced %u "
-              "factor_peak %u dives %u dive_lps %u dive_incumbents %u\n",
+              "factor_peak %u dives %u dive_lps %u dive_incumbents %u improvement_lps %u improvements %u\n",
               eta::milp::to_string(r.status), static_cast<double>(r.objective), static_cast<double>(r.best_bound),
               r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max, r.dives,
-              r.dive_lps, r.dive_incumbents);
+              r.dive_lps, r.dive_incumbents, r.improvement_lps, r.improvements);
 }
 }  // namespace
 

@@ -21,7 +21,7 @@ const char* kUsage =
     "  --loss MODEL            bernoulli:P | burst:PGB,PBG[,LB] | distance:P | partition:A-B | delay:P | dup:P |\n"
     "                          corrupt:P; repeat the flag to combine models\n"
     "  --fault F               crash:ID@STEP | restart:ID@STEP | silent:ID@STEP | skew:ID (repeatable; ETA)\n"
-    "  --eta-nodes N           node limit of each ETA local MILP (default: 50)\n"
+    "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
     "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
     "  --json FILE             the results as JSON\n"

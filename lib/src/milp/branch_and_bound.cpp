@@ -118,9 +118,17 @@ class BranchAndBound {
   void count_locks(Index j, std::uint32_t* down, std::uint32_t* up) const noexcept;
   Index choose_dive(DiveRule rule, bool* up, bool* all_roundable) const noexcept;
   void dive(DiveRule rule) noexcept;
+  void improve() noexcept;
+  LpStatus heuristic_lp() noexcept {
+    lp_.sync_nonbasic();
+    const std::uint32_t before = res_.iterations;
+    const LpStatus st = lp_.solve_dual(cutoff());
+    heuristic_pivots_ += res_.iterations - before;
+    return st;
+  }
   bool dive_budget_left() const noexcept {
-    const std::uint64_t tree = res_.iterations - dive_pivots_;
-    return std::uint64_t{dive_pivots_} * 100u < (tree + kDiveBasePivots) * s_.dive_pivot_percent;
+    const std::uint64_t tree = res_.iterations - heuristic_pivots_;
+    return std::uint64_t{heuristic_pivots_} * 100u < (tree + kDiveBasePivots) * s_.heuristic_pivot_percent;
   }
   void tighten_from_root() noexcept;
   std::int32_t alloc_node() noexcept;
@@ -157,7 +165,8 @@ class BranchAndBound {
   std::uint32_t open_ = 0;
   std::uint32_t used_ = 0;  ///< pool slots ever handed out (scans stop here)
   std::uint64_t start_us_ = 0;
-  std::uint32_t dive_pivots_ = 0;  ///< pivots spent in dives
+  std::uint32_t heuristic_pivots_ = 0;  ///< pivots spent in dives and incumbent improvement
+  std::uint32_t improved_at_ = 0;       ///< incumbent_updates when improve() last ran
 };
 
 /// Rounds the integer columns of x and keeps it if feasible and better. @return feasible.
@@ -298,10 +307,7 @@ void BranchAndBound<T>::dive(DiveRule rule) noexcept {
       } else {
         w_.ub[j] = floor_of(v);
       }
-      lp_.sync_nonbasic();
-      const std::uint32_t before = res_.iterations;
-      const LpStatus st = lp_.solve_dual(cutoff());
-      dive_pivots_ += res_.iterations - before;
+      const LpStatus st = heuristic_lp();
       ++res_.dive_lps;
       if (st == LpStatus::Optimal && !prunable(lp_.objective())) {
         ok = true;
@@ -313,6 +319,39 @@ void BranchAndBound<T>::dive(DiveRule rule) noexcept {
     if (!ok) break;
   }
   res_.dive_incumbents += res_.incumbent_updates - found_before;
+}
+
+/// Incumbent improvement (Settings::improve_incumbent); leaves the LP and the working bounds
+/// changed, like a dive.
+template <typename T>
+void BranchAndBound<T>::improve() noexcept {
+  improved_at_ = res_.incumbent_updates;
+  for (Index j = 0; j < n_ && has_incumbent_ && dive_budget_left(); ++j) {
+    if (!p_.is_integer(j) || w_.c[j] == T(0)) continue;
+    const T v = w_.incumbent[j] + (w_.c[j] < T(0) ? T(1) : T(-1));  // minimising: cheaper side
+    if (v < w_.root_lb[j] || v > w_.root_ub[j]) continue;
+    for (Index k = 0; k < n_; ++k) {
+      const bool fix = p_.is_integer(k);
+      w_.lb[k] = fix ? w_.incumbent[k] : w_.root_lb[k];
+      w_.ub[k] = fix ? w_.incumbent[k] : w_.root_ub[k];
+    }
+    w_.lb[j] = w_.ub[j] = v;
+    for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
+      const Index i = w_.col_row[e];
+      for (std::uint32_t q = p_.row_begin(i); q < p_.row_end(i); ++q) {
+        const Index k = p_.entry_col(q);
+        if (k == j) continue;
+        w_.lb[k] = w_.root_lb[k];
+        w_.ub[k] = w_.root_ub[k];
+      }
+    }
+    const std::uint32_t found = res_.incumbent_updates;
+    const LpStatus st = heuristic_lp();
+    ++res_.improvement_lps;
+    if (st == LpStatus::Optimal && !prunable(lp_.objective())) dive(DiveRule::Coefficient);
+    if (st == LpStatus::IterationLimit || st == LpStatus::Numerical || st == LpStatus::NeedPrimal) break;
+    if (res_.incumbent_updates != found) ++res_.improvements;
+  }
 }
 
 template <typename T>
@@ -635,6 +674,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
             if (rule == DiveRule::Guided && !has_incumbent_) rule = DiveRule::Fractional;
             dive(rule);
           }
+          if (s_.improve_incumbent && has_incumbent_ && res_.incumbent_updates != improved_at_) improve();
         }
       }
       current = next;

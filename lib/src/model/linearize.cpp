@@ -209,8 +209,7 @@ Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const Point
 template <typename T>
 Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect_true, bool require) noexcept {
   const Range<T> ax = range_x(p, a), ay = range_y(p, a);
-  const T m = require ? kObstacleClearance<T> : margin<T>();
-  const Rect<T> rect{{rect_true.lo.x - m, rect_true.lo.y - m}, {rect_true.hi.x + m, rect_true.hi.y + m}};
+  const Rect<T> rect = outside_region(rect_true, require);
   // Sides: x <= lo.x, x >= hi.x, y <= lo.y, y >= hi.y.
   const bool always[4] = {ax.hi <= rect.lo.x, ax.lo >= rect.hi.x, ay.hi <= rect.lo.y, ay.lo >= rect.hi.y};
   const bool possible[4] = {ax.lo <= rect.lo.x, ax.hi >= rect.hi.x, ay.lo <= rect.lo.y, ay.hi >= rect.hi.y};
@@ -294,16 +293,23 @@ T apart_shortfall(const Point<T>& a, const Point<T>& b, T dist_true) noexcept {
 }
 
 template <typename T>
-T outside_depth(const Point<T>& a, const Rect<T>& r, bool require) noexcept {
+Rect<T> outside_region(const Rect<T>& r, bool require) noexcept {
   const T m = require ? kObstacleClearance<T> : margin<T>();
-  return detail::min_of(detail::min_of(a.x - (r.lo.x - m), (r.hi.x + m) - a.x),
-                        detail::min_of(a.y - (r.lo.y - m), (r.hi.y + m) - a.y));
+  return Rect<T>{{r.lo.x - m, r.lo.y - m}, {r.hi.x + m, r.hi.y + m}};
+}
+
+template <typename T>
+T outside_depth(const Point<T>& a, const Rect<T>& rect, bool require) noexcept {
+  const Rect<T> r = outside_region(rect, require);
+  return detail::min_of(detail::min_of(a.x - r.lo.x, r.hi.x - a.x), detail::min_of(a.y - r.lo.y, r.hi.y - a.y));
 }
 
 template float within_excess(const Point<float>&, const Point<float>&, float) noexcept;
 template double within_excess(const Point<double>&, const Point<double>&, double) noexcept;
 template float apart_shortfall(const Point<float>&, const Point<float>&, float) noexcept;
 template double apart_shortfall(const Point<double>&, const Point<double>&, double) noexcept;
+template Rect<float> outside_region(const Rect<float>&, bool) noexcept;
+template Rect<double> outside_region(const Rect<double>&, bool) noexcept;
 template float outside_depth(const Point<float>&, const Rect<float>&, bool) noexcept;
 template double outside_depth(const Point<double>&, const Rect<double>&, bool) noexcept;
 

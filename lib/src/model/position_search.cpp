@@ -1,5 +1,7 @@
 #include "eta/model/position_search.hpp"
 
+#include "eta/model/formulation.hpp"
+
 #include "eta/detail/numeric.hpp"
 #include "eta/model/linearize.hpp"
 
@@ -14,9 +16,16 @@ using detail::min_of;
 constexpr int kSteps = 5;
 /// Steps of a pair move: half the smaller budget, then halves of that.
 constexpr int kPairSteps = 3;
+/// Kicks of the iterated local search per robot (while the budget lasts).
+constexpr std::uint32_t kKicksPerRobot = 0;
+/// How far past a relation's boundary a repair move lands [m] (float rounding must not undo it).
+template <typename T>
+constexpr T kPast = T(1e-3);
 /// Compass directions of L1 length 1.
 constexpr double kDirX[8] = {1, -1, 0, 0, 0.5, -0.5, 0.5, -0.5};
 constexpr double kDirY[8] = {0, 0, 1, -1, 0.5, 0.5, -0.5, -0.5};
+
+constexpr std::int64_t kUnscored = INT64_MIN;
 
 template <typename T>
 bool better(const PositionScore<T>& a, const PositionScore<T>& b) noexcept {
@@ -58,50 +67,82 @@ bool clear_of_obstacles(const WorldView<T>& w, const Point<T>& q) noexcept {
 
 }  // namespace
 
+namespace {
+
+/// Recomputes every relation value of robot i (its row and column of the pair tables).
 template <typename T>
-PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at) noexcept {
-  const std::size_t n = min_of(at.size(), min_of(w.robots.size(), kMaxRobots));
+void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel,
+                std::size_t i) noexcept {
+  const Robot<T>& a = w.robots[i];
+  for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = within_excess(at[i], w.targets[k].pos, a.sensing);
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j == i) continue;
+    const Robot<T>& b = w.robots[j];
+    rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = within_excess(at[i], at[j], min_of(a.comm, b.comm));
+    rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], a.sensing + b.sensing);
+  }
+  for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = outside_depth(at[i], w.explored[r], false);
+}
+
+/// The values fill_robot() writes for robot i, saved to undo a rejected move.
+template <typename T>
+struct SavedRobot {
+  T cover[kMaxTargets];
+  T link[kMaxRobots];
+  T apart[kMaxRobots];
+  T depth[kMaxExplored];
+  void save(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
+    for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = rel.cover[i * rel.max_targets + k];
+    for (std::size_t j = 0; j < n; ++j) {
+      link[j] = rel.link[i * rel.max_robots + j];
+      apart[j] = rel.apart[i * rel.max_robots + j];
+    }
+    for (std::size_t r = 0; r < w.explored.size(); ++r) depth[r] = rel.depth[i * rel.max_explored + r];
+  }
+  void restore(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
+    for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = cover[k];
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = link[j];
+      rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart[j];
+    }
+    for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = depth[r];
+  }
+};
+
+/// The score from the relation values of n robots.
+template <typename T>
+PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t n, const RelationView<T>& rel) noexcept {
   const Weights& wt = f.weights;
   const T alpha = static_cast<T>(wt.alpha), beta = static_cast<T>(wt.beta), gamma = static_cast<T>(wt.gamma),
           delta = static_cast<T>(wt.delta);
   std::int64_t covered = 0, connected = 0, apart = 0, outside = 0;
   T shortfall = 0;
   // T: robots within each target's polygon; a miss costs the smallest excesses still needed.
-  for (const Target<T>& t : w.targets) {
+  for (std::size_t k = 0; k < w.targets.size(); ++k) {
     std::uint32_t within = 0;
-    T miss[kMaxRobots];
-    std::size_t nmiss = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const T e = within_excess(at[i], t.pos, w.robots[i].sensing);
-      if (e <= T(0)) {
-        ++within;
-      } else if (e < milp::infinity<T>()) {
-        std::size_t k = nmiss++;  // insertion: ascending
-        while (k > 0 && miss[k - 1] > e) {
-          miss[k] = miss[k - 1];
-          --k;
-        }
-        miss[k] = e;
-      }
-    }
-    if (within >= t.required) {
+    for (std::size_t i = 0; i < n; ++i) within += rel.cover[i * rel.max_targets + k] <= T(0) ? 1u : 0u;
+    const std::uint32_t need = w.targets[k].required;
+    if (within >= need) {
       ++covered;
       continue;
     }
-    for (std::size_t k = 0; k < nmiss && k < t.required - within; ++k) shortfall += alpha * miss[k];
+    bool used[kMaxRobots] = {};  // the (need - within) smallest finite excesses, by repeated minimum
+    for (std::uint32_t q = within; q < need; ++q) {
+      std::size_t least = n;
+      for (std::size_t i = 0; i < n; ++i) {
+        const T e = rel.cover[i * rel.max_targets + k];
+        if (!used[i] && e > T(0) && e < milp::infinity<T>() && (least == n || e < rel.cover[least * rel.max_targets + k])) least = i;
+      }
+      if (least == n) break;
+      used[least] = true;
+      shortfall += alpha * rel.cover[least * rel.max_targets + k];
+    }
   }
-  // C: pairs connected through at most f.hops direct links; A: discs apart.
-  bool link[kMaxRobots][kMaxRobots];
-  T link_excess[kMaxRobots][kMaxRobots];
+  // A: discs apart; C: pairs connected through at most f.hops direct links.
   for (std::size_t i = 0; i < n; ++i) {
-    link[i][i] = false;
     for (std::size_t j = i + 1; j < n; ++j) {
-      const Robot<T>& a = w.robots[i];
-      const Robot<T>& b = w.robots[j];
-      const T e = within_excess(at[i], at[j], min_of(a.comm, b.comm));
-      link_excess[i][j] = e;
-      link[i][j] = link[j][i] = e <= T(0);
-      const T s = apart_shortfall(at[i], at[j], a.sensing + b.sensing);
+      const T s = rel.apart[i * rel.max_robots + j];
       if (s <= T(0)) {
         ++apart;
       } else {
@@ -109,36 +150,49 @@ PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Sp
       }
     }
   }
+  // Link sets as bit words; from each robot, f.hops levels of breadth-first search.
+  constexpr std::size_t kWords = (kMaxRobots + 63) / 64;
+  std::uint64_t adj[kMaxRobots][kWords] = {};
   for (std::size_t i = 0; i < n; ++i) {
-    // Breadth-first from i, at most f.hops levels.
-    std::uint8_t hop[kMaxRobots];
-    std::uint8_t queue[kMaxRobots];
-    for (std::size_t k = 0; k < n; ++k) hop[k] = 0xFF;
-    std::size_t head = 0, tail = 0;
-    hop[i] = 0;
-    queue[tail++] = static_cast<std::uint8_t>(i);
-    while (head < tail) {
-      const std::size_t k = queue[head++];
-      if (hop[k] >= f.hops) continue;
-      for (std::size_t j = 0; j < n; ++j) {
-        if (link[k][j] && hop[j] == 0xFF) {
-          hop[j] = static_cast<std::uint8_t>(hop[k] + 1);
-          queue[tail++] = static_cast<std::uint8_t>(j);
-        }
+    for (std::size_t j = i + 1; j < n; ++j) {
+      if (rel.link[i * rel.max_robots + j] <= T(0)) {
+        adj[i][j / 64] |= std::uint64_t{1} << (j % 64);
+        adj[j][i / 64] |= std::uint64_t{1} << (i % 64);
       }
     }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t reached[kWords] = {}, frontier[kWords] = {};
+    reached[i / 64] = frontier[i / 64] = std::uint64_t{1} << (i % 64);
+    for (std::size_t h = 0; h < f.hops; ++h) {
+      std::uint64_t next[kWords] = {};
+      bool any = false;
+      for (std::size_t wd = 0; wd < kWords; ++wd) {
+        for (std::uint64_t bits = frontier[wd]; bits != 0; bits &= bits - 1) {
+          const std::size_t k = wd * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
+          for (std::size_t q = 0; q < kWords; ++q) next[q] |= adj[k][q];
+        }
+      }
+      for (std::size_t wd = 0; wd < kWords; ++wd) {
+        frontier[wd] = next[wd] & ~reached[wd];
+        reached[wd] |= next[wd];
+        any = any || frontier[wd] != 0;
+      }
+      if (!any) break;
+    }
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (hop[j] != 0xFF) {
+      const T e = rel.link[i * rel.max_robots + j];
+      if ((reached[j / 64] >> (j % 64) & 1u) != 0) {
         ++connected;
-      } else if (link_excess[i][j] < milp::infinity<T>()) {
-        shortfall += beta * link_excess[i][j];
+      } else if (e < milp::infinity<T>()) {
+        shortfall += beta * e;
       }
     }
   }
   // E: outside each explored rectangle.
   for (std::size_t i = 0; i < n; ++i) {
-    for (const Rect<T>& e : w.explored) {
-      const T d = outside_depth(at[i], e, false);
+    for (std::size_t r = 0; r < w.explored.size(); ++r) {
+      const T d = rel.depth[i * rel.max_explored + r];
       if (d <= T(0)) {
         ++outside;
       } else {
@@ -150,6 +204,23 @@ PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Sp
   s.weighted = wt.alpha * covered + wt.beta * connected + wt.gamma * apart + wt.delta * outside;
   s.shortfall = shortfall;
   return s;
+}
+
+template <typename T>
+bool fits(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel) noexcept {
+  return n <= rel.max_robots && n <= kMaxRobots && w.targets.size() <= rel.max_targets &&
+         w.explored.size() <= rel.max_explored;
+}
+
+}  // namespace
+
+template <typename T>
+PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at,
+                                 const RelationView<T>& rel) noexcept {
+  const std::size_t n = min_of(at.size(), w.robots.size());
+  if (!fits(w, n, rel)) return PositionScore<T>{kUnscored, T(0)};
+  for (std::size_t i = 0; i < n; ++i) fill_robot(w, at.data(), n, rel, i);
+  return total(w, f, n, rel);
 }
 
 template <typename T>
@@ -165,39 +236,44 @@ void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp:
 
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
-                                   Span<Point<T>> at, std::uint32_t max_evaluations) noexcept {
-  const std::size_t n = min_of(at.size(), min_of(w.robots.size(), kMaxRobots));
-  const Span<const Point<T>> view(at.data(), n);
-  PositionScore<T> best = score_positions(w, f, view);
+                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel) noexcept {
+  const std::size_t n = min_of(at.size(), w.robots.size());
+  PositionScore<T> best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
+  if (best.weighted == kUnscored) return best;
   std::uint32_t evaluations = 1;
-  // Tries q for robot i; keeps it when better. @return false once the budget is spent.
-  auto attempt = [&](std::size_t i, const Point<T>& q) {
-    if (q.x == at[i].x && q.y == at[i].y) return true;
-    if (!clear_of_obstacles(w, q)) return true;
-    const Point<T> old = at[i];
-    at[i] = q;
-    const PositionScore<T> s = score_positions(w, f, view);
-    if (better(s, best)) {
-      best = s;
-    } else {
-      at[i] = old;
-    }
-    return ++evaluations < max_evaluations;
-  };
+  SavedRobot<T> saved[2];
+  // Tries q for robot i (and r for robot j, unless j == n); keeps the move when better.
+  // @return false once the budget is spent.
   auto attempt2 = [&](std::size_t i, const Point<T>& qi, std::size_t j, const Point<T>& qj) {
-    if (!clear_of_obstacles(w, qi) || !clear_of_obstacles(w, qj)) return true;
-    const Point<T> oi = at[i], oj = at[j];
+    const bool pair = j < n;
+    if ((qi.x == at[i].x && qi.y == at[i].y) && (!pair || (qj.x == at[j].x && qj.y == at[j].y))) return true;
+    if (!clear_of_obstacles(w, qi) || (pair && !clear_of_obstacles(w, qj))) return true;
+    const Point<T> oi = at[i], oj = pair ? at[j] : Point<T>{};
+    saved[0].save(w, n, rel, i);
     at[i] = qi;
-    at[j] = qj;
-    const PositionScore<T> s = score_positions(w, f, view);
+    fill_robot(w, at.data(), n, rel, i);
+    if (pair) {
+      saved[1].save(w, n, rel, j);
+      at[j] = qj;
+      fill_robot(w, at.data(), n, rel, j);
+    }
+    const PositionScore<T> s = total(w, f, n, rel);
     if (better(s, best)) {
       best = s;
-    } else {
+    } else {  // undo in reverse order: j's saved values hold i's new ones
+      if (pair) {
+        at[j] = oj;
+        saved[1].restore(w, n, rel, j);
+      }
       at[i] = oi;
-      at[j] = oj;
+      saved[0].restore(w, n, rel, i);
     }
     return ++evaluations < max_evaluations;
   };
+  auto attempt = [&](std::size_t i, const Point<T>& q) { return attempt2(i, q, n, q); };
+  // Descent: passes of every move until a pass improves nothing. @return false once the budget
+  // is spent.
+  auto descend = [&]() {
   bool improved = true;
   while (improved) {
     improved = false;
@@ -206,13 +282,55 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
       const Reach<T> r = reach_of(w, f, p, i);
       if (!(r.budget > T(0)) || (r.x0 >= r.x1 && r.y0 >= r.y1)) continue;
       for (const Target<T>& t : w.targets) {
-        if (!attempt(i, r.clip(t.pos))) return best;
+        if (!attempt(i, r.clip(t.pos))) return false;
+      }
+      // Repairs: the smallest move along an axis that makes one unmet relation hold (discs
+      // apart from robot j, outside an explored rectangle), just past its boundary.
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const T need = apart_shortfall(at[i], at[j], w.robots[i].sensing + w.robots[j].sensing);
+        if (!(need > T(0))) continue;
+        const T dist = need + max_of(abs_of(at[i].x - at[j].x), abs_of(at[i].y - at[j].y)) + kPast<T>;
+        const Point<T> q[4] = {{at[j].x + dist, at[i].y}, {at[j].x - dist, at[i].y},
+                               {at[i].x, at[j].y + dist}, {at[i].x, at[j].y - dist}};
+        for (const Point<T>& c : q) {
+          if (!attempt(i, r.clip(c))) return false;
+        }
+      }
+      for (const Rect<T>& e : w.explored) {
+        if (!(outside_depth(at[i], e, false) > T(0))) continue;
+        const Rect<T> g = outside_region(e, false);
+        const Point<T> q[4] = {{g.lo.x - kPast<T>, at[i].y}, {g.hi.x + kPast<T>, at[i].y},
+                               {at[i].x, g.lo.y - kPast<T>}, {at[i].x, g.hi.y + kPast<T>}};
+        for (const Point<T>& c : q) {
+          if (!attempt(i, r.clip(c))) return false;
+        }
       }
       T step = r.budget;
       for (int s = 0; s < kSteps; ++s, step *= T(0.5)) {
         for (int d = 0; d < 8; ++d) {
           const Point<T> q{at[i].x + step * static_cast<T>(kDirX[d]), at[i].y + step * static_cast<T>(kDirY[d])};
-          if (!attempt(i, r.clip(q))) return best;
+          if (!attempt(i, r.clip(q))) return false;
+        }
+      }
+    }
+    // Chains: robot i takes an uncovered target and robot j takes over a target i leaves.
+    for (const Target<T>& t : w.targets) {
+      std::uint32_t within = 0;
+      for (std::size_t i = 0; i < n; ++i) within += within_excess(at[i], t.pos, w.robots[i].sensing) <= T(0) ? 1u : 0u;
+      if (within >= t.required) continue;
+      for (std::size_t i = 0; i < n; ++i) {
+        const Reach<T> ri = reach_of(w, f, p, i);
+        const Point<T> qi = ri.clip(t.pos);
+        if (!(ri.budget > T(0)) || within_excess(qi, t.pos, w.robots[i].sensing) > T(0)) continue;
+        for (const Target<T>& u : w.targets) {
+          if (&u == &t || within_excess(at[i], u.pos, w.robots[i].sensing) > T(0)) continue;  // i does not hold u
+          for (std::size_t j = 0; j < n; ++j) {
+            if (j == i) continue;
+            const Reach<T> rj = reach_of(w, f, p, j);
+            if (!(rj.budget > T(0))) continue;
+            if (!attempt2(i, qi, j, rj.clip(u.pos))) return false;
+          }
         }
       }
     }
@@ -230,24 +348,54 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
             const T dx = step * static_cast<T>(kDirX[d]), dy = step * static_cast<T>(kDirY[d]);
             const Point<T> qi = ri.clip(Point<T>{at[i].x + dx, at[i].y + dy});
             const Point<T> qj = rj.clip(Point<T>{at[j].x - dx, at[j].y - dy});
-            if (!attempt2(i, qi, j, qj)) return best;
+            if (!attempt2(i, qi, j, qj)) return false;
           }
         }
       }
     }
     improved = better(best, before);
   }
+  return true;
+  };
+  bool more = descend();
+  // Kicks (iterated local search): one robot at a time jumps to a pseudo-random point of its
+  // reach and the descent runs again; the better of the two local optima stays.
+  std::uint32_t seed = 0x9E3779B9u;
+  auto unit = [&seed]() {  // [0, 1), the same bits on every target
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<T>(seed >> 8) * static_cast<T>(1.0 / 16777216.0);
+  };
+  Point<T> kept_at[kMaxRobots];
+  for (std::uint32_t kick = 0; more && kick < kKicksPerRobot * n; ++kick) {
+    const std::size_t i = kick % n;
+    const Reach<T> r = reach_of(w, f, p, i);
+    if (!(r.budget > T(0))) continue;
+    const T ux = unit(), uy = unit();
+    const Point<T> q = r.clip(Point<T>{r.pos.x + (T(2) * ux - T(1)) * r.budget, r.pos.y + (T(2) * uy - T(1)) * r.budget});
+    if (!clear_of_obstacles(w, q)) continue;
+    const PositionScore<T> kept = best;
+    for (std::size_t k = 0; k < n; ++k) kept_at[k] = at[k];
+    at[i] = q;
+    fill_robot(w, at.data(), n, rel, i);
+    best = total(w, f, n, rel);
+    more = ++evaluations < max_evaluations && descend();
+    if (!better(best, kept)) {
+      for (std::size_t k = 0; k < n; ++k) at[k] = kept_at[k];
+      best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
+    }
+  }
   return best;
 }
 
-template PositionScore<float> score_positions(const WorldView<float>&, const Formulation&, Span<const Point<float>>) noexcept;
-template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&,
-                                               Span<const Point<double>>) noexcept;
+template PositionScore<float> score_positions(const WorldView<float>&, const Formulation&, Span<const Point<float>>,
+                                              const RelationView<float>&) noexcept;
+template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&, Span<const Point<double>>,
+                                               const RelationView<double>&) noexcept;
 template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
-                                                Span<Point<float>>, std::uint32_t) noexcept;
+                                                Span<Point<float>>, std::uint32_t, const RelationView<float>&) noexcept;
 template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
-                                                 const milp::ProblemView<double>&, Span<Point<double>>,
-                                                 std::uint32_t) noexcept;
+                                                 const milp::ProblemView<double>&, Span<Point<double>>, std::uint32_t,
+                                                 const RelationView<double>&) noexcept;
 template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                  const float*, Span<Point<float>>) noexcept;
 template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

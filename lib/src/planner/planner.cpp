@@ -514,6 +514,7 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       s.max_nodes = settings_.max_nodes;
       s.max_iterations = settings_.max_iterations;
       s.dive_period = settings_.dive_period;
+      s.heuristic_pivot_percent = settings_.heuristic_pivot_percent;
       const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
       count_solve(r);
       info_.objective = r.objective;

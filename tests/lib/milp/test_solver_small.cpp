@@ -181,7 +181,7 @@ TEST_SUITE("milp") {
     const auto r = MilpFixture<T>::solve(s);
     REQUIRE(r.has_incumbent());
     CHECK(r.status == MilpStatus::NodeLimitFeasible);
-    CHECK(r.dives == 1);
+    CHECK(r.dives >= 1);  // the root dive (the incumbent improvement may dive too)
     CHECK(r.dive_lps >= 1);
     CHECK(r.dive_incumbents >= 1);
     CHECK(r.nodes == 1);  // dive LPs are not nodes

@@ -67,9 +67,13 @@ struct Settings {
   /// until the LP is integral or worse than the incumbent. At the root, then every dive_period
   /// nodes (0: never). Dive LPs are not B&B nodes; their pivots count in max_iterations.
   std::uint32_t dive_period = 10;
-  /// Pivots all dives may take, in percent of the B&B pivots so far (the root's included, plus
-  /// 50); a dive stops when its share is spent.
-  std::uint32_t dive_pivot_percent = 100;
+  /// After each new incumbent, for each integer column whose move by one towards a better
+  /// objective is open: that column moved, every other integer column fixed at the incumbent
+  /// except those sharing a row with it, one LP (then a dive) over the rest.
+  bool improve_incumbent = true;
+  /// Pivots the dives and the incumbent improvement may take together, in percent of the B&B
+  /// pivots so far (the root's included, plus 50); they stop when the share is spent.
+  std::uint32_t heuristic_pivot_percent = 100;
   ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
   void* clock_ctx = nullptr;               ///< passed to clock
   std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
@@ -95,6 +99,8 @@ struct Result {
   std::uint32_t dives = 0;           ///< dives started
   std::uint32_t dive_lps = 0;        ///< LPs solved inside dives (not counted in nodes)
   std::uint32_t dive_incumbents = 0; ///< incumbents the dives found
+  std::uint32_t improvement_lps = 0;  ///< LPs of the incumbent improvement (not counted in nodes)
+  std::uint32_t improvements = 0;     ///< incumbents it found
   const T* x = nullptr;        ///< incumbent, ncols values, in the workspace (valid until reuse)
   bool has_incumbent() const noexcept { return x != nullptr; }
 };

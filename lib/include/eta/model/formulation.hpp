@@ -14,6 +14,7 @@
 #include "eta/milp/model.hpp"
 #include "eta/model/evaluator.hpp"
 #include "eta/model/geometry.hpp"
+#include "eta/model/position_search.hpp"
 #include "eta/model/world.hpp"
 
 namespace eta::model {
@@ -56,18 +57,24 @@ struct StartView {
   const milp::ProblemView<T>* problem = nullptr;  ///< set by index_columns()
   const Formulation* formulation = nullptr;       ///< set by index_columns()
   WorldView<T> world{};                           ///< set by index_columns(): the world p encodes
+  RelationView<T> relations{};  ///< improve_positions()'s scratch
   /// Scorings improve_positions() may spend per heuristic call (0: the LP's positions as they are).
   std::uint32_t search_evaluations = 0;
   std::uint32_t heuristic_calls = 0;  ///< reset by index_columns()
 };
-template <typename T, std::size_t C, std::size_t NZ>
+/// Robots: the most robots a problem has whose positions the heuristic searches (more: the LP's
+/// positions are completed as they are).
+template <typename T, std::size_t C, std::size_t NZ, std::size_t Robots = kMaxRobots>
 struct StartWorkspace {
   T x[C];
   T heuristic_x[C];
   std::uint32_t col_start[C + 1];
   milp::Index col_rows[NZ];
+  RelationWorkspace<T, Robots> relations;
   StartView<T> view() noexcept {
-    return StartView<T>{x, heuristic_x, col_start, col_rows, static_cast<milp::Index>(C), static_cast<std::uint32_t>(NZ)};
+    StartView<T> v{x, heuristic_x, col_start, col_rows, static_cast<milp::Index>(C), static_cast<std::uint32_t>(NZ)};
+    v.relations = relations.view();
+    return v;
   }
 };
 

@@ -70,5 +70,8 @@ template <typename T>
 T apart_shortfall(const Point<T>& a, const Point<T>& b, T dist) noexcept;
 template <typename T>
 T outside_depth(const Point<T>& a, const Rect<T>& rect, bool require) noexcept;
+/// The rectangle outside(rect, require) keeps a point out of (rect grown by its margin).
+template <typename T>
+Rect<T> outside_region(const Rect<T>& rect, bool require) noexcept;
 
 }  // namespace eta::model

@@ -14,10 +14,11 @@
 #include <cstdint>
 
 #include "eta/milp/model.hpp"
-#include "eta/model/formulation.hpp"
 #include "eta/model/world.hpp"
 
 namespace eta::model {
+
+struct Formulation;  // formulation.hpp (which includes this header for its heuristic's scratch)
 
 /// The MILP's view of a position set: the weighted score and how far unmet relations are off.
 template <typename T>
@@ -26,16 +27,38 @@ struct PositionScore {
   T shortfall = 0;            ///< weighted distance [m] the unmet relations miss by
 };
 
-/// Scores positions `at` (one per robot of w) as formulation f counts them.
+/// The relations' values of a position set, per robot (so that a move of one robot rescores in
+/// O(targets + robots + explored) relation tests). Caller-owned; capacities in the view.
 template <typename T>
-PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at) noexcept;
+struct RelationView {
+  T* cover = nullptr;  ///< [robots x max_targets] within_excess of robot i and target k
+  T* link = nullptr;   ///< [robots x max_robots] within_excess of robots i and j at min(c_i, c_j)
+  T* apart = nullptr;  ///< [robots x max_robots] apart_shortfall of i and j at s_i + s_j
+  T* depth = nullptr;  ///< [robots x max_explored] outside_depth of robot i and rectangle r
+  std::size_t max_robots = 0, max_targets = 0, max_explored = 0;
+};
+template <typename T, std::size_t Robots>
+struct RelationWorkspace {
+  T cover[Robots * kMaxTargets];
+  T link[Robots * Robots];
+  T apart[Robots * Robots];
+  T depth[Robots * kMaxExplored];
+  RelationView<T> view() noexcept { return RelationView<T>{cover, link, apart, depth, Robots, kMaxTargets, kMaxExplored}; }
+};
+
+/// Scores positions `at` (one per robot of w) as formulation f counts them, filling rel.
+/// weighted == INT64_MIN when w does not fit rel.
+template <typename T>
+PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at,
+                                 const RelationView<T>& rel) noexcept;
 
 /// Improves `at` in place (robots whose columns p bounds to one point do not move) within at
 /// most max_evaluations scorings. @pre at holds a position per robot of w, each inside its
-/// columns' bounds. @return the score of the final positions.
+/// columns' bounds. @return the score of the final positions (weighted == INT64_MIN and `at`
+/// unchanged when w does not fit rel).
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
-                                   Span<Point<T>> at, std::uint32_t max_evaluations) noexcept;
+                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel) noexcept;
 
 /// Moves p's LP positions into the robots' feasible sets (columns' bounds, L1 budget, outside
 /// known obstacles; a robot that cannot be placed so stays where it is). @return at.
@@ -44,15 +67,15 @@ void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp:
                         Span<Point<T>> at) noexcept;
 
 extern template PositionScore<float> score_positions(const WorldView<float>&, const Formulation&,
-                                                     Span<const Point<float>>) noexcept;
+                                                     Span<const Point<float>>, const RelationView<float>&) noexcept;
 extern template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&,
-                                                      Span<const Point<double>>) noexcept;
+                                                      Span<const Point<double>>, const RelationView<double>&) noexcept;
 extern template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&,
-                                                       const milp::ProblemView<float>&, Span<Point<float>>,
-                                                       std::uint32_t) noexcept;
+                                                       const milp::ProblemView<float>&, Span<Point<float>>, std::uint32_t,
+                                                       const RelationView<float>&) noexcept;
 extern template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
                                                         const milp::ProblemView<double>&, Span<Point<double>>,
-                                                        std::uint32_t) noexcept;
+                                                        std::uint32_t, const RelationView<double>&) noexcept;
 extern template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                         const float*, Span<Point<float>>) noexcept;
 extern template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

@@ -42,14 +42,15 @@ struct PlannerSettings {
   Mode mode = Mode::IntentionsDirectivesTargets;
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
   std::uint8_t neighbours = kMaxNeighbours;  ///< k: neighbours in the local MILP (1..ETA_MAX_NEIGHBOURS)
-  std::uint32_t max_nodes = 50;  ///< branch-and-bound node limit per solve (at most the workspace's pool);
-                                 ///< with the start incumbent and the LP-completion heuristic, more
-                                 ///< nodes buy little on the paper's scenario (see README)
+  std::uint32_t max_nodes = 20;  ///< branch-and-bound node limit per solve (at most the workspace's pool);
+                                 ///< the position search finds most optima at the root, more nodes
+                                 ///< mostly prove them (see README)
   std::uint32_t max_iterations = 200000;    ///< simplex pivots per solve
   /// Scorings the position search (model/position_search.hpp) may spend per heuristic call of a
   /// solve (0: the LP's positions are completed as they are).
-  std::uint32_t search_evaluations = 300;
+  std::uint32_t search_evaluations = 500;
   std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
+  std::uint32_t heuristic_pivot_percent = 10;  ///< milp::Settings::heuristic_pivot_percent of the local solves
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
   std::uint8_t local_explored = 2;  ///< at most this many explored rectangles (closest first): E is
                                     ///< the lowest priority, and each costs up to 5 binaries per robot
@@ -221,7 +222,7 @@ struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCo
   /// heuristic (only inside a solve) and the exact path search (only between solves).
   union Scratch {
     model::PathWorkspace<T> paths;
-    model::StartWorkspace<T, Cfg::kCols, Cfg::kNnz> start;
+    model::StartWorkspace<T, Cfg::kCols, Cfg::kNnz, kMaxLocalRobots> start;
   } scratch{};
 };
 }  // namespace internal

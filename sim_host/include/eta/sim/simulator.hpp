@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "eta/milp/solver.hpp"
+#include "eta/planner/planner.hpp"
 #include "eta/sim/medium.hpp"
 #include "eta/sim/scenario.hpp"
 
@@ -37,7 +38,7 @@ struct SimOptions {
   std::uint64_t seed = 1;
   int rounds = 1;
   LossModel loss;
-  std::uint32_t eta_nodes = 50;    ///< node limit of each ETA local solve
+  std::uint32_t eta_nodes = planner::PlannerSettings{}.max_nodes;  ///< node limit of each ETA local solve
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
