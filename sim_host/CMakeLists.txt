@@ -28,6 +28,10 @@ add_executable(eta_milp tools/eta_milp.cpp)
 target_link_libraries(eta_milp PRIVATE eta::sim_host)
 eta_strict_warnings(eta_milp)
 
+add_executable(eta_local_vs_cbc tools/eta_local_vs_cbc.cpp)
+target_link_libraries(eta_local_vs_cbc PRIVATE eta::sim_host)
+eta_strict_warnings(eta_local_vs_cbc)
+
 add_executable(eta_sim tools/eta_sim.cpp)
 target_link_libraries(eta_sim PRIVATE eta::sim_host)
 eta_strict_warnings(eta_sim)

@@ -127,6 +127,13 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_sim.py
               $<TARGET_FILE:eta_sim> $<TARGET_FILE:eta_milp> "${ETA_CBC_EXE}")
     set_tests_properties(eta.sim.paper_end_to_end PROPERTIES TIMEOUT 1800)
+    # Every local MILP of the paper run against CBC in the same process: the planner's answer
+    # has CBC's T on every one and CBC's optimum on at least 75% (82.5% measured; the goal is 90%).
+    if(ETA_HAVE_CBC)
+      add_test(NAME eta.sim.local_milps_vs_cbc
+        COMMAND eta_local_vs_cbc --scenario paper --steps 5 --cbc-seconds 60 --min-optimal-percent 75)
+      set_tests_properties(eta.sim.local_milps_vs_cbc PROPERTIES TIMEOUT 1200)
+    endif()
   endif()
   eta_cli_test(eta_milp_afiro_line 0 stdout
     "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0\n$"

@@ -140,7 +140,8 @@ void write_json(const RunReport& r, std::ostream& os) {
          << ", \"status\": \"" << milp::to_string(g.status) << "\", \"nodes\": " << g.nodes << ", \"pivots\": " << g.pivots << ", \"rows\": " << g.rows
          << ", \"cols\": " << g.cols << ", \"binaries\": " << g.binaries << ", \"binaries_naive\": " << g.binaries_naive
          << ", \"objective\": " << fmt(g.objective, 1) << ", \"bound\": " << fmt(g.bound, 1)
-         << ", \"gap\": " << (std::isfinite(g.gap) ? fmt(g.gap, 3) : std::string("null")) << ", \"time_us\": " << fmt(g.time_us, 1)
+         << ", \"gap\": " << (std::isfinite(g.gap) ? fmt(g.gap, 3) : std::string("null")) << ", \"alpha\": " << g.alpha
+         << ", \"time_us\": " << fmt(g.time_us, 1)
          << "}";
     }
     os << "]}" << (i + 1 < r.methods.size() ? "," : "") << "\n";

@@ -153,6 +153,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       gs.objective = static_cast<double>(res.objective);
       gs.bound = static_cast<double>(res.bound);
       gs.gap = static_cast<double>(res.gap);
+      gs.alpha = res.weights.alpha;
       gs.nodes = res.nodes;
       gs.pivots = res.pivots;
       gs.time_us = t1 - t0;
@@ -343,6 +344,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       gs.objective = static_cast<double>(info.objective);
       gs.bound = static_cast<double>(info.bound);
       gs.gap = std::fabs(gs.objective - gs.bound);  // inf (JSON null) without an incumbent
+      gs.alpha = info.weights.alpha;
       gs.rows = info.stats.rows;
       gs.cols = info.stats.cols;
       gs.binaries = info.stats.binaries;

@@ -4,8 +4,9 @@
 usage: check_sim.py ETA_SIM ETA_MILP CBC_OR_EMPTY
 
 1. Table II: `--scenario paper --method all --steps 5`: no invariant violation; Intentions +
-   Directives + Target assignment covers as many targets as CGO at every step; the SVG pictures
-   parse as XML and hold the expected elements.
+   Directives + Target assignment and CGO cover every target they know at every step (the
+   paper's rows for both); CGO has an incumbent for every group; the SVG pictures parse as XML and
+   hold the expected elements.
 2. Determinism: same seed, same trace hash; another seed under loss, another hash.
 3. Zero invariant violations with 50% Bernoulli loss, Gilbert-Elliott bursts and all links cut.
 4. Bad flags: exit code 2 and one line on stderr.
@@ -59,8 +60,16 @@ check(set(methods) == {"int", "dir", "intdir", "intdirtgt", "cgo"}, "all five me
 for name, m in methods.items():
     check(m["violations"] == 0, "%s: zero invariant violations" % name)
     check(len(m["covered"]) == 5 and len(m["known"]) == 5, "%s: five steps" % name)
-tgt, cgo = methods["intdirtgt"]["covered"], methods["cgo"]["covered"]
-check(all(t >= c for t, c in zip(tgt, cgo)), "intdirtgt covers as many targets as CGO at every step (%s vs %s)" % (tgt, cgo))
+# The paper's Table II: with target assignment, and centrally, every known target is covered.
+# (Which targets become known depends on each method's own moves: ETA and CGO are compared on
+# coverage in the README, over many scenarios, not asserted step by step on one.)
+for name in ("intdirtgt", "cgo"):
+    cov, known = methods[name]["covered"], methods[name]["known"]
+    check(cov == known, "%s covers every target it knows at every step (%s of %s)" % (name, cov, known))
+groups = methods["cgo"]["solves"]
+check(len(groups) >= 5 and all(g["status"] in ("optimal", "gap_limit", "node_limit_feasible") for g in groups),
+      "CGO has an incumbent for every group (%s)" % sorted(set(g["status"] for g in groups)))
+print("CGO gaps per group: %s" % [g["gap"] for g in groups])
 for name in ("int", "dir", "intdir", "intdirtgt"):
     check(methods[name]["max_frame_bytes"] <= 32, "%s: frames fit the 32-byte MTU" % name)
 totals = {n: sum(methods[n]["covered"]) for n in methods}

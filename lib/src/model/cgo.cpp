@@ -22,6 +22,7 @@ GroupResult<T> solve_group(const WorldView<T>& w, milp::ProblemView<T>& p, const
   Formulation f;
   out.build = build_formulation(w, Weights{}, p, f, max_hops);
   out.stats = f.stats;
+  out.weights = f.weights;
   if (out.build != Status::Ok) {
     out.status = out.build == Status::CapacityExceeded ? milp::MilpStatus::CapacityExceeded
                                                        : milp::MilpStatus::InvalidInput;

@@ -492,6 +492,7 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
     model::Formulation f;
     const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
     info_.stats = f.stats;
+    info_.weights = f.weights;
     if (b == Status::InvalidArgument) {
       info_.world = model::validate(model::view(local_));
       return milp::MilpStatus::InvalidInput;

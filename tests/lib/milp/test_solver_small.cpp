@@ -196,6 +196,38 @@ TEST_SUITE("milp") {
     CHECK(weight >= 9.0 - 1e-6);
   }
 
+  TEST_CASE_TEMPLATE("incumbent improvement: one column moved, its row neighbours freed, finds a better point", T, float, double) {
+    auto p = MilpFixture<T>::fresh();
+    Entry<T> row[6];
+    for (int i = 0; i < 6; ++i) {
+      const auto j = p.add_col(0, 1, static_cast<T>(3 + i), ColType::Binary);
+      row[i] = Entry<T>{j, static_cast<T>(2 + i)};
+    }
+    (void)p.add_row(row, -inf<T>(), 10);
+    p.set_sense(Sense::Maximize);
+    eta::milp::Settings<T> s;
+    s.max_nodes = 1;
+    s.use_rounding_heuristic = false;
+    s.dive_period = 0;
+    const T start[6] = {1, 0, 0, 0, 0, 0};  // value 3 of the best 12
+    s.initial_solution = start;
+    s.improve_incumbent = false;
+    const auto plain = MilpFixture<T>::solve(s);
+    REQUIRE(plain.has_incumbent());
+    CHECK(static_cast<double>(plain.objective) == doctest::Approx(3.0));
+    CHECK(plain.improvement_lps == 0);
+    s.improve_incumbent = true;
+    const auto r = MilpFixture<T>::solve(s);
+    REQUIRE(r.has_incumbent());
+    CHECK(r.improvement_lps >= 1);
+    CHECK(r.improvements >= 1);
+    CHECK(static_cast<double>(r.objective) > 3.0);
+    CHECK(r.nodes == 1);
+    double weight = 0;
+    for (int i = 0; i < 6; ++i) weight += static_cast<double>(r.x[i]) * (2 + i);
+    CHECK(weight <= 10.0 + 1e-6);
+  }
+
   TEST_CASE_TEMPLATE("limits: iterations, nodes, time, gap", T, float, double) {
     // A 12-item knapsack with many optimal-looking nodes.
     auto p = MilpFixture<T>::fresh();

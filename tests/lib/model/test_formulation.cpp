@@ -11,6 +11,7 @@
 #include "../../support/milp_fixture.hpp"
 #include "eta/model/formulation.hpp"
 #include "eta/model/linearize.hpp"
+#include "eta/model/position_search.hpp"
 
 using eta::model::Point;
 using eta::model::Rect;
@@ -170,6 +171,94 @@ TEST_SUITE("model") {
     CHECK(solved == 40);
     MESSAGE("binaries removed by presolve over 40 instances: " << presolve_saved);
     CHECK(presolve_saved > 0);
+  }
+
+  TEST_CASE("position search: scores as the MILP counts, only improves, stays where robots may end") {
+    static eta::model::StartWorkspace<double, 160, 2048, 4> start;
+    eta::sim::SplitMix64 rng{77};
+    int improved = 0;
+    for (int trial = 0; trial < 60; ++trial) {
+      const int robots = 2 + trial % 3;
+      const World w = random_world(rng, robots);
+      const auto wv = eta::model::view(w);
+      auto p = g_problem.view();
+      eta::model::Formulation f;
+      REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f, static_cast<std::uint8_t>(trial % 3)) ==
+              eta::Status::Ok);
+      auto sv = start.view();
+      REQUIRE(eta::model::index_columns(p, f, wv, sv));
+      // Random end positions inside each robot's columns and L1 budget, outside obstacles.
+      Point<double> at[4];
+      for (int i = 0; i < robots; ++i) {
+        const auto& r = w.robots[static_cast<std::size_t>(i)];
+        const double b = r.speed * w.tau;
+        Point<double> q = r.pos;
+        for (int attempt = 0; attempt < 50; ++attempt) {
+          const double dx = (rng.range(0, 2000) / 1000.0 - 1) * b, dy = (rng.range(0, 2000) / 1000.0 - 1) * (b - std::fabs(dx));
+          const Point<double> c{std::fmin(p.col_ub(f.x[i]), std::fmax(p.col_lb(f.x[i]), r.pos.x + dx)),
+                                std::fmin(p.col_ub(f.y[i]), std::fmax(p.col_lb(f.y[i]), r.pos.y + dy))};
+          bool clear = true;
+          for (const auto& o : w.obstacles) clear = clear && eta::model::outside_depth(c, o, true) <= 0;
+          if (clear) {
+            q = c;
+            break;
+          }
+        }
+        at[i] = q;
+      }
+      const auto n = static_cast<std::size_t>(robots);
+      CAPTURE(trial);
+      // The completion of the positions is a feasible MILP point whose objective is the score.
+      const auto milp_objective = [&](const Point<double>* pos) {
+        if (!eta::model::start_solution(sv, eta::Span<const Point<double>>(pos, n), sv.x)) return -1e300;
+        for (eta::milp::Index r = 0; r < p.rows(); ++r) {
+          double act = 0;
+          for (std::uint32_t k = p.row_begin(r); k < p.row_end(r); ++k) act += p.entry_value(k) * sv.x[p.entry_col(k)];
+          if (act < p.row_lo(r) - 1e-7 || act > p.row_hi(r) + 1e-7) return -2e300;
+        }
+        double z = p.objective_offset();
+        for (eta::milp::Index j = 0; j < p.cols(); ++j) z += p.cost(j) * sv.x[j];
+        return z;
+      };
+      const auto before = eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, n), sv.relations);
+      CHECK(milp_objective(at) == static_cast<double>(before.weighted));
+      Point<double> again[4];
+      for (std::size_t i = 0; i < n; ++i) again[i] = at[i];
+      const auto after = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, n), 400, sv.relations);
+      CHECK(after.weighted >= before.weighted);
+      improved += after.weighted > before.weighted ? 1 : 0;
+      CHECK(milp_objective(at) == static_cast<double>(after.weighted));
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& r = w.robots[i];
+        CHECK(std::fabs(at[i].x - r.pos.x) + std::fabs(at[i].y - r.pos.y) <= r.speed * w.tau + 1e-9);
+        CHECK(at[i].x >= p.col_lb(f.x[i]));
+        CHECK(at[i].x <= p.col_ub(f.x[i]));
+        CHECK(at[i].y >= p.col_lb(f.y[i]));
+        CHECK(at[i].y <= p.col_ub(f.y[i]));
+        for (const auto& o : w.obstacles) CHECK(eta::model::outside_depth(at[i], o, true) <= 0);
+      }
+      // Deterministic: the same start gives the same bits.
+      const auto twice = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(again, n), 400, sv.relations);
+      CHECK(twice.weighted == after.weighted);
+      for (std::size_t i = 0; i < n; ++i) CHECK((again[i].x == at[i].x && again[i].y == at[i].y));
+    }
+    MESSAGE("random positions improved by the search: " << improved << " of 60");
+    CHECK(improved >= 30);
+  }
+
+  TEST_CASE("position search: a world larger than the relation scratch is refused, positions untouched") {
+    static eta::model::RelationWorkspace<double, 2> small;
+    eta::sim::SplitMix64 rng{5};
+    const World w = random_world(rng, 3);
+    const auto wv = eta::model::view(w);
+    auto p = g_problem.view();
+    eta::model::Formulation f;
+    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
+    Point<double> at[3];
+    for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
+    const auto s = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, 3), 100, small.view());
+    CHECK(s.weighted == INT64_MIN);
+    for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
   }
 
   TEST_CASE("formulation rejects an invalid world and a too-small problem") {

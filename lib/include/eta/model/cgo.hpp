@@ -40,6 +40,7 @@ struct GroupResult {
   std::uint64_t time_us = 0;          ///< by Settings::clock, 0 without one
   std::uint32_t positions_replaced = 0;  ///< incumbent positions that failed the exact check
   FormulationStats stats;
+  Weights weights;  ///< the objective's weights
 };
 
 /// Builds and solves the MILP of one group (usually group_world()'s result), then verifies

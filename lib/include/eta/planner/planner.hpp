@@ -84,6 +84,7 @@ struct PlanInfo {
   std::uint8_t local_robots = 0;   ///< robots in the local MILP (self included)
   std::uint8_t local_targets = 0;
   model::FormulationStats stats;
+  model::Weights weights;          ///< the weights of the last local MILP's objective
   std::uint32_t nodes = 0, pivots = 0;
   T objective = 0, bound = 0;          ///< of the last local solve (MILP objective, its bound)
   model::WorldStatus world = model::WorldStatus::Ok;  ///< why the local world was refused (InvalidInput)

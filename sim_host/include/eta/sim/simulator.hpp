@@ -71,6 +71,7 @@ struct GroupSolve {
   int step = 0, group = 0, robots = 0;
   milp::MilpStatus status = milp::MilpStatus::InvalidInput;
   double objective = 0, bound = 0, gap = 0, time_us = 0;
+  std::int64_t alpha = 0;  ///< the objective's weight of one covered target (T)
   std::uint32_t nodes = 0, pivots = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
 };
 

@@ -1,0 +1,147 @@
+// eta_local_vs_cbc: the planner's answers to its own local MILPs against CBC's optimum, in one
+// process. Runs a scenario with ETA w/Int.Dir.Tgt (Planner<DefaultConfig> capacity, float),
+// exports the local MILP of every plan() solve, reads each back, and solves it with CBC (in
+// process, preprocessing off) and with eta's generic solver (double, no planner heuristic,
+// CBC's time as its time limit).
+//   eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]
+// Prints one line per MILP and a summary. Exit codes: 0 the planner has CBC's T (targets
+// covered) on every MILP CBC solved and CBC's optimum on at least P percent of those CBC proved;
+// 1 otherwise; 2 bad usage, a failed run, or CBC missing.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "eta/sim/cbc_bridge.hpp"
+#include "eta/sim/host_capacity.hpp"
+#include "eta/sim/milp_io.hpp"
+#include "eta/sim/simulator.hpp"
+
+namespace {
+eta::sim::HostProblem g_problem;
+eta::sim::HostWorkspace g_workspace;
+
+std::uint64_t clock_us(void*) {
+  using namespace std::chrono;
+  return static_cast<std::uint64_t>(duration_cast<microseconds>(steady_clock::now().time_since_epoch()).count());
+}
+
+int usage(const std::string& why) {
+  std::cerr << "eta_local_vs_cbc: " << why << "\n"
+            << "usage: eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]\n";
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario = "paper";
+  int steps = 5;
+  double cbc_seconds = 60;
+  double min_percent = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
+    if (v == nullptr) return usage("missing value after " + a);
+    ++i;
+    char* end = nullptr;
+    if (a == "--scenario") {
+      scenario = v;
+    } else if (a == "--steps") {
+      steps = static_cast<int>(std::strtol(v, &end, 10));
+      if (*end != '\0' || steps < 1) return usage("--steps needs a positive count");
+    } else if (a == "--cbc-seconds") {
+      cbc_seconds = std::strtod(v, &end);
+      if (*end != '\0' || !(cbc_seconds > 0)) return usage("--cbc-seconds needs a positive number");
+    } else if (a == "--min-optimal-percent") {
+      min_percent = std::strtod(v, &end);
+      if (*end != '\0' || !(min_percent >= 0 && min_percent <= 100)) return usage("--min-optimal-percent needs 0..100");
+    } else {
+      return usage("unknown option '" + a + "'");
+    }
+  }
+  if (!eta::sim::cbc_available()) {
+    std::cerr << "eta_local_vs_cbc: built without CBC (coinor-libcbc-dev)\n";
+    return 2;
+  }
+  eta::sim::Scenario sc;
+  const std::string err = eta::sim::load_scenario_arg(scenario, sc);
+  if (!err.empty()) return usage(err);
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("eta_local_vs_cbc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  eta::sim::SimOptions opt;
+  opt.steps = steps;
+  opt.export_dir = dir.string();
+  eta::sim::MethodResult res;
+  const std::string run = eta::sim::run_method(sc, eta::sim::Method::IntDirTgt, opt, res);
+  if (!run.empty()) {
+    fs::remove_all(dir);
+    std::cerr << "eta_local_vs_cbc: " << run << "\n";
+    return 2;
+  }
+  std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T loss generic_status generic_s\n");
+  int solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0;
+  double cbc_total = 0, generic_total = 0;
+  std::vector<double> losses;
+  for (const auto& g : res.solves) {
+    const std::string name = "step" + std::to_string(g.step) + "_intdirtgt_robot" + std::to_string(g.group) + ".mps";
+    eta::sim::HostMilp model;
+    const std::string e = eta::sim::read_mps_file((dir / name).string(), model);
+    auto p = g_problem.view();
+    if (!e.empty() || eta::sim::load(model, p) != eta::Status::Ok) {
+      std::cerr << "eta_local_vs_cbc: " << name << ": " << (e.empty() ? "does not fit the host capacity" : e) << "\n";
+      fs::remove_all(dir);
+      return 2;
+    }
+    const eta::sim::CbcOutcome c = eta::sim::solve_with_cbc(p, cbc_seconds);
+    eta::milp::Settings<double> s;
+    s.clock = &clock_us;
+    s.time_limit_us = static_cast<std::uint64_t>(std::max(c.seconds, 1e-3) * 1e6);
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = eta::milp::solve(p, g_workspace.view(), s);
+    const double generic_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const bool have_cbc = c.ran && !c.infeasible && std::isfinite(c.objective);
+    const double alpha = static_cast<double>(std::max<std::int64_t>(g.alpha, 1));
+    const long eta_t = static_cast<long>(std::floor(g.objective / alpha + 1e-9));
+    const long cbc_t = have_cbc ? static_cast<long>(std::floor(c.objective / alpha + 1e-9)) : -1;
+    double loss = 0;
+    if (have_cbc) {
+      ++solved;
+      // CBC stopped by its time limit: its incumbent's T is a lower bound on the optimum's.
+      same_t += (c.optimal ? eta_t == cbc_t : eta_t >= cbc_t) ? 1 : 0;
+      if (c.optimal) {
+        ++proven;
+        loss = (c.objective - g.objective) / std::max(1.0, std::fabs(c.objective));
+        losses.push_back(loss);
+        optimal += std::fabs(c.objective - g.objective) <= 1e-6 * std::max(1.0, std::fabs(c.objective)) ? 1 : 0;
+        if (r.status == eta::milp::MilpStatus::Optimal) {
+          ++generic_proven;
+          generic_total += generic_s;
+          cbc_total += c.seconds;
+        }
+      }
+    }
+    std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective,
+                c.optimal ? "optimal" : (c.infeasible ? "infeasible" : "stopped"), c.seconds, eta_t, cbc_t, loss,
+                eta::milp::to_string(r.status), generic_s);
+  }
+  fs::remove_all(dir);
+  std::sort(losses.begin(), losses.end());
+  const double pct = proven > 0 ? 100.0 * optimal / proven : 0.0;
+  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s)\n", res.solves.size(), solved, proven,
+              cbc_seconds);
+  std::printf("planner has CBC's T: %d of %d\n", same_t, solved);
+  std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", optimal, proven, pct,
+              losses.empty() ? 0.0 : losses[losses.size() / 2], losses.empty() ? 0.0 : losses.back());
+  std::printf("generic eta solver proves %d of %d within CBC's time on each (eta %.2f s, CBC %.2f s on those)\n",
+              generic_proven, proven, generic_total, cbc_total);
+  const bool ok = same_t == solved && solved > 0 && pct >= min_percent;
+  return ok ? 0 : 1;
+}
