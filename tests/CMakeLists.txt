@@ -86,6 +86,7 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/evaluator.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/linearize.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/formulation.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/position_search.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/cgo.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/codec.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/planner.cpp.ci

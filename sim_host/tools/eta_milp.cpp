@@ -1,5 +1,5 @@
 // eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
-//   eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--float] [--write-mps OUT]
+//   eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--no-improve] [--float] [--write-mps OUT]
 //            [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
 //         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
@@ -24,7 +24,7 @@ eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::
 
 int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--float]\n"
+            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--no-improve] [--float]\n"
                "                         [--write-mps OUT] [--write-lp OUT]\n";
   return 2;
 }
@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
       if (v == nullptr || !parse_count(v, &settings.dive_period)) return usage("--dive-period needs a positive count");
     } else if (a == "--no-dive") {
       settings.dive_period = 0;
+    } else if (a == "--no-improve") {
+      settings.improve_incumbent = false;
     } else if (a == "--float") {
       use_float = true;
     } else if (a == "--write-mps") {
@@ -112,6 +114,7 @@ int main(int argc, char** argv) {
     eta::milp::Settings<float> sf;
     sf.max_nodes = settings.max_nodes;
     sf.dive_period = settings.dive_period;
+    sf.improve_incumbent = settings.improve_incumbent;
     const auto t0 = std::chrono::steady_clock::now();
     const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
     const auto t1 = std::chrono::steady_clock::now();
