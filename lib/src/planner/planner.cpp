@@ -516,6 +516,7 @@ milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
       s.max_iterations = settings_.max_iterations;
       s.dive_period = settings_.dive_period;
       s.heuristic_pivot_percent = settings_.heuristic_pivot_percent;
+      s.improve_incumbent = settings_.improve_incumbent;
       const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
       count_solve(r);
       info_.objective = r.objective;

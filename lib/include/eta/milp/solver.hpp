@@ -69,8 +69,10 @@ struct Settings {
   std::uint32_t dive_period = 10;
   /// After each new incumbent, for each integer column whose move by one towards a better
   /// objective is open: that column moved, every other integer column fixed at the incumbent
-  /// except those sharing a row with it, one LP (then a dive) over the rest.
-  bool improve_incumbent = true;
+  /// except those sharing a row with it, one LP (then a dive) over the rest. Off by default:
+  /// on MIPLIB 3 it changed the tree's path for the worse (gt2 no longer proven in 100,000
+  /// nodes); the planner turns it on (its local MILPs gain from it).
+  bool improve_incumbent = false;
   /// Pivots the dives and the incumbent improvement may take together, in percent of the B&B
   /// pivots so far (the root's included, plus 50); they stop when the share is spent.
   std::uint32_t heuristic_pivot_percent = 100;
