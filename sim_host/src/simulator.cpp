@@ -134,8 +134,8 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       milp::Settings<T> st;
       st.max_nodes = o.cgo_nodes;
       st.max_iterations = 5000000;
-      st.dive_period = 0;  // the position search finds its incumbents; dives here cost 3x the time for nothing
-      st.improve_incumbent = true;  // as in the planner
+      st.improve_incumbent = true;  // as in the planner (dives stay off: with the position search
+                                    // they cost CGO 3x the time for the same answers)
       auto pv = mem->problem.view();
       TP at[kMaxRobots];
       const double t0 = now_us();

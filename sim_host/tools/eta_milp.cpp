@@ -1,5 +1,5 @@
 // eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
-//   eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--improve] [--float] [--write-mps OUT]
+//   eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--float] [--write-mps OUT]
 //            [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
 //         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
@@ -24,7 +24,7 @@ eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::
 
 int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N | --no-dive] [--improve] [--float]\n"
+            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--float]\n"
                "                         [--write-mps OUT] [--write-lp OUT]\n";
   return 2;
 }
@@ -60,8 +60,6 @@ int main(int argc, char** argv) {
     } else if (a == "--dive-period") {
       const char* v = value();
       if (v == nullptr || !parse_count(v, &settings.dive_period)) return usage("--dive-period needs a positive count");
-    } else if (a == "--no-dive") {
-      settings.dive_period = 0;
     } else if (a == "--improve") {
       settings.improve_incumbent = true;
     } else if (a == "--float") {

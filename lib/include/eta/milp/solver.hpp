@@ -65,8 +65,11 @@ struct Settings {
   /// Diving: from a node's LP optimum, fix one fractional integer column per LP (rule by turns:
   /// the fewest locks, towards the incumbent, the nearest integer), one backtrack per step,
   /// until the LP is integral or worse than the incumbent. At the root, then every dive_period
-  /// nodes (0: never). Dive LPs are not B&B nodes; their pivots count in max_iterations.
-  std::uint32_t dive_period = 10;
+  /// nodes (0: never, the default). Dive LPs are not B&B nodes; their pivots count in
+  /// max_iterations. On MIPLIB 3, 10 proves bell3a and finds better incumbents for pp08a and
+  /// vpm2, but takes more nodes on enigma, gt2 and rgn and more pivots on the random local-shaped
+  /// MILPs (README): opt-in.
+  std::uint32_t dive_period = 0;
   /// After each new incumbent, for each integer column whose move by one towards a better
   /// objective is open: that column moved, every other integer column fixed at the incumbent
   /// except those sharing a row with it, one LP (then a dive) over the rest. Off by default:
