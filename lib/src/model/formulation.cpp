@@ -31,7 +31,7 @@ static_assert(sizeof(Term) == 2, "compact terms");
 
 Term from_encoding(const Encoded& e) noexcept {
   if (e.decided == Decided::AlwaysTrue) return Term{1, kNoIndex};
-  if (e.decided == Decided::AlwaysFalse) return Term{0, kNoIndex};
+  if (e.decided == Decided::AlwaysFalse || e.decided == Decided::Refused) return Term{0, kNoIndex};  // refused: p says so
   return Term{2, e.binary};
 }
 
@@ -295,7 +295,9 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   for (std::size_t i = 0; i < n; ++i) {
     for (const Rect<T>& o : w.obstacles) {
       naive += 4;
-      if (encode_outside(p, pt[i], o, true).decided == Decided::AlwaysFalse) return Status::InvalidArgument;
+      const Decided d = encode_outside(p, pt[i], o, true).decided;
+      if (d == Decided::Refused) return Status::CapacityExceeded;  // out of rows or columns: shrink
+      if (d == Decided::AlwaysFalse) return Status::InvalidArgument;
     }
   }
   // 3. T: target k is covered when `required` robots sense it.

@@ -113,7 +113,7 @@ template <typename T>
 constexpr T kObstacleClearance = T(0.02);
 
 /// What an encoding returns when the builder refused a column or row (its status says why).
-constexpr Encoded kRefused{};
+constexpr Encoded kRefused{Decided::Refused};
 
 /// Counts a row the builder accepted. @return false when it refused (its status says why).
 bool counted(Index row, Encoded& out) noexcept {

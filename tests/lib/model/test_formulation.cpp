@@ -261,6 +261,45 @@ TEST_SUITE("model") {
     for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
   }
 
+  TEST_CASE("formulation: running out of room anywhere is capacity_exceeded, never a verdict on the world") {
+    // Every valid world, built into every smaller budget of rows (then columns, then nonzeros):
+    // the builder runs out in each section of the formulation in turn (positions, obstacles,
+    // targets, apart, explored, links and reach), and the answer is always CapacityExceeded,
+    // never InvalidArgument (which would make the planner refuse instead of shrinking).
+    eta::sim::SplitMix64 rng{31};
+    int sweeps = 0, with_obstacle = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+      World w = random_world(rng, 2 + trial % 2);
+      if (w.obstacles.empty()) (void)w.obstacles.push_back(Rect<double>{{2.5, 2.5}, {3.5, 3.5}});
+      bool clear = true;
+      for (const auto& r : w.robots) clear = clear && !w.obstacles[0].interior_contains(r.pos);
+      if (!clear) continue;
+      const auto wv = eta::model::view(w);
+      eta::model::Formulation f;
+      auto full = g_problem.view();
+      REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, full, f) == eta::Status::Ok);
+      const auto rows = full.rows(), cols = full.cols();
+      const auto nnz = full.nnz();
+      ++with_obstacle;
+      CAPTURE(trial);
+      for (eta::milp::Index r = 0; r < rows; ++r) {
+        auto p = g_problem.view(r, 160, 2048);
+        CHECK(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::CapacityExceeded);
+        ++sweeps;
+      }
+      for (eta::milp::Index c = 0; c < cols; ++c) {
+        auto p = g_problem.view(160, c, 2048);
+        CHECK(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::CapacityExceeded);
+      }
+      for (std::uint32_t z = 0; z < nnz; z += 7) {
+        auto p = g_problem.view(160, 160, z);
+        CHECK(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::CapacityExceeded);
+      }
+    }
+    CHECK(with_obstacle >= 8);
+    MESSAGE("row budgets tried: " << sweeps);
+  }
+
   TEST_CASE("formulation rejects an invalid world and a too-small problem") {
     World w;
     w.box = Rect<double>{{0, 0}, {6, 6}};

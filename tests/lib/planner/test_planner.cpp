@@ -296,6 +296,47 @@ TEST_SUITE("planner") {
     }
   }
 
+  TEST_CASE_TEMPLATE("rows that run out anywhere, obstacles included, make the planner shrink, not refuse the world", Cfg,
+                     eta::planner::Config<10, 96, 512, 50>, eta::planner::Config<12, 96, 512, 50>,
+                     eta::planner::Config<14, 96, 512, 50>, eta::planner::Config<16, 96, 512, 50>,
+                     eta::planner::Config<18, 96, 512, 50>, eta::planner::Config<20, 96, 512, 50>,
+                     eta::planner::Config<24, 96, 512, 50>, eta::planner::Config<28, 96, 512, 50>) {
+    // Two robots between two obstacles, in row budgets from one robot's positions up: the builder
+    // runs out in every section in turn (obstacles among them). Before, running out while an
+    // obstacle was encoded read as "this robot can never end outside the obstacle" and the solve
+    // returned invalid_input; now it is capacity_exceeded, and the planner shrinks its view
+    // (or, when even self alone does not fit, says capacity_exceeded).
+    static eta::planner::Planner<Cfg> small[2];
+    Team team;
+    team.robots[0] = Robot{0, {5, 5}, 1.5f, 1, 4};
+    team.robots[1] = Robot{1, {6, 5}, 1.5f, 1, 4};
+    team.n = 2;
+    team.obstacles[0] = Rc{{3, 4}, {4, 6}};
+    team.obstacles[1] = Rc{{7, 4}, {8, 6}};
+    team.no = 2;
+    eta::planner::PlannerSettings s;
+    for (std::size_t i = 0; i < 2; ++i) {
+      g_bus.place(i, team.robots[i].id, Pt{team.robots[i].pos.x, team.robots[i].pos.y}, team.robots[i].comm);
+      REQUIRE(small[i].init(g_bus.radio(i), s) == eta::Status::Ok);
+    }
+    for (std::size_t i = 0; i < 2; ++i) {
+      REQUIRE(small[i].begin_period(1, team.robots[i], kBox, kTau) == eta::Status::Ok);
+      for (std::size_t k = 0; k < team.no; ++k) REQUIRE(small[i].observe_obstacle(team.obstacles[k]) == eta::Status::Ok);
+      REQUIRE(small[i].share() == eta::Status::Ok);
+    }
+    for (std::size_t i = 0; i < 2; ++i) (void)small[i].receive();
+    for (std::size_t i = 0; i < 2; ++i) {
+      CAPTURE(i);
+      CHECK(small[i].plan() == eta::Status::Ok);
+      const auto st = small[i].info().status;
+      CHECK(st != eta::milp::MilpStatus::InvalidInput);
+      CHECK((eta::milp::has_solution(st) || st == eta::milp::MilpStatus::CapacityExceeded));
+      if (eta::milp::has_solution(st) && small[i].info().local_robots < 2) CHECK(small[i].telemetry().shrinks >= 1);
+      const Pt p = small[i].next_position();
+      for (std::size_t k = 0; k < team.no; ++k) CHECK_FALSE(team.obstacles[k].interior_contains(p));
+    }
+  }
+
   TEST_CASE("settings are checked") {
     eta::planner::PlannerSettings s;
     s.neighbours = 0;

@@ -198,6 +198,14 @@ class Problem {
                           entry_col_, entry_val_, static_cast<Index>(R), static_cast<Index>(C),
                           static_cast<std::uint32_t>(NZ));
   }
+  /// A view that uses at most the given part of this storage (each clamped to the capacity):
+  /// for running a builder against a smaller budget, e.g. to test what happens when it runs out.
+  ProblemView<T> view(Index max_rows, Index max_cols, std::uint32_t max_nnz) noexcept {
+    return ProblemView<T>(&header_, col_lb_, col_ub_, cost_, col_type_, row_lo_, row_hi_, row_start_,
+                          entry_col_, entry_val_, max_rows < R ? max_rows : static_cast<Index>(R),
+                          max_cols < C ? max_cols : static_cast<Index>(C),
+                          max_nnz < NZ ? max_nnz : static_cast<std::uint32_t>(NZ));
+  }
 
  private:
   ProblemHeader<T> header_{};

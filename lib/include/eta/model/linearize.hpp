@@ -32,6 +32,7 @@ enum class Decided : std::uint8_t {
   Open,         ///< a binary decides it (Encoded::binary)
   AlwaysTrue,   ///< holds for every value the bounds allow: no binary, no row
   AlwaysFalse,  ///< can never hold: no binary, no row
+  Refused,      ///< the builder refused a column or row (its build status says why): no verdict
 };
 
 struct Encoded {
@@ -51,7 +52,7 @@ struct PolygonTable {
 const PolygonTable& polygon() noexcept;
 
 /// See the file comment. On builder failure the problem's build status says why and the result
-/// is AlwaysFalse. @pre r > 0, R > 0; every column named has finite bounds.
+/// is Refused (never a decided relation). @pre r > 0, R > 0; every column named has finite bounds.
 template <typename T>
 Encoded encode_within(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T r) noexcept;
 template <typename T>
