@@ -308,15 +308,17 @@ TEST_SUITE("planner") {
     // (or, when even self alone does not fit, says capacity_exceeded).
     static eta::planner::Planner<Cfg> small[2];
     Team team;
-    team.robots[0] = Robot{0, {5, 5}, 1.5f, 1, 4};
-    team.robots[1] = Robot{1, {6, 5}, 1.5f, 1, 4};
+    team.robots[0] = Robot{0, {5, 5}, T(1.5), 1, 4};
+    team.robots[1] = Robot{1, {6, 5}, T(1.5), 1, 4};
     team.n = 2;
     team.obstacles[0] = Rc{{3, 4}, {4, 6}};
     team.obstacles[1] = Rc{{7, 4}, {8, 6}};
     team.no = 2;
     eta::planner::PlannerSettings s;
     for (std::size_t i = 0; i < 2; ++i) {
-      g_bus.place(i, team.robots[i].id, Pt{team.robots[i].pos.x, team.robots[i].pos.y}, team.robots[i].comm);
+      g_bus.place(i, team.robots[i].id,
+                  eta::model::Point<float>{static_cast<float>(team.robots[i].pos.x), static_cast<float>(team.robots[i].pos.y)},
+                  static_cast<float>(team.robots[i].comm));
       REQUIRE(small[i].init(g_bus.radio(i), s) == eta::Status::Ok);
     }
     for (std::size_t i = 0; i < 2; ++i) {
