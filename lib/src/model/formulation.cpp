@@ -1,8 +1,4 @@
 #include "eta/model/formulation.hpp"
-#ifdef ETA_DEBUG_SEARCH
-#include <cstdio>
-#include <cstdlib>
-#endif
 
 #include "eta/detail/numeric.hpp"
 #include "eta/model/linearize.hpp"
@@ -212,44 +208,17 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
   } else {
     feasible_positions(sv->world, f, *sv->problem, lp_x, span);
     const PositionScore<T> s = improve_positions(sv->world, f, *sv->problem, span, sv->search_evaluations, sv->relations);
-#ifdef ETA_DEBUG_SEARCH
-    std::fprintf(stderr, "call %u lp-search %lld sf %g\n", sv->heuristic_calls, (long long)s.weighted, (double)s.shortfall);
-#endif
     if (sv->heuristic_calls == 0) {
       Point<T> here[kMaxRobots];
       for (std::size_t i = 0; i < n; ++i) here[i] = sv->world.robots[i].pos;
       const PositionScore<T> h =
           improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n), sv->search_evaluations, sv->relations);
-#ifdef ETA_DEBUG_SEARCH
-      Point<T> h0[kMaxRobots];
-      for (std::size_t i = 0; i < n; ++i) h0[i] = sv->world.robots[i].pos;
-      const PositionScore<T> s0 = score_positions(sv->world, f, Span<const Point<T>>(h0, n), sv->relations);
-      std::fprintf(stderr, "  here-search %lld sf %g (start %lld sf %g)\n", (long long)h.weighted, (double)h.shortfall,
-        (long long)s0.weighted, (double)s0.shortfall);
-#endif
       if (h.weighted > s.weighted || (h.weighted == s.weighted && h.shortfall < s.shortfall)) {
         for (std::size_t i = 0; i < n; ++i) at[i] = here[i];
       }
     }
   }
   ++sv->heuristic_calls;
-#ifdef ETA_DEBUG_SEARCH
-  {
-    const bool ok = start_solution(*sv, Span<const Point<T>>(at, n), sv->heuristic_x);
-    double z = sv->problem->objective_offset();
-    for (Index j = 0; j < sv->problem->cols(); ++j) z += sv->problem->cost(j) * sv->heuristic_x[j];
-    std::fprintf(stderr, "  final ok %d milp %g search %lld\n", ok, z,
-                 (long long)score_positions(sv->world, f, Span<const Point<T>>(at, n), sv->relations).weighted);
-    if (getenv("ETA_DUMP")) {
-      const auto& w = sv->world;
-      std::fprintf(stderr, "WORLD box %g %g %g %g tau %g hops %d\n", (double)w.box.lo.x, (double)w.box.lo.y, (double)w.box.hi.x, (double)w.box.hi.y, (double)w.tau, f.hops);
-      for (std::size_t i = 0; i < n; ++i) std::fprintf(stderr, "R %zu pos %g %g v %g s %g c %g -> %g %g\n", i, (double)w.robots[i].pos.x, (double)w.robots[i].pos.y, (double)w.robots[i].speed, (double)w.robots[i].sensing, (double)w.robots[i].comm, (double)at[i].x, (double)at[i].y);
-      for (auto& t : w.targets) std::fprintf(stderr, "T %g %g req %d\n", (double)t.pos.x, (double)t.pos.y, t.required);
-      for (auto& e : w.explored) std::fprintf(stderr, "E %g %g %g %g\n", (double)e.lo.x, (double)e.lo.y, (double)e.hi.x, (double)e.hi.y);
-      for (auto& e : w.obstacles) std::fprintf(stderr, "O %g %g %g %g\n", (double)e.lo.x, (double)e.lo.y, (double)e.hi.x, (double)e.hi.y);
-    }
-  }
-#endif
   return start_solution(*sv, Span<const Point<T>>(at, n), sv->heuristic_x) ? sv->heuristic_x : nullptr;
 }
 

@@ -260,7 +260,7 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
     const PositionScore<T> s = total(w, f, n, rel);
     if (better(s, best)) {
       best = s;
-    } else {  // undo in reverse order: j's saved values hold i's new ones
+    } else {  // undo in reverse order: j's saved values hold i's moved ones
       if (pair) {
         at[j] = oj;
         saved[1].restore(w, n, rel, j);

@@ -25,6 +25,21 @@ double tol() {
 }
 }  // namespace
 
+namespace {
+/// Six binary items, value 3 + i and weight 2 + i, maximised with lo <= total weight <= hi.
+template <typename T>
+void knapsack6(T lo, T hi) {
+  auto p = MilpFixture<T>::fresh();
+  Entry<T> row[6];
+  for (int i = 0; i < 6; ++i) {
+    const auto j = p.add_col(0, 1, static_cast<T>(3 + i), ColType::Binary);
+    row[i] = Entry<T>{j, static_cast<T>(2 + i)};
+  }
+  (void)p.add_row(row, lo, hi);
+  p.set_sense(Sense::Maximize);
+}
+}  // namespace
+
 TEST_SUITE("milp") {
   TEST_CASE_TEMPLATE("LP: textbook maximisation", T, float, double) {
     // max 3x + 5y  s.t.  x <= 4, 2y <= 12, 3x + 2y <= 18, x, y >= 0  ->  x = 2, y = 6, z = 36
@@ -135,14 +150,7 @@ TEST_SUITE("milp") {
   }
 
   TEST_CASE_TEMPLATE("a start incumbent is used, and a bad one ignored", T, float, double) {
-    auto p = MilpFixture<T>::fresh();
-    Entry<T> row[6];
-    for (int i = 0; i < 6; ++i) {
-      const auto j = p.add_col(0, 1, static_cast<T>(3 + i), ColType::Binary);
-      row[i] = Entry<T>{j, static_cast<T>(2 + i)};
-    }
-    (void)p.add_row(row, -inf<T>(), 10);  // the LP optimum takes a fifth of item 3
-    p.set_sense(Sense::Maximize);
+    knapsack6<T>(-inf<T>(), 10);  // the LP optimum takes a fifth of item 3
     eta::milp::Settings<T> s;
     s.max_nodes = 1;  // only the root: the answer must come from the start point
     s.use_rounding_heuristic = false;
@@ -162,14 +170,7 @@ TEST_SUITE("milp") {
   }
 
   TEST_CASE_TEMPLATE("the root dive finds an incumbent that rounding and the root alone do not", T, float, double) {
-    auto p = MilpFixture<T>::fresh();
-    Entry<T> row[6];
-    for (int i = 0; i < 6; ++i) {
-      const auto j = p.add_col(0, 1, static_cast<T>(3 + i), ColType::Binary);
-      row[i] = Entry<T>{j, static_cast<T>(2 + i)};
-    }
-    (void)p.add_row(row, 9, 10);  // 9 <= weight <= 10: each column locked both ways
-    p.set_sense(Sense::Maximize);
+    knapsack6<T>(9, 10);  // 9 <= weight <= 10: each column locked both ways
     eta::milp::Settings<T> s;
     s.max_nodes = 1;
     s.use_rounding_heuristic = false;
@@ -197,14 +198,7 @@ TEST_SUITE("milp") {
   }
 
   TEST_CASE_TEMPLATE("incumbent improvement: one column moved, its row neighbours freed, finds a better point", T, float, double) {
-    auto p = MilpFixture<T>::fresh();
-    Entry<T> row[6];
-    for (int i = 0; i < 6; ++i) {
-      const auto j = p.add_col(0, 1, static_cast<T>(3 + i), ColType::Binary);
-      row[i] = Entry<T>{j, static_cast<T>(2 + i)};
-    }
-    (void)p.add_row(row, -inf<T>(), 10);
-    p.set_sense(Sense::Maximize);
+    knapsack6<T>(-inf<T>(), 10);
     eta::milp::Settings<T> s;
     s.max_nodes = 1;
     s.use_rounding_heuristic = false;
