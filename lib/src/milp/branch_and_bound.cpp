@@ -126,7 +126,7 @@ class BranchAndBound {
     heuristic_pivots_ += res_.iterations - before;
     return st;
   }
-  bool dive_budget_left() const noexcept {
+  bool heuristic_budget_left() const noexcept {
     const std::uint64_t tree = res_.iterations - heuristic_pivots_;
     return std::uint64_t{heuristic_pivots_} * 100u < (tree + kDiveBasePivots) * s_.heuristic_pivot_percent;
   }
@@ -288,7 +288,7 @@ template <typename T>
 void BranchAndBound<T>::dive(DiveRule rule) noexcept {
   ++res_.dives;
   const std::uint32_t found_before = res_.incumbent_updates;
-  for (Index depth = 0; depth < n_ && dive_budget_left(); ++depth) {
+  for (Index depth = 0; depth < n_ && heuristic_budget_left(); ++depth) {
     bool up = false, all_roundable = false;
     const Index j = choose_dive(rule, &up, &all_roundable);
     if (j == kNoIndex) {
@@ -326,7 +326,7 @@ void BranchAndBound<T>::dive(DiveRule rule) noexcept {
 template <typename T>
 void BranchAndBound<T>::improve() noexcept {
   improved_at_ = res_.incumbent_updates;
-  for (Index j = 0; j < n_ && has_incumbent_ && dive_budget_left(); ++j) {
+  for (Index j = 0; j < n_ && has_incumbent_ && heuristic_budget_left(); ++j) {
     if (!p_.is_integer(j) || w_.c[j] == T(0)) continue;
     const T v = w_.incumbent[j] + (w_.c[j] < T(0) ? T(1) : T(-1));  // minimising: cheaper side
     if (v < w_.root_lb[j] || v > w_.root_ub[j]) continue;

@@ -16,8 +16,6 @@ using detail::min_of;
 constexpr int kSteps = 5;
 /// Steps of a pair move: half the smaller budget, then halves of that.
 constexpr int kPairSteps = 3;
-/// Kicks of the iterated local search per robot (while the budget lasts).
-constexpr std::uint32_t kKicksPerRobot = 0;
 /// How far past a relation's boundary a repair move lands [m] (float rounding must not undo it).
 template <typename T>
 constexpr T kPast = T(1e-3);
@@ -230,7 +228,7 @@ void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp:
   for (std::size_t i = 0; i < n; ++i) {
     const Reach<T> r = reach_of(w, f, p, i);
     const Point<T> q = r.clip(Point<T>{lp_x[f.x[i]], lp_x[f.y[i]]});
-    at[i] = clear_of_obstacles(w, q) ? q : r.clip(r.pos);
+    at[i] = clear_of_obstacles(w, q) ? q : r.pos;
   }
 }
 
@@ -271,9 +269,7 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
     return ++evaluations < max_evaluations;
   };
   auto attempt = [&](std::size_t i, const Point<T>& q) { return attempt2(i, q, n, q); };
-  // Descent: passes of every move until a pass improves nothing. @return false once the budget
-  // is spent.
-  auto descend = [&]() {
+  // Passes of every move until a pass improves nothing (or the budget is spent).
   bool improved = true;
   while (improved) {
     improved = false;
@@ -282,7 +278,7 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
       const Reach<T> r = reach_of(w, f, p, i);
       if (!(r.budget > T(0)) || (r.x0 >= r.x1 && r.y0 >= r.y1)) continue;
       for (const Target<T>& t : w.targets) {
-        if (!attempt(i, r.clip(t.pos))) return false;
+        if (!attempt(i, r.clip(t.pos))) return best;
       }
       // Repairs: the smallest move along an axis that makes one unmet relation hold (discs
       // apart from robot j, outside an explored rectangle), just past its boundary.
@@ -294,7 +290,7 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
         const Point<T> q[4] = {{at[j].x + dist, at[i].y}, {at[j].x - dist, at[i].y},
                                {at[i].x, at[j].y + dist}, {at[i].x, at[j].y - dist}};
         for (const Point<T>& c : q) {
-          if (!attempt(i, r.clip(c))) return false;
+          if (!attempt(i, r.clip(c))) return best;
         }
       }
       for (const Rect<T>& e : w.explored) {
@@ -303,33 +299,35 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
         const Point<T> q[4] = {{g.lo.x - kPast<T>, at[i].y}, {g.hi.x + kPast<T>, at[i].y},
                                {at[i].x, g.lo.y - kPast<T>}, {at[i].x, g.hi.y + kPast<T>}};
         for (const Point<T>& c : q) {
-          if (!attempt(i, r.clip(c))) return false;
+          if (!attempt(i, r.clip(c))) return best;
         }
       }
       T step = r.budget;
       for (int s = 0; s < kSteps; ++s, step *= T(0.5)) {
         for (int d = 0; d < 8; ++d) {
           const Point<T> q{at[i].x + step * static_cast<T>(kDirX[d]), at[i].y + step * static_cast<T>(kDirY[d])};
-          if (!attempt(i, r.clip(q))) return false;
+          if (!attempt(i, r.clip(q))) return best;
         }
       }
     }
     // Chains: robot i takes an uncovered target and robot j takes over a target i leaves.
-    for (const Target<T>& t : w.targets) {
+    for (std::size_t k = 0; k < w.targets.size(); ++k) {
+      const Target<T>& t = w.targets[k];
       std::uint32_t within = 0;
-      for (std::size_t i = 0; i < n; ++i) within += within_excess(at[i], t.pos, w.robots[i].sensing) <= T(0) ? 1u : 0u;
+      for (std::size_t i = 0; i < n; ++i) within += rel.cover[i * rel.max_targets + k] <= T(0) ? 1u : 0u;
       if (within >= t.required) continue;
       for (std::size_t i = 0; i < n; ++i) {
         const Reach<T> ri = reach_of(w, f, p, i);
         const Point<T> qi = ri.clip(t.pos);
         if (!(ri.budget > T(0)) || within_excess(qi, t.pos, w.robots[i].sensing) > T(0)) continue;
-        for (const Target<T>& u : w.targets) {
-          if (&u == &t || within_excess(at[i], u.pos, w.robots[i].sensing) > T(0)) continue;  // i does not hold u
+        for (std::size_t l = 0; l < w.targets.size(); ++l) {
+          if (l == k || rel.cover[i * rel.max_targets + l] > T(0)) continue;  // i does not hold target l
+          const Target<T>& u = w.targets[l];
           for (std::size_t j = 0; j < n; ++j) {
             if (j == i) continue;
             const Reach<T> rj = reach_of(w, f, p, j);
             if (!(rj.budget > T(0))) continue;
-            if (!attempt2(i, qi, j, rj.clip(u.pos))) return false;
+            if (!attempt2(i, qi, j, rj.clip(u.pos))) return best;
           }
         }
       }
@@ -348,41 +346,12 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
             const T dx = step * static_cast<T>(kDirX[d]), dy = step * static_cast<T>(kDirY[d]);
             const Point<T> qi = ri.clip(Point<T>{at[i].x + dx, at[i].y + dy});
             const Point<T> qj = rj.clip(Point<T>{at[j].x - dx, at[j].y - dy});
-            if (!attempt2(i, qi, j, qj)) return false;
+            if (!attempt2(i, qi, j, qj)) return best;
           }
         }
       }
     }
     improved = better(best, before);
-  }
-  return true;
-  };
-  bool more = descend();
-  // Kicks (iterated local search): one robot at a time jumps to a pseudo-random point of its
-  // reach and the descent runs again; the better of the two local optima stays.
-  std::uint32_t seed = 0x9E3779B9u;
-  auto unit = [&seed]() {  // [0, 1), the same bits on every target
-    seed = seed * 1664525u + 1013904223u;
-    return static_cast<T>(seed >> 8) * static_cast<T>(1.0 / 16777216.0);
-  };
-  Point<T> kept_at[kMaxRobots];
-  for (std::uint32_t kick = 0; more && kick < kKicksPerRobot * n; ++kick) {
-    const std::size_t i = kick % n;
-    const Reach<T> r = reach_of(w, f, p, i);
-    if (!(r.budget > T(0))) continue;
-    const T ux = unit(), uy = unit();
-    const Point<T> q = r.clip(Point<T>{r.pos.x + (T(2) * ux - T(1)) * r.budget, r.pos.y + (T(2) * uy - T(1)) * r.budget});
-    if (!clear_of_obstacles(w, q)) continue;
-    const PositionScore<T> kept = best;
-    for (std::size_t k = 0; k < n; ++k) kept_at[k] = at[k];
-    at[i] = q;
-    fill_robot(w, at.data(), n, rel, i);
-    best = total(w, f, n, rel);
-    more = ++evaluations < max_evaluations && descend();
-    if (!better(best, kept)) {
-      for (std::size_t k = 0; k < n; ++k) at[k] = kept_at[k];
-      best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
-    }
   }
   return best;
 }
