@@ -33,7 +33,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
     ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/public" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>"
-    ETA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    ETA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" ETA_SCENARIO_DIR="${CMAKE_SOURCE_DIR}/sim_host/scenarios")
   add_executable(eta_digest determinism/digest.cpp)
   target_link_libraries(eta_digest PRIVATE eta::sim_host)
   eta_strict_warnings(eta_digest)

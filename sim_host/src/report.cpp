@@ -51,12 +51,18 @@ void print_tables(const RunReport& r, std::ostream& os) {
   const int steps = r.options.steps;
   for (int s = 1; s <= steps; ++s) os << std::setw(7) << ("t" + std::to_string(s));
   os << "\n";
+  bool unsolved = false;
   for (const auto& m : r.methods) {
     os << std::setw(20) << long_name(m.method);
-    for (const auto& st : m.steps) os << std::setw(7) << (std::to_string(st.covered) + "/" + std::to_string(st.known));
+    for (const auto& st : m.steps) {
+      os << std::setw(7) << (std::to_string(st.covered) + "/" + std::to_string(st.known) + (st.unsolved > 0 ? "*" : ""));
+      unsolved = unsolved || st.unsolved > 0;
+    }
     os << "\n";
   }
-  os << "\nTable I: planning time per call [ms] (ETA: per robot, local solve + update; CGO: per group)\n";
+  if (unsolved) os << "* a solve without an answer in that step (see the warnings): those robots did not move by a plan\n";
+  os << "\nTable I: planning time per period [ms] (ETA: per robot, local solve + update; CGO: the whole team, every\n"
+        "group solve of the period)\n";
   os << std::setw(20) << "method" << std::setw(12) << "median" << std::setw(12) << "max" << std::setw(12) << "calls"
      << "\n";
   for (const auto& m : r.methods) {
@@ -71,6 +77,14 @@ void print_tables(const RunReport& r, std::ostream& os) {
       os << "CGO / " << long_name(m.method) << " (median time ratio): " << fmt(eta > 0 ? median(cgo->plan_us) / eta : 0, 0)
          << "\n";
     }
+    std::vector<double> all, groups;
+    for (const auto& g : cgo->solves) {
+      all.push_back(g.time_us);
+      if (g.robots > 1) groups.push_back(g.time_us);
+    }
+    os << "CGO per group solve [ms]: median " << fmt(median(all) / 1000, 2) << ", max " << fmt(max_of(all) / 1000, 2) << " ("
+       << all.size() << " solves); groups of 2 or more robots: median " << fmt(median(groups) / 1000, 2) << " (" << groups.size()
+       << ")\n";
     int proven = 0;
     for (const auto& g : cgo->solves) proven += g.status == milp::MilpStatus::Optimal ? 1 : 0;
     os << "CGO solves proven optimal within " << r.options.cgo_nodes << " nodes: " << proven << " of " << cgo->solves.size()
@@ -106,6 +120,18 @@ void print_tables(const RunReport& r, std::ostream& os) {
   os << "trace hash " << hex(r.trace_hash) << " (seed " << r.options.seed << ")\n";
 }
 
+std::size_t print_warnings(const RunReport& r, const char* program, std::ostream& os, std::size_t limit) {
+  std::size_t n = 0;
+  for (const auto& m : r.methods) {
+    for (std::size_t k = 0; k < m.warnings.size() && k < limit; ++k) os << program << ": warning: " << m.warnings[k] << "\n";
+    if (m.warnings.size() > limit) {
+      os << program << ": warning: " << method_name(m.method) << ": " << m.warnings.size() - limit << " more solves without an answer\n";
+    }
+    n += m.warnings.size();
+  }
+  return n;
+}
+
 void write_json(const RunReport& r, std::ostream& os) {
   os << "{\n  \"scenario\": \"" << (r.scenario != nullptr ? r.scenario->name : "") << "\",\n";
   os << "  \"seed\": " << r.options.seed << ",\n  \"steps\": " << r.options.steps << ",\n  \"rounds\": " << r.options.rounds
@@ -125,8 +151,22 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"known\": " << list([](const StepRecord& s) { return s.known; }) << ", ";
     os << "\"objective\": " << list([](const StepRecord& s) { return s.objective; }) << ", ";
     os << "\"connected\": " << list([](const StepRecord& s) { return s.connected; }) << ", ";
+    os << "\"unsolved\": " << list([](const StepRecord& s) { return s.unsolved; }) << ", ";
+    // Per robot and period (ETA) or per period for the whole team (CGO); and per solve.
+    std::vector<double> solve_us;
+    for (const auto& g : m.solves) solve_us.push_back(g.time_us);
     os << "\"plan_time_us_median\": " << fmt(median(m.plan_us), 1) << ", \"plan_time_us_max\": " << fmt(max_of(m.plan_us), 1)
-       << ", ";
+       << ", \"solve_time_us_median\": " << fmt(median(solve_us), 1) << ", \"solve_time_us_max\": " << fmt(max_of(solve_us), 1) << ", ";
+    os << "\"warnings\": [";
+    for (std::size_t k = 0; k < m.warnings.size(); ++k) {
+      std::string w;
+      for (char c : m.warnings[k]) {
+        if (c == '"' || c == '\\') w += '\\';
+        w += c;
+      }
+      os << (k ? ", " : "") << '"' << w << '"';
+    }
+    os << "], ";
     os << "\"violations\": " << m.violations << ", \"conflicts\": " << m.conflicts << ", \"blocked\": " << m.blocked << ", ";
     os << "\"frames_per_robot_period\": " << fmt(m.frames_per_robot_period, 3)
        << ", \"bytes_per_robot_period\": " << fmt(m.bytes_per_robot_period, 3) << ", \"max_frame_bytes\": " << m.max_frame_bytes
@@ -136,7 +176,7 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"solves\": [";
     for (std::size_t k = 0; k < m.solves.size(); ++k) {
       const auto& g = m.solves[k];
-      os << (k ? ", " : "") << "{\"step\": " << g.step << ", \"who\": " << g.group << ", \"robots\": " << g.robots
+      os << (k ? ", " : "") << "{\"step\": " << g.step << ", \"who\": " << g.group << ", \"round\": " << g.round << ", \"robots\": " << g.robots
          << ", \"status\": \"" << milp::to_string(g.status) << "\", \"nodes\": " << g.nodes << ", \"pivots\": " << g.pivots << ", \"rows\": " << g.rows
          << ", \"cols\": " << g.cols << ", \"binaries\": " << g.binaries << ", \"binaries_naive\": " << g.binaries_naive
          << ", \"objective\": " << fmt(g.objective, 1) << ", \"bound\": " << fmt(g.bound, 1)

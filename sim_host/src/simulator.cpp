@@ -23,9 +23,28 @@ using T = eta::Scalar;
 using TP = model::Point<T>;
 using TR = model::Rect<T>;
 
-// Capacities of CGO's solver memory (host: megabytes are fine). One local-problem memory
-// (LocalMemory in truth.hpp) is shared by every robot's planner, which use it one call at a time.
-constexpr std::size_t kCgoRows = 3072, kCgoCols = 4096, kCgoNnz = 65535, kCgoNodes = 8192;
+// CGO's solver memory (host: megabytes are fine) holds the largest MILP of any group the library
+// accepts: formulation_size() of ETA_MAX_ROBOTS robots with every world capacity full, for C over
+// up to kCgoHops links, the most hops whose problem the solver's 16-bit indices address (6 with
+// the default config.hpp). A group that still does not fit (more hops) is reported, not solved.
+// One local-problem memory (LocalMemory in truth.hpp) is shared by every robot's planner, which
+// use it one call at a time.
+constexpr bool solver_addresses(const milp::ProblemSize& s) {
+  return s.rows < milp::kKernelBit && s.rows + s.cols < milp::kNoIndex && s.nnz <= milp::kNoIndex;
+}
+constexpr milp::ProblemSize cgo_size(std::size_t hops) {
+  return model::formulation_size(kMaxRobots, kMaxTargets, kMaxObstacles, kMaxExplored, hops);
+}
+constexpr std::size_t largest_cgo_hops() {
+  std::size_t h = 1;
+  while (h + 1 < kMaxRobots && solver_addresses(cgo_size(h + 1))) ++h;
+  return h;
+}
+constexpr std::size_t kCgoHops = largest_cgo_hops();
+constexpr milp::ProblemSize kCgoSize = solver_addresses(cgo_size(kCgoHops))
+                                           ? cgo_size(kCgoHops)
+                                           : milp::ProblemSize{milp::kKernelBit - 1, milp::kNoIndex - milp::kKernelBit, milp::kNoIndex};
+constexpr std::size_t kCgoRows = kCgoSize.rows, kCgoCols = kCgoSize.cols, kCgoNnz = kCgoSize.nnz, kCgoNodes = 8192;
 /// Scorings of the position search per heuristic call of a group solve (the planner's: 500).
 constexpr std::uint32_t kCgoSearchEvaluations = 2000;
 
@@ -136,7 +155,9 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       st.max_iterations = 5000000;
       st.improve_incumbent = true;  // as in the planner (dives stay off: with the position search
                                     // they cost CGO 3x the time for the same answers)
-      auto pv = mem->problem.view();
+      auto pv = o.cgo_rows > 0 && o.cgo_rows < kCgoRows
+                    ? mem->problem.view(static_cast<milp::Index>(o.cgo_rows), static_cast<milp::Index>(kCgoCols), kCgoNnz)
+                    : mem->problem.view();
       TP at[kMaxRobots];
       const double t0 = now_us();
       auto sv = mem->start.view();
@@ -163,10 +184,28 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       gs.binaries = res.stats.binaries;
       gs.binaries_naive = res.stats.binaries_naive;
       out.solves.push_back(gs);
-      out.plan_us.push_back(t1 - t0);
       rec.plan_us.push_back(t1 - t0);
+      if (!milp::has_solution(res.status)) {
+        ++rec.unsolved;
+        const milp::ProblemSize need =
+            model::formulation_size(members.size(), gw.targets.size(), gw.obstacles.size(), gw.explored.size(),
+                                    static_cast<std::size_t>(o.cgo_hops));
+        out.warnings.push_back("CGO step " + std::to_string(step) + " group " + std::to_string(g) + " (" +
+                               std::to_string(members.size()) + " robots): " + milp::to_string(res.status) +
+                               (res.status == milp::MilpStatus::CapacityExceeded
+                                    ? " (its MILP may need " + std::to_string(need.rows) + " rows, " + std::to_string(need.cols) +
+                                          " columns, " + std::to_string(need.nnz) + " nonzeros; CGO holds " +
+                                          std::to_string(pv.max_rows()) + ", " + std::to_string(pv.max_cols()) + ", " +
+                                          std::to_string(pv.max_nnz()) + ")"
+                                    : "") +
+                               ": its robots stay where they are");
+        continue;  // plan keeps them exactly where they are (not via the scalar type)
+      }
       for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_double(at[q]);
     }
+    double period_us = 0;
+    for (double t : rec.plan_us) period_us += t;
+    out.plan_us.push_back(period_us);
     for (std::size_t i = 0; i < n; ++i) {
       if (!tr.move(i, plan[i])) ++rec.blocked;
       rec.violations += tr.violations(i, rec.before[i]);
@@ -179,7 +218,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
     if (o.progress) {
       o.progress("cgo step " + std::to_string(step) + "/" + std::to_string(o.steps) + ": covered " + std::to_string(rec.covered) +
                  "/" + std::to_string(rec.known) + ", " + std::to_string(groups) + " group(s), " +
-                 std::to_string(static_cast<long long>(median(rec.plan_us) / 1000)) + " ms");
+                 std::to_string(static_cast<long long>(out.plan_us.back() / 1000)) + " ms");
     }
     out.steps.push_back(std::move(rec));
   }
@@ -328,16 +367,16 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
     }
     medium.advance();
     std::vector<double> spent(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (down[i]) continue;
-      (void)robots[i]->receive();
-      const double t0 = now_us();
-      (void)robots[i]->plan();
-      spent[i] += now_us() - t0;
+    // After plan() (round 0) or update() (round r): the solve it ran, if it ran one, as a row of
+    // out.solves; one without an answer is counted and warned about.
+    auto record_solve = [&](std::size_t i, int round, std::uint32_t solves_before, std::uint32_t failed_before, double us) {
+      const planner::Telemetry& t = robots[i]->telemetry();
+      if (t.solves == solves_before) return;
       const auto& info = robots[i]->info();
       GroupSolve gs;
       gs.step = step;
       gs.group = s.robots[i].id;
+      gs.round = round;
       gs.robots = info.local_robots;
       gs.status = info.status;
       gs.nodes = info.nodes;
@@ -350,8 +389,25 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       gs.cols = info.stats.cols;
       gs.binaries = info.stats.binaries;
       gs.binaries_naive = info.stats.binaries_naive;
-      gs.time_us = spent[i];
+      gs.time_us = us;
       out.solves.push_back(gs);
+      const std::uint32_t failed = solves_without_answer(t) - failed_before;
+      if (failed > 0) {
+        rec.unsolved += static_cast<int>(failed);
+        out.warnings.push_back(name + " step " + std::to_string(step) + " robot " + std::to_string(s.robots[i].id) +
+                               (round == 0 ? " plan" : " update round " + std::to_string(round)) + ": " +
+                               std::to_string(failed) + " solve(s) without an answer (last: " + milp::to_string(info.status) +
+                               (round == 0 ? "): it stays where it is" : "): it keeps its plan"));
+      }
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      if (down[i]) continue;
+      (void)robots[i]->receive();
+      const std::uint32_t solves0 = robots[i]->telemetry().solves, failed0 = solves_without_answer(robots[i]->telemetry());
+      const double t0 = now_us();
+      (void)robots[i]->plan();
+      spent[i] += now_us() - t0;
+      record_solve(i, 0, solves0, failed0, spent[i]);
       const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_" + name + "_robot" + std::to_string(s.robots[i].id), mem->problem.view());
       if (!e.empty()) return e;
     }
@@ -364,9 +420,12 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       for (std::size_t i = 0; i < n; ++i) {
         if (down[i]) continue;
         (void)robots[i]->receive();
+        const std::uint32_t solves0 = robots[i]->telemetry().solves, failed0 = solves_without_answer(robots[i]->telemetry());
         const double t0 = now_us();
         (void)robots[i]->update();
-        spent[i] += now_us() - t0;
+        const double t1 = now_us();
+        spent[i] += t1 - t0;
+        record_solve(i, rnd + 1, solves0, failed0, t1 - t0);
       }
     }
     std::map<int, int> claimers;

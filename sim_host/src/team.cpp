@@ -112,7 +112,7 @@ const port::RadioOps& PhaseRadio::ops() {
 // ---- node logs ----
 // Format (text, one record per line, fields separated by single spaces):
 //   eta_node_log 1 id ID method M steps S rounds R
-//   step N before X Y after X Y blocked B violations V plan_us U late L frames F sensed K i.. claims C id..
+//   step N before X Y after X Y blocked B violations V plan_us U late L frames F unsolved Z status S sensed K i.. claims C id..
 //   telemetry frames_sent F bytes_sent B max_frame M dropped D0..D15 out_of_range O no_state N port_errors E overflow V
 //   end
 // X, Y are hexadecimal floating-point literals (%a): exact.
@@ -195,7 +195,8 @@ std::string format_node_step(const NodeStep& s) {
   std::ostringstream os;
   os << "step " << s.step << " before " << hex(s.before.x) << ' ' << hex(s.before.y) << " after " << hex(s.after.x) << ' '
      << hex(s.after.y) << " blocked " << (s.blocked ? 1 : 0) << " violations " << s.violations << " plan_us " << hex(s.plan_us)
-     << " late " << s.deadline_misses << " frames " << s.frames_in;
+     << " late " << s.deadline_misses << " frames " << s.frames_in << " unsolved " << s.unsolved << " status "
+     << (s.last_status.empty() ? "-" : s.last_status);
   list(os, "sensed", s.sensed);
   list(os, "claims", s.claims);
   os << "\n";
@@ -238,6 +239,7 @@ std::string parse_node_log(const std::string& text, NodeLog& out) {
                       f.word("after") && f.number(s.after.x) && f.number(s.after.y) && f.named("blocked", blocked, 0, 1) &&
                       f.named("violations", s.violations, 0, 1000) && f.named("plan_us", s.plan_us) &&
                       f.named("late", s.deadline_misses, 0, 1000) && f.named("frames", s.frames_in, 0, kBig) &&
+                      f.named("unsolved", s.unsolved, 0, 1000) && f.word("status") && f.token(s.last_status) &&
                       f.named_list("sensed", s.sensed) && f.named_list("claims", s.claims) && f.done();
       if (!ok) return where + "malformed step record";
       if (s.step != static_cast<int>(out.steps.size()) + 1) return where + "steps out of order";
@@ -306,6 +308,13 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
       }
       for (int id : ns.claims) ++claimers[id];
       rec.blocked += ns.blocked ? 1 : 0;
+      rec.unsolved += ns.unsolved;
+      if (ns.unsolved > 0) {
+        out.warnings.push_back(method_name(m) + std::string(" step ") + std::to_string(step) + " robot " +
+                               std::to_string(s.robots[i].id) + ": " + std::to_string(ns.unsolved) +
+                               " solve(s) without an answer (last: " + ns.last_status +
+                               "): plan() keeps it where it is, a re-solve keeps its plan");
+      }
       rec.violations += ns.violations;
       rec.plan_us.push_back(ns.plan_us);
       out.plan_us.push_back(ns.plan_us);

@@ -5,6 +5,14 @@
 
 namespace eta::sim {
 
+std::uint32_t solves_without_answer(const planner::Telemetry& t) {
+  std::uint32_t n = 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(milp::MilpStatus::kCount); ++k) {
+    if (!milp::has_solution(static_cast<milp::MilpStatus>(k))) n += t.status[k];
+  }
+  return n;
+}
+
 double dist(const P& a, const P& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 double dist_to_rect(const P& p, const R& r) {
   const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);

@@ -90,7 +90,10 @@ int main(int argc, char** argv) {
   int solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0;
   double cbc_total = 0, generic_total = 0;
   std::vector<double> losses;
+  std::size_t exported = 0;
   for (const auto& g : res.solves) {
+    if (g.round != 0) continue;  // update()'s re-solves are not exported
+    ++exported;
     const std::string name = "step" + std::to_string(g.step) + "_intdirtgt_robot" + std::to_string(g.group) + ".mps";
     eta::sim::HostMilp model;
     const std::string e = eta::sim::read_mps_file((dir / name).string(), model);
@@ -135,7 +138,7 @@ int main(int argc, char** argv) {
   fs::remove_all(dir);
   std::sort(losses.begin(), losses.end());
   const double pct = proven > 0 ? 100.0 * optimal / proven : 0.0;
-  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s)\n", res.solves.size(), solved, proven,
+  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s)\n", exported, solved, proven,
               cbc_seconds);
   std::printf("planner has CBC's T: %d of %d\n", same_t, solved);
   std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", optimal, proven, pct,

@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
     phases.begin_period(static_cast<std::uint16_t>(step), rec.before.x, rec.before.y, sc.robots[self].comm);
     (void)planner.share();
     if (monotonic_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
+    const std::uint32_t solves0 = planner.telemetry().solves, failed0 = solves_without_answer(planner.telemetry());
     for (int k = 0; k <= opt.rounds; ++k) {
       wait_until(sched.boundary(step, k));
       phases.release(sched.boundary(step, k));
@@ -173,6 +174,8 @@ int main(int argc, char** argv) {
       if (k < opt.rounds) (void)planner.exchange();
       if (monotonic_us() > sched.due(step, k)) ++rec.deadline_misses;
     }
+    rec.unsolved = static_cast<int>(solves_without_answer(planner.telemetry()) - failed0);
+    rec.last_status = planner.telemetry().solves != solves0 ? eta::milp::to_string(planner.info().status) : "-";
     const P plan = to_double(planner.next_position());
     rec.blocked = !tr.move(self, plan);
     rec.violations = tr.violations(self, rec.before);

@@ -23,6 +23,8 @@ const char* kUsage =
     "  --fault F               crash:ID@STEP | restart:ID@STEP | silent:ID@STEP | skew:ID (repeatable; ETA)\n"
     "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
+    "  --cgo-rows N            rows of MILP memory CGO may use (default: all, enough for any group of\n"
+    "                          ETA_MAX_ROBOTS robots); a group that does not fit is a warning, its robots stay\n"
     "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
     "  --json FILE             the results as JSON\n"
     "  --export-milp DIR       every MILP solved, in MPS (stepN_METHOD_robotID.mps, stepN_cgo_groupG.mps)\n"
@@ -81,6 +83,9 @@ int main(int argc, char** argv) {
     } else if (a == "--eta-nodes" || a == "--cgo-nodes") {
       if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
       (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
+    } else if (a == "--cgo-rows") {
+      if (!value(v) || !to_long(v, 1, 65535, n)) return usage_error("--cgo-rows needs an integer in [1, 65535]");
+      opt.cgo_rows = static_cast<std::uint32_t>(n);
     } else if (a == "--loss") {
       if (!value(v)) return usage_error("--loss needs a model");
       const std::string e = eta::sim::parse_loss(v, opt.loss);
@@ -146,6 +151,7 @@ int main(int argc, char** argv) {
   }
   report.trace_hash = h;
   eta::sim::print_tables(report, std::cout);
+  (void)eta::sim::print_warnings(report, "eta_sim", std::cerr);
   if (!json_file.empty()) {
     std::ofstream f(json_file);
     if (!f) {

@@ -329,6 +329,7 @@ int main(int argc, char** argv) {
   std::cout << "eta_team: " << kids.size() << " processes over " << port << ", " << opt.steps << " periods of " << period_ms
             << " ms, " << opt.rounds << " round(s)\n\n";
   print_tables(report, std::cout);
+  (void)print_warnings(report, "eta_team", std::cerr);
   std::cout << "Network: frames out of radio range (range gate) " << gated << ", senders without a State " << no_state
             << ", port errors " << port_errors << ", frames dropped by full phase buffers " << overflow
             << "; period deadline misses " << misses << "\n";

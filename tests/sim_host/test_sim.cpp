@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <cstring>
+#include <sstream>
 #include <string>
 
 #include "../port/port_contract.hpp"
@@ -185,6 +187,79 @@ TEST_SUITE("sim") {
     REQUIRE(run_method(s, Method::IntDirTgt, cut, c) == "");
     CHECK(c.violations == 0);
     CHECK(c.link_total.delivered == 0);
+  }
+
+  TEST_CASE("CGO: a group of ETA_MAX_ROBOTS robots is one MILP; one that does not fit is a warning, a marked step, a status") {
+    Scenario s;
+    REQUIRE(load_scenario(std::string(ETA_SCENARIO_DIR) + "/cluster16.scn", s) == "");
+    REQUIRE(s.robots.size() == eta::kMaxRobots);
+    SimOptions o;
+    o.steps = 1;
+    o.cgo_nodes = 20;
+    MethodResult r;
+    REQUIRE(run_method(s, Method::Cgo, o, r) == "");
+    REQUIRE(r.solves.size() == 1);  // one communication group
+    const GroupSolve& g = r.solves[0];
+    CHECK(g.robots == 16);
+    CHECK(eta::milp::has_solution(g.status));
+    CHECK(g.rows > 3072);  // more than the memory CGO had before it was sized by formulation_size()
+    CHECK(r.warnings.empty());
+    CHECK(r.steps[0].unsolved == 0);
+    int moved = 0;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) moved += std::memcmp(&r.steps[0].before[i], &r.steps[0].after[i], sizeof(P)) != 0;
+    CHECK(moved > 0);
+    CHECK(r.plan_us.size() == 1);  // per period
+
+    // A central computer with less memory: the group does not fit, and every report says so.
+    o.cgo_rows = static_cast<std::uint32_t>(g.rows) - 1;
+    MethodResult small;
+    REQUIRE(run_method(s, Method::Cgo, o, small) == "");
+    REQUIRE(small.solves.size() == 1);
+    CHECK(small.solves[0].status == eta::milp::MilpStatus::CapacityExceeded);
+    CHECK(small.steps[0].unsolved == 1);
+    REQUIRE(small.warnings.size() == 1);
+    CHECK(small.warnings[0].find("capacity_exceeded") != std::string::npos);
+    CHECK(small.warnings[0].find("16 robots") != std::string::npos);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      CHECK(std::memcmp(&small.steps[0].before[i], &small.steps[0].after[i], sizeof(P)) == 0);
+    }
+    RunReport rep;
+    rep.scenario = &s;
+    rep.options = o;
+    rep.methods.push_back(small);
+    std::ostringstream tables, json, warnings;
+    print_tables(rep, tables);
+    write_json(rep, json);
+    CHECK(print_warnings(rep, "eta_sim", warnings) == 1);
+    CHECK(tables.str().find("/2*") != std::string::npos);
+    CHECK(json.str().find("\"unsolved\": [1]") != std::string::npos);
+    CHECK(json.str().find("\"status\": \"capacity_exceeded\"") != std::string::npos);
+    CHECK(warnings.str().rfind("eta_sim: warning: CGO step 1 group 0 (16 robots): capacity_exceeded", 0) == 0);
+  }
+
+  TEST_CASE("ETA solves: plan()'s and update()'s re-solves are both rows, told apart by round") {
+    Scenario s;
+    REQUIRE(parse_scenario(kSmall, s) == "");
+    SimOptions o;
+    o.steps = 2;
+    o.rounds = 2;
+    MethodResult r;
+    REQUIRE(run_method(s, Method::Int, o, r) == "");  // Intentions: every update() re-solves
+    int rounds[3] = {};
+    for (const GroupSolve& g : r.solves) {
+      REQUIRE(g.round >= 0);
+      REQUIRE(g.round <= 2);
+      ++rounds[g.round];
+      CHECK(eta::milp::has_solution(g.status));
+    }
+    const int calls = static_cast<int>(s.robots.size()) * o.steps;
+    CHECK(rounds[0] == calls);
+    CHECK(rounds[1] == calls);
+    CHECK(rounds[2] == calls);
+    CHECK(r.warnings.empty());
+    MethodResult d;
+    REQUIRE(run_method(s, Method::Dir, o, d) == "");  // Directives: update() only compares
+    for (const GroupSolve& g : d.solves) CHECK(g.round == 0);
   }
 
   TEST_CASE("faults: crash, restart, silence, a skewed round: safety always, the rest goes on, stale data expires") {

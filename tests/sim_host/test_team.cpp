@@ -211,6 +211,8 @@ TEST_SUITE("sim") {
     s1.sensed = {0, 3};
     s1.claims = {5};
     s1.frames_in = 17;
+    s1.unsolved = 2;
+    s1.last_status = "capacity_exceeded";
     NodeStep s2 = s1;
     s2.step = 2;
     s2.sensed.clear();
@@ -236,6 +238,8 @@ TEST_SUITE("sim") {
     CHECK(back.steps[0].sensed == s1.sensed);
     CHECK(back.steps[0].claims == s1.claims);
     CHECK(back.steps[0].frames_in == 17);
+    CHECK(back.steps[0].unsolved == 2);
+    CHECK(back.steps[0].last_status == "capacity_exceeded");
     CHECK(back.steps[1].sensed.empty());
     CHECK(back.frames_sent == 12);
     CHECK(back.bytes_sent == 345);
@@ -283,6 +287,18 @@ TEST_SUITE("sim") {
     MethodResult moved = team;
     moved.steps[1].after[2].x = std::nextafter(moved.steps[1].after[2].x, 100.0);
     CHECK(compare_allocation(s, moved, sim).find("step 2 robot 2") != std::string::npos);
+    CHECK(team.warnings.empty());
+    // A node whose solve found no answer: the step is marked and warned about.
+    std::vector<NodeLog> failed = logs;
+    failed[1].steps[1].unsolved = 1;
+    failed[1].steps[1].last_status = "capacity_exceeded";
+    MethodResult marked;
+    REQUIRE(assemble_team(s, Method::IntDirTgt, o, failed, marked) == "");
+    CHECK(marked.steps[1].unsolved == 1);
+    CHECK(marked.steps[0].unsolved == 0);
+    REQUIRE(marked.warnings.size() == 1);
+    CHECK(marked.warnings[0].find("step 2 robot 1") != std::string::npos);
+    CHECK(marked.warnings[0].find("capacity_exceeded") != std::string::npos);
     // Logs that do not make a team.
     std::vector<NodeLog> missing(logs.begin(), logs.begin() + 2);
     CHECK(assemble_team(s, Method::IntDirTgt, o, missing, team) == "no log of robot 2");

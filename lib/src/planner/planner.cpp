@@ -468,8 +468,6 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
 }
 
 void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {
-  ++tel_.solves;
-  ++tel_.status[static_cast<std::size_t>(r.status)];
   tel_.nodes_total += r.nodes;
   tel_.pivots_total += r.iterations;
   tel_.nodes_max = detail::max_of(tel_.nodes_max, r.nodes);
@@ -482,6 +480,14 @@ void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {
 }
 
 milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
+  const milp::MilpStatus st = build_and_solve_local(fixed, claims);
+  ++tel_.solves;
+  ++tel_.status[static_cast<std::size_t>(st)];
+  info_.status = st;
+  return st;
+}
+
+milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noexcept {
   std::size_t robots = std::size_t{nbr_count_} + 1;
   std::size_t targets = settings_.local_targets;
   std::size_t explored = settings_.local_explored;
@@ -574,7 +580,6 @@ Status PlannerCore::plan() noexcept {
   if (!started_) return Status::InvalidArgument;
   select_neighbours(false);
   const milp::MilpStatus st = solve_local(false, false);
-  info_.status = st;
   own_score_ = model::Score{};
   plan_ = self_.pos;
   directive_count_ = 0;
@@ -652,12 +657,13 @@ Status PlannerCore::update() noexcept {
   select_neighbours(true);
   if (mode == Mode::Intentions) {
     // Re-solve for self alone, neighbours fixed at their intentions.
-    (void)solve_local(true, false);
-    if (reachable_for_me(sol_[0])) {
+    // A re-solve without an answer keeps the plan (sol_ would be where the robot is now).
+    const milp::MilpStatus st = solve_local(true, false);
+    if (milp::has_solution(st) && reachable_for_me(sol_[0])) {
       plan_ = sol_[0];
       info_.resolved_alone = true;
       info_.chosen_from = self_.id;
-    } else {
+    } else if (milp::has_solution(st)) {
       ++tel_.fallbacks;
     }
     compute_claims();
@@ -722,11 +728,11 @@ Status PlannerCore::update() noexcept {
     if (claimed) {
       // Target assignment: also re-solve alone for what the claims leave (spare robots spread
       // out and explore); scored the same way. Without such claims the candidates above suffice.
-      (void)solve_local(true, true);
+      const bool answered = milp::has_solution(solve_local(true, true));
       const Point<T> alone = sol_[0];
       build_local(true, true, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
       const std::int64_t v = score(alone, true);
-      if (v >= best_score && keeps_claims(alone) && reachable_for_me(alone)) {  // ties: the re-solve knows the claims
+      if (answered && v >= best_score && keeps_claims(alone) && reachable_for_me(alone)) {  // ties: the re-solve knows the claims
         best = alone;
         best_from = self_.id;
         best_score = v;

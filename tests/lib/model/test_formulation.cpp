@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "../../support/milp_fixture.hpp"
 #include "eta/model/formulation.hpp"
@@ -298,6 +299,59 @@ TEST_SUITE("model") {
     }
     CHECK(with_obstacle >= 8);
     MESSAGE("row budgets tried: " << sweeps);
+  }
+
+  TEST_CASE("formulation_size: reached when every relation is open, never exceeded") {
+    // A world whose bounds decide nothing: robots with a 10 m budget in the middle of a 100 m box
+    // (every diamond row needed), small obstacles, explored squares and targets among them (every
+    // side, facet and direction possible, none certain), links possible between all of them.
+    static eta::milp::Problem<double, 2048, 1024, 8192> big;
+    for (std::size_t hops : {1u, 2u, 3u, 0u}) {
+      World w;
+      w.box = Rect<double>{{0, 0}, {100, 100}};
+      w.tau = 1;
+      for (int i = 0; i < 5; ++i) {
+        (void)w.robots.push_back({static_cast<std::uint8_t>(i), {50.0 + i, 50.0 - 0.5 * i}, 10, 1, 3});
+      }
+      (void)w.obstacles.push_back(Rect<double>{{52.2, 52}, {53, 53}});
+      (void)w.obstacles.push_back(Rect<double>{{47, 46}, {48, 47}});
+      (void)w.explored.push_back(Rect<double>{{50.2, 53}, {51, 54}});
+      (void)w.explored.push_back(Rect<double>{{45, 52}, {46, 53}});
+      (void)w.explored.push_back(Rect<double>{{55, 45}, {56, 46}});
+      (void)w.targets.push_back({1, {50, 56}, 1});
+      (void)w.targets.push_back({2, {44, 50}, 2});
+      REQUIRE(eta::model::validate(eta::model::view(w)) == eta::model::WorldStatus::Ok);
+      const eta::milp::ProblemSize bound = eta::model::formulation_size(5, 2, 2, 3, hops);
+      auto p = big.view();
+      eta::model::Formulation f;
+      CAPTURE(hops);
+      REQUIRE(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, p, f, static_cast<std::uint8_t>(hops)) ==
+              eta::Status::Ok);
+      CHECK(p.rows() == bound.rows);
+      CHECK(p.cols() == bound.cols);
+      if (eta::kPolygonSides % 4 == 0) CHECK(p.nnz() == bound.nnz);  // no facet normal on an axis
+      CHECK(p.nnz() <= bound.nnz);
+      // Exactly that much storage is enough.
+      auto exact = big.view(static_cast<eta::milp::Index>(bound.rows), static_cast<eta::milp::Index>(bound.cols),
+                            static_cast<std::uint32_t>(bound.nnz));
+      CHECK(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, exact, f, static_cast<std::uint8_t>(hops)) ==
+            eta::Status::Ok);
+    }
+    // Random worlds (some relations decided by the bounds) stay within it.
+    eta::sim::SplitMix64 rng{57};
+    for (int trial = 0; trial < 40; ++trial) {
+      const World w = random_world(rng, 1 + trial % 4);
+      const auto wv = eta::model::view(w);
+      const std::size_t hops = static_cast<std::size_t>(trial % 3);
+      const eta::milp::ProblemSize bound =
+          eta::model::formulation_size(w.robots.size(), w.targets.size(), w.obstacles.size(), w.explored.size(), hops);
+      auto p = big.view(static_cast<eta::milp::Index>(bound.rows), static_cast<eta::milp::Index>(bound.cols),
+                        static_cast<std::uint32_t>(bound.nnz));
+      eta::model::Formulation f;
+      CAPTURE(trial);
+      REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f, static_cast<std::uint8_t>(hops)) == eta::Status::Ok);
+      CHECK(eta::milp::ProblemSize{p.rows(), p.cols(), p.nnz()}.fits_in(bound));
+    }
   }
 
   TEST_CASE("formulation rejects an invalid world and a too-small problem") {

@@ -34,6 +34,15 @@ struct Entry {
   T value;
 };
 
+/// How much of a problem's storage something needs (rows, columns, nonzeros): for sizing a
+/// Problem / Workspace at compile time. Sums and multiples of sizes are sizes.
+struct ProblemSize {
+  std::size_t rows = 0, cols = 0, nnz = 0;
+  constexpr ProblemSize operator+(const ProblemSize& o) const noexcept { return {rows + o.rows, cols + o.cols, nnz + o.nnz}; }
+  constexpr ProblemSize operator*(std::size_t k) const noexcept { return {rows * k, cols * k, nnz * k}; }
+  constexpr bool fits_in(const ProblemSize& o) const noexcept { return rows <= o.rows && cols <= o.cols && nnz <= o.nnz; }
+};
+
 /// Sizes and scalar data of a problem (the part of it that is not an array).
 template <typename T>
 struct ProblemHeader {

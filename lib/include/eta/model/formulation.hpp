@@ -14,6 +14,7 @@
 #include "eta/milp/model.hpp"
 #include "eta/model/evaluator.hpp"
 #include "eta/model/geometry.hpp"
+#include "eta/model/linearize.hpp"
 #include "eta/model/position_search.hpp"
 #include "eta/model/world.hpp"
 
@@ -43,6 +44,25 @@ struct Formulation {
 template <typename T>
 Status build_formulation(const WorldView<T>& w, const Weights& weights, milp::ProblemView<T>& p,
                          Formulation& out, std::uint8_t max_hops = 0) noexcept;
+
+/// The largest MILP build_formulation() makes of a world with these counts (the size when the
+/// bounds leave every relation open; max_hops as build_formulation() reads it): a Problem and
+/// Workspace of this size never run out on such a world. Sections as build_formulation() adds
+/// them: positions (2 columns, 4 diamond rows), obstacles, T (per target: within per robot, the
+/// covered binary and its row), A, E, C's links, then per hop level beyond the first, per pair,
+/// a column and two rows per intermediate robot and the pair's reach column and row.
+constexpr milp::ProblemSize formulation_size(std::size_t robots, std::size_t targets, std::size_t obstacles,
+                                             std::size_t explored, std::size_t max_hops = 0) noexcept {
+  const std::size_t n = robots, pairs = n * (n - (n > 0 ? 1 : 0)) / 2;
+  const std::size_t hops = max_hops == 0 || max_hops >= n ? (n > 0 ? n - 1 : 0) : max_hops;
+  const std::size_t levels = hops >= 2 ? hops - 1 : 0;
+  const std::size_t via = n >= 2 ? n - 2 : 0;
+  const milp::ProblemSize positions{4, 2, 8};
+  const milp::ProblemSize target = within_size(false) * n + milp::ProblemSize{1, 1, n + 1};
+  const milp::ProblemSize level = (milp::ProblemSize{2, 1, 4} * via + milp::ProblemSize{1, 1, n}) * pairs;
+  return positions * n + outside_size(true) * (n * obstacles) + target * targets + kApartSize * pairs +
+         outside_size(false) * (n * explored) + within_size(true) * pairs + level * levels;
+}
 
 /// Scratch for start_solution(): a column-wise index of the problem and two points; and what
 /// complete_lp_positions() searches with.

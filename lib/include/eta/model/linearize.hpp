@@ -42,6 +42,19 @@ struct Encoded {
   std::uint16_t rows = 0;               ///< rows added
 };
 
+/// The most one encoding adds to a problem, whatever the bounds decide (formulation_size() sums
+/// them). within: the indicator and a row per polygon facet (x, y of a point and of a constant or
+/// a second point, the indicator); apart: the indicator, a binary and a row (two x or two y and
+/// the binary) per direction, the link row; outside: a binary and a row (coordinate, binary) per
+/// side and the sum row, plus the indicator unless `require`.
+constexpr milp::ProblemSize within_size(bool two_points) noexcept {
+  return {kPolygonSides, 1, kPolygonSides * (two_points ? 5 : 3)};
+}
+inline constexpr milp::ProblemSize kApartSize{5, 5, 4 * 3 + 5};
+constexpr milp::ProblemSize outside_size(bool require) noexcept {
+  return require ? milp::ProblemSize{5, 4, 4 * 2 + 4} : milp::ProblemSize{5, 5, 4 * 2 + 5};
+}
+
 /// The regular polygon used for "within r": vertex f at angle 2 pi f / N; facet f has the unit
 /// normal at angle (2f + 1) pi / N and lies at distance r cos(pi / N) from the centre.
 struct PolygonTable {

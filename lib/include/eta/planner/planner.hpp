@@ -67,9 +67,9 @@ struct Telemetry {
   std::uint32_t send_errors = 0;         ///< the port refused a frame
   std::uint32_t frames_received = 0;     ///< frames accepted
   std::uint32_t dropped[static_cast<std::size_t>(wire::Drop::kCount)] = {};  ///< by reason
-  std::uint32_t solves = 0;
-  std::uint32_t status[static_cast<std::size_t>(milp::MilpStatus::kCount)] = {};  ///< solves by status
-  std::uint32_t nodes_total = 0, nodes_max = 0;
+  std::uint32_t solves = 0;  ///< local solves (plan()'s and update()'s re-solves), shrink retries as one
+  std::uint32_t status[static_cast<std::size_t>(milp::MilpStatus::kCount)] = {};  ///< local solves by outcome
+  std::uint32_t nodes_total = 0, nodes_max = 0;  ///< per branch-and-bound run (a shrink retry is a run)
   std::uint32_t pivots_total = 0, pivots_max = 0;
   std::uint32_t shrinks = 0;     ///< items left out of a local MILP so that it fits the capacity
   std::uint32_t factorizations = 0;         ///< basis factorizations in all solves
@@ -81,7 +81,7 @@ struct Telemetry {
 
 /// What plan() / update() decided, for tests and metrics.
 struct PlanInfo {
-  milp::MilpStatus status = milp::MilpStatus::InvalidInput;
+  milp::MilpStatus status = milp::MilpStatus::InvalidInput;  ///< of the last local solve (plan()'s or update()'s)
   std::uint8_t local_robots = 0;   ///< robots in the local MILP (self included)
   std::uint8_t local_targets = 0;
   model::FormulationStats stats;
@@ -163,8 +163,11 @@ class PlannerCore {
   /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
   void build_local(bool fixed, bool claims, std::size_t robots, std::size_t targets, std::size_t explored) noexcept;
-  /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot).
+  /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot:
+  /// where each is now unless the status has a solution). Counts the outcome (Telemetry::solves,
+  /// status) and keeps it in info_.status.
   milp::MilpStatus solve_local(bool fixed, bool claims) noexcept;
+  milp::MilpStatus build_and_solve_local(bool fixed, bool claims) noexcept;
   void count_solve(const milp::Result<T>& r) noexcept;
   std::int64_t score(const Point<T>& me, bool claims) noexcept;
   bool reachable_for_me(const Point<T>& p) noexcept;

@@ -17,6 +17,9 @@ struct RunReport {
 };
 
 void print_tables(const RunReport& r, std::ostream& os);
+/// Every method's warnings (solves without an answer), one "PROGRAM: warning: ..." line each, at
+/// most `limit` per method (then how many more). @return the number of warnings.
+std::size_t print_warnings(const RunReport& r, const char* program, std::ostream& os, std::size_t limit = 20);
 void write_json(const RunReport& r, std::ostream& os);
 /// One SVG per step and method (step{N}_{method}.svg) and an index.html. @return error or empty.
 std::string write_svgs(const RunReport& r, const std::string& dir);

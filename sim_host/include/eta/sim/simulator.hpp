@@ -42,6 +42,9 @@ struct SimOptions {
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
+  /// Rows of CGO's MILP memory a group solve may use (0: all; it holds any group of ETA_MAX_ROBOTS
+  /// robots with C over 2 links): a smaller central computer, whose overflow is reported.
+  std::uint32_t cgo_rows = 0;
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
   std::vector<Fault> faults;
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
@@ -65,10 +68,14 @@ struct StepRecord {
   std::vector<R> explored;       ///< union known to the team after the step (for pictures)
   std::vector<bool> obstacle_known;
   std::vector<double> plan_us;   ///< per robot (ETA) or per group (CGO)
+  /// Solves without an answer (milp::has_solution false: e.g. capacity_exceeded): CGO groups or
+  /// ETA planner calls whose robots therefore stayed where they were (or kept their plan).
+  int unsolved = 0;
 };
 
 struct GroupSolve {
   int step = 0, group = 0, robots = 0;
+  int round = 0;  ///< ETA: 0 for plan()'s solve, r for a re-solve in update() of exchange round r
   milp::MilpStatus status = milp::MilpStatus::InvalidInput;
   double objective = 0, bound = 0, gap = 0, time_us = 0;
   std::int64_t alpha = 0;  ///< the objective's weight of one covered target (T)
@@ -78,8 +85,11 @@ struct GroupSolve {
 struct MethodResult {
   Method method = Method::Cgo;
   std::vector<StepRecord> steps;
-  std::vector<double> plan_us;  ///< every per-robot planning call (ETA) / group solve (CGO) [us]
-  std::vector<GroupSolve> solves;  ///< every MILP solved (ETA: local solves; CGO: groups)
+  /// ETA: each robot's planning time per period (plan() + update()); CGO: the team's per period
+  /// (every group solve of the period) [us]
+  std::vector<double> plan_us;
+  std::vector<GroupSolve> solves;  ///< every MILP solved (ETA: plan() and update() solves; CGO: groups)
+  std::vector<std::string> warnings;  ///< one line per solve without an answer (see StepRecord::unsolved)
   int violations = 0, conflicts = 0, blocked = 0;
   double frames_per_robot_period = 0, bytes_per_robot_period = 0;
   std::size_t max_frame_bytes = 0;

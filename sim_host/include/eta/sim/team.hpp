@@ -102,6 +102,8 @@ struct NodeStep {
   std::vector<int> sensed;       ///< indices (scenario order) of the targets it sensed
   std::vector<int> claims;       ///< target ids its final plan claims
   std::uint32_t frames_in = 0;   ///< frames handed to the planner this period
+  int unsolved = 0;              ///< local solves this period without an answer (e.g. capacity_exceeded)
+  std::string last_status;       ///< the period's last local solve outcome (milp::to_string), "-" if none
 };
 
 struct NodeLog {

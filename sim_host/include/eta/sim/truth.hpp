@@ -32,6 +32,9 @@ struct LocalMemory {
 /// What Planner<DefaultConfig> has on the MCU: every simulated robot plans in that capacity.
 using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 
+/// The planner's solves so far that gave no answer (milp::has_solution false), from its telemetry.
+std::uint32_t solves_without_answer(const planner::Telemetry& t);
+
 double dist(const P& a, const P& b);
 double dist_to_rect(const P& p, const R& r);
 model::Point<Scalar> to_scalar(const P& p);
