@@ -189,7 +189,7 @@ TEST_SUITE("sim") {
     CHECK(c.link_total.delivered == 0);
   }
 
-  TEST_CASE("CGO: a group of ETA_MAX_ROBOTS robots is one MILP; one that does not fit is a warning, a marked step, a status") {
+  TEST_CASE("CGO: a group of ETA_MAX_ROBOTS robots is one MILP and one that does not fit is a warning and a marked step and a status") {
     Scenario s;
     REQUIRE(load_scenario(std::string(ETA_SCENARIO_DIR) + "/cluster16.scn", s) == "");
     REQUIRE(s.robots.size() == eta::kMaxRobots);
@@ -237,7 +237,7 @@ TEST_SUITE("sim") {
     CHECK(warnings.str().rfind("eta_sim: warning: CGO step 1 group 0 (16 robots): capacity_exceeded", 0) == 0);
   }
 
-  TEST_CASE("ETA solves: plan()'s and update()'s re-solves are both rows, told apart by round") {
+  TEST_CASE("ETA solves: plan() and the re-solves of update() are rows told apart by round") {
     Scenario s;
     REQUIRE(parse_scenario(kSmall, s) == "");
     SimOptions o;

@@ -129,7 +129,7 @@ for args, pattern in ((["--frobnicate"], "unknown option '--frobnicate'"), (["--
 print("\npresolve statistics of the local problems (k = 4, paper scenario, step 1-5, Planner<DefaultConfig> capacity):")
 print("%-10s %6s %6s %6s %6s %6s" % ("method", "robots", "naive", "binary", "rows", "cols"))
 for name in ("int", "dir", "intdir", "intdirtgt", "cgo"):
-    s = methods[name]["solves"]
+    s = [x for x in methods[name]["solves"] if x.get("round", 0) == 0]  # plan()'s solves (ETA) / groups
     full = [x for x in s if x["robots"] == (5 if name != "cgo" else x["robots"]) and x["rows"] > 0]
     if full:
         avg = lambda k: sum(x[k] for x in full) / len(full)

@@ -301,7 +301,7 @@ TEST_SUITE("model") {
     MESSAGE("row budgets tried: " << sweeps);
   }
 
-  TEST_CASE("formulation_size: reached when every relation is open, never exceeded") {
+  TEST_CASE("formulation_size: reached when every relation is open and never exceeded") {
     // A world whose bounds decide nothing: robots with a 10 m budget in the middle of a 100 m box
     // (every diamond row needed), small obstacles, explored squares and targets among them (every
     // side, facet and direction possible, none certain), links possible between all of them.
