@@ -15,10 +15,10 @@ add_library(eta_core STATIC
   src/planner/planner.cpp
 )
 add_library(eta::core ALIAS eta_core)
-# The planner calls the radio/clock contract (port/include/eta/port/radio.hpp, no vendor code).
+# lib/include only: the radio/clock contract the planner calls is the caller's, so it lives here
+# (eta/port/radio.hpp); the ports' own headers (port/include) are not visible to lib/.
 target_include_directories(eta_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/port/include> $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(eta_core PUBLIC cxx_std_17)
 target_compile_definitions(eta_core PUBLIC ${ETA_CONFIG_DEFINES})
 target_link_libraries(eta_core PUBLIC Eigen3::Eigen)

@@ -213,6 +213,9 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
     eta_net_cli_test(dds.node_reports_a_discovery_timeout eta_node 1 "DDS discovery: 0 of 7 peers matched in 300 ms"
       --id 0 --port dds --dds-domain 11 --discovery-timeout-ms 300)
   endif()
+  # lib/ includes only lib/include, the allowed standard headers and Eigen (no port, no sim_host).
+  add_test(NAME eta.lib.includes_stay_inside_lib
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_includes.py ${CMAKE_SOURCE_DIR})
   # Every doctest case of the host binaries is a ctest test that runs it.
   add_test(NAME eta.tests.every_doctest_case_runs_under_ctest
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_discovered.py ${CMAKE_CTEST_COMMAND}

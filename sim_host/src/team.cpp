@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "eta/sim/simulator.hpp"
 #include "eta/sim/truth.hpp"
 #include "eta/wire/codec.hpp"
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "small_scenario.hpp"
+#include "eta/sim/simulator.hpp"
 #include "eta/sim/team.hpp"
 #include "eta/sim/truth.hpp"
 #include "eta/wire/codec.hpp"

@@ -1,9 +1,6 @@
 #include "lp_engine.hpp"
 
 #include "eta/detail/numeric.hpp"
-#ifdef ETA_LP_TRACE
-#include <cstdio>
-#endif
 
 namespace eta::milp::detail {
 using eta::detail::abs_of;

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "eta/sim/simulator.hpp"
+#include "eta/sim/run.hpp"
 
 namespace eta::sim {
 

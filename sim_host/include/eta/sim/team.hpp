@@ -9,7 +9,7 @@
 
 #include "eta/port/radio.hpp"
 #include "eta/sim/scenario.hpp"
-#include "eta/sim/simulator.hpp"
+#include "eta/sim/run.hpp"
 
 namespace eta::sim {
 

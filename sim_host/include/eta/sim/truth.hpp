@@ -14,7 +14,7 @@
 #include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
 #include "eta/sim/scenario.hpp"
-#include "eta/sim/simulator.hpp"
+#include "eta/sim/run.hpp"
 
 namespace eta::sim {
 

@@ -1,0 +1,105 @@
+// The vocabulary of a run, shared by the simulator, the ground truth, the team launcher and the
+// reports: the methods, faults and options of a run and what it records per step, per solve and
+// per method.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "eta/milp/solver.hpp"
+#include "eta/planner/planner.hpp"
+#include "eta/sim/medium.hpp"
+#include "eta/sim/scenario.hpp"
+
+namespace eta::sim {
+
+enum class Method { Cgo, Int, Dir, IntDir, IntDirTgt };
+const char* method_name(Method m);
+bool parse_method(const std::string& s, Method& m);
+
+/// A robot fault injected into an ETA run (--fault KIND:ID@STEP, skew:ID).
+struct Fault {
+  enum Kind { Crash, Restart, Silent, Skew } kind = Crash;
+  std::uint16_t robot = 0;  ///< robot id
+  int step = 1;             ///< first step it applies to (Restart: the step it restarts at)
+};
+/// Parses "crash:ID@STEP" (stops for good: no sensing, planning or radio; stays put),
+/// "restart:ID@STEP" (its planner starts over with empty knowledge), "silent:ID@STEP" (plans but
+/// nothing it sends is delivered), "skew:ID" (its planning round is one ahead of the team's).
+std::string parse_fault(const std::string& spec, Fault& out);
+
+struct SimOptions {
+  int steps = 5;
+  std::uint64_t seed = 1;
+  int rounds = 1;
+  LossModel loss;
+  std::uint32_t eta_nodes = planner::PlannerSettings{}.max_nodes;  ///< node limit of each ETA local solve
+  std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
+  int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
+  int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
+  /// Rows of CGO's MILP memory a group solve may use (0: all; it holds any group of ETA_MAX_ROBOTS
+  /// robots with C over 2 links): a smaller central computer, whose overflow is reported.
+  std::uint32_t cgo_rows = 0;
+  std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
+  std::vector<Fault> faults;
+  std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
+                                   ///< C++ include for replay on the MCU (benchmarks/m4)
+  std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
+};
+
+struct StepRecord {
+  int step = 0;
+  int covered = 0;
+  int known = 0;                 ///< targets some robot senses at the start of the step
+  std::int64_t objective = 0;    ///< exact evaluator, whole team, known targets, lexicographic
+  int connected = 0;             ///< robot pairs connected through the link graph at the end
+  int violations = 0;
+  int conflicts = 0;             ///< claims beyond a target's requirement
+  int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know
+  std::vector<P> before, after;  ///< robot positions
+  std::vector<P> target_pos;     ///< at the end of the step (targets existing then)
+  std::vector<int> target_id, target_required;
+  std::vector<bool> target_known, target_covered;
+  std::vector<R> explored;       ///< union known to the team after the step (for pictures)
+  std::vector<bool> obstacle_known;
+  std::vector<double> plan_us;   ///< per robot (ETA) or per group (CGO)
+  /// Solves without an answer (milp::has_solution false: e.g. capacity_exceeded): CGO groups or
+  /// ETA planner calls whose robots therefore stayed where they were (or kept their plan).
+  int unsolved = 0;
+};
+
+struct GroupSolve {
+  int step = 0, group = 0, robots = 0;
+  int round = 0;  ///< ETA: 0 for plan()'s solve, r for a re-solve in update() of exchange round r
+  milp::MilpStatus status = milp::MilpStatus::InvalidInput;
+  double objective = 0, bound = 0, gap = 0, time_us = 0;
+  std::int64_t alpha = 0;  ///< the objective's weight of one covered target (T)
+  std::uint32_t nodes = 0, pivots = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
+};
+
+struct MethodResult {
+  Method method = Method::Cgo;
+  std::vector<StepRecord> steps;
+  /// ETA: each robot's planning time per period (plan() + update()); CGO: the team's per period
+  /// (every group solve of the period) [us]
+  std::vector<double> plan_us;
+  std::vector<GroupSolve> solves;  ///< every MILP solved (ETA: plan() and update() solves; CGO: groups)
+  std::vector<std::string> warnings;  ///< one line per solve without an answer (see StepRecord::unsolved)
+  int violations = 0, conflicts = 0, blocked = 0;
+  double frames_per_robot_period = 0, bytes_per_robot_period = 0;
+  std::size_t max_frame_bytes = 0;
+  LinkStats link_total;
+  std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats> links;
+  std::uint64_t frames_dropped[16] = {};  ///< by eta::wire::Drop reason, summed over robots
+  std::uint64_t shrinks = 0;               ///< ETA: items left out of local MILPs to fit (planner telemetry)
+  std::uint64_t factorizations = 0, forced_factorizations = 0;  ///< ETA: basis factorizations, all robots
+  std::uint64_t factor_peak = 0;           ///< ETA: peak factor pool use of any robot [entries]
+  std::uint64_t trace_hash = 0;
+};
+
+double median(std::vector<double> v);
+
+}  // namespace eta::sim
