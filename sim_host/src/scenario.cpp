@@ -263,7 +263,7 @@ std::string format_scenario(const Scenario& s) {
   o << "box " << s.box.lo.x << ' ' << s.box.lo.y << ' ' << s.box.hi.x << ' ' << s.box.hi.y << '\n';
   o << "tau " << s.tau << "\nk " << s.k << '\n';
   const auto& w = s.weights;
-  if (w.alpha == 0 && w.beta == 0 && w.gamma == 0 && w.delta == 0) {
+  if (w.automatic()) {
     o << "weights auto\n";
   } else {
     o << "weights " << w.alpha << ' ' << w.beta << ' ' << w.gamma << ' ' << w.delta << '\n';

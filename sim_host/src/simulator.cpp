@@ -465,7 +465,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
   out.max_frame_bytes = medium.max_frame();
   for (const auto& r : robots) {
     const planner::Telemetry& t = r->telemetry();
-    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount) && d < 16; ++d) out.frames_dropped[d] += t.dropped[d];
+    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out.frames_dropped[d] += t.dropped[d];
     out.shrinks += t.shrinks;
     out.factorizations += t.factorizations;
     out.forced_factorizations += t.forced_factorizations;

@@ -114,7 +114,7 @@ const port::RadioOps& PhaseRadio::ops() {
 // Format (text, one record per line, fields separated by single spaces):
 //   eta_node_log 1 id ID method M steps S rounds R
 //   step N before X Y after X Y blocked B violations V plan_us U late L frames F unsolved Z status S sensed K i.. claims C id..
-//   telemetry frames_sent F bytes_sent B max_frame M dropped D0..D15 out_of_range O no_state N port_errors E overflow V
+//   telemetry frames_sent F bytes_sent B max_frame M dropped D.. (one per wire::Drop reason) out_of_range O no_state N port_errors E overflow V
 //   end
 // X, Y are hexadecimal floating-point literals (%a): exact.
 
@@ -290,7 +290,7 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
     frames += of[i]->frames_sent;
     bytes += of[i]->bytes_sent;
     out.max_frame_bytes = std::max<std::size_t>(out.max_frame_bytes, of[i]->max_frame);
-    for (std::size_t d = 0; d < 16; ++d) out.frames_dropped[d] += of[i]->dropped[d];
+    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out.frames_dropped[d] += of[i]->dropped[d];
   }
   for (int step = 1; step <= o.steps; ++step) {
     StepRecord rec;

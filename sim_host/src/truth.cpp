@@ -124,7 +124,7 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
     }
   }
   if (w.robots.size() == s.robots.size()) {
-    const auto wt = s.weights.alpha != 0 ? s.weights : model::lexicographic_weights(w.robots.size(), w.explored.size());
+    const auto wt = model::resolve_weights(s.weights, w.robots.size(), w.explored.size());
     std::vector<model::Point<double>> at(tr.pos.begin(), tr.pos.end());
     const model::Score sc = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt);
     rec.objective = sc.weighted;

@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
   const auto& t = planner.telemetry();
   totals.frames_sent = t.frames_sent;
   totals.bytes_sent = t.bytes_sent;
-  for (std::size_t d = 0; d < static_cast<std::size_t>(eta::wire::Drop::kCount) && d < 16; ++d) totals.dropped[d] = t.dropped[d];
+  for (std::size_t d = 0; d < static_cast<std::size_t>(eta::wire::Drop::kCount); ++d) totals.dropped[d] = t.dropped[d];
   totals.max_frame = phases.stats().max_sent;
   totals.out_of_range = phases.stats().out_of_range;
   totals.no_state = phases.stats().no_state;

@@ -78,7 +78,7 @@ static_assert(kMilpMaxRows >= 1 && kMilpMaxRows <= 32767, "MILP row indices are 
 static_assert(kMilpMaxCols >= 1 && kMilpMaxCols + kMilpMaxRows <= 65535, "MILP column indices are 16-bit");
 static_assert(kMilpMaxNnz >= kMilpMaxCols, "at least one nonzero per column");
 static_assert(kMilpMaxNodes >= 2, "branching needs room for two children");
-static_assert(kMtu >= 16 && kMtu <= 255, "a frame needs its header and CRC; lengths are 8-bit");
+// ETA_MTU's range (the smallest frame that carries every message) is checked in wire/codec.hpp.
 static_assert(kPolygonSides >= 4 && kPolygonSides <= 64, "inscribed polygon: 4..64 sides");
 
 }  // namespace eta

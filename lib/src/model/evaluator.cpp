@@ -20,6 +20,10 @@ Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept
   return w;
 }
 
+Weights resolve_weights(const Weights& w, std::size_t robots, std::size_t explored) noexcept {
+  return w.automatic() ? lexicographic_weights(robots, explored) : w;
+}
+
 template <typename T>
 std::size_t link_components(Span<const Robot<T>> robots, Span<const Point<T>> positions,
                             std::uint8_t* component) noexcept {

@@ -231,8 +231,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   p.clear();
   p.set_sense(milp::Sense::Maximize);
   out = Formulation{};
-  Weights wt = weights_in;
-  if (wt.alpha == 0 && wt.beta == 0 && wt.gamma == 0 && wt.delta == 0) wt = lexicographic_weights(n, w.explored.size());
+  const Weights wt = resolve_weights(weights_in, n, w.explored.size());
   out.weights = wt;
   const T alpha = static_cast<T>(wt.alpha), beta = static_cast<T>(wt.beta), gamma = static_cast<T>(wt.gamma),
           delta = static_cast<T>(wt.delta);

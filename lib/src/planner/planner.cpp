@@ -38,8 +38,7 @@ std::uint8_t sat8(std::uint32_t v) noexcept { return v > 255 ? 255 : static_cast
 
 /// Weights for comparing scores of different local problems (their sizes differ).
 model::Weights compare_weights(const model::Weights& user) noexcept {
-  if (user.alpha != 0 || user.beta != 0 || user.gamma != 0 || user.delta != 0) return user;
-  return model::lexicographic_weights(kMaxLocalRobots, kMaxExplored);
+  return model::resolve_weights(user, kMaxLocalRobots, kMaxExplored);
 }
 std::int64_t weigh(const model::Weights& w, std::uint32_t t, std::uint32_t c, std::uint32_t a, std::uint32_t e) noexcept {
   return w.alpha * t + w.beta * c + w.gamma * a + w.delta * e;
@@ -291,9 +290,9 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
       break;
     }
     case wire::MsgType::Observation: {
-      wire::ObsItem items[32];
+      wire::ObsItem items[wire::kMaxObsItems];
       std::size_t n = 0;
-      if ((d = wire::decode_observations(f, items, 32, n)) != wire::Drop::None) return drop(d);
+      if ((d = wire::decode_observations(f, items, wire::kMaxObsItems, n)) != wire::Drop::None) return drop(d);
       if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
       for (std::size_t k = 0; k < n; ++k) {
         const wire::ObsItem& it = items[k];
@@ -310,9 +309,9 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
     }
     case wire::MsgType::Directive: {
       wire::ScoreTag score;
-      wire::DirectiveEntry entries[16];
+      wire::DirectiveEntry entries[wire::kMaxDirectiveEntries];
       std::size_t n = 0;
-      if ((d = wire::decode_directives(f, score, entries, 16, n)) != wire::Drop::None) return drop(d);
+      if ((d = wire::decode_directives(f, score, entries, wire::kMaxDirectiveEntries, n)) != wire::Drop::None) return drop(d);
       if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
       for (std::size_t k = 0; k < n; ++k) {
         if (entries[k].to != self_.id) continue;

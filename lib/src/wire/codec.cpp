@@ -84,9 +84,9 @@ void FrameWriter::begin(const Header& h) noexcept {
 }
 
 bool FrameWriter::put_state(const StateMsg& s) noexcept {
-  std::uint8_t b[10];
+  std::uint8_t b[kStatePayloadBytes];
   std::int32_t v[3] = {};
-  if (!room(10) || !pos(s.pos, b) || !to_fixed(s.speed, kRangeScale, 0, 65535, &v[0]) ||
+  if (!room(kStatePayloadBytes) || !pos(s.pos, b) || !to_fixed(s.speed, kRangeScale, 0, 65535, &v[0]) ||
       !to_fixed(s.sensing, kRangeScale, 1, 65535, &v[1]) || !to_fixed(s.comm, kRangeScale, 1, 65535, &v[2])) {
     return false;
   }
@@ -103,7 +103,7 @@ bool FrameWriter::begin_list() noexcept {
 }
 
 bool FrameWriter::begin_directives(const ScoreTag& s) noexcept {
-  if (!room(5)) return false;
+  if (!room(kDirectiveHeadBytes)) return false;
   u8(s.covered);
   u8(s.connected);
   u8(s.apart);
@@ -166,14 +166,14 @@ Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexc
   out.payload = buf + kHeaderBytes;
   out.payload_len = len - kHeaderBytes - kCrcBytes;
   const bool state = out.header.type == MsgType::State || out.header.type == MsgType::Intention;
-  const std::size_t fixed = state ? 10 : out.header.type == MsgType::Directive ? 5 : 1;
+  const std::size_t fixed = state ? kStatePayloadBytes : out.header.type == MsgType::Directive ? kDirectiveHeadBytes : kListHeadBytes;
   if (out.payload_len < fixed) return Drop::Short;
   if (!list_type(out.header.type) && out.payload_len != fixed) return Drop::Malformed;
   return Drop::None;
 }
 
 Drop decode_state(const FrameView& f, StateMsg& out) noexcept {
-  if ((f.header.type != MsgType::State && f.header.type != MsgType::Intention) || f.payload_len != 10) {
+  if ((f.header.type != MsgType::State && f.header.type != MsgType::Intention) || f.payload_len != kStatePayloadBytes) {
     return Drop::Malformed;
   }
   const std::uint8_t* p = f.payload;
@@ -224,12 +224,12 @@ Drop decode_observations(const FrameView& f, ObsItem* out, std::size_t cap, std:
 Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out, std::size_t cap,
                        std::size_t& n) noexcept {
   n = 0;
-  if (f.header.type != MsgType::Directive || f.payload_len < 5) return Drop::Malformed;
-  const std::size_t count = f.payload[4];
-  if (f.payload_len != 5 + count * kDirectiveEntryBytes) return Drop::Malformed;
+  if (f.header.type != MsgType::Directive || f.payload_len < kDirectiveHeadBytes) return Drop::Malformed;
+  const std::size_t count = f.payload[kDirectiveHeadBytes - 1];
+  if (f.payload_len != kDirectiveHeadBytes + count * kDirectiveEntryBytes) return Drop::Malformed;
   score = ScoreTag{f.payload[0], f.payload[1], f.payload[2], f.payload[3]};
   for (std::size_t k = 0; k < count; ++k) {
-    const std::uint8_t* p = f.payload + 5 + k * kDirectiveEntryBytes;
+    const std::uint8_t* p = f.payload + kDirectiveHeadBytes + k * kDirectiveEntryBytes;
     if (out != nullptr && n < cap) out[n] = DirectiveEntry{get_u16(p), Pt{get_pos(p + 2), get_pos(p + 4)}};
     ++n;
   }

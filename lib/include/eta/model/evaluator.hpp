@@ -14,11 +14,15 @@ namespace eta::model {
 /// Lexicographic weights: one unit of a higher term outweighs every lower term.
 struct Weights {
   std::int64_t alpha = 0, beta = 0, gamma = 0, delta = 0;
+  /// All zero (the default everywhere): "lexicographic, from the instance's bounds".
+  constexpr bool automatic() const noexcept { return alpha == 0 && beta == 0 && gamma == 0 && delta == 0; }
 };
 
 /// Weights from the instance's bounds (n robots, e explored rectangles):
 /// delta = 1, gamma = n e + 1, beta = gamma (n(n-1)/2 + 1), alpha = beta (n(n-1)/2 + 1).
 Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept;
+/// w, or lexicographic_weights(robots, explored) when w.automatic().
+Weights resolve_weights(const Weights& w, std::size_t robots, std::size_t explored) noexcept;
 
 struct Score {
   std::uint32_t covered = 0;    ///< T

@@ -208,7 +208,7 @@ class PlannerCore {
   std::uint8_t my_claims_[kMaxTargets] = {};
   std::uint8_t my_claim_count_ = 0;
   std::uint8_t tx_[kMtu] = {};
-  std::uint8_t rx_[256] = {};  ///< any frame up to the largest MTU the format allows
+  std::uint8_t rx_[wire::kMaxFrameBytes] = {};  ///< any frame up to the largest MTU the format allows
 };
 
 template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>

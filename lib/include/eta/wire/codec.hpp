@@ -30,12 +30,22 @@ inline constexpr std::size_t kHeaderBytes = 8;
 inline constexpr std::size_t kCrcBytes = 2;
 inline constexpr std::int32_t kPositionScale = 128;  ///< fixed-point units per metre (positions)
 inline constexpr std::int32_t kRangeScale = 256;     ///< units per metre or m/s (speed, ranges)
+inline constexpr std::size_t kStatePayloadBytes = 10;    ///< State and Intention: x y speed sensing comm
+inline constexpr std::size_t kListHeadBytes = 1;         ///< Observation, Assignment: the item count
+inline constexpr std::size_t kDirectiveHeadBytes = 5;    ///< Directive: the score tag T C A E and the count
 inline constexpr std::size_t kTargetItemBytes = 7;
 inline constexpr std::size_t kRectItemBytes = 9;
 inline constexpr std::size_t kDirectiveEntryBytes = 6;
-/// The smallest MTU that carries every message (one item per frame).
-inline constexpr std::size_t kMinMtu = kHeaderBytes + 5 + kDirectiveEntryBytes + kCrcBytes;  // the largest single item
-static_assert(kMtu >= kMinMtu && kMtu <= 255, "ETA_MTU must be in [kMinMtu, 255]");
+inline constexpr std::size_t kAssignmentItemBytes = 1;
+inline constexpr std::size_t kMaxFrameBytes = 255;       ///< frame lengths are 8-bit
+/// The smallest MTU that carries every message (one item per frame): the Directive's.
+inline constexpr std::size_t kMinMtu = kHeaderBytes + kDirectiveHeadBytes + kDirectiveEntryBytes + kCrcBytes;
+static_assert(kMtu >= kMinMtu && kMtu <= kMaxFrameBytes, "ETA_MTU must be in [wire::kMinMtu, wire::kMaxFrameBytes] = [21, 255]");
+/// The most items one frame of kMtu bytes carries (a receiver's decode buffers are this big).
+inline constexpr std::size_t kPayloadBytes = kMtu - kHeaderBytes - kCrcBytes;
+inline constexpr std::size_t kMaxObsItems = (kPayloadBytes - kListHeadBytes) / kTargetItemBytes;
+inline constexpr std::size_t kMaxDirectiveEntries = (kPayloadBytes - kDirectiveHeadBytes) / kDirectiveEntryBytes;
+inline constexpr std::size_t kMaxAssignmentItems = (kPayloadBytes - kListHeadBytes) / kAssignmentItemBytes;
 
 enum class MsgType : std::uint8_t { State = 1, Observation = 2, Intention = 3, Directive = 4, Assignment = 5 };
 inline constexpr std::uint8_t kMsgTypeCount = 6;  ///< one past the largest type

@@ -13,6 +13,7 @@
 #include "eta/planner/planner.hpp"
 #include "eta/sim/medium.hpp"
 #include "eta/sim/scenario.hpp"
+#include "eta/wire/codec.hpp"
 
 namespace eta::sim {
 
@@ -93,7 +94,7 @@ struct MethodResult {
   std::size_t max_frame_bytes = 0;
   LinkStats link_total;
   std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats> links;
-  std::uint64_t frames_dropped[16] = {};  ///< by eta::wire::Drop reason, summed over robots
+  std::uint64_t frames_dropped[static_cast<std::size_t>(wire::Drop::kCount)] = {};  ///< by reason, all robots
   std::uint64_t shrinks = 0;               ///< ETA: items left out of local MILPs to fit (planner telemetry)
   std::uint64_t factorizations = 0, forced_factorizations = 0;  ///< ETA: basis factorizations, all robots
   std::uint64_t factor_peak = 0;           ///< ETA: peak factor pool use of any robot [entries]

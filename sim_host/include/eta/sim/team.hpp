@@ -9,6 +9,7 @@
 
 #include "eta/port/radio.hpp"
 #include "eta/sim/scenario.hpp"
+#include "eta/wire/codec.hpp"
 #include "eta/sim/run.hpp"
 
 namespace eta::sim {
@@ -111,7 +112,7 @@ struct NodeLog {
   std::string method;
   std::vector<NodeStep> steps;
   std::uint64_t frames_sent = 0, bytes_sent = 0, max_frame = 0;
-  std::uint64_t dropped[16] = {};  ///< by eta::wire::Drop reason
+  std::uint64_t dropped[static_cast<std::size_t>(wire::Drop::kCount)] = {};  ///< by eta::wire::Drop reason
   std::uint64_t out_of_range = 0, no_state = 0, port_errors = 0, overflow = 0;
   bool complete = false;           ///< the node wrote its final line
 };
