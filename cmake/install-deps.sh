@@ -4,7 +4,7 @@
 set -euo pipefail
 PACKAGES=(cmake make g++ clang libclang-rt-14-dev valgrind python3 libeigen3-dev doctest-dev pkg-config
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
-  coinor-cbc coinor-libcbc-dev cyclonedds-dev cyclonedds-tools iproute2)
+  coinor-cbc coinor-libcbc-dev cyclonedds-dev cyclonedds-tools iproute2 chromium fonts-dejavu-core)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -213,6 +213,21 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
     eta_net_cli_test(dds.node_reports_a_discovery_timeout eta_node 1 "DDS discovery: 0 of 7 peers matched in 300 ms"
       --id 0 --port dds --dds-domain 11 --discovery-timeout-ms 300)
   endif()
+  # The run viewer in a real browser (headless Chromium): the paper run with every method, a lossy
+  # run (the drops by reason) and a team's page from its nodes' logs. Not under the sanitizers
+  # (the page is the same).
+  if(NOT ETA_SANITIZE)
+    set(view ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/view/check_view.py)
+    add_test(NAME eta.view.paper_run_in_chromium
+      COMMAND ${view} sim $<TARGET_FILE:eta_sim> ${CMAKE_CURRENT_BINARY_DIR}/view/paper
+              --screenshot ${CMAKE_CURRENT_BINARY_DIR}/view/paper.png)
+    add_test(NAME eta.view.lossy_run_shows_drops
+      COMMAND ${view} sim $<TARGET_FILE:eta_sim> ${CMAKE_CURRENT_BINARY_DIR}/view/lossy --method intdirtgt
+              --loss corrupt:0.2)
+    add_test(NAME eta.view.team_page_from_node_logs
+      COMMAND ${view} team $<TARGET_FILE:eta_team> ${CMAKE_CURRENT_BINARY_DIR}/view/team --steps 2 --udp-base 47900)
+    set_tests_properties(eta.view.team_page_from_node_logs PROPERTIES RUN_SERIAL ON)
+  endif()
   # lib/ includes only lib/include, the allowed standard headers and Eigen (no port, no sim_host).
   add_test(NAME eta.lib.includes_stay_inside_lib
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_includes.py ${CMAKE_SOURCE_DIR})

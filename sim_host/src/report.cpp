@@ -1,5 +1,6 @@
 #include "eta/sim/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -207,7 +208,10 @@ void write_json(const RunReport& r, std::ostream& os) {
 
 std::string step_svg(const Scenario& s, const MethodResult& m, std::size_t k) {
   const StepRecord& st = m.steps[k];
-  const double scale = 50, pad = 20;
+  // A margin of the largest range: circles of robots at the box's edge stay whole.
+  double reach = 0;
+  for (const auto& q : s.robots) reach = std::max(reach, std::max(q.comm, q.sensing));
+  const double scale = 50, pad = 20 + reach * scale;
   const double w = (s.box.hi.x - s.box.lo.x) * scale, h = (s.box.hi.y - s.box.lo.y) * scale;
   auto X = [&](double x) { return fmt(pad + (x - s.box.lo.x) * scale, 1); };
   auto Y = [&](double y) { return fmt(pad + (s.box.hi.y - y) * scale, 1); };  // y up
@@ -282,28 +286,17 @@ std::string step_svg(const Scenario& s, const MethodResult& m, std::size_t k) {
 }
 
 std::string write_svgs(const RunReport& r, const std::string& dir) {
-  std::ostringstream idx;
-  idx << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>eta_sim</title></head><body>\n";
-  idx << "<h1>eta_sim: " << (r.scenario ? r.scenario->name : "") << ", seed " << r.options.seed << "</h1>\n";
-  idx << "<p><button onclick=\"go(-1)\">previous</button> <button onclick=\"go(1)\">next</button> <span id=\"label\"></span></p>\n";
-  idx << "<img id=\"pic\" src=\"\" alt=\"step\">\n<script>\nconst pics = [";
-  bool first = true;
   for (const auto& m : r.methods) {
     for (std::size_t k = 0; k < m.steps.size(); ++k) {
       const std::string name = "step" + std::to_string(m.steps[k].step) + "_" + method_name(m.method) + ".svg";
       std::ofstream f(dir + "/" + name);
       if (!f) return "cannot write " + dir + "/" + name;
       f << step_svg(*r.scenario, m, k);
-      idx << (first ? "" : ", ") << "\"" << name << "\"";
-      first = false;
     }
   }
-  idx << "];\nlet at = 0;\nfunction go(d) { at = (at + d + pics.length) % pics.length; "
-         "document.getElementById('pic').src = pics[at]; document.getElementById('label').textContent = pics[at]; }\n"
-         "go(0);\n</script>\n</body></html>\n";
   std::ofstream f(dir + "/index.html");
   if (!f) return "cannot write " + dir + "/index.html";
-  f << idx.str();
+  f << viewer_html(r);
   return "";
 }
 

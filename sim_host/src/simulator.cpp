@@ -183,6 +183,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       gs.cols = res.stats.cols;
       gs.binaries = res.stats.binaries;
       gs.binaries_naive = res.stats.binaries_naive;
+      for (std::size_t i : members) gs.robot_ids.push_back(s.robots[i].id);
       out.solves.push_back(gs);
       rec.plan_us.push_back(t1 - t0);
       if (!milp::has_solution(res.status)) {
@@ -390,6 +391,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       gs.binaries = info.stats.binaries;
       gs.binaries_naive = info.stats.binaries_naive;
       gs.time_us = us;
+      gs.robot_ids.push_back(s.robots[i].id);
       out.solves.push_back(gs);
       const std::uint32_t failed = solves_without_answer(t) - failed_before;
       if (failed > 0) {
@@ -465,6 +467,8 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
   out.max_frame_bytes = medium.max_frame();
   for (const auto& r : robots) {
     const planner::Telemetry& t = r->telemetry();
+    out.robot_frames_sent.push_back(t.frames_sent);
+    out.robot_frames_received.push_back(t.frames_received);
     for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out.frames_dropped[d] += t.dropped[d];
     out.shrinks += t.shrinks;
     out.factorizations += t.factorizations;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -288,6 +289,10 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
   std::uint64_t frames = 0, bytes = 0;
   for (std::size_t i = 0; i < n; ++i) {
     frames += of[i]->frames_sent;
+    out.robot_frames_sent.push_back(of[i]->frames_sent);
+    std::uint64_t received = 0;
+    for (const NodeStep& ns : of[i]->steps) received += ns.frames_in;
+    out.robot_frames_received.push_back(received);
     bytes += of[i]->bytes_sent;
     out.max_frame_bytes = std::max<std::size_t>(out.max_frame_bytes, of[i]->max_frame);
     for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out.frames_dropped[d] += of[i]->dropped[d];
@@ -310,6 +315,19 @@ std::string assemble_team(const Scenario& s, Method m, const SimOptions& o, cons
       for (int id : ns.claims) ++claimers[id];
       rec.blocked += ns.blocked ? 1 : 0;
       rec.unsolved += ns.unsolved;
+      for (std::size_t k = 0; k < static_cast<std::size_t>(milp::MilpStatus::kCount); ++k) {
+        if (ns.last_status == milp::to_string(static_cast<milp::MilpStatus>(k))) {  // what the node logged
+          GroupSolve g;
+          g.step = step;
+          g.group = s.robots[i].id;
+          g.robots = 0;  // not logged (nor nodes, objective, bound: the gap is unknown)
+          g.gap = std::numeric_limits<double>::infinity();
+          g.status = static_cast<milp::MilpStatus>(k);
+          g.time_us = ns.plan_us;
+          g.robot_ids.push_back(s.robots[i].id);
+          out.solves.push_back(g);
+        }
+      }
       if (ns.unsolved > 0) {
         out.warnings.push_back(method_name(m) + std::string(" step ") + std::to_string(step) + " robot " +
                                std::to_string(s.robots[i].id) + ": " + std::to_string(ns.unsolved) +

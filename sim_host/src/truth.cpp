@@ -14,6 +14,29 @@ std::uint32_t solves_without_answer(const planner::Telemetry& t) {
 }
 
 double dist(const P& a, const P& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+double union_area(const std::vector<R>& rects) {
+  std::vector<double> xs, ys;
+  for (const R& r : rects) {
+    xs.insert(xs.end(), {r.lo.x, r.hi.x});
+    ys.insert(ys.end(), {r.lo.y, r.hi.y});
+  }
+  std::sort(xs.begin(), xs.end());
+  std::sort(ys.begin(), ys.end());
+  double area = 0;
+  for (std::size_t a = 0; a + 1 < xs.size(); ++a) {
+    for (std::size_t b = 0; b + 1 < ys.size(); ++b) {
+      const double cx = (xs[a] + xs[a + 1]) / 2, cy = (ys[b] + ys[b + 1]) / 2;
+      for (const R& r : rects) {
+        if (cx > r.lo.x && cx < r.hi.x && cy > r.lo.y && cy < r.hi.y) {
+          area += (xs[a + 1] - xs[a]) * (ys[b + 1] - ys[b]);
+          break;
+        }
+      }
+    }
+  }
+  return area;
+}
 double dist_to_rect(const P& p, const R& r) {
   const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);
   const double dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : 0.0);
@@ -117,6 +140,15 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
     rec.explored.push_back(r);
     (void)w.explored.push_back(r);
   }
+  // Term A (as the evaluator counts it) and the explored union's area, for any team size.
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    for (std::size_t j = i + 1; j < s.robots.size(); ++j) {
+      const double r = s.robots[i].sensing + s.robots[j].sensing;
+      const double dx = tr.pos[i].x - tr.pos[j].x, dy = tr.pos[i].y - tr.pos[j].y;
+      if (dx * dx + dy * dy >= r * r) ++rec.apart;
+    }
+  }
+  rec.explored_area = union_area(rec.explored);
   rec.obstacle_known.assign(s.obstacles.size(), false);
   for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
@@ -129,6 +161,26 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
     const model::Score sc = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt);
     rec.objective = sc.weighted;
     rec.connected = static_cast<int>(sc.connected);
+  } else {
+    // More robots than one model world holds: C as the evaluator counts it (pairs in one
+    // component of the link graph), by union-find; the objective is left at 0.
+    const std::size_t n = s.robots.size();
+    std::vector<std::size_t> parent(n);
+    for (std::size_t i = 0; i < n; ++i) parent[i] = i;
+    auto find = [&parent](std::size_t i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        const double c = std::min(s.robots[i].comm, s.robots[j].comm);
+        const double dx = tr.pos[i].x - tr.pos[j].x, dy = tr.pos[i].y - tr.pos[j].y;
+        if (dx * dx + dy * dy <= c * c) parent[find(i)] = find(j);
+      }
+    }
+    std::vector<int> size(n, 0);
+    for (std::size_t i = 0; i < n; ++i) ++size[find(i)];
+    for (int z : size) rec.connected += z * (z - 1) / 2;
   }
 }
 

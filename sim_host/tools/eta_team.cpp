@@ -31,6 +31,7 @@ const char* kUsage =
     "usage: eta_team [options]: the team flags below go to every node\n"
     "  --logs DIR              where each node's log and stderr go (default: eta_team_logs)\n"
     "  --json FILE             the results as JSON (eta_sim's format)\n"
+    "  --svg DIR               one SVG per step and DIR/index.html, the run viewer (as eta_sim's)\n"
     "  --check-sim             also run eta_sim's simulation in process (no loss) and require the\n"
     "                          same allocation: every position bit for bit, covered/known per step\n"
     "  --dds-config FILE       DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the\n"
@@ -152,7 +153,7 @@ std::string read_file(const std::string& path) {
 
 int main(int argc, char** argv) {
   using namespace eta::sim;
-  std::string logs = "eta_team_logs", json_file, node, dds_config;
+  std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir;
   long timeout_s = 30;
   bool check_sim = false;
   tools::TeamFlags flags;
@@ -164,6 +165,8 @@ int main(int argc, char** argv) {
       if (!value(logs)) return "--logs needs a directory";
     } else if (a == "--json") {
       if (!value(json_file)) return "--json needs a file";
+    } else if (a == "--svg") {
+      if (!value(svg_dir)) return "--svg needs a directory";
     } else if (a == "--check-sim") {
       check_sim = true;
     } else if (a == "--node") {
@@ -358,6 +361,13 @@ int main(int argc, char** argv) {
       return 1;
     }
     write_json(report, f);
+  }
+  if (!svg_dir.empty()) {
+    const std::string we = !tools::make_dir(svg_dir) ? "cannot create directory " + svg_dir : write_svgs(report, svg_dir);
+    if (!we.empty()) {
+      std::cerr << "eta_team: " << we << "\n";
+      return 1;
+    }
   }
   if (team.violations != 0) rc = 3;
   return rc;

@@ -57,6 +57,8 @@ struct StepRecord {
   int known = 0;                 ///< targets some robot senses at the start of the step
   std::int64_t objective = 0;    ///< exact evaluator, whole team, known targets, lexicographic
   int connected = 0;             ///< robot pairs connected through the link graph at the end
+  int apart = 0;                 ///< robot pairs whose sensing discs do not overlap at the end (term A)
+  double explored_area = 0;      ///< area of the team's explored union after the step [m^2]
   int violations = 0;
   int conflicts = 0;             ///< claims beyond a target's requirement
   int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know
@@ -79,6 +81,7 @@ struct GroupSolve {
   double objective = 0, bound = 0, gap = 0, time_us = 0;
   std::int64_t alpha = 0;  ///< the objective's weight of one covered target (T)
   std::uint32_t nodes = 0, pivots = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
+  std::vector<std::uint16_t> robot_ids;  ///< the robots whose positions it decided (ETA: the planning robot)
 };
 
 struct MethodResult {
@@ -98,6 +101,7 @@ struct MethodResult {
   std::uint64_t shrinks = 0;               ///< ETA: items left out of local MILPs to fit (planner telemetry)
   std::uint64_t factorizations = 0, forced_factorizations = 0;  ///< ETA: basis factorizations, all robots
   std::uint64_t factor_peak = 0;           ///< ETA: peak factor pool use of any robot [entries]
+  std::vector<std::uint64_t> robot_frames_sent, robot_frames_received;  ///< ETA: per robot (scenario order)
   std::uint64_t trace_hash = 0;
 };
 

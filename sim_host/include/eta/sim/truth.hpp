@@ -36,6 +36,8 @@ using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMa
 std::uint32_t solves_without_answer(const planner::Telemetry& t);
 
 double dist(const P& a, const P& b);
+/// Area covered by the union of the rectangles [m^2].
+double union_area(const std::vector<R>& rects);
 double dist_to_rect(const P& p, const R& r);
 model::Point<Scalar> to_scalar(const P& p);
 model::Rect<Scalar> to_scalar(const R& r);
