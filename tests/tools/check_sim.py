@@ -92,7 +92,10 @@ for f in files:
 check(True, "every SVG parses as XML with the expected elements")
 with open(os.path.join(svg, "index.html")) as f:
     html = f.read()
-check(all(os.path.basename(f) in html for f in files), "index.html steps through every picture")
+m = re.search(r'<script type="application/json" id="run-data">(.*?)</script>', html, re.S)
+page = json.loads(m.group(1)) if m else {"methods": []}
+check(sorted(x["name"] for x in page["methods"]) == sorted(methods) and all(len(x["steps"]) == 5 for x in page["methods"]),
+      "index.html, the run viewer, holds every method's five steps (its browser test: eta.view.*)")
 
 # 2. Determinism.
 def hash_of(args):
