@@ -4,12 +4,12 @@
 JOBS ?= 2
 
 deps:
-	@bash cmake/install-deps.sh
+	@bash scripts/install-deps.sh
 
 demo: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)
-	bash cmake/demo.sh build/host-release
+	bash scripts/demo.sh build/host-release
 
 test-host-release: deps
 	cmake --preset host-release
@@ -28,7 +28,7 @@ test-m4: deps
 
 # Same inputs, same bits: the float results of the host release build and of the M4 image.
 test-determinism: test-host-release test-m4
-	bash cmake/compare_determinism.sh build/host-release build/cortex-m4f
+	bash scripts/compare_determinism.sh build/host-release build/cortex-m4f
 
 # libFuzzer targets (clang), 60 s each from the seed corpus in tests/fuzz/corpus.
 test-fuzz: deps
@@ -64,5 +64,5 @@ bench: deps
 bench-m4: deps
 	cmake --preset cortex-m4f >/dev/null
 	cmake --build --preset cortex-m4f -j $(JOBS)
-	cmake/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench | tail -n 6
-	cmake/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench_planner | tail -n 5
+	scripts/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench | tail -n 6
+	scripts/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench_planner | tail -n 5

@@ -254,7 +254,7 @@ int main(int argc, char** argv) {
   double planner_bytes = static_cast<double>(sizeof(eta::planner::Planner<eta::planner::DefaultConfig>));  // host
   if (!m4_dir.empty()) {
     const std::string root = std::string(ETA_SOURCE_DIR);
-    const std::string rep = run_capture(root + "/cmake/qemu-m4-icount.sh " + m4_dir + "/bin/eta_m4_bench_planner 2>&1");
+    const std::string rep = run_capture(root + "/scripts/qemu-m4-icount.sh " + m4_dir + "/bin/eta_m4_bench_planner 2>&1");
     std::smatch mt;
     if (std::regex_search(rep, mt, std::regex("planning call \\(plan \\+ exchange \\+ update\\): median (\\d+) p90 (\\d+) max (\\d+)"))) {
       m4_med = std::stod(mt[1]);

@@ -1,7 +1,8 @@
 add_library(eta_core STATIC
-  src/core.cpp
+  src/assert.cpp
+  src/status.cpp
   src/milp/basis_factor.cpp
-  src/milp/simplex.cpp
+  src/milp/lp_engine.cpp
   src/milp/branch_and_bound.cpp
   src/model/world.cpp
   src/model/explored.cpp
@@ -21,5 +22,10 @@ target_include_directories(eta_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(eta_core PUBLIC cxx_std_17)
 target_compile_definitions(eta_core PUBLIC ${ETA_CONFIG_DEFINES})
-target_link_libraries(eta_core PUBLIC Eigen3::Eigen)
+# Eigen: nothing in the library needs linear algebra beyond 2-D points (lib/model/geometry.hpp),
+# so eta_core does not link it. eta::eigen is eta's Eigen configuration (fixed-size only, no
+# malloc, eigen_assert routed to ETA_ASSERT: eta/detail/eigen.hpp) for code that wants it.
+add_library(eta_eigen INTERFACE)
+add_library(eta::eigen ALIAS eta_eigen)
+target_link_libraries(eta_eigen INTERFACE eta_core Eigen3::Eigen)
 eta_embedded_profile(eta_core)

@@ -19,7 +19,7 @@ set(ETA_UNIT_TESTS
 )
 
 add_executable(eta_tests ${ETA_UNIT_TESTS})
-target_link_libraries(eta_tests PRIVATE eta::core eta::port_null)
+target_link_libraries(eta_tests PRIVATE eta::core eta::eigen eta::port_null)
 target_compile_definitions(eta_tests PRIVATE ETA_TEST_PROFILE=1)
 eta_strict_warnings(eta_tests)
 
@@ -75,11 +75,11 @@ else()
   # on recursion or dynamic frames.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME eta.m4.stack_depth_bounded
-    COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cmake/stack_depth.py
+    COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/stack_depth.py
             "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored(|eta::planner::PlannerCore::|eta::model::complete_lp_positions"
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/basis_factor.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/simplex.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/lp_engine.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/world.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/explored.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/geometry.cpp.ci
@@ -90,7 +90,7 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/cgo.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/codec.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/planner.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/core.cpp.ci)
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/assert.cpp.ci)
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)
   target_link_libraries(eta_m4_heap_negative PRIVATE eta::core)

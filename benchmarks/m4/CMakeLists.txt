@@ -1,4 +1,4 @@
-# The Cortex-M4 benchmark image (semihosted). Run it with cmake/qemu-m4-icount.sh; see README.
+# The Cortex-M4 benchmark image (semihosted). Run it with scripts/qemu-m4-icount.sh; see README.
 add_executable(eta_m4_bench bench_m4.cpp)
 target_include_directories(eta_m4_bench PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)
 target_link_libraries(eta_m4_bench PRIVATE eta::core)
@@ -13,6 +13,6 @@ target_link_libraries(eta_m4_bench_planner PRIVATE eta::core)
 target_compile_options(eta_m4_bench_planner PRIVATE -Wno-psabi)
 eta_m4_semihosted_executable(eta_m4_bench_planner)
 add_test(NAME eta.m4.planner_replay_matches_host
-  COMMAND ${CMAKE_SOURCE_DIR}/cmake/qemu-m4-icount.sh $<TARGET_FILE:eta_m4_bench_planner>)
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/qemu-m4-icount.sh $<TARGET_FILE:eta_m4_bench_planner>)
 set_tests_properties(eta.m4.planner_replay_matches_host PROPERTIES TIMEOUT 600
   PASS_REGULAR_EXPRESSION "mismatches 0")

@@ -114,7 +114,7 @@ extern "C" void SysTick_Handler() { g_wraps = g_wraps + 1; }
 
 int main() {
   systick_start();
-  using eta::planner::T;
+  using T = eta::Scalar;
   eta::planner::PlannerSettings settings;
   settings.mode = static_cast<eta::planner::Mode>(kMode);
   settings.rounds = static_cast<std::uint8_t>(kRounds);

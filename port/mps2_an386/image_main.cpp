@@ -3,7 +3,6 @@
 // stack use and the absence of any allocator can be checked at build time. Never run for
 // results; see benchmarks/ for that.
 #include "eta/containers/fixed_vector.hpp"
-#include "eta/containers/ring_buffer.hpp"
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
 #include "eta/model/geometry.hpp"
@@ -12,7 +11,6 @@
 
 namespace {
 eta::planner::Planner<eta::planner::DefaultConfig> g_planner;  // the firmware's planner, static
-eta::RingBuffer<std::uint8_t, 64> g_rx;
 volatile eta::Scalar g_sink;
 }  // namespace
 
@@ -33,8 +31,5 @@ int main() {
   (void)g_planner.receive();
   (void)g_planner.update();
   g_sink = g_planner.next_position().x;
-  std::uint8_t byte = 0;
-  (void)g_rx.push(static_cast<std::uint8_t>(radio.ops->now_us(radio.ctx)));
-  (void)g_rx.pop(byte);
-  return static_cast<int>(g_planner.info().status) + byte;
+  return static_cast<int>(g_planner.info().status);
 }

@@ -18,13 +18,13 @@ bool finite(double v) { return std::isfinite(v); }
 
 }  // namespace
 
-P ScenarioTarget::at(double time, double tau) const {
+Point2d ScenarioTarget::at(double time, double tau) const {
   double travel = speed * (time - (appear - 1) * tau);
   if (travel <= 0 || path.size() == 1) return path.front();
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     const double dx = path[i + 1].x - path[i].x, dy = path[i + 1].y - path[i].y;
     const double len = std::sqrt(dx * dx + dy * dy);
-    if (travel <= len && len > 0) return P{path[i].x + dx * travel / len, path[i].y + dy * travel / len};
+    if (travel <= len && len > 0) return Point2d{path[i].x + dx * travel / len, path[i].y + dy * travel / len};
     travel -= len;
   }
   return path.back();
@@ -61,13 +61,13 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
       }
       return true;
     };
-    auto rect = [&](R& r) -> std::string {
+    auto rect = [&](Rect2d& r) -> std::string {
       std::vector<double> v;
       if (!numbers(v) || v.size() != 4) return "expected X0 Y0 X1 Y1";
       for (double d : v) {
         if (!finite(d)) return "not a finite number";
       }
-      r = R{{v[0], v[1]}, {v[2], v[3]}};
+      r = Rect2d{{v[0], v[1]}, {v[2], v[3]}};
       if (!(r.lo.x < r.hi.x && r.lo.y < r.hi.y)) return "lower-left must be below and left of upper-right";
       return "";
     };
@@ -100,7 +100,7 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
                                    static_cast<std::int64_t>(v[2]), static_cast<std::int64_t>(v[3])};
       }
     } else if (key == "obstacle" || key == "explored") {
-      R r;
+      Rect2d r;
       const std::string e = rect(r);
       if (!e.empty()) return fail(key + ": " + e);
       (key == "obstacle" ? s.obstacles : s.explored).push_back(r);
@@ -116,7 +116,7 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
       for (const auto& r : s.robots) {
         if (r.id == v[0]) return fail("robot: duplicate id " + std::to_string(r.id));
       }
-      s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(v[0]), P{v[1], v[2]}, v[3], v[4], v[5]});
+      s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(v[0]), Point2d{v[1], v[2]}, v[3], v[4], v[5]});
     } else if (key == "target") {
       std::string tok[5];
       for (auto& t : tok) {
@@ -145,7 +145,7 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
       t.leave = static_cast<int>(leave);
       for (std::size_t i = 0; i < v.size(); i += 2) {
         if (!finite(v[i]) || !finite(v[i + 1])) return fail("target: not a finite number");
-        t.path.push_back(P{v[i], v[i + 1]});
+        t.path.push_back(Point2d{v[i], v[i + 1]});
       }
       for (const auto& o : s.targets) {
         if (o.id == t.id) return fail("target: duplicate id " + std::to_string(o.id));
@@ -220,13 +220,13 @@ Scenario generated_scenario(std::size_t robots, std::uint64_t seed) {
   Scenario s;
   s.name = "generated-" + std::to_string(robots);
   const double side = 12.0 * std::sqrt(static_cast<double>(robots) / 8.0);
-  s.box = R{{0, 0}, {side, side}};
+  s.box = Rect2d{{0, 0}, {side, side}};
   s.tau = 4;
   s.k = 4;
   const std::size_t obstacles = std::min<std::size_t>(kMaxObstacles, std::max<std::size_t>(1, robots / 8));
   for (std::size_t k = 0; k < obstacles; ++k) {
     const double x = 1 + next() * (side - 4), y = 1 + next() * (side - 4);
-    s.obstacles.push_back(R{{x, y}, {x + 2, y + 2}});
+    s.obstacles.push_back(Rect2d{{x, y}, {x + 2, y + 2}});
   }
   // Robots in clusters of 4 on a grid of cells, each cluster within radio range.
   const auto cells = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>((robots + 3) / 4))));
@@ -234,7 +234,7 @@ Scenario generated_scenario(std::size_t robots, std::uint64_t seed) {
   for (std::size_t i = 0; i < robots; ++i) {
     const std::size_t c = i / 4;
     for (int attempt = 0; attempt < 100; ++attempt) {
-      const P p{(static_cast<double>(c % cells) + 0.3 + 0.4 * next()) * cell,
+      const Point2d p{(static_cast<double>(c % cells) + 0.3 + 0.4 * next()) * cell,
                 (static_cast<double>(c / cells) + 0.3 + 0.4 * next()) * cell};
       bool free = s.box.contains(p);
       for (const auto& o : s.obstacles) free = free && !(p.x >= o.lo.x - 0.1 && p.x <= o.hi.x + 0.1 && p.y >= o.lo.y - 0.1 && p.y <= o.hi.y + 0.1);
@@ -250,7 +250,7 @@ Scenario generated_scenario(std::size_t robots, std::uint64_t seed) {
     t.id = static_cast<std::uint8_t>(k + 1);
     t.required = next() < 0.2 ? 2 : 1;
     t.speed = 0.1 + 0.4 * next();
-    t.path = {P{next() * side, next() * side}, P{next() * side, next() * side}};
+    t.path = {Point2d{next() * side, next() * side}, Point2d{next() * side, next() * side}};
     s.targets.push_back(t);
   }
   return s;

@@ -110,7 +110,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
     }
     std::uint8_t group[kMaxRobots];
     const std::size_t groups = model::communication_groups(model::view(w), group);
-    std::vector<P> plan = tr.pos;
+    std::vector<Point2d> plan = tr.pos;
     for (std::uint8_t g = 0; g < groups; ++g) {
       // The group's united knowledge.
       model::World<T> gw;
@@ -135,7 +135,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       }
       // The group's explored union, then the cgo_explored rectangles closest to its centroid.
       model::World<T> all;
-      P centre{0, 0};
+      Point2d centre{0, 0};
       for (std::size_t i : members) {
         centre.x += tr.pos[i].x / static_cast<double>(members.size());
         centre.y += tr.pos[i].y / static_cast<double>(members.size());
@@ -144,7 +144,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       std::vector<std::pair<double, std::size_t>> by_distance;
       for (std::size_t q = 0; q < all.explored.size(); ++q) {
         const TR& r = all.explored[q];
-        by_distance.emplace_back(dist_to_rect(centre, R{to_double(r.lo), to_double(r.hi)}), q);
+        by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
       }
       std::stable_sort(by_distance.begin(), by_distance.end());
       for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
@@ -441,7 +441,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         tape.calls[tape.current[i]].out_x = static_cast<float>(robots[i]->next_position().x);
         tape.calls[tape.current[i]].out_y = static_cast<float>(robots[i]->next_position().y);
       }
-      const P plan = down[i] ? tr.pos[i] : to_double(robots[i]->next_position());
+      const Point2d plan = down[i] ? tr.pos[i] : to_double(robots[i]->next_position());
       if (!tr.move(i, plan)) ++rec.blocked;
       rec.violations += tr.violations(i, rec.before[i]);
       tr.mark_explored(i);

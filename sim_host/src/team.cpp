@@ -370,7 +370,7 @@ std::string compare_allocation(const Scenario& s, const MethodResult& a, const M
       ++differences;
     }
     for (std::size_t i = 0; i < x.after.size() && i < y.after.size(); ++i) {
-      if (std::memcmp(&x.after[i], &y.after[i], sizeof(P)) != 0 && differences < 20) {
+      if (std::memcmp(&x.after[i], &y.after[i], sizeof(Point2d)) != 0 && differences < 20) {
         os << "step " << x.step << " robot " << s.robots[i].id << ": (" << x.after[i].x << ", " << x.after[i].y << ") vs ("
            << y.after[i].x << ", " << y.after[i].y << ")\n";
         ++differences;

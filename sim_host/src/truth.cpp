@@ -13,11 +13,11 @@ std::uint32_t solves_without_answer(const planner::Telemetry& t) {
   return n;
 }
 
-double dist(const P& a, const P& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double dist(const Point2d& a, const Point2d& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-double union_area(const std::vector<R>& rects) {
+double union_area(const std::vector<Rect2d>& rects) {
   std::vector<double> xs, ys;
-  for (const R& r : rects) {
+  for (const Rect2d& r : rects) {
     xs.insert(xs.end(), {r.lo.x, r.hi.x});
     ys.insert(ys.end(), {r.lo.y, r.hi.y});
   }
@@ -27,7 +27,7 @@ double union_area(const std::vector<R>& rects) {
   for (std::size_t a = 0; a + 1 < xs.size(); ++a) {
     for (std::size_t b = 0; b + 1 < ys.size(); ++b) {
       const double cx = (xs[a] + xs[a + 1]) / 2, cy = (ys[b] + ys[b + 1]) / 2;
-      for (const R& r : rects) {
+      for (const Rect2d& r : rects) {
         if (cx > r.lo.x && cx < r.hi.x && cy > r.lo.y && cy < r.hi.y) {
           area += (xs[a + 1] - xs[a]) * (ys[b + 1] - ys[b]);
           break;
@@ -37,14 +37,14 @@ double union_area(const std::vector<R>& rects) {
   }
   return area;
 }
-double dist_to_rect(const P& p, const R& r) {
+double dist_to_rect(const Point2d& p, const Rect2d& r) {
   const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);
   const double dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : 0.0);
   return std::hypot(dx, dy);
 }
-model::Point<Scalar> to_scalar(const P& p) { return {static_cast<Scalar>(p.x), static_cast<Scalar>(p.y)}; }
-model::Rect<Scalar> to_scalar(const R& r) { return {to_scalar(r.lo), to_scalar(r.hi)}; }
-P to_double(const model::Point<Scalar>& p) { return P{static_cast<double>(p.x), static_cast<double>(p.y)}; }
+model::Point<Scalar> to_scalar(const Point2d& p) { return {static_cast<Scalar>(p.x), static_cast<Scalar>(p.y)}; }
+model::Rect<Scalar> to_scalar(const Rect2d& r) { return {to_scalar(r.lo), to_scalar(r.hi)}; }
+Point2d to_double(const model::Point<Scalar>& p) { return Point2d{static_cast<double>(p.x), static_cast<double>(p.y)}; }
 
 Truth::Truth(const Scenario& sc) : s(sc) {
   for (const auto& r : sc.robots) pos.push_back(r.start);
@@ -67,27 +67,27 @@ void Truth::sense_obstacles(std::size_t i) {
 
 void Truth::mark_explored(std::size_t i) {
   const double h = s.robots[i].sensing * 0.70710678;
-  R sq{{std::max(s.box.lo.x, pos[i].x - h), std::max(s.box.lo.y, pos[i].y - h)},
+  Rect2d sq{{std::max(s.box.lo.x, pos[i].x - h), std::max(s.box.lo.y, pos[i].y - h)},
        {std::min(s.box.hi.x, pos[i].x + h), std::min(s.box.hi.y, pos[i].y + h)}};
   if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::add_explored(explored[i].explored.view(), sq);
 }
 
-bool Truth::move(std::size_t i, const P& plan) {
-  const Span<const R> all(s.obstacles.data(), s.obstacles.size());
+bool Truth::move(std::size_t i, const Point2d& plan) {
+  const Span<const Rect2d> all(s.obstacles.data(), s.obstacles.size());
   const double d = model::rectilinear_distance(pos[i], plan, s.box, all, paths);
   if (d <= budget(i) * (1 + 1e-4) + 1e-4) {
     pos[i] = plan;
     return true;
   }
-  const P from = pos[i];
+  const Point2d from = pos[i];
   constexpr int kSamples = 200;
   for (int k = 1; k <= kSamples; ++k) {
     const double f = static_cast<double>(k) / kSamples;
-    const P p{from.x + f * (plan.x - from.x), from.y + f * (plan.y - from.y)};
+    const Point2d p{from.x + f * (plan.x - from.x), from.y + f * (plan.y - from.y)};
     bool inside = false;
     for (const auto& o : s.obstacles) {
       // Keep the clearance the planner keeps (2 cm) from the obstacle that stopped it.
-      const R grown{{o.lo.x - 0.02, o.lo.y - 0.02}, {o.hi.x + 0.02, o.hi.y + 0.02}};
+      const Rect2d grown{{o.lo.x - 0.02, o.lo.y - 0.02}, {o.hi.x + 0.02, o.hi.y + 0.02}};
       inside = inside || grown.interior_contains(p);
     }
     if (inside || !(model::rectilinear_distance(from, p, s.box, all, paths) <= budget(i))) break;
@@ -96,13 +96,13 @@ bool Truth::move(std::size_t i, const P& plan) {
   return false;
 }
 
-int Truth::violations(std::size_t i, const P& before) {
+int Truth::violations(std::size_t i, const Point2d& before) {
   int v = 0;
   if (!s.box.contains(pos[i])) ++v;
   for (const auto& o : s.obstacles) {
     if (o.interior_contains(pos[i])) ++v;
   }
-  const double d = model::rectilinear_distance(before, pos[i], s.box, Span<const R>(s.obstacles.data(), s.obstacles.size()), paths);
+  const double d = model::rectilinear_distance(before, pos[i], s.box, Span<const Rect2d>(s.obstacles.data(), s.obstacles.size()), paths);
   if (!(d <= budget(i) * (1 + 1e-4) + 1e-4)) ++v;
   return v;
 }
@@ -119,7 +119,7 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
   for (std::size_t k = 0; k < s.targets.size(); ++k) {
     const auto& t = s.targets[k];
     if (!t.exists(step)) continue;
-    const P at = t.at(step * s.tau, s.tau);
+    const Point2d at = t.at(step * s.tau, s.tau);
     rec.target_pos.push_back(at);
     rec.target_id.push_back(t.id);
     rec.target_required.push_back(t.required);
@@ -229,14 +229,14 @@ std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t
     if (!tr.senses(i, s.targets[k], step)) continue;
     known[k] = true;
     const auto& t = s.targets[k];
-    const P at = t.at(step * s.tau, s.tau);
+    const Point2d at = t.at(step * s.tau, s.tau);
     (void)p.observe_target(model::Target<Scalar>{t.id, to_scalar(at), t.required});
     record(1, t.id, t.required, at.x, at.y, 0, 0);
   }
   for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
     if (dist_to_rect(tr.pos[i], s.obstacles[k]) <= r.sensing) {
       (void)p.observe_obstacle(to_scalar(s.obstacles[k]));
-      const R& ob = s.obstacles[k];
+      const Rect2d& ob = s.obstacles[k];
       record(2, 0, 0, ob.lo.x, ob.lo.y, ob.hi.x, ob.hi.y);
     }
   }

@@ -41,8 +41,8 @@ const char* long_name(Method m) {
   }
   return "?";
 }
-std::string rect(const R& r) { return "[" + num(r.lo.x) + "," + num(r.lo.y) + "," + num(r.hi.x) + "," + num(r.hi.y) + "]"; }
-std::string point(const P& p) { return "[" + num(p.x) + "," + num(p.y) + "]"; }
+std::string rect(const Rect2d& r) { return "[" + num(r.lo.x) + "," + num(r.lo.y) + "," + num(r.hi.x) + "," + num(r.hi.y) + "]"; }
+std::string point(const Point2d& p) { return "[" + num(p.x) + "," + num(p.y) + "]"; }
 
 std::string run_json(const RunReport& r) {
   const Scenario& s = *r.scenario;

@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
     }
     rec.unsolved = static_cast<int>(solves_without_answer(planner.telemetry()) - failed0);
     rec.last_status = planner.telemetry().solves != solves0 ? eta::milp::to_string(planner.info().status) : "-";
-    const P plan = to_double(planner.next_position());
+    const Point2d plan = to_double(planner.next_position());
     rec.blocked = !tr.move(self, plan);
     rec.violations = tr.violations(self, rec.before);
     tr.mark_explored(self);

@@ -50,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     g_ready = g_planner.init(eta::port::Radio{&kOps, &g_frame}, eta::planner::PlannerSettings{}) == eta::Status::Ok;
   }
   // The frame arrives in round 1 (the round of most seeds): state, knowledge, claims.
-  using T = eta::planner::T;
+  using T = eta::Scalar;
   if (g_planner.begin_period(1, eta::model::Robot<T>{0, {1, 1}, 1, 1, 4}, eta::model::Rect<T>{{0, 0}, {12, 12}}, 4) !=
       eta::Status::Ok) {
     __builtin_trap();

@@ -1,9 +1,7 @@
 #include <doctest/doctest.h>
 
 #include "../support/test_profile.hpp"
-#include "eta/containers/bitset.hpp"
 #include "eta/containers/fixed_vector.hpp"
-#include "eta/containers/ring_buffer.hpp"
 #include "eta/status.hpp"
 
 #include <string>
@@ -68,39 +66,6 @@ TEST_SUITE("containers") {
     CHECK(eta::test::last_assert().code == eta::ErrorCode::ContainerEmpty);
   }
 
-  TEST_CASE("ring buffer is FIFO, refuses when full and counts drops") {
-    eta::RingBuffer<int, 3> r;
-    int out = 0;
-    CHECK(r.pop(out) == eta::Status::Empty);
-    for (int i = 0; i < 3; ++i) CHECK(r.push(i) == eta::Status::Ok);
-    CHECK(r.push(99) == eta::Status::Full);
-    CHECK(r.drops() == 1);
-    CHECK(r.pop(out) == eta::Status::Ok);
-    CHECK(out == 0);
-    CHECK(r.push(3) == eta::Status::Ok);  // wraps around
-    for (int expect = 1; expect <= 3; ++expect) {
-      CHECK(r.pop(out) == eta::Status::Ok);
-      CHECK(out == expect);
-    }
-    CHECK(r.empty());
-  }
-
-  TEST_CASE("bitset sets, clears, counts and rejects bad indices") {
-    eta::test::reset_asserts();
-    eta::FixedBitset<40> b;
-    b.set(0);
-    b.set(33);
-    b.set(39);
-    CHECK(b.count() == 3);
-    CHECK(b.test(33));
-    b.reset(33);
-    CHECK_FALSE(b.test(33));
-    CHECK_FALSE(b.test(40));
-    CHECK(eta::test::last_assert().code == eta::ErrorCode::IndexOutOfRange);
-    b.clear();
-    CHECK_FALSE(b.any());
-  }
-
   TEST_CASE("every status and error code has a distinct name") {
     for (int i = 0; i < static_cast<int>(eta::Status::kCount); ++i) {
       const char* a = eta::to_string(static_cast<eta::Status>(-i));
@@ -116,10 +81,8 @@ TEST_SUITE("containers") {
   TEST_CASE("containers never touch the heap") {
     const auto before = eta::test::heap_calls();
     eta::FixedVector<double, 16> v;
-    eta::RingBuffer<double, 16> r;
     for (int i = 0; i < 20; ++i) {
       (void)v.push_back(i);
-      (void)r.push(i);
     }
     const auto after = eta::test::heap_calls();
     CHECK(after == before);

@@ -51,7 +51,7 @@ TEST_SUITE("bad input") {
     REQUIRE(files.size() >= 15);
     static eta::test::TestBus<2> bus;
     static eta::planner::Planner<eta::planner::DefaultConfig> planner;
-    using T = eta::planner::T;
+    using T = eta::Scalar;
     for (const auto& f : files) {
       CAPTURE(f);
       std::string bytes;

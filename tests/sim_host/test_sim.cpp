@@ -63,7 +63,7 @@ TEST_SUITE("sim") {
   }
 
   TEST_CASE("medium: the port contract (frames visible after the phase boundary)") {
-    static Medium medium(2, 1, LossModel{}, R{{0, 0}, {10, 10}});
+    static Medium medium(2, 1, LossModel{}, Rect2d{{0, 0}, {10, 10}});
     medium.place(0, 10, {0, 0}, 5);
     medium.place(1, 11, {1, 0}, 5);
     eta::test::PortPair pair{medium.radio(0), medium.radio(1)};
@@ -80,7 +80,7 @@ TEST_SUITE("sim") {
     REQUIRE(parse_loss("dup:0.1", lossy) == "");
     REQUIRE(parse_loss("corrupt:0.1", lossy) == "");
     REQUIRE(parse_loss("delay:0.2", lossy) == "");
-    const R box{{0, 0}, {10, 10}};
+    const Rect2d box{{0, 0}, {10, 10}};
     Medium a(3, 42, lossy, box), b(3, 42, lossy, box);
     for (std::size_t i = 0; i < 3; ++i) {
       a.place(i, static_cast<std::uint16_t>(i), {static_cast<double>(i), 0}, 5);
@@ -111,7 +111,7 @@ TEST_SUITE("sim") {
   }
 
   TEST_CASE("medium: Gilbert-Elliott bursts lose frames in longer runs than Bernoulli at the same rate") {
-    const R box{{0, 0}, {10, 10}};
+    const Rect2d box{{0, 0}, {10, 10}};
     auto mean_run = [&](const std::string& spec, double& rate) {
       LossModel m;
       REQUIRE(parse_loss(spec, m) == "");
@@ -206,7 +206,7 @@ TEST_SUITE("sim") {
     CHECK(r.warnings.empty());
     CHECK(r.steps[0].unsolved == 0);
     int moved = 0;
-    for (std::size_t i = 0; i < s.robots.size(); ++i) moved += std::memcmp(&r.steps[0].before[i], &r.steps[0].after[i], sizeof(P)) != 0;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) moved += std::memcmp(&r.steps[0].before[i], &r.steps[0].after[i], sizeof(Point2d)) != 0;
     CHECK(moved > 0);
     CHECK(r.plan_us.size() == 1);  // per period
 
@@ -221,7 +221,7 @@ TEST_SUITE("sim") {
     CHECK(small.warnings[0].find("capacity_exceeded") != std::string::npos);
     CHECK(small.warnings[0].find("16 robots") != std::string::npos);
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
-      CHECK(std::memcmp(&small.steps[0].before[i], &small.steps[0].after[i], sizeof(P)) == 0);
+      CHECK(std::memcmp(&small.steps[0].before[i], &small.steps[0].after[i], sizeof(Point2d)) == 0);
     }
     RunReport rep;
     rep.scenario = &s;

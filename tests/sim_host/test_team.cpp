@@ -203,8 +203,8 @@ TEST_SUITE("sim") {
     log.method = "intdir";
     NodeStep s1;
     s1.step = 1;
-    s1.before = P{0.1, 1.0 / 3.0};
-    s1.after = P{std::nextafter(2.0, 3.0), -0.0};
+    s1.before = Point2d{0.1, 1.0 / 3.0};
+    s1.after = Point2d{std::nextafter(2.0, 3.0), -0.0};
     s1.blocked = true;
     s1.violations = 0;
     s1.plan_us = 1234.5678;
@@ -231,8 +231,8 @@ TEST_SUITE("sim") {
     CHECK(back.id == 7);
     CHECK(back.method == "intdir");
     REQUIRE(back.steps.size() == 2);
-    CHECK(std::memcmp(&back.steps[0].before, &s1.before, sizeof(P)) == 0);
-    CHECK(std::memcmp(&back.steps[0].after, &s1.after, sizeof(P)) == 0);
+    CHECK(std::memcmp(&back.steps[0].before, &s1.before, sizeof(Point2d)) == 0);
+    CHECK(std::memcmp(&back.steps[0].after, &s1.after, sizeof(Point2d)) == 0);
     CHECK(back.steps[0].plan_us == s1.plan_us);
     CHECK(back.steps[0].blocked);
     CHECK(back.steps[0].deadline_misses == 2);

@@ -30,7 +30,7 @@ def chromium():
         path = shutil.which(name)
         if path:
             return path
-    sys.exit("check_view: chromium not found (cmake/install-deps.sh installs Debian's chromium)")
+    sys.exit("check_view: chromium not found (scripts/install-deps.sh installs Debian's chromium)")
 
 
 def browse(page, work, extra):

@@ -11,9 +11,7 @@ enum class ErrorCode : std::uint8_t {
   IndexOutOfRange,
   ContainerFull,
   ContainerEmpty,
-  InvalidArgument,
   EigenAssert,
-  SolverInternal,
   kCount
 };
 

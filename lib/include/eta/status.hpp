@@ -8,15 +8,13 @@ enum class [[nodiscard]] Status : std::int8_t {
   Ok = 0,
   Full = -1,             ///< a fixed-capacity container or queue has no room
   Empty = -2,            ///< nothing to pop / read
-  Timeout = -3,          ///< a deadline passed
-  OutOfRange = -4,       ///< an index or value outside its documented range
-  InvalidArgument = -5,  ///< NaN/inf or otherwise malformed input
-  NotSupported = -6,     ///< the operation is not provided (e.g. by a port)
-  NoBufs = -7,           ///< the caller's buffer is too small
-  CapacityExceeded = -8, ///< the instance is larger than the compile-time capacity
-  Corrupt = -9,          ///< a frame or file failed its integrity check
-  Unavailable = -10,     ///< a platform resource (socket, middleware) could not be opened or used
-  kCount = 11            ///< number of statuses (sentinel, not a status)
+  OutOfRange = -3,       ///< an index or value outside its documented range
+  InvalidArgument = -4,  ///< NaN/inf or otherwise malformed input
+  NotSupported = -5,     ///< the operation is not provided (e.g. by a port)
+  NoBufs = -6,           ///< the caller's buffer is too small
+  CapacityExceeded = -7, ///< the instance is larger than the compile-time capacity
+  Unavailable = -8,      ///< a platform resource (socket, middleware) could not be opened or used
+  kCount = 9             ///< number of statuses (sentinel, not a status)
 };
 
 /// Static name of a status ("ok", "full", ...); "unknown" for values outside the enum.

@@ -37,7 +37,6 @@ using eta::detail::floor_of;
 using eta::detail::max_of;
 using detail::LpStatus;
 
-enum NodeState : std::uint8_t { kFree = 0, kOpen = 1, kBranched = 2 };
 /// How a dive picks the next column to fix (see Settings::dive_period).
 enum class DiveRule : std::uint8_t { Coefficient, Guided, Fractional };
 /// Pivots added to the tree's when sharing them with the dives (small problems' roots take few).
@@ -385,7 +384,7 @@ std::int32_t BranchAndBound<T>::alloc_node() noexcept {
     return -1;
   }
   w_.nodes[i] = Node<T>{};
-  w_.nodes[i].state = kOpen;
+  w_.nodes[i].state = NodeState::Open;
   ++open_;
   if (open_ > res_.max_open_nodes) res_.max_open_nodes = open_;
   return i;
@@ -394,10 +393,10 @@ std::int32_t BranchAndBound<T>::alloc_node() noexcept {
 template <typename T>
 void BranchAndBound<T>::release(std::int32_t i) noexcept {
   // A finished node is freed; a parent whose last child went is freed too (iteratively).
-  if (w_.nodes[i].state == kOpen) --open_;
+  if (w_.nodes[i].state == NodeState::Open) --open_;
   while (i >= 0) {
     const std::int32_t parent = w_.nodes[i].parent;
-    w_.nodes[i].state = kFree;
+    w_.nodes[i].state = NodeState::Free;
     w_.nodes[i].parent = free_head_;
     free_head_ = i;
     if (parent < 0) break;
@@ -488,7 +487,7 @@ template <typename T>
 T BranchAndBound<T>::best_open_bound() const noexcept {
   T b = infinity<T>();
   for (std::uint32_t i = 0; i < used_; ++i) {
-    if (w_.nodes[i].state == kOpen && w_.nodes[i].bound < b) b = w_.nodes[i].bound;
+    if (w_.nodes[i].state == NodeState::Open && w_.nodes[i].bound < b) b = w_.nodes[i].bound;
   }
   return b;
 }
@@ -498,7 +497,7 @@ std::int32_t BranchAndBound<T>::select_open() noexcept {
   std::int32_t best = -1;
   for (std::uint32_t u = 0; u < used_; ++u) {
     const auto i = static_cast<std::int32_t>(u);
-    if (w_.nodes[i].state != kOpen) continue;
+    if (w_.nodes[i].state != NodeState::Open) continue;
     if (prunable(w_.nodes[i].bound)) {
       if (user_gap_prune(w_.nodes[i].bound)) gap_pruned_ = true;
       release(i);
@@ -647,7 +646,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
           }
           const T v = w_.x[j];
           Node<T>& nref = w_.nodes[current];
-          nref.state = kBranched;
+          nref.state = NodeState::Branched;
           nref.live_children = 2;
           --open_;
           const auto depth = static_cast<std::uint16_t>(nref.depth + 1u);

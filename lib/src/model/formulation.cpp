@@ -14,21 +14,22 @@ using milp::kNoIndex;
 
 /// A 0/1 quantity of the connectivity encoding: a constant or a column, in 2 bytes (the
 /// n x n tables of them live on the stack).
+/// What a 0/1 term of the formulation is: decided false, decided true, or a column's value.
+enum class TermKind : std::uint8_t { Zero, One, Column };
 struct Term {
   static constexpr Index kZero = 0xFFFE, kOne = 0xFFFD;  // never column indices (< kNoIndex - 2)
   Index v = kZero;
   constexpr Term() = default;
-  constexpr Term(std::uint8_t k, Index c) : v(k == 0 ? kZero : (k == 1 ? kOne : c)) {}
-  /// 0: constant 0, 1: constant 1, 2: column
-  constexpr std::uint8_t kind() const { return v == kZero ? 0 : (v == kOne ? 1 : 2); }
+  constexpr Term(TermKind k, Index c) : v(k == TermKind::Zero ? kZero : (k == TermKind::One ? kOne : c)) {}
+  constexpr TermKind kind() const { return v == kZero ? TermKind::Zero : (v == kOne ? TermKind::One : TermKind::Column); }
   constexpr Index col() const { return v; }
 };
 static_assert(sizeof(Term) == 2, "compact terms");
 
 Term from_encoding(const Encoded& e) noexcept {
-  if (e.decided == Decided::AlwaysTrue) return Term{1, kNoIndex};
-  if (e.decided == Decided::AlwaysFalse || e.decided == Decided::Refused) return Term{0, kNoIndex};  // refused: p says so
-  return Term{2, e.binary};
+  if (e.decided == Decided::AlwaysTrue) return Term{TermKind::One, kNoIndex};
+  if (e.decided == Decided::AlwaysFalse || e.decided == Decided::Refused) return Term{TermKind::Zero, kNoIndex};  // refused: p says so
+  return Term{TermKind::Column, e.binary};
 }
 
 template <typename T>
@@ -39,7 +40,7 @@ bool add_cost(milp::ProblemView<T>& p, Index col, T c) noexcept {
 /// q <= t for a column q and a term t (t constant 1: nothing to add).
 template <typename T>
 void bound_by(milp::ProblemView<T>& p, Index q, const Term& t) noexcept {
-  if (t.kind() != 2) return;
+  if (t.kind() != TermKind::Column) return;
   const Entry<T> row[] = {{q, T(1)}, {t.col(), T(-1)}};
   (void)p.add_row(row, -milp::infinity<T>(), T(0));
 }
@@ -331,28 +332,28 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       for (std::size_t j = i + 1; j < n; ++j) {
         Term terms[kMaxRobots];
         std::size_t nt = 0;
-        bool one = reach[i][j].kind() == 1;
-        if (reach[i][j].kind() == 2) terms[nt++] = reach[i][j];
+        bool one = reach[i][j].kind() == TermKind::One;
+        if (reach[i][j].kind() == TermKind::Column) terms[nt++] = reach[i][j];
         for (std::size_t k = 0; k < n && !one; ++k) {
           if (k == i || k == j) continue;
           const Term a = link[i][k], b = reach[k][j];
-          if (a.kind() == 0 || b.kind() == 0) continue;
-          if (a.kind() == 1 && b.kind() == 1) {
+          if (a.kind() == TermKind::Zero || b.kind() == TermKind::Zero) continue;
+          if (a.kind() == TermKind::One && b.kind() == TermKind::One) {
             one = true;
-          } else if (a.kind() == 1 || b.kind() == 1) {
-            terms[nt++] = a.kind() == 1 ? b : a;
+          } else if (a.kind() == TermKind::One || b.kind() == TermKind::One) {
+            terms[nt++] = a.kind() == TermKind::One ? b : a;
           } else {
             const Index q = p.add_col(0, 1, 0, ColType::Continuous);
             if (q == kNoIndex) return Status::CapacityExceeded;
             bound_by(p, q, a);
             bound_by(p, q, b);
-            terms[nt++] = Term{2, q};
+            terms[nt++] = Term{TermKind::Column, q};
           }
         }
         if (one) {
-          next[i][j] = next[j][i] = Term{1, kNoIndex};
+          next[i][j] = next[j][i] = Term{TermKind::One, kNoIndex};
         } else if (nt == 0) {
-          next[i][j] = next[j][i] = Term{0, kNoIndex};
+          next[i][j] = next[j][i] = Term{TermKind::Zero, kNoIndex};
         } else if (nt == 1) {
           next[i][j] = next[j][i] = terms[0];
         } else {
@@ -362,7 +363,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
           row[0] = Entry<T>{v, T(1)};
           for (std::size_t q = 0; q < nt; ++q) row[q + 1] = Entry<T>{terms[q].col(), T(-1)};
           (void)p.add_row(Span<const Entry<T>>(row, nt + 1), -milp::infinity<T>(), T(0));
-          next[i][j] = next[j][i] = Term{2, v};
+          next[i][j] = next[j][i] = Term{TermKind::Column, v};
         }
       }
     }
@@ -374,8 +375,8 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (reach[i][j].kind() == 1) offset += beta;
-      if (reach[i][j].kind() == 2) (void)add_cost(p, reach[i][j].col(), beta);
+      if (reach[i][j].kind() == TermKind::One) offset += beta;
+      if (reach[i][j].kind() == TermKind::Column) (void)add_cost(p, reach[i][j].col(), beta);
     }
   }
   p.set_objective_offset(offset);

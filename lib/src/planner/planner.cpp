@@ -6,6 +6,7 @@
 
 namespace eta::planner {
 namespace {
+using T = Scalar;  // the planner's geometry type, in this file
 
 constexpr T kHalfStep = T(0.5) / static_cast<T>(wire::kPositionScale);  ///< fixed-point half resolution [m]
 constexpr T kTrimDepth = 8 * kHalfStep;  ///< an obstacle copy may be trimmed this far back to a robot [m]

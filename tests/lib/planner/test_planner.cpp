@@ -7,7 +7,7 @@
 #include "../../support/test_bus.hpp"
 
 using eta::planner::Mode;
-using eta::planner::T;
+using T = eta::Scalar;
 using Pt = eta::model::Point<T>;
 using Rc = eta::model::Rect<T>;
 using Robot = eta::model::Robot<T>;

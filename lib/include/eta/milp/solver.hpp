@@ -110,6 +110,8 @@ struct Result {
   bool has_incumbent() const noexcept { return x != nullptr; }
 };
 
+enum class NodeState : std::uint8_t { Free, Open, Branched };
+
 /// One branch-and-bound node: the bound change that created it, linked to its parent.
 template <typename T>
 struct Node {
@@ -119,7 +121,7 @@ struct Node {
   Index var;               ///< branched column (kNoIndex for the root)
   std::uint16_t depth;
   std::uint16_t live_children;
-  std::uint8_t state;      ///< free / open / branched
+  NodeState state;         ///< in the pool: free, open (waiting for its LP) or branched
   std::uint8_t up;         ///< 1: var >= value; 0: var <= value
   T value;                 ///< the bound the branching sets
 };

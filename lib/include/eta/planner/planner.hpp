@@ -25,7 +25,6 @@
 
 namespace eta::planner {
 
-using T = Scalar;
 using model::Point;
 using model::Rect;
 
@@ -87,7 +86,7 @@ struct PlanInfo {
   model::FormulationStats stats;
   model::Weights weights;          ///< the weights of the last local MILP's objective
   std::uint32_t nodes = 0, pivots = 0;
-  T objective = 0, bound = 0;          ///< of the last local solve (MILP objective, its bound)
+  Scalar objective = 0, bound = 0;          ///< of the last local solve (MILP objective, its bound)
   model::WorldStatus world = model::WorldStatus::Ok;  ///< why the local world was refused (InvalidInput)
   std::uint16_t chosen_from = 0xFFFF;  ///< id whose candidate update() took (own id: own plan / re-solve)
   bool resolved_alone = false;         ///< update() took the re-solve candidate
@@ -100,26 +99,26 @@ struct Peer {
   wire::ReplayWindow replay;
   std::uint16_t state_round = 0, intention_round = 0, directive_round = 0, claims_round = 0;
   bool has_state = false, has_intention = false, has_directive = false, has_claims = false;
-  model::Robot<T> state;   ///< as reported (id, position, speed, ranges)
-  Point<T> intention;
-  Point<T> directive;      ///< the position this peer's solution gave us
+  model::Robot<Scalar> state;   ///< as reported (id, position, speed, ranges)
+  Point<Scalar> intention;
+  Point<Scalar> directive;      ///< the position this peer's solution gave us
   wire::ScoreTag directive_score;
   std::uint8_t claims[kMaxTargets] = {};
   std::uint8_t claim_count = 0;
 };
 
 struct KnownTarget {
-  model::Target<T> target;
+  model::Target<Scalar> target;
   std::uint16_t round = 0;  ///< planning round it was last observed in
 };
 
 /// Capacity-erased storage the planner algorithms work on. `paths` and `start` may share memory
 /// (the planner uses the start point only inside a solve, the path search only outside one).
 struct PlannerMemory {
-  milp::ProblemView<T> problem;
-  milp::WorkspaceView<T> workspace;
-  model::PathWorkspace<T>* paths;
-  model::StartView<T> start;  ///< the solver's start incumbent and heuristic
+  milp::ProblemView<Scalar> problem;
+  milp::WorkspaceView<Scalar> workspace;
+  model::PathWorkspace<Scalar>* paths;
+  model::StartView<Scalar> start;  ///< the solver's start incumbent and heuristic
 };
 
 class PlannerCore {
@@ -129,25 +128,25 @@ class PlannerCore {
   Status init(port::Radio radio, const PlannerSettings& settings) noexcept;
   /// Starts period `round` at the robot's current state. @retval InvalidArgument: NaN, ranges <= 0,
   /// outside the box, bad tau (the previous state is kept).
-  Status begin_period(std::uint16_t round, const model::Robot<T>& self, const Rect<T>& box, T tau) noexcept;
-  Status observe_target(const model::Target<T>& t) noexcept;
-  Status observe_obstacle(const Rect<T>& r) noexcept;
+  Status begin_period(std::uint16_t round, const model::Robot<Scalar>& self, const Rect<Scalar>& box, Scalar tau) noexcept;
+  Status observe_target(const model::Target<Scalar>& t) noexcept;
+  Status observe_obstacle(const Rect<Scalar>& r) noexcept;
   /// Explored area known otherwise (e.g. the mission's initial explored region); not shared.
-  Status observe_explored(const Rect<T>& r) noexcept;
+  Status observe_explored(const Rect<Scalar>& r) noexcept;
   Status share() noexcept;
   /// Drains the radio. @return frames accepted.
   std::uint32_t receive() noexcept;
   Status plan() noexcept;
   Status exchange() noexcept;
   Status update() noexcept;
-  Point<T> next_position() const noexcept { return plan_; }
+  Point<Scalar> next_position() const noexcept { return plan_; }
 
   const Telemetry& telemetry() const noexcept { return tel_; }
   const PlanInfo& info() const noexcept { return info_; }
   const PlannerSettings& settings() const noexcept { return settings_; }
   Span<const KnownTarget> targets() const noexcept { return targets_.span(); }
-  Span<const Rect<T>> obstacles() const noexcept { return obstacles_.span(); }
-  Span<const Rect<T>> explored() const noexcept { return explored_.span(); }
+  Span<const Rect<Scalar>> obstacles() const noexcept { return obstacles_.span(); }
+  Span<const Rect<Scalar>> explored() const noexcept { return explored_.span(); }
   /// The neighbours of this period (after receive()): ids, closest first.
   Span<const std::uint16_t> neighbours() const noexcept { return Span<const std::uint16_t>(nbr_ids_, nbr_count_); }
   /// Targets the current plan covers (ids), as claimed in Assignment frames.
@@ -157,8 +156,8 @@ class PlannerCore {
   Peer* peer(std::uint16_t id, bool create) noexcept;
   /// Knowledge from own sensing or a neighbour's report: a target by id (the stalest evicted
   /// when full), an obstacle merged with a near copy (their union).
-  Status learn_target(const model::Target<T>& t) noexcept;
-  Status learn_obstacle(const Rect<T>& r) noexcept;
+  Status learn_target(const model::Target<Scalar>& t) noexcept;
+  Status learn_obstacle(const Rect<Scalar>& r) noexcept;
   void select_neighbours(bool with_intentions) noexcept;
   /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
@@ -168,9 +167,9 @@ class PlannerCore {
   /// status) and keeps it in info_.status.
   milp::MilpStatus solve_local(bool fixed, bool claims) noexcept;
   milp::MilpStatus build_and_solve_local(bool fixed, bool claims) noexcept;
-  void count_solve(const milp::Result<T>& r) noexcept;
-  std::int64_t score(const Point<T>& me, bool claims) noexcept;
-  bool reachable_for_me(const Point<T>& p) noexcept;
+  void count_solve(const milp::Result<Scalar>& r) noexcept;
+  std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
+  bool reachable_for_me(const Point<Scalar>& p) noexcept;
   bool send(wire::FrameWriter& w) noexcept;
   void compute_claims() noexcept;
   wire::Header header(wire::MsgType t) noexcept;
@@ -181,30 +180,30 @@ class PlannerCore {
   PlannerSettings settings_{};
   Telemetry tel_{};
   PlanInfo info_{};
-  model::Robot<T> self_{};
-  Rect<T> box_{};
-  T tau_ = 0;
+  model::Robot<Scalar> self_{};
+  Rect<Scalar> box_{};
+  Scalar tau_ = 0;
   std::uint16_t round_ = 0;
   std::uint16_t seq_ = 0;
   bool started_ = false;
   FixedVector<KnownTarget, kMaxTargets> targets_;
-  FixedVector<Rect<T>, kMaxObstacles> obstacles_;
-  FixedVector<Rect<T>, kMaxExplored> explored_;
+  FixedVector<Rect<Scalar>, kMaxObstacles> obstacles_;
+  FixedVector<Rect<Scalar>, kMaxExplored> explored_;
   // This period's own sensing, shared by share().
-  FixedVector<model::Target<T>, kMaxTargets> seen_targets_;
-  FixedVector<Rect<T>, kMaxObstacles> seen_obstacles_;
-  Rect<T> my_square_{};
+  FixedVector<model::Target<Scalar>, kMaxTargets> seen_targets_;
+  FixedVector<Rect<Scalar>, kMaxObstacles> seen_obstacles_;
+  Rect<Scalar> my_square_{};
   Peer peers_[kMaxRobots];
   std::uint16_t nbr_ids_[kMaxNeighbours] = {};
   std::uint8_t nbr_idx_[kMaxNeighbours] = {};  ///< index in peers_ of each neighbour
   std::uint8_t nbr_count_ = 0;
-  model::World<T, kMaxLocalRobots> local_;
-  Point<T> sol_[kMaxLocalRobots] = {};  ///< the last local solution, per local robot
+  model::World<Scalar, kMaxLocalRobots> local_;
+  Point<Scalar> sol_[kMaxLocalRobots] = {};  ///< the last local solution, per local robot
   model::Score own_score_{};            ///< of the local solution (all local robots)
-  Point<T> directives_[kMaxNeighbours] = {};
+  Point<Scalar> directives_[kMaxNeighbours] = {};
   std::uint16_t directive_to_[kMaxNeighbours] = {};
   std::uint8_t directive_count_ = 0;
-  Point<T> plan_{};
+  Point<Scalar> plan_{};
   std::uint8_t my_claims_[kMaxTargets] = {};
   std::uint8_t my_claim_count_ = 0;
   std::uint8_t tx_[kMtu] = {};
@@ -221,13 +220,13 @@ using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNo
 namespace internal {
 template <typename Cfg>
 struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCore takes views of it
-  milp::Problem<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz> problem;
-  milp::Workspace<T, Cfg::kRows, Cfg::kCols, Cfg::kNnz, Cfg::kNodes> workspace;
+  milp::Problem<Scalar, Cfg::kRows, Cfg::kCols, Cfg::kNnz> problem;
+  milp::Workspace<Scalar, Cfg::kRows, Cfg::kCols, Cfg::kNnz, Cfg::kNodes> workspace;
   /// Two scratch areas that are never live together share memory: the solver's start point and
   /// heuristic (only inside a solve) and the exact path search (only between solves).
   union Scratch {
-    model::PathWorkspace<T> paths;
-    model::StartWorkspace<T, Cfg::kCols, Cfg::kNnz, kMaxLocalRobots> start;
+    model::PathWorkspace<Scalar> paths;
+    model::StartWorkspace<Scalar, Cfg::kCols, Cfg::kNnz, kMaxLocalRobots> start;
   } scratch{};
 };
 }  // namespace internal

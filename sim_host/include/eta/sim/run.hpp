@@ -62,11 +62,11 @@ struct StepRecord {
   int violations = 0;
   int conflicts = 0;             ///< claims beyond a target's requirement
   int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know
-  std::vector<P> before, after;  ///< robot positions
-  std::vector<P> target_pos;     ///< at the end of the step (targets existing then)
+  std::vector<Point2d> before, after;  ///< robot positions
+  std::vector<Point2d> target_pos;     ///< at the end of the step (targets existing then)
   std::vector<int> target_id, target_required;
   std::vector<bool> target_known, target_covered;
-  std::vector<R> explored;       ///< union known to the team after the step (for pictures)
+  std::vector<Rect2d> explored;       ///< union known to the team after the step (for pictures)
   std::vector<bool> obstacle_known;
   std::vector<double> plan_us;   ///< per robot (ETA) or per group (CGO)
   /// Solves without an answer (milp::has_solution false: e.g. capacity_exceeded): CGO groups or

@@ -23,12 +23,13 @@
 
 namespace eta::sim {
 
-using P = model::Point<double>;
-using R = model::Rect<double>;
+/// Ground truth is double precision: a position [m], an axis-aligned rectangle [m].
+using Point2d = model::Point<double>;
+using Rect2d = model::Rect<double>;
 
 struct ScenarioRobot {
   std::uint16_t id = 0;
-  P start;
+  Point2d start;
   double speed = 0, sensing = 0, comm = 0;
 };
 
@@ -38,20 +39,20 @@ struct ScenarioTarget {
   double speed = 0;          ///< [m/s]
   int appear = 1;            ///< first step it exists (steps count from 1)
   int leave = -1;            ///< first step it no longer exists (-1: never)
-  std::vector<P> path;       ///< waypoints, at least one
+  std::vector<Point2d> path;       ///< waypoints, at least one
   bool exists(int step) const { return step >= appear && (leave < 0 || step < leave); }
   /// Position at `time` seconds after the start (step s begins at time (s - 1) tau).
-  P at(double time, double tau) const;
+  Point2d at(double time, double tau) const;
 };
 
 struct Scenario {
   std::string name = "unnamed";
-  R box{{0, 0}, {12, 12}};
+  Rect2d box{{0, 0}, {12, 12}};
   double tau = 4;
   int k = 4;
   model::Weights weights{};  ///< all zero: lexicographic
-  std::vector<R> obstacles;
-  std::vector<R> explored;
+  std::vector<Rect2d> obstacles;
+  std::vector<Rect2d> explored;
   std::vector<ScenarioRobot> robots;
   std::vector<ScenarioTarget> targets;
 };

@@ -95,7 +95,7 @@ class PhaseRadio {
 /// One robot-period of a node, as its log records it (positions exact: hexadecimal floats).
 struct NodeStep {
   int step = 0;
-  P before{}, after{};
+  Point2d before{}, after{};
   bool blocked = false;
   int violations = 0;
   double plan_us = 0;            ///< plan() + update() time of the period

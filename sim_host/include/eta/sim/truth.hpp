@@ -35,17 +35,17 @@ using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMa
 /// The planner's solves so far that gave no answer (milp::has_solution false), from its telemetry.
 std::uint32_t solves_without_answer(const planner::Telemetry& t);
 
-double dist(const P& a, const P& b);
+double dist(const Point2d& a, const Point2d& b);
 /// Area covered by the union of the rectangles [m^2].
-double union_area(const std::vector<R>& rects);
-double dist_to_rect(const P& p, const R& r);
-model::Point<Scalar> to_scalar(const P& p);
-model::Rect<Scalar> to_scalar(const R& r);
-P to_double(const model::Point<Scalar>& p);
+double union_area(const std::vector<Rect2d>& rects);
+double dist_to_rect(const Point2d& p, const Rect2d& r);
+model::Point<Scalar> to_scalar(const Point2d& p);
+model::Rect<Scalar> to_scalar(const Rect2d& r);
+Point2d to_double(const model::Point<Scalar>& p);
 
 struct Truth {
   const Scenario& s;
-  std::vector<P> pos;
+  std::vector<Point2d> pos;
   std::vector<std::vector<bool>> knows_obstacle;   ///< [robot][obstacle]
   std::vector<model::World<double, 1>> explored;   ///< per robot: its explored rectangles (bounded)
   model::PathWorkspace<double> paths;
@@ -59,10 +59,10 @@ struct Truth {
   /// Moves robot i to `plan` if a true rectilinear path within its budget exists. Otherwise
   /// (an obstacle it did not know is in the way) it goes along the straight segment towards
   /// the plan as far as it can without entering any obstacle. @return false in that case.
-  bool move(std::size_t i, const P& plan);
+  bool move(std::size_t i, const Point2d& plan);
   /// Invariant violations of robot i's move from `before`: outside the box, inside an obstacle,
   /// over the speed budget.
-  int violations(std::size_t i, const P& before);
+  int violations(std::size_t i, const Point2d& before);
 };
 
 /// Metrics of the configuration after step `step` (targets at step * tau, the end of the step),

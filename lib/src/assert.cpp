@@ -1,5 +1,4 @@
 #include "eta/assert.hpp"
-#include "eta/status.hpp"
 
 namespace eta {
 namespace {
@@ -18,33 +17,13 @@ void assert_failed(ErrorCode code, const char* file, int line) noexcept {
   g_handler(AssertInfo{code, file, line});
 }
 
-const char* to_string(Status s) noexcept {
-  switch (s) {
-    case Status::Ok: return "ok";
-    case Status::Full: return "full";
-    case Status::Empty: return "empty";
-    case Status::Timeout: return "timeout";
-    case Status::OutOfRange: return "out_of_range";
-    case Status::InvalidArgument: return "invalid_argument";
-    case Status::NotSupported: return "not_supported";
-    case Status::NoBufs: return "no_bufs";
-    case Status::CapacityExceeded: return "capacity_exceeded";
-    case Status::Corrupt: return "corrupt";
-    case Status::Unavailable: return "unavailable";
-    case Status::kCount: break;
-  }
-  return "unknown";
-}
-
 const char* to_string(ErrorCode c) noexcept {
   switch (c) {
     case ErrorCode::None: return "none";
     case ErrorCode::IndexOutOfRange: return "index_out_of_range";
     case ErrorCode::ContainerFull: return "container_full";
     case ErrorCode::ContainerEmpty: return "container_empty";
-    case ErrorCode::InvalidArgument: return "invalid_argument";
     case ErrorCode::EigenAssert: return "eigen_assert";
-    case ErrorCode::SolverInternal: return "solver_internal";
     case ErrorCode::kCount: break;
   }
   return "unknown";
