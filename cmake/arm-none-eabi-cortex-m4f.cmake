@@ -13,6 +13,7 @@ set(CMAKE_EXE_LINKER_FLAGS_INIT "${ETA_MCU_FLAGS} -Wl,--gc-sections")
 
 find_program(ETA_ARM_SIZE arm-none-eabi-size REQUIRED)
 find_program(ETA_ARM_NM arm-none-eabi-nm REQUIRED)
+find_program(ETA_ARM_SIZE arm-none-eabi-size REQUIRED)
 
 # Eigen and doctest are host-installed header packages.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

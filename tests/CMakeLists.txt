@@ -68,6 +68,9 @@ else()
   add_test(NAME eta.m4.production_image_has_no_allocator
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
+  add_test(NAME eta.m4.static_planner_is_bss
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_ARM_SIZE} -DIMAGE=$<TARGET_FILE:eta_m4_image> -DMAX_DATA=256
+            -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)
   add_test(NAME eta.m4.whole_library_has_no_allocator
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_whole_library>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)

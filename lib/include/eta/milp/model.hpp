@@ -54,15 +54,31 @@ struct ProblemHeader {
   Status build_status = Status::Ok;
 };
 
+/// Where a problem's arrays are and how large they are, set field by field (by name: two arrays
+/// of the same type cannot be swapped by position). Problem<T, R, C, NZ>::view() fills one.
+template <typename T>
+struct ProblemStorage {
+  ProblemHeader<T>* header = nullptr;
+  T* col_lb = nullptr;               ///< [max_cols]
+  T* col_ub = nullptr;               ///< [max_cols]
+  T* cost = nullptr;                 ///< [max_cols]
+  ColType* col_type = nullptr;       ///< [max_cols]
+  T* row_lo = nullptr;               ///< [max_rows]
+  T* row_hi = nullptr;               ///< [max_rows]
+  std::uint32_t* row_start = nullptr;  ///< [max_rows + 1]
+  Index* entry_col = nullptr;        ///< [max_nnz]
+  T* entry_val = nullptr;            ///< [max_nnz]
+  Index max_rows = 0, max_cols = 0;
+  std::uint32_t max_nnz = 0;
+};
+
 template <typename T>
 class ProblemView {
  public:
-  ProblemView(ProblemHeader<T>* header, T* col_lb, T* col_ub, T* cost, ColType* col_type, T* row_lo,
-              T* row_hi, std::uint32_t* row_start, Index* entry_col, T* entry_val, Index max_rows,
-              Index max_cols, std::uint32_t max_nnz) noexcept
-      : h_(header), col_lb_(col_lb), col_ub_(col_ub), cost_(cost), col_type_(col_type),
-        row_lo_(row_lo), row_hi_(row_hi), row_start_(row_start), entry_col_(entry_col),
-        entry_val_(entry_val), max_rows_(max_rows), max_cols_(max_cols), max_nnz_(max_nnz) {}
+  constexpr explicit ProblemView(const ProblemStorage<T>& s) noexcept
+      : h_(s.header), col_lb_(s.col_lb), col_ub_(s.col_ub), cost_(s.cost), col_type_(s.col_type),
+        row_lo_(s.row_lo), row_hi_(s.row_hi), row_start_(s.row_start), entry_col_(s.entry_col),
+        entry_val_(s.entry_val), max_rows_(s.max_rows), max_cols_(s.max_cols), max_nnz_(s.max_nnz) {}
 
   /// Empties the problem (capacity unchanged, build status reset).
   void clear() noexcept {
@@ -202,18 +218,27 @@ class Problem {
 
  public:
   constexpr Problem() noexcept = default;
-  ProblemView<T> view() noexcept {
-    return ProblemView<T>(&header_, col_lb_, col_ub_, cost_, col_type_, row_lo_, row_hi_, row_start_,
-                          entry_col_, entry_val_, static_cast<Index>(R), static_cast<Index>(C),
-                          static_cast<std::uint32_t>(NZ));
+  constexpr ProblemView<T> view() noexcept {
+    return view(static_cast<Index>(R), static_cast<Index>(C), static_cast<std::uint32_t>(NZ));
   }
   /// A view that uses at most the given part of this storage (each clamped to the capacity):
   /// for running a builder against a smaller budget, e.g. to test what happens when it runs out.
-  ProblemView<T> view(Index max_rows, Index max_cols, std::uint32_t max_nnz) noexcept {
-    return ProblemView<T>(&header_, col_lb_, col_ub_, cost_, col_type_, row_lo_, row_hi_, row_start_,
-                          entry_col_, entry_val_, max_rows < R ? max_rows : static_cast<Index>(R),
-                          max_cols < C ? max_cols : static_cast<Index>(C),
-                          max_nnz < NZ ? max_nnz : static_cast<std::uint32_t>(NZ));
+  constexpr ProblemView<T> view(Index max_rows, Index max_cols, std::uint32_t max_nnz) noexcept {
+    ProblemStorage<T> s;
+    s.header = &header_;
+    s.col_lb = col_lb_;
+    s.col_ub = col_ub_;
+    s.cost = cost_;
+    s.col_type = col_type_;
+    s.row_lo = row_lo_;
+    s.row_hi = row_hi_;
+    s.row_start = row_start_;
+    s.entry_col = entry_col_;
+    s.entry_val = entry_val_;
+    s.max_rows = max_rows < R ? max_rows : static_cast<Index>(R);
+    s.max_cols = max_cols < C ? max_cols : static_cast<Index>(C);
+    s.max_nnz = max_nnz < NZ ? max_nnz : static_cast<std::uint32_t>(NZ);
+    return ProblemView<T>(s);
   }
 
  private:

@@ -211,8 +211,8 @@ class Workspace {
 
  public:
   constexpr Workspace() noexcept = default;
-  WorkspaceView<T> view() noexcept {
-    WorkspaceView<T> v;
+  constexpr WorkspaceView<T> view() noexcept {
+    WorkspaceView<T> v{};
     v.max_rows = static_cast<Index>(R);
     v.max_cols = static_cast<Index>(C);
     v.max_nnz = static_cast<std::uint32_t>(NZ);

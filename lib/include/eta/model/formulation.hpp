@@ -68,12 +68,12 @@ constexpr milp::ProblemSize formulation_size(std::size_t robots, std::size_t tar
 /// complete_lp_positions() searches with.
 template <typename T>
 struct StartView {
-  T* x;                      ///< [cols] the completed point
-  T* heuristic_x;            ///< [cols] the heuristic's point
-  std::uint32_t* col_start;  ///< [cols + 1]
-  milp::Index* col_rows;     ///< [nnz]
-  milp::Index max_cols;
-  std::uint32_t max_nnz;
+  T* x = nullptr;                      ///< [cols] the completed point
+  T* heuristic_x = nullptr;            ///< [cols] the heuristic's point
+  std::uint32_t* col_start = nullptr;  ///< [cols + 1]
+  milp::Index* col_rows = nullptr;     ///< [nnz]
+  milp::Index max_cols = 0;
+  std::uint32_t max_nnz = 0;
   const milp::ProblemView<T>* problem = nullptr;  ///< set by index_columns()
   const Formulation* formulation = nullptr;       ///< set by index_columns()
   WorldView<T> world{};                           ///< set by index_columns(): the world p encodes
@@ -91,8 +91,14 @@ struct StartWorkspace {
   std::uint32_t col_start[C + 1];
   milp::Index col_rows[NZ];
   RelationWorkspace<T, Robots> relations;
-  StartView<T> view() noexcept {
-    StartView<T> v{x, heuristic_x, col_start, col_rows, static_cast<milp::Index>(C), static_cast<std::uint32_t>(NZ)};
+  constexpr StartView<T> view() noexcept {
+    StartView<T> v{};
+    v.x = x;
+    v.heuristic_x = heuristic_x;
+    v.col_start = col_start;
+    v.col_rows = col_rows;
+    v.max_cols = static_cast<milp::Index>(C);
+    v.max_nnz = static_cast<std::uint32_t>(NZ);
     v.relations = relations.view();
     return v;
   }

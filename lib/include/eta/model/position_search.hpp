@@ -43,7 +43,17 @@ struct RelationWorkspace {
   T link[Robots * Robots];
   T apart[Robots * Robots];
   T depth[Robots * kMaxExplored];
-  RelationView<T> view() noexcept { return RelationView<T>{cover, link, apart, depth, Robots, kMaxTargets, kMaxExplored}; }
+  constexpr RelationView<T> view() noexcept {
+    RelationView<T> v{};
+    v.cover = cover;
+    v.link = link;
+    v.apart = apart;
+    v.depth = depth;
+    v.max_robots = Robots;
+    v.max_targets = kMaxTargets;
+    v.max_explored = kMaxExplored;
+    return v;
+  }
 };
 
 /// Scores positions `at` (one per robot of w) as formulation f counts them, filling rel.

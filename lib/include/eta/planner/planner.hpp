@@ -123,7 +123,7 @@ struct PlannerMemory {
 
 class PlannerCore {
  public:
-  explicit PlannerCore(const PlannerMemory& mem) noexcept : mem_(mem) {}
+  constexpr explicit PlannerCore(const PlannerMemory& mem) noexcept : mem_(mem) {}
   /// @retval InvalidArgument for a null ops table or settings out of range (rounds 0, mode).
   Status init(port::Radio radio, const PlannerSettings& settings) noexcept;
   /// Starts period `round` at the robot's current state. @retval InvalidArgument: NaN, ranges <= 0,
@@ -237,6 +237,10 @@ class Planner : private internal::PlannerStorage<Cfg>, public PlannerCore {
   using Storage = internal::PlannerStorage<Cfg>;
 
  public:
+  /// Not constexpr on purpose: a constant-initialised planner holds pointers into itself, so the
+  /// compiler puts the whole object (97 KB with DefaultConfig) into .data, i.e. into flash as well
+  /// as RAM. As it is, a static planner is zero-initialised in .bss and this constructor wires the
+  /// views at start-up (ctest eta.m4.static_planner_is_bss keeps the image's .data small).
   Planner() noexcept
       : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->scratch.paths,
                                  this->scratch.start.view()}) {}
