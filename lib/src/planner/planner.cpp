@@ -97,6 +97,7 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   plan_ = self.pos;
   seen_targets_.clear();
   seen_obstacles_.clear();
+  for (Peer& p : peers_) p.heard = HeardThisPeriod{};  // what peers said last period is stale now
   nbr_count_ = 0;
   directive_count_ = 0;
   my_claim_count_ = 0;
@@ -262,41 +263,42 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
   wire::Drop d = wire::parse_frame(buf, len, f);
   if (d != wire::Drop::None) return drop(d);
   if (f.header.sender == self_.id || f.header.sender == port::kBroadcastId) return drop(wire::Drop::Malformed);
-  // A malformed payload is refused before anything about its sender is touched.
-  if ((d = wire::check_payload(f)) != wire::Drop::None) return drop(d);
+  // Decoded once, before anything about its sender is touched: a malformed payload is refused
+  // first, and it cannot burn a sequence number in the replay window.
+  wire::Message m;
+  if ((d = wire::decode(f, m)) != wire::Drop::None) return drop(d);
   if (f.header.round != round_) return drop(wire::Drop::Stale);
+  if (m.type == wire::MsgType::Assignment && m.count > kMaxTargets) return drop(wire::Drop::Overflow);
   Peer* p = peer(f.header.sender, true);  // any valid frame introduces its sender
   if (p == nullptr) return drop(wire::Drop::Overflow);
-  // Parse before the replay window learns the sequence: a malformed frame must not burn it.
-  switch (f.header.type) {
+  if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
+  apply(*p, m);
+  ++tel_.frames_received;
+}
+
+void PlannerCore::apply(Peer& p, const wire::Message& m) noexcept {
+  switch (m.type) {
     case wire::MsgType::State:
     case wire::MsgType::Intention: {
-      wire::StateMsg s;
-      if ((d = wire::decode_state(f, s)) != wire::Drop::None) return drop(d);
-      if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
-      const model::Robot<T> r{p->id, from_wire(s.pos), static_cast<T>(s.speed), static_cast<T>(s.sensing),
+      const wire::StateMsg& s = m.state;
+      const model::Robot<T> r{p.id, from_wire(s.pos), static_cast<T>(s.speed), static_cast<T>(s.sensing),
                               static_cast<T>(s.comm)};
-      if (f.header.type == wire::MsgType::State) {
-        p->state = r;
-        p->has_state = true;
-        p->state_round = round_;
+      if (m.type == wire::MsgType::State) {
+        p.state = r;
+        p.heard.state = true;
+        p.state_round = round_;
       } else {
-        if (!p->has_state || p->state_round != round_) p->state = r;  // missed its State: model it at its intention
-        p->state.sensing = r.sensing;
-        p->state.comm = r.comm;
-        p->intention = r.pos;
-        p->has_intention = true;
-        p->intention_round = round_;
+        if (!p.heard.state) p.state = r;  // missed its State: model it at its intention
+        p.state.sensing = r.sensing;
+        p.state.comm = r.comm;
+        p.intention = r.pos;
+        p.heard.intention = true;
       }
       break;
     }
-    case wire::MsgType::Observation: {
-      wire::ObsItem items[wire::kMaxObsItems];
-      std::size_t n = 0;
-      if ((d = wire::decode_observations(f, items, wire::kMaxObsItems, n)) != wire::Drop::None) return drop(d);
-      if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
-      for (std::size_t k = 0; k < n; ++k) {
-        const wire::ObsItem& it = items[k];
+    case wire::MsgType::Observation:
+      for (std::size_t k = 0; k < m.count; ++k) {
+        const wire::ObsItem& it = m.obs[k];
         if (it.kind == wire::ObsItem::Target) {
           (void)learn_target(model::Target<T>{it.id, from_wire(it.a), it.required});
         } else if (it.kind == wire::ObsItem::Obstacle) {
@@ -307,35 +309,20 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
         }
       }
       break;
-    }
-    case wire::MsgType::Directive: {
-      wire::ScoreTag score;
-      wire::DirectiveEntry entries[wire::kMaxDirectiveEntries];
-      std::size_t n = 0;
-      if ((d = wire::decode_directives(f, score, entries, wire::kMaxDirectiveEntries, n)) != wire::Drop::None) return drop(d);
-      if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
-      for (std::size_t k = 0; k < n; ++k) {
-        if (entries[k].to != self_.id) continue;
-        p->directive = from_wire(entries[k].pos);
-        p->directive_score = score;
-        p->has_directive = true;
-        p->directive_round = round_;
+    case wire::MsgType::Directive:
+      for (std::size_t k = 0; k < m.count; ++k) {
+        if (m.directives[k].to != self_.id) continue;
+        p.directive = from_wire(m.directives[k].pos);
+        p.directive_score = m.score;
+        p.heard.directive = true;
       }
       break;
-    }
-    case wire::MsgType::Assignment: {
-      std::uint8_t ids[kMaxTargets];
-      std::size_t n = 0;
-      if ((d = wire::decode_assignment(f, ids, kMaxTargets, n)) != wire::Drop::None) return drop(d);
-      if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
-      p->claim_count = 0;  // one Assignment frame carries the whole claim of a round
-      for (std::size_t k = 0; k < n; ++k) p->claims[p->claim_count++] = ids[k];
-      p->has_claims = true;
-      p->claims_round = round_;
+    case wire::MsgType::Assignment:
+      p.claim_count = 0;  // one Assignment frame carries the whole claim of a round
+      for (std::size_t k = 0; k < m.count; ++k) p.claims[p.claim_count++] = m.ids[k];
+      p.heard.claims = true;
       break;
-    }
   }
-  ++tel_.frames_received;
 }
 
 std::uint32_t PlannerCore::receive() noexcept {
@@ -362,8 +349,8 @@ void PlannerCore::select_neighbours(bool with_intentions) noexcept {
   // k closest peers with a direct link now (reported this round), ties by id; insertion sort.
   // with_intentions: a peer heard only through its Intention counts too (at that position).
   for (const Peer& p : peers_) {
-    const bool fresh = p.has_state && p.state_round == round_;
-    const bool intends = with_intentions && p.has_intention && p.intention_round == round_;
+    const bool fresh = p.heard.state;
+    const bool intends = with_intentions && p.heard.intention;
     if (!p.used || !(fresh || intends)) continue;
     const T c = detail::min_of(self_.comm, p.state.comm);
     const T d = dist2(self_.pos, p.state.pos);
@@ -398,7 +385,7 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
     const Peer* p = &peers_[nbr_idx_[k]];
     model::Robot<T> r = p->state;
     if (fixed) {
-      if (p->has_intention && p->intention_round == round_) r.pos = p->intention;
+      if (p->heard.intention) r.pos = p->intention;
       r.speed = 0;
     }
     bool inside = !box_.contains(r.pos);
@@ -428,7 +415,7 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
       std::uint32_t claimed = 0;
       for (std::size_t k = 0; k < nbr_count_; ++k) {
         const Peer* p = &peers_[nbr_idx_[k]];
-        if (p->id > self_.id || !p->has_claims || p->claims_round != round_) continue;
+        if (p->id > self_.id || !p->heard.claims) continue;
         for (std::size_t c = 0; c < p->claim_count; ++c) claimed += p->claims[c] == t.id ? 1u : 0u;
       }
       if (claimed >= t.required) continue;
@@ -678,7 +665,7 @@ Status PlannerCore::update() noexcept {
     best_score = weigh(w, own_score_.covered, own_score_.connected, own_score_.apart, own_score_.outside);
     for (std::size_t k = 0; k < nbr_count_; ++k) {
       const Peer* p = &peers_[nbr_idx_[k]];
-      if (!p->has_directive || p->directive_round != round_) continue;
+      if (!p->heard.directive) continue;
       const wire::ScoreTag& s = p->directive_score;
       const std::int64_t v = weigh(w, s.covered, s.connected, s.apart, s.outside);
       if ((v > best_score || (v == best_score && p->id < best_from)) && reachable_for_me(p->directive)) {
@@ -711,7 +698,7 @@ Status PlannerCore::update() noexcept {
     best_score = score(plan_, claims);
     for (std::size_t k = 0; k < nbr_count_; ++k) {
       const Peer* p = &peers_[nbr_idx_[k]];
-      if (!p->has_directive || p->directive_round != round_) continue;
+      if (!p->heard.directive) continue;
       const std::int64_t v = score(p->directive, claims);
       if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) &&
           reachable_for_me(p->directive)) {
@@ -723,7 +710,7 @@ Status PlannerCore::update() noexcept {
     bool claimed = false;  // does a higher-priority neighbour claim a target this robot knows?
     for (std::size_t k = 0; k < nbr_count_ && claims; ++k) {
       const Peer& p = peers_[nbr_idx_[k]];
-      claimed = claimed || (p.id < self_.id && p.has_claims && p.claims_round == round_ && p.claim_count > 0);
+      claimed = claimed || (p.id < self_.id && p.heard.claims && p.claim_count > 0);
     }
     if (claimed) {
       // Target assignment: also re-solve alone for what the claims leave (spare robots spread

@@ -248,20 +248,15 @@ Drop decode_assignment(const FrameView& f, std::uint8_t* out, std::size_t cap, s
   return out != nullptr && n > cap ? Drop::Overflow : Drop::None;
 }
 
-Drop check_payload(const FrameView& f) noexcept {
-  std::size_t n = 0;
+Drop decode(const FrameView& f, Message& out) noexcept {
+  out.type = f.header.type;
+  out.count = 0;
   switch (f.header.type) {
     case MsgType::State:
-    case MsgType::Intention: {
-      StateMsg s;
-      return decode_state(f, s);
-    }
-    case MsgType::Observation: return decode_observations(f, nullptr, 0, n);
-    case MsgType::Directive: {
-      ScoreTag t;
-      return decode_directives(f, t, nullptr, 0, n);
-    }
-    case MsgType::Assignment: return decode_assignment(f, nullptr, 0, n);
+    case MsgType::Intention: return decode_state(f, out.state);
+    case MsgType::Observation: return decode_observations(f, out.obs, kMaxObsItems, out.count);
+    case MsgType::Directive: return decode_directives(f, out.score, out.directives, kMaxDirectiveEntries, out.count);
+    case MsgType::Assignment: return decode_assignment(f, out.ids, kMaxAssignmentItems, out.count);
   }
   return Drop::Type;
 }

@@ -92,13 +92,18 @@ struct PlanInfo {
   bool resolved_alone = false;         ///< update() took the re-solve candidate
 };
 
+/// What a peer has said in the current period (every accepted frame is of the current round).
+struct HeardThisPeriod {
+  bool state = false, intention = false, directive = false, claims = false;
+};
+
 /// A robot this planner has heard.
 struct Peer {
   std::uint16_t id = 0;
   bool used = false;
   wire::ReplayWindow replay;
-  std::uint16_t state_round = 0, intention_round = 0, directive_round = 0, claims_round = 0;
-  bool has_state = false, has_intention = false, has_directive = false, has_claims = false;
+  std::uint16_t state_round = 0;  ///< the last round a State came (the stalest peer is replaced first)
+  HeardThisPeriod heard;           ///< cleared by begin_period()
   model::Robot<Scalar> state;   ///< as reported (id, position, speed, ranges)
   Point<Scalar> intention;
   Point<Scalar> directive;      ///< the position this peer's solution gave us
@@ -174,6 +179,8 @@ class PlannerCore {
   void compute_claims() noexcept;
   wire::Header header(wire::MsgType t) noexcept;
   void handle(const std::uint8_t* buf, std::size_t len) noexcept;
+  /// What a valid, fresh, not replayed message from p says: into the peer table and knowledge.
+  void apply(Peer& p, const wire::Message& m) noexcept;
 
   PlannerMemory mem_;
   port::Radio radio_{nullptr, nullptr};

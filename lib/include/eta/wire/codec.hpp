@@ -146,8 +146,19 @@ Drop decode_directives(const FrameView& f, ScoreTag& score, DirectiveEntry* out,
                        std::size_t& n) noexcept;
 Drop decode_assignment(const FrameView& f, std::uint8_t* out, std::size_t cap, std::size_t& n) noexcept;
 
-/// Checks a parsed frame's payload for its type without keeping anything (Drop::None: valid).
-Drop check_payload(const FrameView& f) noexcept;
+/// Any message's contents, decoded once; sized so that a frame of kMtu bytes always fits.
+struct Message {
+  MsgType type = MsgType::State;
+  StateMsg state;                                 ///< State, Intention
+  ScoreTag score;                                 ///< Directive
+  std::size_t count = 0;                          ///< list items (Observation, Directive, Assignment)
+  ObsItem obs[kMaxObsItems];                      ///< Observation
+  DirectiveEntry directives[kMaxDirectiveEntries];  ///< Directive
+  std::uint8_t ids[kMaxAssignmentItems] = {};     ///< Assignment: target ids
+};
+/// Validates and decodes a parsed frame's payload for its type in one pass (Drop::None: valid).
+/// A frame longer than kMtu is Overflow (its list would not fit out).
+Drop decode(const FrameView& f, Message& out) noexcept;
 
 /// Per-sender replay protection: accepts each sequence number once, within a 32-frame window
 /// behind the newest seen; older frames are Stale, repeats Duplicate.
