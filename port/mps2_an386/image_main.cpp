@@ -22,14 +22,15 @@ int main() {
   const eta::model::Robot<Scalar> self{0, {1, 3}, 2, Scalar(1.5), 4};
   if (g_planner.init(radio, eta::planner::PlannerSettings{}) != eta::Status::Ok) return 2;
   if (g_planner.begin_period(1, self, box, 4) != eta::Status::Ok) return 3;
-  (void)g_planner.observe_target(eta::model::Target<Scalar>{0, {1, 7}, 1});
-  (void)g_planner.observe_obstacle(eta::model::Rect<Scalar>{{0, 4}, {5, 6}});
-  (void)g_planner.share();
+  // Every phase's result is checked, as firmware should: a distinct exit code per failure.
+  if (g_planner.observe_target(eta::model::Target<Scalar>{0, {1, 7}, 1}) != eta::Status::Ok) return 4;
+  if (g_planner.observe_obstacle(eta::model::Rect<Scalar>{{0, 4}, {5, 6}}) != eta::Status::Ok) return 5;
+  if (g_planner.share() != eta::Status::Ok) return 6;
+  (void)g_planner.receive();  // frames accepted (none: the null port is alone)
+  if (g_planner.plan() != eta::Status::Ok) return 7;
+  if (g_planner.exchange() != eta::Status::Ok) return 8;
   (void)g_planner.receive();
-  (void)g_planner.plan();
-  (void)g_planner.exchange();
-  (void)g_planner.receive();
-  (void)g_planner.update();
+  if (g_planner.update() != eta::Status::Ok) return 9;
   g_sink = g_planner.next_position().x;
   return static_cast<int>(g_planner.info().status);
 }

@@ -363,8 +363,16 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       if (!e.empty()) return e;
     }
     for (std::size_t k = 0; k < s.targets.size(); ++k) rec.known += known[k] ? 1 : 0;
+    // Every phase's result is checked: one that is not Ok is a warning line (a refused frame, a
+    // local world refused, a problem that did not fit even cut down).
+    auto phase = [&](std::size_t i, const char* what, Status st) {
+      if (st != Status::Ok) {
+        out.warnings.push_back(name + " step " + std::to_string(step) + " robot " + std::to_string(s.robots[i].id) + " " + what +
+                               ": " + to_string(st));
+      }
+    };
     for (std::size_t i = 0; i < n; ++i) {
-      if (!down[i]) (void)robots[i]->share();
+      if (!down[i]) phase(i, "share", robots[i]->share());
     }
     medium.advance();
     std::vector<double> spent(n, 0.0);
@@ -407,7 +415,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
       (void)robots[i]->receive();
       const std::uint32_t solves0 = robots[i]->telemetry().solves, failed0 = solves_without_answer(robots[i]->telemetry());
       const double t0 = now_us();
-      (void)robots[i]->plan();
+      phase(i, "plan", robots[i]->plan());
       spent[i] += now_us() - t0;
       record_solve(i, 0, solves0, failed0, spent[i]);
       const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_" + name + "_robot" + std::to_string(s.robots[i].id), mem->problem.view());
@@ -416,7 +424,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
     tape.phase = 1;
     for (int rnd = 0; rnd < o.rounds; ++rnd) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!down[i]) (void)robots[i]->exchange();
+        if (!down[i]) phase(i, "exchange", robots[i]->exchange());
       }
       medium.advance();
       for (std::size_t i = 0; i < n; ++i) {
@@ -424,7 +432,7 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
         (void)robots[i]->receive();
         const std::uint32_t solves0 = robots[i]->telemetry().solves, failed0 = solves_without_answer(robots[i]->telemetry());
         const double t0 = now_us();
-        (void)robots[i]->update();
+        phase(i, "update", robots[i]->update());
         const double t1 = now_us();
         spent[i] += t1 - t0;
         record_solve(i, rnd + 1, solves0, failed0, t1 - t0);

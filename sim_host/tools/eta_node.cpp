@@ -161,7 +161,11 @@ int main(int argc, char** argv) {
       if (known[k]) rec.sensed.push_back(static_cast<int>(k));
     }
     phases.begin_period(static_cast<std::uint16_t>(step), rec.before.x, rec.before.y, sc.robots[self].comm);
-    (void)planner.share();
+    // A phase that is not Ok goes to this node's log on stderr (the period goes on).
+    auto phase = [&](const char* what, eta::Status st) {
+      if (st != eta::Status::Ok) std::cerr << "eta_node " << me << ": step " << step << " " << what << ": " << eta::to_string(st) << "\n";
+    };
+    phase("share", planner.share());
     if (monotonic_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
     const std::uint32_t solves0 = planner.telemetry().solves, failed0 = solves_without_answer(planner.telemetry());
     for (int k = 0; k <= opt.rounds; ++k) {
@@ -169,9 +173,9 @@ int main(int argc, char** argv) {
       phases.release(sched.boundary(step, k));
       (void)planner.receive();
       const std::uint64_t t0 = monotonic_us();
-      (void)(k == 0 ? planner.plan() : planner.update());
+      phase(k == 0 ? "plan" : "update", k == 0 ? planner.plan() : planner.update());
       rec.plan_us += static_cast<double>(monotonic_us() - t0);
-      if (k < opt.rounds) (void)planner.exchange();
+      if (k < opt.rounds) phase("exchange", planner.exchange());
       if (monotonic_us() > sched.due(step, k)) ++rec.deadline_misses;
     }
     rec.unsolved = static_cast<int>(solves_without_answer(planner.telemetry()) - failed0);

@@ -41,6 +41,14 @@ std::uint8_t sat8(std::uint32_t v) noexcept { return v > 255 ? 255 : static_cast
 model::Weights compare_weights(const model::Weights& user) noexcept {
   return model::resolve_weights(user, kMaxLocalRobots, kMaxExplored);
 }
+/// A phase's result from its solve's outcome: Ok with an answer (or with the plan kept after a
+/// limit); InvalidArgument when the local world was refused (info().world says why);
+/// CapacityExceeded when even the smallest local problem did not fit.
+Status phase_status(milp::MilpStatus st) noexcept {
+  if (st == milp::MilpStatus::InvalidInput) return Status::InvalidArgument;
+  if (st == milp::MilpStatus::CapacityExceeded) return Status::CapacityExceeded;
+  return Status::Ok;
+}
 std::int64_t weigh(const model::Weights& w, std::uint32_t t, std::uint32_t c, std::uint32_t a, std::uint32_t e) noexcept {
   return w.alpha * t + w.beta * c + w.gamma * a + w.delta * e;
 }
@@ -375,12 +383,12 @@ void PlannerCore::select_neighbours(bool with_intentions) noexcept {
   }
 }
 
-void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::size_t targets,
-                              std::size_t explored) noexcept {
-  local_ = model::World<T, kMaxLocalRobots>{};
-  local_.box = box_;
-  local_.tau = tau_;
-  (void)local_.robots.push_back(self_);
+void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots,
+                              std::size_t targets, std::size_t explored) noexcept {
+  out = model::World<T, kMaxLocalRobots>{};
+  out.box = box_;
+  out.tau = tau_;
+  (void)out.robots.push_back(self_);
   for (std::size_t k = 0; k + 1 < robots && k < nbr_count_; ++k) {
     const Peer* p = &peers_[nbr_idx_[k]];
     model::Robot<T> r = p->state;
@@ -394,7 +402,7 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
       inside = inside || core.interior_contains(r.pos);
     }
     if (inside) continue;  // a report inconsistent with what self knows: leave that neighbour out
-    (void)local_.robots.push_back(r);
+    (void)out.robots.push_back(r);
   }
   // Fresh targets, closest first; with claims, what higher-priority neighbours (lower ids)
   // claim is subtracted from the requirement and fully claimed targets are left out.
@@ -409,7 +417,7 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
     order[at] = static_cast<std::uint8_t>(i);
     ++n;
   }
-  for (std::size_t q = 0; q < n && local_.targets.size() < targets; ++q) {
+  for (std::size_t q = 0; q < n && out.targets.size() < targets; ++q) {
     model::Target<T> t = targets_[order[q]].target;
     if (claims) {
       std::uint32_t claimed = 0;
@@ -421,14 +429,14 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
       if (claimed >= t.required) continue;
       t.required = static_cast<std::uint8_t>(t.required - claimed);
     }
-    (void)local_.targets.push_back(t);
+    (void)out.targets.push_back(t);
   }
   // Obstacles known from neighbours are grown by the wire's rounding (< 1 cm): a robot that
   // stopped right at an obstacle it did not know may lie just inside such a copy. Such a copy
   // is trimmed back to the robot (it stands outside the true obstacle); deeper is a real
   // inconsistency, and the world is refused.
   for (Rect<T> o : obstacles_) {
-    for (const model::Robot<T>& r : local_.robots) {
+    for (const model::Robot<T>& r : out.robots) {
       if (!o.interior_contains(r.pos)) continue;
       const T d[4] = {r.pos.x - o.lo.x, o.hi.x - r.pos.x, r.pos.y - o.lo.y, o.hi.y - r.pos.y};
       int side = 0;
@@ -439,18 +447,18 @@ void PlannerCore::build_local(bool fixed, bool claims, std::size_t robots, std::
       if (side == 2) o.lo.y = r.pos.y;
       if (side == 3) o.hi.y = r.pos.y;
     }
-    if (o.lo.x < o.hi.x && o.lo.y < o.hi.y) (void)local_.obstacles.push_back(o);
+    if (o.lo.x < o.hi.x && o.lo.y < o.hi.y) (void)out.obstacles.push_back(o);
   }
   // Explored rectangles closest to self first.
   bool taken[kMaxExplored] = {};
-  while (local_.explored.size() < explored) {
+  while (out.explored.size() < explored) {
     std::size_t best = kMaxExplored;
     for (std::size_t i = 0; i < explored_.size(); ++i) {
       if (!taken[i] && (best == kMaxExplored || dist2(self_.pos, explored_[i]) < dist2(self_.pos, explored_[best]))) best = i;
     }
     if (best == kMaxExplored) break;
     taken[best] = true;
-    (void)local_.explored.push_back(explored_[best]);
+    (void)out.explored.push_back(explored_[best]);
   }
 }
 
@@ -480,7 +488,7 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
   std::size_t explored = settings_.local_explored;
   for (std::size_t i = 0; i < kMaxLocalRobots; ++i) sol_[i] = Point<T>{};
   for (;;) {
-    build_local(fixed, claims, robots, targets, explored);
+    build_local(local_, fixed, claims, robots, targets, explored);
     for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
     model::Formulation f;
     const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
@@ -540,25 +548,25 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
   }
 }
 
-bool PlannerCore::reachable_for_me(const Point<T>& p) noexcept {
-  // Against the local world's copies of the obstacles (all of them, trimmed back to the robots).
+bool PlannerCore::reachable_for_me(const Point<T>& p, const model::World<T, kMaxLocalRobots>& world) noexcept {
+  // Against the world's copies of the obstacles (all of them, trimmed back to its robots).
   return finite_point(p) && model::reachable(self_.pos, p, self_.speed * tau_, box_,
-                                             Span<const Rect<T>>(local_.obstacles.data(), local_.obstacles.size()), *mem_.paths);
+                                             Span<const Rect<T>>(world.obstacles.data(), world.obstacles.size()), *mem_.paths);
 }
 
 std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
-  // local_ holds the robots (neighbours at their intentions) and, with claims, the targets
+  // scoring_ holds the robots (neighbours at their intentions) and, with claims, the targets
   // reduced by what higher-priority neighbours claim; T then counts only my own coverage plus
   // those claims, C/A/E the whole local configuration.
   Point<T> at[kMaxLocalRobots];
   at[0] = me;
-  for (std::size_t i = 1; i < local_.robots.size(); ++i) at[i] = local_.robots[i].pos;
+  for (std::size_t i = 1; i < scoring_.robots.size(); ++i) at[i] = scoring_.robots[i].pos;
   const model::Weights w = compare_weights(settings_.weights);
-  const model::Score s = model::evaluate(model::view(local_), Span<const Point<T>>(at, local_.robots.size()), w);
+  const model::Score s = model::evaluate(model::view(scoring_), Span<const Point<T>>(at, scoring_.robots.size()), w);
   if (!claims) return s.weighted;
   std::uint32_t mine = 0;
-  for (std::size_t k = 0; k < local_.targets.size(); ++k) {
-    if ((s.covers[0] >> k & 1u) != 0 && local_.targets[k].required <= 1) ++mine;
+  for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
+    if ((s.covers[0] >> k & 1u) != 0 && scoring_.targets[k].required <= 1) ++mine;
   }
   return weigh(w, mine, s.connected, s.apart, s.outside);
 }
@@ -570,7 +578,7 @@ Status PlannerCore::plan() noexcept {
   own_score_ = model::Score{};
   plan_ = self_.pos;
   directive_count_ = 0;
-  if (reachable_for_me(sol_[0])) {
+  if (reachable_for_me(sol_[0], local_)) {
     plan_ = sol_[0];
   } else {
     ++tel_.fallbacks;
@@ -586,15 +594,15 @@ Status PlannerCore::plan() noexcept {
   own_score_ = model::evaluate(model::view(local_), Span<const Point<T>>(at, local_.robots.size()),
                                compare_weights(settings_.weights));
   info_.chosen_from = self_.id;
-  compute_claims();
-  return st == milp::MilpStatus::InvalidInput ? Status::InvalidArgument : Status::Ok;
+  compute_claims(local_);
+  return phase_status(st);
 }
 
-void PlannerCore::compute_claims() noexcept {
-  // The targets still in play in the current local view (with target assignment: not fully
-  // claimed by higher-priority neighbours) that the plan senses.
+void PlannerCore::compute_claims(const model::World<T, kMaxLocalRobots>& world) noexcept {
+  // The targets still in play in the world the plan was chosen in (with target assignment: not
+  // fully claimed by higher-priority neighbours) that the plan senses.
   my_claim_count_ = 0;
-  for (const model::Target<T>& t : local_.targets) {
+  for (const model::Target<T>& t : world.targets) {
     const T s = self_.sensing;
     if (dist2(plan_, t.pos) <= s * s && my_claim_count_ < kMaxTargets) my_claims_[my_claim_count_++] = t.id;
   }
@@ -646,91 +654,81 @@ Status PlannerCore::update() noexcept {
     // Re-solve for self alone, neighbours fixed at their intentions.
     // A re-solve without an answer keeps the plan (sol_ would be where the robot is now).
     const milp::MilpStatus st = solve_local(true, false);
-    if (milp::has_solution(st) && reachable_for_me(sol_[0])) {
+    if (milp::has_solution(st) && reachable_for_me(sol_[0], local_)) {
       plan_ = sol_[0];
       info_.resolved_alone = true;
       info_.chosen_from = self_.id;
     } else if (milp::has_solution(st)) {
       ++tel_.fallbacks;
     }
-    compute_claims();
-    return Status::Ok;
+    compute_claims(local_);
+    return phase_status(st);
   }
+  // Candidates: own plan and every neighbour's directive. With directives alone the sender's own
+  // score decides (ours is the local solution's) in the world plan() solved; otherwise every
+  // candidate is scored in the scoring world, neighbours at their intentions.
   const model::Weights w = compare_weights(settings_.weights);
+  const model::World<T, kMaxLocalRobots>& world = mode == Mode::Directives ? local_ : scoring_;
+  if (mode != Mode::Directives) build_local(scoring_, true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
+  // With target assignment a claim binds: the targets this robot claimed and no higher-priority
+  // neighbour claims (still in the scoring world after the claims filter) stay covered, so that
+  // the robots that yielded them to it can rely on it.
+  std::uint8_t kept[kMaxTargets];
+  std::size_t nkept = 0;
+  for (std::size_t c = 0; c < my_claim_count_ && claims; ++c) {
+    for (const model::Target<T>& t : scoring_.targets) {
+      if (t.id == my_claims_[c]) kept[nkept++] = t.id;
+    }
+  }
+  auto keeps_claims = [&](const Point<T>& at) {
+    for (std::size_t c = 0; c < nkept; ++c) {
+      for (const model::Target<T>& t : scoring_.targets) {
+        if (t.id == kept[c] && dist2(at, t.pos) > self_.sensing * self_.sensing) return false;
+      }
+    }
+    return true;
+  };
   Point<T> best = plan_;
   std::uint16_t best_from = self_.id;
-  std::int64_t best_score = 0;
-  if (mode == Mode::Directives) {
-    // The sender's own score decides; ours is the local solution's.
-    best_score = weigh(w, own_score_.covered, own_score_.connected, own_score_.apart, own_score_.outside);
-    for (std::size_t k = 0; k < nbr_count_; ++k) {
-      const Peer* p = &peers_[nbr_idx_[k]];
-      if (!p->heard.directive) continue;
-      const wire::ScoreTag& s = p->directive_score;
-      const std::int64_t v = weigh(w, s.covered, s.connected, s.apart, s.outside);
-      if ((v > best_score || (v == best_score && p->id < best_from)) && reachable_for_me(p->directive)) {
-        best = p->directive;
-        best_from = p->id;
-        best_score = v;
-      }
+  std::int64_t best_score = mode == Mode::Directives
+                                ? weigh(w, own_score_.covered, own_score_.connected, own_score_.apart, own_score_.outside)
+                                : score(plan_, claims);
+  for (std::size_t k = 0; k < nbr_count_; ++k) {
+    const Peer* p = &peers_[nbr_idx_[k]];
+    if (!p->heard.directive) continue;
+    const wire::ScoreTag& s = p->directive_score;
+    const std::int64_t v = mode == Mode::Directives ? weigh(w, s.covered, s.connected, s.apart, s.outside)
+                                                    : score(p->directive, claims);
+    if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) &&
+        reachable_for_me(p->directive, world)) {
+      best = p->directive;
+      best_from = p->id;
+      best_score = v;
     }
-  } else {
-    // Score own plan and every directive with neighbours at their intentions.
-    build_local(true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
-    // With target assignment a claim binds: the targets this robot claimed and no
-    // higher-priority neighbour claims (still in local_ after the claims filter) stay covered,
-    // so that the robots that yielded them to it can rely on it.
-    std::uint8_t kept[kMaxTargets];
-    std::size_t nkept = 0;
-    for (std::size_t c = 0; c < my_claim_count_ && claims; ++c) {
-      for (const model::Target<T>& t : local_.targets) {
-        if (t.id == my_claims_[c]) kept[nkept++] = t.id;
-      }
-    }
-    auto keeps_claims = [&](const Point<T>& at) {
-      for (std::size_t c = 0; c < nkept; ++c) {
-        for (const model::Target<T>& t : local_.targets) {
-          if (t.id == kept[c] && dist2(at, t.pos) > self_.sensing * self_.sensing) return false;
-        }
-      }
-      return true;
-    };
-    best_score = score(plan_, claims);
-    for (std::size_t k = 0; k < nbr_count_; ++k) {
-      const Peer* p = &peers_[nbr_idx_[k]];
-      if (!p->heard.directive) continue;
-      const std::int64_t v = score(p->directive, claims);
-      if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) &&
-          reachable_for_me(p->directive)) {
-        best = p->directive;
-        best_from = p->id;
-        best_score = v;
-      }
-    }
-    bool claimed = false;  // does a higher-priority neighbour claim a target this robot knows?
-    for (std::size_t k = 0; k < nbr_count_ && claims; ++k) {
-      const Peer& p = peers_[nbr_idx_[k]];
-      claimed = claimed || (p.id < self_.id && p.heard.claims && p.claim_count > 0);
-    }
-    if (claimed) {
-      // Target assignment: also re-solve alone for what the claims leave (spare robots spread
-      // out and explore); scored the same way. Without such claims the candidates above suffice.
-      const bool answered = milp::has_solution(solve_local(true, true));
-      const Point<T> alone = sol_[0];
-      build_local(true, true, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
-      const std::int64_t v = score(alone, true);
-      if (answered && v >= best_score && keeps_claims(alone) && reachable_for_me(alone)) {  // ties: the re-solve knows the claims
-        best = alone;
-        best_from = self_.id;
-        best_score = v;
-        info_.resolved_alone = true;
-      }
+  }
+  bool claimed = false;  // does a higher-priority neighbour claim a target this robot knows?
+  for (std::size_t k = 0; k < nbr_count_ && claims; ++k) {
+    const Peer& p = peers_[nbr_idx_[k]];
+    claimed = claimed || (p.id < self_.id && p.heard.claims && p.claim_count > 0);
+  }
+  milp::MilpStatus st = milp::MilpStatus::Optimal;  // no re-solve: nothing went wrong
+  if (claimed) {
+    // Target assignment: also re-solve alone for what the claims leave (spare robots spread out
+    // and explore); scored the same way. Without such claims the candidates above suffice.
+    st = solve_local(true, true);
+    const Point<T> alone = sol_[0];
+    const std::int64_t v = score(alone, true);
+    if (milp::has_solution(st) && v >= best_score && keeps_claims(alone) && reachable_for_me(alone, world)) {
+      best = alone;  // ties: the re-solve knows the claims
+      best_from = self_.id;
+      best_score = v;
+      info_.resolved_alone = true;
     }
   }
   plan_ = best;
   info_.chosen_from = best_from;
-  compute_claims();
-  return Status::Ok;
+  compute_claims(world);
+  return phase_status(st);
 }
 
 }  // namespace eta::planner

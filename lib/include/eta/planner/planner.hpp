@@ -166,7 +166,8 @@ class PlannerCore {
   void select_neighbours(bool with_intentions) noexcept;
   /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
-  void build_local(bool fixed, bool claims, std::size_t robots, std::size_t targets, std::size_t explored) noexcept;
+  void build_local(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots, std::size_t targets,
+                   std::size_t explored) noexcept;
   /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot:
   /// where each is now unless the status has a solution). Counts the outcome (Telemetry::solves,
   /// status) and keeps it in info_.status.
@@ -174,9 +175,9 @@ class PlannerCore {
   milp::MilpStatus build_and_solve_local(bool fixed, bool claims) noexcept;
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
-  bool reachable_for_me(const Point<Scalar>& p) noexcept;
+  bool reachable_for_me(const Point<Scalar>& p, const model::World<Scalar, kMaxLocalRobots>& world) noexcept;
   bool send(wire::FrameWriter& w) noexcept;
-  void compute_claims() noexcept;
+  void compute_claims(const model::World<Scalar, kMaxLocalRobots>& world) noexcept;
   wire::Header header(wire::MsgType t) noexcept;
   void handle(const std::uint8_t* buf, std::size_t len) noexcept;
   /// What a valid, fresh, not replayed message from p says: into the peer table and knowledge.
@@ -204,7 +205,8 @@ class PlannerCore {
   std::uint16_t nbr_ids_[kMaxNeighbours] = {};
   std::uint8_t nbr_idx_[kMaxNeighbours] = {};  ///< index in peers_ of each neighbour
   std::uint8_t nbr_count_ = 0;
-  model::World<Scalar, kMaxLocalRobots> local_;
+  model::World<Scalar, kMaxLocalRobots> local_;    ///< the local MILP's world (solve_local())
+  model::World<Scalar, kMaxLocalRobots> scoring_;  ///< update()'s: neighbours at their intentions
   Point<Scalar> sol_[kMaxLocalRobots] = {};  ///< the last local solution, per local robot
   model::Score own_score_{};            ///< of the local solution (all local robots)
   Point<Scalar> directives_[kMaxNeighbours] = {};
