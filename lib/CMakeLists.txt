@@ -13,7 +13,10 @@ add_library(eta_core STATIC
   src/model/position_search.cpp
   src/model/cgo.cpp
   src/wire/codec.cpp
-  src/planner/planner.cpp
+  src/planner/knowledge.cpp
+  src/planner/intake.cpp
+  src/planner/local_problem.cpp
+  src/planner/exchange.cpp
 )
 add_library(eta::core ALIAS eta_core)
 # lib/include only: the radio/clock contract the planner calls is the caller's, so it lives here

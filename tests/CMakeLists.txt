@@ -92,7 +92,10 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/position_search.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/cgo.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/codec.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/planner.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/knowledge.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/intake.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/local_problem.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/exchange.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/assert.cpp.ci)
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)

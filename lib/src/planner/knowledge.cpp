@@ -1,0 +1,136 @@
+// The planner's knowledge: settings, the period's own state, targets, obstacles and explored
+// area from own sensing and from neighbours' reports.
+#include "planner_internal.hpp"
+
+#include "eta/model/explored.hpp"
+
+namespace eta::planner {
+using namespace internal;
+
+const char* to_string(Mode m) noexcept {
+  switch (m) {
+    case Mode::Intentions: return "int";
+    case Mode::Directives: return "dir";
+    case Mode::IntentionsDirectives: return "intdir";
+    case Mode::IntentionsDirectivesTargets: return "intdirtgt";
+    case Mode::kCount: break;
+  }
+  return "unknown";
+}
+
+Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
+  if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
+      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.max_nodes < 1 || settings.neighbours < 1 ||
+      settings.neighbours > kMaxNeighbours) {
+    return Status::InvalidArgument;
+  }
+  radio_ = radio;
+  settings_ = settings;
+  tel_ = Telemetry{};
+  info_ = PlanInfo{};
+  targets_.clear();
+  obstacles_.clear();
+  explored_.clear();
+  for (Peer& p : peers_) p = Peer{};
+  nbr_count_ = 0;
+  seq_ = 0;
+  started_ = false;
+  if (radio.ops->init != nullptr) {
+    const Status s = radio.ops->init(radio.ctx);
+    if (s != Status::Ok && s != Status::NotSupported) return s;
+  }
+  return Status::Ok;
+}
+
+Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& self, const Rect<T>& box, T tau) noexcept {
+  if (radio_.ops == nullptr) return Status::InvalidArgument;
+  if (!valid_rect(box) || !finite_point(self.pos) || !detail::finite(self.speed) || !detail::finite(self.sensing) ||
+      !detail::finite(self.comm) || self.speed < 0 || self.sensing <= 0 || self.comm <= 0 || !detail::finite(tau) ||
+      tau <= 0 || !box.contains(self.pos) || self.id == port::kBroadcastId) {
+    return Status::InvalidArgument;
+  }
+  self_ = self;
+  box_ = box;
+  tau_ = tau;
+  round_ = round;
+  started_ = true;
+  plan_ = self.pos;
+  seen_targets_.clear();
+  seen_obstacles_.clear();
+  for (Peer& p : peers_) p.heard = HeardThisPeriod{};  // what peers said last period is stale now
+  nbr_count_ = 0;
+  directive_count_ = 0;
+  my_claim_count_ = 0;
+  info_ = PlanInfo{};
+  // The square inscribed in the sensing disc at the current position is explored.
+  const T h = self.sensing * T(0.70710678);
+  my_square_ = Rect<T>{{detail::max_of(box.lo.x, self.pos.x - h), detail::max_of(box.lo.y, self.pos.y - h)},
+                       {detail::min_of(box.hi.x, self.pos.x + h), detail::min_of(box.hi.y, self.pos.y + h)}};
+  if (valid_rect(my_square_)) (void)model::add_explored(explored_.view(), my_square_);
+  return Status::Ok;
+}
+
+Status PlannerCore::observe_target(const model::Target<T>& t) noexcept {
+  if (!started_ || !finite_point(t.pos) || t.required == 0) return Status::InvalidArgument;
+  if (seen_targets_.push_back(t) != Status::Ok) return Status::Full;
+  return learn_target(t);
+}
+
+Status PlannerCore::learn_target(const model::Target<T>& t) noexcept {
+  for (KnownTarget& k : targets_) {
+    if (k.target.id == t.id) {
+      k = KnownTarget{t, round_};
+      return Status::Ok;
+    }
+  }
+  if (targets_.push_back(KnownTarget{t, round_}) != Status::Ok) {
+    // Full: replace the stalest entry if it is older than this round.
+    KnownTarget* old = nullptr;
+    for (KnownTarget& k : targets_) {
+      if (k.round != round_ && (old == nullptr || wire::seq_newer(old->round, k.round))) old = &k;
+    }
+    if (old == nullptr) {
+      ++tel_.knowledge_full;
+      return Status::Full;
+    }
+    *old = KnownTarget{t, round_};
+  }
+  return Status::Ok;
+}
+
+Status PlannerCore::observe_obstacle(const Rect<T>& r) noexcept {
+  if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
+  for (const Rect<T>& o : seen_obstacles_) {
+    if (near(o, r)) return Status::Ok;
+  }
+  if (seen_obstacles_.push_back(r) != Status::Ok) return Status::Full;
+  return learn_obstacle(r);
+}
+
+Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
+  for (Rect<T>& o : obstacles_) {
+    if (near(o, r)) {
+      // Keep the union of both copies: never shrink an obstacle.
+      o = Rect<T>{{detail::min_of(o.lo.x, r.lo.x), detail::min_of(o.lo.y, r.lo.y)},
+                  {detail::max_of(o.hi.x, r.hi.x), detail::max_of(o.hi.y, r.hi.y)}};
+      return Status::Ok;
+    }
+  }
+  if (obstacles_.push_back(r) != Status::Ok) {
+    ++tel_.knowledge_full;
+    return Status::Full;
+  }
+  return Status::Ok;
+}
+
+Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
+  if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
+  const model::ExploreResult e = model::add_explored(explored_.view(), r);
+  if (e == model::ExploreResult::Dropped) {
+    ++tel_.knowledge_full;
+    return Status::Full;
+  }
+  return Status::Ok;
+}
+
+}  // namespace eta::planner

@@ -1,0 +1,199 @@
+// The local problem: the local world (self and neighbours, the closest targets and explored
+// rectangles, the obstacles), its MILP solved within the capacity (shrinking the view when it does
+// not fit), candidates scored and checked for reachability.
+#include "planner_internal.hpp"
+
+#include "eta/model/geometry.hpp"
+
+namespace eta::planner {
+using namespace internal;
+
+void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots,
+                              std::size_t targets, std::size_t explored) noexcept {
+  out = model::World<T, kMaxLocalRobots>{};
+  out.box = box_;
+  out.tau = tau_;
+  (void)out.robots.push_back(self_);
+  for (std::size_t k = 0; k + 1 < robots && k < nbr_count_; ++k) {
+    const Peer* p = &peers_[nbr_idx_[k]];
+    model::Robot<T> r = p->state;
+    if (fixed) {
+      if (p->heard.intention) r.pos = p->intention;
+      r.speed = 0;
+    }
+    bool inside = !box_.contains(r.pos);
+    for (const Rect<T>& o : obstacles_) {
+      const Rect<T> core{{o.lo.x + kTrimDepth, o.lo.y + kTrimDepth}, {o.hi.x - kTrimDepth, o.hi.y - kTrimDepth}};
+      inside = inside || core.interior_contains(r.pos);
+    }
+    if (inside) continue;  // a report inconsistent with what self knows: leave that neighbour out
+    (void)out.robots.push_back(r);
+  }
+  // Fresh targets, closest first; with claims, what higher-priority neighbours (lower ids)
+  // claim is subtracted from the requirement and fully claimed targets are left out.
+  std::uint8_t order[kMaxTargets];
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < targets_.size(); ++i) {
+    if (targets_[i].round != round_) continue;
+    std::size_t at = n;
+    const T d = dist2(self_.pos, targets_[i].target.pos);
+    while (at > 0 && dist2(self_.pos, targets_[order[at - 1]].target.pos) > d) --at;
+    for (std::size_t k = n; k > at; --k) order[k] = order[k - 1];
+    order[at] = static_cast<std::uint8_t>(i);
+    ++n;
+  }
+  for (std::size_t q = 0; q < n && out.targets.size() < targets; ++q) {
+    model::Target<T> t = targets_[order[q]].target;
+    if (claims) {
+      std::uint32_t claimed = 0;
+      for (std::size_t k = 0; k < nbr_count_; ++k) {
+        const Peer* p = &peers_[nbr_idx_[k]];
+        if (p->id > self_.id || !p->heard.claims) continue;
+        for (std::size_t c = 0; c < p->claim_count; ++c) claimed += p->claims[c] == t.id ? 1u : 0u;
+      }
+      if (claimed >= t.required) continue;
+      t.required = static_cast<std::uint8_t>(t.required - claimed);
+    }
+    (void)out.targets.push_back(t);
+  }
+  // Obstacles known from neighbours are grown by the wire's rounding (< 1 cm): a robot that
+  // stopped right at an obstacle it did not know may lie just inside such a copy. Such a copy
+  // is trimmed back to the robot (it stands outside the true obstacle); deeper is a real
+  // inconsistency, and the world is refused.
+  for (Rect<T> o : obstacles_) {
+    for (const model::Robot<T>& r : out.robots) {
+      if (!o.interior_contains(r.pos)) continue;
+      const T d[4] = {r.pos.x - o.lo.x, o.hi.x - r.pos.x, r.pos.y - o.lo.y, o.hi.y - r.pos.y};
+      int side = 0;
+      for (int q = 1; q < 4; ++q) side = d[q] < d[side] ? q : side;
+      if (d[side] > kTrimDepth) continue;
+      if (side == 0) o.lo.x = r.pos.x;
+      if (side == 1) o.hi.x = r.pos.x;
+      if (side == 2) o.lo.y = r.pos.y;
+      if (side == 3) o.hi.y = r.pos.y;
+    }
+    if (o.lo.x < o.hi.x && o.lo.y < o.hi.y) (void)out.obstacles.push_back(o);
+  }
+  // Explored rectangles closest to self first.
+  bool taken[kMaxExplored] = {};
+  while (out.explored.size() < explored) {
+    std::size_t best = kMaxExplored;
+    for (std::size_t i = 0; i < explored_.size(); ++i) {
+      if (!taken[i] && (best == kMaxExplored || dist2(self_.pos, explored_[i]) < dist2(self_.pos, explored_[best]))) best = i;
+    }
+    if (best == kMaxExplored) break;
+    taken[best] = true;
+    (void)out.explored.push_back(explored_[best]);
+  }
+}
+
+void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {
+  tel_.nodes_total += r.nodes;
+  tel_.pivots_total += r.iterations;
+  tel_.nodes_max = detail::max_of(tel_.nodes_max, r.nodes);
+  tel_.pivots_max = detail::max_of(tel_.pivots_max, r.iterations);
+  tel_.factorizations += r.refactorizations;
+  tel_.forced_factorizations += r.forced_refactorizations;
+  tel_.factor_peak = detail::max_of(tel_.factor_peak, r.factor_nnz_max);
+  info_.nodes += r.nodes;
+  info_.pivots += r.iterations;
+}
+
+milp::MilpStatus PlannerCore::solve_local(bool fixed, bool claims) noexcept {
+  const milp::MilpStatus st = build_and_solve_local(fixed, claims);
+  ++tel_.solves;
+  ++tel_.status[static_cast<std::size_t>(st)];
+  info_.status = st;
+  return st;
+}
+
+milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noexcept {
+  std::size_t robots = std::size_t{nbr_count_} + 1;
+  std::size_t targets = settings_.local_targets;
+  std::size_t explored = settings_.local_explored;
+  for (std::size_t i = 0; i < kMaxLocalRobots; ++i) sol_[i] = Point<T>{};
+  for (;;) {
+    build_local(local_, fixed, claims, robots, targets, explored);
+    for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
+    model::Formulation f;
+    const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
+    info_.stats = f.stats;
+    info_.weights = f.weights;
+    if (b == Status::InvalidArgument) {
+      info_.world = model::validate(model::view(local_));
+      return milp::MilpStatus::InvalidInput;
+    }
+    if (b == Status::Ok) {
+      milp::Settings<T> s;
+      // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
+      // heuristic completes the LP's positions at nodes.
+      Point<T> here[kMaxLocalRobots];
+      for (std::size_t i = 0; i < local_.robots.size(); ++i) here[i] = local_.robots[i].pos;
+      mem_.start.search_evaluations = settings_.search_evaluations;
+      if (model::index_columns(mem_.problem, f, model::view(local_), mem_.start)) {
+        if (model::start_solution(mem_.start, Span<const Point<T>>(here, local_.robots.size()), mem_.start.x)) {
+          s.initial_solution = mem_.start.x;
+        }
+        s.heuristic = &model::complete_lp_positions<T>;
+        s.heuristic_ctx = &mem_.start;
+        s.heuristic_period = 5;
+      }
+      s.max_nodes = settings_.max_nodes;
+      s.max_iterations = settings_.max_iterations;
+      s.dive_period = settings_.dive_period;
+      s.heuristic_pivot_percent = settings_.heuristic_pivot_percent;
+      s.improve_incumbent = settings_.improve_incumbent;
+      const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
+      count_solve(r);
+      info_.objective = r.objective;
+      info_.bound = r.best_bound;
+      info_.local_robots = static_cast<std::uint8_t>(local_.robots.size());
+      info_.local_targets = static_cast<std::uint8_t>(local_.targets.size());
+      if (r.has_incumbent()) {
+        for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = Point<T>{r.x[f.x[i]], r.x[f.y[i]]};
+      }
+      // A basis factorization that did not fit the factor pool: shrink like a full problem.
+      if (r.status != milp::MilpStatus::CapacityExceeded) return r.status;
+    }
+    // CapacityExceeded: leave out what matters least first (lexicographic order): the farthest
+    // explored rectangle, then the farthest neighbour down to one, then the farthest target,
+    // then the last neighbour.
+    ++tel_.shrinks;
+    if (explored > 0 && local_.explored.size() > 0) {
+      explored = local_.explored.size() - 1;
+    } else if (local_.robots.size() > 2) {
+      robots = local_.robots.size() - 1;
+    } else if (targets > 0 && local_.targets.size() > 0) {
+      targets = local_.targets.size() - 1;
+    } else if (local_.robots.size() > 1) {
+      robots = 1;
+    } else {
+      return milp::MilpStatus::CapacityExceeded;
+    }
+  }
+}
+
+bool PlannerCore::reachable_for_me(const Point<T>& p, const model::World<T, kMaxLocalRobots>& world) noexcept {
+  // Against the world's copies of the obstacles (all of them, trimmed back to its robots).
+  return finite_point(p) && model::reachable(self_.pos, p, self_.speed * tau_, box_,
+                                             Span<const Rect<T>>(world.obstacles.data(), world.obstacles.size()), *mem_.paths);
+}
+
+std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
+  // scoring_ holds the robots (neighbours at their intentions) and, with claims, the targets
+  // reduced by what higher-priority neighbours claim; T then counts only my own coverage plus
+  // those claims, C/A/E the whole local configuration.
+  Point<T> at[kMaxLocalRobots];
+  at[0] = me;
+  for (std::size_t i = 1; i < scoring_.robots.size(); ++i) at[i] = scoring_.robots[i].pos;
+  const model::Weights w = compare_weights(settings_.weights);
+  const model::Score s = model::evaluate(model::view(scoring_), Span<const Point<T>>(at, scoring_.robots.size()), w);
+  if (!claims) return s.weighted;
+  std::uint32_t mine = 0;
+  for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
+    if ((s.covers[0] >> k & 1u) != 0 && scoring_.targets[k].required <= 1) ++mine;
+  }
+  return weigh(w, mine, s.connected, s.apart, s.outside);
+}
+
+}  // namespace eta::planner
