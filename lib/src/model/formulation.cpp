@@ -223,31 +223,35 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
   return start_solution(*sv, Span<const Point<T>>(at, n), sv->heuristic_x) ? sv->heuristic_x : nullptr;
 }
 
+namespace {
+
+/// What the sections of build_formulation() share: the problem, the world, each robot's point
+/// (its x, y columns), the objective's constant part and the naive binary count.
 template <typename T>
-Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp::ProblemView<T>& p,
-                         Formulation& out, std::uint8_t max_hops) noexcept {
-  if (validate(w) != WorldStatus::Ok) return Status::InvalidArgument;
-  const std::size_t n = w.robots.size();
-  if (n > kMaxRobots) return Status::CapacityExceeded;
-  p.clear();
-  p.set_sense(milp::Sense::Maximize);
-  out = Formulation{};
-  const Weights wt = resolve_weights(weights_in, n, w.explored.size());
-  out.weights = wt;
-  const T alpha = static_cast<T>(wt.alpha), beta = static_cast<T>(wt.beta), gamma = static_cast<T>(wt.gamma),
-          delta = static_cast<T>(wt.delta);
+struct Build {
+  milp::ProblemView<T>& p;
+  const WorldView<T>& w;
+  std::size_t n;
+  T alpha, beta, gamma, delta;
+  PointTerm<T> pt[kMaxRobots];
   T offset = 0;
   std::uint32_t naive = 0;
-  PointTerm<T> pt[kMaxRobots];
+};
 
-  // 1. Positions: box and L1 motion budget (the diamond's four rows, where not implied).
+/// 1. Positions: box and L1 motion budget (the diamond's four rows, where not implied).
+template <typename T>
+void add_positions(Build<T>& build) noexcept {
+  milp::ProblemView<T>& p = build.p;
+  const WorldView<T>& w = build.w;
+  const std::size_t n = build.n;
+  PointTerm<T>* pt = build.pt;
   for (std::size_t i = 0; i < n; ++i) {
     const Robot<T>& r = w.robots[i];
     const T b = r.speed * w.tau;
     const T x0 = detail::max_of(w.box.lo.x, r.pos.x - b), x1 = detail::min_of(w.box.hi.x, r.pos.x + b);
     const T y0 = detail::max_of(w.box.lo.y, r.pos.y - b), y1 = detail::min_of(w.box.hi.y, r.pos.y + b);
-    pt[i].x = out.x[i] = p.add_col(x0, x1, 0);
-    pt[i].y = out.y[i] = p.add_col(y0, y1, 0);
+    pt[i].x = p.add_col(x0, x1, 0);
+    pt[i].y = p.add_col(y0, y1, 0);
     if (pt[i].y == kNoIndex) break;
     for (int sx = -1; sx <= 1; sx += 2) {
       for (int sy = -1; sy <= 1; sy += 2) {
@@ -260,7 +264,16 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       }
     }
   }
-  // 2. Known obstacles: end outside each one.
+}
+
+/// 2. Known obstacles: end outside each one.
+template <typename T>
+Status add_obstacles(Build<T>& build) noexcept {
+  milp::ProblemView<T>& p = build.p;
+  const WorldView<T>& w = build.w;
+  const std::size_t n = build.n;
+  PointTerm<T>* pt = build.pt;
+  std::uint32_t& naive = build.naive;
   for (std::size_t i = 0; i < n; ++i) {
     for (const Rect<T>& o : w.obstacles) {
       naive += 4;
@@ -269,7 +282,19 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       if (d == Decided::AlwaysFalse) return Status::InvalidArgument;
     }
   }
-  // 3. T: target k is covered when `required` robots sense it.
+  return Status::Ok;
+}
+
+/// 3. T: target k is covered when `required` robots sense it.
+template <typename T>
+void add_targets(Build<T>& build) noexcept {
+  milp::ProblemView<T>& p = build.p;
+  const WorldView<T>& w = build.w;
+  const std::size_t n = build.n;
+  PointTerm<T>* pt = build.pt;
+  T& offset = build.offset;
+  std::uint32_t& naive = build.naive;
+  const T alpha = build.alpha;
   for (const Target<T>& t : w.targets) {
     PointTerm<T> target;
     target.constant = t.pos;
@@ -293,7 +318,18 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
     row[len++] = Entry<T>{u, -static_cast<T>(t.required)};
     (void)p.add_row(Span<const Entry<T>>(row, len), -static_cast<T>(always), milp::infinity<T>());
   }
-  // 4. A: sensing discs apart.
+}
+
+/// 4. A: sensing discs apart.
+template <typename T>
+void add_apart(Build<T>& build) noexcept {
+  milp::ProblemView<T>& p = build.p;
+  const WorldView<T>& w = build.w;
+  const std::size_t n = build.n;
+  PointTerm<T>* pt = build.pt;
+  T& offset = build.offset;
+  std::uint32_t& naive = build.naive;
+  const T gamma = build.gamma;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       naive += 5;
@@ -302,7 +338,18 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       if (e.decided == Decided::Open) (void)add_cost(p, e.binary, gamma);
     }
   }
-  // 5. E: outside each explored rectangle.
+}
+
+/// 5. E: outside each explored rectangle.
+template <typename T>
+void add_explored(Build<T>& build) noexcept {
+  milp::ProblemView<T>& p = build.p;
+  const WorldView<T>& w = build.w;
+  const std::size_t n = build.n;
+  PointTerm<T>* pt = build.pt;
+  T& offset = build.offset;
+  std::uint32_t& naive = build.naive;
+  const T delta = build.delta;
   for (std::size_t i = 0; i < n; ++i) {
     for (const Rect<T>& e : w.explored) {
       naive += 5;
@@ -311,7 +358,18 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       if (enc.decided == Decided::Open) (void)add_cost(p, enc.binary, delta);
     }
   }
-  // 6. C: direct links, then hop-indexed reachability. W^1 = L; W^h_ij <= W^(h-1)_ij +
+}
+
+/// 6. C: direct links, then hop-indexed reachability. W^1 = L; W^h_ij <= W^(h-1)_ij +
+template <typename T>
+Status add_connectivity(Build<T>& build, std::uint8_t max_hops, Formulation& out) noexcept {
+  milp::ProblemView<T>& p = build.p;
+  const WorldView<T>& w = build.w;
+  const std::size_t n = build.n;
+  PointTerm<T>* pt = build.pt;
+  T& offset = build.offset;
+  std::uint32_t& naive = build.naive;
+  const T beta = build.beta;
   // sum_k Q_ikj with Q_ikj <= L_ik, Q_ikj <= W^(h-1)_kj. Every bound is an upper bound and the
   // objective maximises, so W may be continuous: W^h_ij > 0 only if a path of <= h links exists.
   Term link[kMaxRobots][kMaxRobots];
@@ -379,6 +437,35 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
       if (reach[i][j].kind() == TermKind::Column) (void)add_cost(p, reach[i][j].col(), beta);
     }
   }
+  return Status::Ok;
+}
+
+}  // namespace
+
+template <typename T>
+Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp::ProblemView<T>& p,
+                         Formulation& out, std::uint8_t max_hops) noexcept {
+  if (validate(w) != WorldStatus::Ok) return Status::InvalidArgument;
+  const std::size_t n = w.robots.size();
+  if (n > kMaxRobots) return Status::CapacityExceeded;
+  p.clear();
+  p.set_sense(milp::Sense::Maximize);
+  out = Formulation{};
+  const Weights wt = resolve_weights(weights_in, n, w.explored.size());
+  out.weights = wt;
+  Build<T> build{p, w, n, static_cast<T>(wt.alpha), static_cast<T>(wt.beta), static_cast<T>(wt.gamma), static_cast<T>(wt.delta), {}, 0, 0};
+  add_positions(build);
+  if (const Status s = add_obstacles(build); s != Status::Ok) return s;
+  add_targets(build);
+  add_apart(build);
+  add_explored(build);
+  if (const Status s = add_connectivity(build, max_hops, out); s != Status::Ok) return s;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.x[i] = build.pt[i].x;
+    out.y[i] = build.pt[i].y;
+  }
+  const T offset = build.offset;
+  const std::uint32_t naive = build.naive;
   p.set_objective_offset(offset);
   out.stats.rows = p.rows();
   out.stats.cols = p.cols();
