@@ -141,9 +141,41 @@ class BranchAndBound {
     return s_.clock != nullptr && s_.time_limit_us != 0 &&
            s_.clock(s_.clock_ctx) - start_us_ >= s_.time_limit_us;
   }
-  MilpStatus limit_status(MilpStatus feasible, MilpStatus none) const noexcept {
-    return has_incumbent_ ? feasible : none;
+  /// Why the search stops before the tree is exhausted (every limit of Settings and the pool).
+  enum class Limit : std::uint8_t { Nodes, Pool, Time, Iterations };
+  /// The one place a limit becomes a status: "...Feasible" with an incumbent, else "...NoIncumbent".
+  MilpStatus stop_status(Limit why) const noexcept {
+    switch (why) {
+      case Limit::Nodes:
+      case Limit::Pool: return has_incumbent_ ? MilpStatus::NodeLimitFeasible : MilpStatus::NodeLimitNoIncumbent;
+      case Limit::Time: return has_incumbent_ ? MilpStatus::TimeLimitFeasible : MilpStatus::TimeLimitNoIncumbent;
+      case Limit::Iterations: break;
+    }
+    return has_incumbent_ ? MilpStatus::IterationLimitFeasible : MilpStatus::IterationLimitNoIncumbent;
   }
+  /// The limit that stops the search before the next node LP, if any (node count, clock).
+  bool limit_before_node(Limit* why) const noexcept {
+    if (res_.nodes >= s_.max_nodes) {
+      *why = Limit::Nodes;
+      return true;
+    }
+    if (out_of_time()) {
+      *why = Limit::Time;
+      return true;
+    }
+    return false;
+  }
+  /// Working bounds (columns with integers rounded inwards, then rows), internal costs, cleared
+  /// pseudocosts and node pool. @return false when a column's bounds cross (infeasible).
+  bool init_search() noexcept;
+  /// The root LP: dual simplex from the slack basis, else the primal simplex.
+  LpStatus solve_root() noexcept;
+  /// The node `current` whose LP ended with st: pseudocosts, then prune, or record an integral
+  /// point, or branch (heuristics, dives, improvement on the way). @return the child to plunge
+  /// into, -1 to select from the open nodes, or -2 when the node pool is full.
+  std::int32_t process_node(std::int32_t current, LpStatus st) noexcept;
+  /// With an incumbent: true (and the status) when the gap to the best open bound is closed.
+  bool gap_closed(MilpStatus* st, T* bound) const noexcept;
   Result<T> finish(MilpStatus st, T bound) noexcept;
 
   const ProblemView<T>& p_;
@@ -531,9 +563,7 @@ Result<T> BranchAndBound<T>::finish(MilpStatus st, T bound) noexcept {
 }
 
 template <typename T>
-Result<T> BranchAndBound<T>::run() noexcept {
-  if (s_.clock != nullptr) start_us_ = s_.clock(s_.clock_ctx);
-  // Working bounds: columns (integers rounded inwards), then rows.
+bool BranchAndBound<T>::init_search() noexcept {
   integral_objective_ = true;
   for (Index j = 0; j < n_; ++j) {
     T lb = p_.col_lb(j);
@@ -542,7 +572,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
       if (finite(lb)) lb = -floor_of(-lb + s_.int_tol);
       if (finite(ub)) ub = floor_of(ub + s_.int_tol);
     }
-    if (lb > ub) return finish(MilpStatus::Infeasible, infinity<T>());
+    if (lb > ub) return false;
     w_.root_lb[j] = w_.lb[j] = lb;
     w_.root_ub[j] = w_.ub[j] = ub;
     w_.c[j] = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
@@ -557,24 +587,117 @@ Result<T> BranchAndBound<T>::run() noexcept {
   for (std::uint32_t k = 0; k < 2u * n_; ++k) w_.pc_count[k] = 0;
   free_head_ = -1;
   used_ = 0;
-  if (s_.initial_solution != nullptr) try_incumbent(s_.initial_solution);
+  return true;
+}
 
-  // Root: the dual simplex from the slack basis (dual feasible once every column with a cost is
-  // at its better bound, which needs those bounds finite), else the primal simplex.
+template <typename T>
+LpStatus BranchAndBound<T>::solve_root() noexcept {
+  // The dual simplex from the slack basis is dual feasible once every column with a cost is at
+  // its better bound (which needs those bounds finite); else the primal simplex.
   lp_.set_slack_basis();
   LpStatus st = lp_.solve_dual(infinity<T>());
   if (st == LpStatus::NeedPrimal || st == LpStatus::Numerical) {
     lp_.set_slack_basis();
     st = lp_.solve_primal();
   }
+  return st;
+}
+
+template <typename T>
+std::int32_t BranchAndBound<T>::process_node(std::int32_t current, LpStatus st) noexcept {
+  Node<T>& nd = w_.nodes[current];
+  const T z = st == LpStatus::Optimal ? lp_.objective() : infinity<T>();
+  if (st == LpStatus::Optimal && nd.var != kNoIndex && nd.frac > T(0)) {
+    const std::uint32_t slot = 2u * nd.var + nd.up;
+    if (w_.pc_count[slot] < 0xFF) {
+      w_.pc_sum[slot] += max_of(z - nd.bound, T(0)) / nd.frac;
+      ++w_.pc_count[slot];
+    }
+  }
+  if (st == LpStatus::Numerical || st == LpStatus::Unbounded || st == LpStatus::NeedPrimal) {
+    lost_nodes_ = true;
+    release(current);
+    return -1;
+  }
+  if (st != LpStatus::Optimal || prunable(z)) {
+    if (st == LpStatus::Optimal && user_gap_prune(z)) gap_pruned_ = true;
+    release(current);
+    return -1;
+  }
+  T frac = T(0);
+  const Index j = choose_branch(&frac);
+  if (j == kNoIndex) {
+    if (!try_incumbent(w_.x)) lost_nodes_ = true;  // integral LP point that fails the check
+    release(current);
+    return -1;
+  }
+  if (s_.use_rounding_heuristic) try_incumbent(w_.x);
+  if (s_.heuristic != nullptr && (res_.nodes == 1 || res_.nodes % max_of(s_.heuristic_period, std::uint32_t{1}) == 0)) {
+    const T* h = s_.heuristic(s_.heuristic_ctx, w_.x);
+    if (h != nullptr) (void)try_incumbent(h);
+  }
+  const std::int32_t down = alloc_node();
+  const std::int32_t up = down >= 0 ? alloc_node() : -1;
+  if (up < 0) {
+    if (down >= 0) release(down);
+    return -2;
+  }
+  const T v = w_.x[j];
+  Node<T>& nref = w_.nodes[current];
+  nref.state = NodeState::Branched;
+  nref.live_children = 2;
+  --open_;
+  const auto depth = static_cast<std::uint16_t>(nref.depth + 1u);
+  Node<T>& dn = w_.nodes[down];
+  dn.parent = current;
+  dn.var = j;
+  dn.up = 0;
+  dn.value = floor_of(v);
+  dn.frac = frac;
+  dn.bound = z;
+  dn.depth = depth;
+  Node<T>& un = w_.nodes[up];
+  un.parent = current;
+  un.var = j;
+  un.up = 1;
+  un.value = floor_of(v) + T(1);
+  un.frac = T(1) - frac;
+  un.bound = z;
+  un.depth = depth;
+  if (s_.dive_period != 0 && (res_.nodes == 1 || res_.nodes % s_.dive_period == 0)) {
+    // By turns; guided needs an incumbent.
+    DiveRule rule = static_cast<DiveRule>(res_.dives % 3u);
+    if (rule == DiveRule::Guided && !has_incumbent_) rule = DiveRule::Fractional;
+    dive(rule);
+  }
+  if (s_.improve_incumbent && has_incumbent_ && res_.incumbent_updates != improved_at_) improve();
+  return frac >= T(0.5) ? up : down;  // plunge towards the nearer integer
+}
+
+template <typename T>
+bool BranchAndBound<T>::gap_closed(MilpStatus* st, T* bound) const noexcept {
+  if (!has_incumbent_) return false;
+  const T b = best_open_bound();
+  const T gap = incumbent_z_ - b;
+  const T scale = max_of(T(1), abs_of(incumbent_z_));
+  if (gap > s_.abs_gap && gap > s_.rel_gap * scale) return false;
+  *st = gap <= proof_tol() && !lost_nodes_ ? MilpStatus::Optimal : MilpStatus::GapLimit;
+  *bound = b;
+  return true;
+}
+
+template <typename T>
+Result<T> BranchAndBound<T>::run() noexcept {
+  if (s_.clock != nullptr) start_us_ = s_.clock(s_.clock_ctx);
+  if (!init_search()) return finish(MilpStatus::Infeasible, infinity<T>());
+  if (s_.initial_solution != nullptr) try_incumbent(s_.initial_solution);
+  LpStatus st = solve_root();
   res_.nodes = 1;
   switch (st) {
     case LpStatus::Optimal: break;
     case LpStatus::Infeasible: return finish(MilpStatus::Infeasible, infinity<T>());
     case LpStatus::Unbounded: return finish(MilpStatus::Unbounded, -infinity<T>());
-    case LpStatus::IterationLimit:
-      return finish(limit_status(MilpStatus::IterationLimitFeasible, MilpStatus::IterationLimitNoIncumbent),
-                    -infinity<T>());
+    case LpStatus::IterationLimit: return finish(stop_status(Limit::Iterations), -infinity<T>());
     default: return finish(MilpStatus::Numerical, -infinity<T>());
   }
   root_z_ = lp_.objective();
@@ -587,96 +710,18 @@ Result<T> BranchAndBound<T>::run() noexcept {
   w_.nodes[current].var = kNoIndex;
   w_.nodes[current].bound = root_z_;
   bool have_lp = true;  // the LP of `current` is solved, status st
-
   for (;;) {
-    if (current >= 0 && !have_lp) {
-      // Limits are checked before each new node LP.
-      if (res_.nodes >= s_.max_nodes) {
-        return finish(limit_status(MilpStatus::NodeLimitFeasible, MilpStatus::NodeLimitNoIncumbent),
-                      best_open_bound());
-      }
-      if (out_of_time()) {
-        const T b = best_open_bound();
-        return finish(limit_status(MilpStatus::TimeLimitFeasible, MilpStatus::TimeLimitNoIncumbent), b);
-      }
-      apply_bounds(current);
-      st = solve_node_lp();
-      ++res_.nodes;
-      have_lp = true;
-    }
     if (current >= 0) {
-      Node<T>& nd = w_.nodes[current];
-      if (st == LpStatus::IterationLimit) {
-        return finish(limit_status(MilpStatus::IterationLimitFeasible, MilpStatus::IterationLimitNoIncumbent),
-                      best_open_bound());
+      if (!have_lp) {  // limits are checked before each new node LP
+        Limit why = Limit::Nodes;
+        if (limit_before_node(&why)) return finish(stop_status(why), best_open_bound());
+        apply_bounds(current);
+        st = solve_node_lp();
+        ++res_.nodes;
       }
-      const T z = st == LpStatus::Optimal ? lp_.objective() : infinity<T>();
-      if (st == LpStatus::Optimal && nd.var != kNoIndex && nd.frac > T(0)) {
-        const std::uint32_t slot = 2u * nd.var + nd.up;
-        if (w_.pc_count[slot] < 0xFF) {
-          w_.pc_sum[slot] += max_of(z - nd.bound, T(0)) / nd.frac;
-          ++w_.pc_count[slot];
-        }
-      }
-      std::int32_t next = -1;
-      if (st == LpStatus::Numerical || st == LpStatus::Unbounded || st == LpStatus::NeedPrimal) {
-        lost_nodes_ = true;
-        release(current);
-      } else if (st != LpStatus::Optimal || prunable(z)) {
-        if (st == LpStatus::Optimal && user_gap_prune(z)) gap_pruned_ = true;
-        release(current);
-      } else {
-        T frac = T(0);
-        const Index j = choose_branch(&frac);
-        if (j == kNoIndex) {
-          if (!try_incumbent(w_.x)) lost_nodes_ = true;  // integral LP point that fails the check
-          release(current);
-        } else {
-          if (s_.use_rounding_heuristic) try_incumbent(w_.x);
-          if (s_.heuristic != nullptr && (res_.nodes == 1 || res_.nodes % max_of(s_.heuristic_period, std::uint32_t{1}) == 0)) {
-            const T* h = s_.heuristic(s_.heuristic_ctx, w_.x);
-            if (h != nullptr) (void)try_incumbent(h);
-          }
-          const std::int32_t down = alloc_node();
-          const std::int32_t up = down >= 0 ? alloc_node() : -1;
-          if (up < 0) {
-            if (down >= 0) release(down);
-            return finish(limit_status(MilpStatus::NodeLimitFeasible, MilpStatus::NodeLimitNoIncumbent),
-                          best_open_bound());
-          }
-          const T v = w_.x[j];
-          Node<T>& nref = w_.nodes[current];
-          nref.state = NodeState::Branched;
-          nref.live_children = 2;
-          --open_;
-          const auto depth = static_cast<std::uint16_t>(nref.depth + 1u);
-          Node<T>& dn = w_.nodes[down];
-          dn.parent = current;
-          dn.var = j;
-          dn.up = 0;
-          dn.value = floor_of(v);
-          dn.frac = frac;
-          dn.bound = z;
-          dn.depth = depth;
-          Node<T>& un = w_.nodes[up];
-          un.parent = current;
-          un.var = j;
-          un.up = 1;
-          un.value = floor_of(v) + T(1);
-          un.frac = T(1) - frac;
-          un.bound = z;
-          un.depth = depth;
-          next = frac >= T(0.5) ? up : down;  // plunge towards the nearer integer
-          if (s_.dive_period != 0 && (res_.nodes == 1 || res_.nodes % s_.dive_period == 0)) {
-            // By turns; guided needs an incumbent.
-            DiveRule rule = static_cast<DiveRule>(res_.dives % 3u);
-            if (rule == DiveRule::Guided && !has_incumbent_) rule = DiveRule::Fractional;
-            dive(rule);
-          }
-          if (s_.improve_incumbent && has_incumbent_ && res_.incumbent_updates != improved_at_) improve();
-        }
-      }
-      current = next;
+      if (st == LpStatus::IterationLimit) return finish(stop_status(Limit::Iterations), best_open_bound());
+      current = process_node(current, st);
+      if (current == -2) return finish(stop_status(Limit::Pool), best_open_bound());
       have_lp = false;
     }
     if (current < 0) {
@@ -684,15 +729,9 @@ Result<T> BranchAndBound<T>::run() noexcept {
       have_lp = false;
       if (current < 0) break;
     }
-    if (has_incumbent_) {  // gap check against every open node
-      const T b = best_open_bound();
-      const T gap = incumbent_z_ - b;
-      const T scale = max_of(T(1), abs_of(incumbent_z_));
-      if (gap <= s_.abs_gap || gap <= s_.rel_gap * scale) {
-        const bool proven = gap <= proof_tol();
-        return finish(proven && !lost_nodes_ ? MilpStatus::Optimal : MilpStatus::GapLimit, b);
-      }
-    }
+    MilpStatus done = MilpStatus::Optimal;
+    T bound = T(0);
+    if (gap_closed(&done, &bound)) return finish(done, bound);
   }
   if (!has_incumbent_) return finish(lost_nodes_ ? MilpStatus::Numerical : MilpStatus::Infeasible, infinity<T>());
   if (lost_nodes_) return finish(MilpStatus::Numerical, incumbent_z_);
