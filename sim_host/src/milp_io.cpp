@@ -44,6 +44,9 @@ bool parse_number(const std::string& s, double* v) {
   return end == s.c_str() + s.size() && std::isfinite(*v);
 }
 
+enum class Section { None, Name, Rows, Cols, Rhs, Ranges, Bounds, End };
+
+/// The state of one read_mps(): the model so far and what its sections refer back to.
 struct Reader {
   HostMilp& m;
   std::unordered_map<std::string, std::int64_t> row_index;  // -1: objective, -2: other free rows
@@ -51,203 +54,191 @@ struct Reader {
   std::vector<char> row_type;
   std::vector<double> rhs;
   std::vector<double> range;  // NaN: no RANGES entry
+  std::vector<std::vector<std::pair<std::uint32_t, double>>> col_entries;  // per column (row, value)
   std::string objective;
   bool in_integer = false;
+  Section sec = Section::None;
+  bool saw_rows = false, saw_columns = false;
+  int line_no = 0;
+  std::string err(const std::string& what) const { return "line " + std::to_string(line_no) + ": " + what; }
 };
 
-}  // namespace
-
-std::string read_mps(const std::string& text, HostMilp& out) {
-  HostMilp m;
-  Reader rd{m, {}, {}, {}, {}, {}, {}, false};
-  std::istringstream is(text);
-  std::string raw;
-  int line_no = 0;
-  enum Sec { kNone, kName, kRows, kCols, kRhs, kRanges, kBounds, kEnd } sec = kNone;
-  auto err = [&](const std::string& what) { return "line " + std::to_string(line_no) + ": " + what; };
-  bool saw_rows = false, saw_columns = false;
-  std::vector<std::vector<std::pair<std::uint32_t, double>>> col_entries;  // per column (row, value)
-  while (std::getline(is, raw)) {
-    ++line_no;
-    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
-    if (raw.empty() || raw[0] == '*') continue;
-    if (raw.find_first_not_of(" \t") == std::string::npos) continue;
-    if (split(raw).empty()) continue;  // only other white space (\v, \f): a blank line
-    if (raw[0] != ' ' && raw[0] != '\t') {
-      const auto t = split(raw);
-      const std::string& s = t[0];
-      if (s == "NAME") {
-        sec = kName;
-        m.name = t.size() > 1 ? t[1] : "";
-      } else if (s == "ROWS") {
-        sec = kRows;
-        saw_rows = true;
-      } else if (s == "COLUMNS") {
-        sec = kCols;
-        saw_columns = true;
-      } else if (s == "RHS") {
-        sec = kRhs;
-      } else if (s == "RANGES") {
-        sec = kRanges;
-      } else if (s == "BOUNDS") {
-        sec = kBounds;
-      } else if (s == "OBJSENSE") {
-        sec = kName;
-        if (t.size() > 1) m.maximize = t[1] == "MAX" || t[1] == "MAXIMIZE";
-        else {
-          std::string next;
-          if (std::getline(is, next)) {
-            ++line_no;
-            const auto u = split(next);
-            m.maximize = !u.empty() && (u[0] == "MAX" || u[0] == "MAXIMIZE");
-          }
-        }
-      } else if (s == "ENDATA") {
-        sec = kEnd;
-        break;
-      } else {
-        return err("unknown section '" + s + "'");
+/// A section header line (tokens t); OBJSENSE may take its value from the next line of is.
+std::string section_line(Reader& rd, const std::vector<std::string>& t, std::istream& is) {
+  const std::string& s = t[0];
+  if (s == "NAME") {
+    rd.sec = Section::Name;
+    rd.m.name = t.size() > 1 ? t[1] : "";
+  } else if (s == "ROWS") {
+    rd.sec = Section::Rows;
+    rd.saw_rows = true;
+  } else if (s == "COLUMNS") {
+    rd.sec = Section::Cols;
+    rd.saw_columns = true;
+  } else if (s == "RHS") {
+    rd.sec = Section::Rhs;
+  } else if (s == "RANGES") {
+    rd.sec = Section::Ranges;
+  } else if (s == "BOUNDS") {
+    rd.sec = Section::Bounds;
+  } else if (s == "OBJSENSE") {
+    rd.sec = Section::Name;
+    if (t.size() > 1) {
+      rd.m.maximize = t[1] == "MAX" || t[1] == "MAXIMIZE";
+    } else {
+      std::string next;
+      if (std::getline(is, next)) {
+        ++rd.line_no;
+        const auto u = split(next);
+        rd.m.maximize = !u.empty() && (u[0] == "MAX" || u[0] == "MAXIMIZE");
       }
+    }
+  } else if (s == "ENDATA") {
+    rd.sec = Section::End;
+  } else {
+    return rd.err("unknown section '" + s + "'");
+  }
+  return {};
+}
+
+std::string rows_line(Reader& rd, const std::vector<std::string>& t) {
+  HostMilp& m = rd.m;
+  if (t.size() != 2) return rd.err("ROWS needs a type and a name");
+  const std::string& type = t[0];
+  if (type != "N" && type != "E" && type != "L" && type != "G") return rd.err("unknown row type '" + type + "'");
+  if (rd.row_index.count(t[1]) != 0) return rd.err("duplicate row '" + t[1] + "'");
+  if (type == "N") {
+    if (rd.objective.empty()) {
+      rd.objective = t[1];
+      rd.row_index[t[1]] = -1;
+    } else {
+      rd.row_index[t[1]] = -2;
+    }
+    return {};
+  }
+  rd.row_index[t[1]] = static_cast<std::int64_t>(m.rows.size());
+  HostMilp::Row r;
+  r.name = t[1];
+  m.rows.push_back(r);
+  rd.row_type.push_back(type[0]);
+  rd.rhs.push_back(0.0);
+  rd.range.push_back(std::numeric_limits<double>::quiet_NaN());
+  return {};
+}
+
+std::string columns_line(Reader& rd, const std::vector<std::string>& t) {
+  HostMilp& m = rd.m;
+  if (t.size() >= 3 && t[1] == "'MARKER'") {
+    if (t[2] == "'INTORG'") rd.in_integer = true;
+    else if (t[2] == "'INTEND'") rd.in_integer = false;
+    else return rd.err("unknown marker " + t[2]);
+    return {};
+  }
+  if (t.size() != 3 && t.size() != 5) return rd.err("COLUMNS line needs a column and 1 or 2 (row, value) pairs");
+  std::pair<std::int64_t, double> pairs[2];
+  const std::size_t npairs = (t.size() - 1) / 2;
+  for (std::size_t k = 0; k < npairs; ++k) {
+    if (!parse_number(t[2 * k + 2], &pairs[k].second)) return rd.err("bad number '" + t[2 * k + 2] + "'");
+    const auto r = rd.row_index.find(t[2 * k + 1]);
+    if (r == rd.row_index.end()) return rd.err("unknown row '" + t[2 * k + 1] + "'");
+    pairs[k].first = r->second;
+  }
+  auto it = rd.col_index.find(t[0]);
+  std::uint32_t j;
+  if (it == rd.col_index.end()) {
+    j = static_cast<std::uint32_t>(m.cols.size());
+    rd.col_index[t[0]] = j;
+    HostMilp::Col c;
+    c.name = t[0];
+    c.integer = rd.in_integer;
+    m.cols.push_back(c);
+    rd.col_entries.emplace_back();
+  } else {
+    j = it->second;
+    if (j + 1 != m.cols.size()) return rd.err("column '" + t[0] + "' is not contiguous");
+  }
+  for (std::size_t k = 0; k < npairs; ++k) {
+    if (pairs[k].first == -1) m.cols[j].cost += pairs[k].second;
+    else if (pairs[k].first >= 0) rd.col_entries[j].emplace_back(static_cast<std::uint32_t>(pairs[k].first), pairs[k].second);
+  }
+  return {};
+}
+
+std::string rhs_or_ranges_line(Reader& rd, std::vector<std::string> t) {
+  if (t.size() == 2 || t.size() == 4) t.insert(t.begin(), "");  // the set name is optional
+  if (t.size() != 3 && t.size() != 5) return rd.err("RHS/RANGES line needs (row, value) pairs");
+  for (std::size_t k = 1; k + 1 < t.size(); k += 2) {
+    double v;
+    if (!parse_number(t[k + 1], &v)) return rd.err("bad number '" + t[k + 1] + "'");
+    const auto r = rd.row_index.find(t[k]);
+    if (r == rd.row_index.end()) return rd.err("unknown row '" + t[k] + "'");
+    if (r->second == -1) {
+      if (rd.sec == Section::Rhs) rd.m.objective_offset = -v;
       continue;
     }
-    // A data line is read as free MPS first, then (names with blanks) as fixed MPS.
-    auto handle = [&](std::vector<std::string> t) -> std::string {
-      if (t.empty()) return err("empty data line");  // "   1" read as fixed MPS: columns 2-3 blank, no field 2
-      switch (sec) {
-        case kRows: {
-          if (t.size() != 2) return err("ROWS needs a type and a name");
-          const std::string& type = t[0];
-          if (type != "N" && type != "E" && type != "L" && type != "G") return err("unknown row type '" + type + "'");
-          if (rd.row_index.count(t[1]) != 0) return err("duplicate row '" + t[1] + "'");
-          if (type == "N") {
-            if (rd.objective.empty()) {
-              rd.objective = t[1];
-              rd.row_index[t[1]] = -1;
-            } else {
-              rd.row_index[t[1]] = -2;
-            }
-            break;
-          }
-          rd.row_index[t[1]] = static_cast<std::int64_t>(m.rows.size());
-          HostMilp::Row r;
-          r.name = t[1];
-          m.rows.push_back(r);
-          rd.row_type.push_back(type[0]);
-          rd.rhs.push_back(0.0);
-          rd.range.push_back(std::numeric_limits<double>::quiet_NaN());
-          break;
-        }
-        case kCols: {
-          if (t.size() >= 3 && t[1] == "'MARKER'") {
-            if (t[2] == "'INTORG'") rd.in_integer = true;
-            else if (t[2] == "'INTEND'") rd.in_integer = false;
-            else return err("unknown marker " + t[2]);
-            break;
-          }
-          if (t.size() != 3 && t.size() != 5) return err("COLUMNS line needs a column and 1 or 2 (row, value) pairs");
-          std::pair<std::int64_t, double> pairs[2];
-          const std::size_t npairs = (t.size() - 1) / 2;
-          for (std::size_t k = 0; k < npairs; ++k) {
-            if (!parse_number(t[2 * k + 2], &pairs[k].second)) return err("bad number '" + t[2 * k + 2] + "'");
-            const auto r = rd.row_index.find(t[2 * k + 1]);
-            if (r == rd.row_index.end()) return err("unknown row '" + t[2 * k + 1] + "'");
-            pairs[k].first = r->second;
-          }
-          auto it = rd.col_index.find(t[0]);
-          std::uint32_t j;
-          if (it == rd.col_index.end()) {
-            j = static_cast<std::uint32_t>(m.cols.size());
-            rd.col_index[t[0]] = j;
-            HostMilp::Col c;
-            c.name = t[0];
-            c.integer = rd.in_integer;
-            m.cols.push_back(c);
-            col_entries.emplace_back();
-          } else {
-            j = it->second;
-            if (j + 1 != m.cols.size()) return err("column '" + t[0] + "' is not contiguous");
-          }
-          for (std::size_t k = 0; k < npairs; ++k) {
-            if (pairs[k].first == -1) m.cols[j].cost += pairs[k].second;
-            else if (pairs[k].first >= 0) col_entries[j].emplace_back(static_cast<std::uint32_t>(pairs[k].first), pairs[k].second);
-          }
-          break;
-        }
-        case kRhs:
-        case kRanges: {
-          if (t.size() == 2 || t.size() == 4) t.insert(t.begin(), "");  // the set name is optional
-          if (t.size() != 3 && t.size() != 5) return err("RHS/RANGES line needs (row, value) pairs");
-          for (std::size_t k = 1; k + 1 < t.size(); k += 2) {
-            double v;
-            if (!parse_number(t[k + 1], &v)) return err("bad number '" + t[k + 1] + "'");
-            const auto r = rd.row_index.find(t[k]);
-            if (r == rd.row_index.end()) return err("unknown row '" + t[k] + "'");
-            if (r->second == -1) {
-              if (sec == kRhs) m.objective_offset = -v;
-              continue;
-            }
-            if (r->second < 0) continue;
-            const auto i = static_cast<std::size_t>(r->second);
-            (sec == kRhs ? rd.rhs : rd.range)[i] = v;
-          }
-          break;
-        }
-        case kBounds: {
-          // type [set] column [value]; FR, MI, PL and BV need no value.
-          const bool no_value = t[0] == "FR" || t[0] == "MI" || t[0] == "PL" || t[0] == "BV";
-          if (t.size() == (no_value ? 2u : 3u)) t.insert(t.begin() + 1, "");
-          if (no_value && t.size() == 3) t.push_back("0");
-          if (t.size() != 4) return err("BOUNDS line needs a type, a column and a value");
-          const std::string& type = t[0];
-          const auto c = rd.col_index.find(t[2]);
-          if (c == rd.col_index.end()) return err("unknown column '" + t[2] + "'");
-          HostMilp::Col& col = m.cols[c->second];
-          double v = 0;
-          const bool needs_value = type == "UP" || type == "LO" || type == "FX" || type == "LI" || type == "UI";
-          if (needs_value && !parse_number(t[3], &v)) return err("bad bound value '" + t[3] + "'");
-          if (type == "UP" || type == "UI") {
-            col.ub = v;
-            if (v < 0 && col.lb == 0) col.lb = -kInf;
-            if (type == "UI") col.integer = true;
-          } else if (type == "LO" || type == "LI") {
-            col.lb = v;
-            if (type == "LI") col.integer = true;
-          } else if (type == "FX") {
-            col.lb = col.ub = v;
-          } else if (type == "FR") {
-            col.lb = -kInf;
-            col.ub = kInf;
-          } else if (type == "MI") {
-            col.lb = -kInf;
-          } else if (type == "PL") {
-            col.ub = kInf;
-          } else if (type == "BV") {
-            col.lb = 0;
-            col.ub = 1;
-            col.integer = true;
-          } else {
-            return err("unsupported bound type '" + type + "'");
-          }
-          break;
-        }
-        case kName:
-          break;
-        default:
-          return err("data outside a section");
-      }
-      return {};
-    };
-    std::string e = handle(split(raw));
-    if (!e.empty()) {
-      std::vector<std::string> f = split_fixed(raw);
-      if (sec != kRows && sec != kBounds && !f.empty() && f[0].empty()) f.erase(f.begin());
-      if (handle(f).empty()) e.clear();
-    }
-    if (!e.empty()) return e;
+    if (r->second < 0) continue;
+    const auto i = static_cast<std::size_t>(r->second);
+    (rd.sec == Section::Rhs ? rd.rhs : rd.range)[i] = v;
   }
-  if (!saw_rows || !saw_columns) return "line " + std::to_string(line_no) + ": missing ROWS or COLUMNS section";
-  if (sec != kEnd) return "line " + std::to_string(line_no) + ": missing ENDATA";
-  // Row bounds from type, RHS and RANGES.
+  return {};
+}
+
+std::string bounds_line(Reader& rd, std::vector<std::string> t) {
+  // type [set] column [value]; FR, MI, PL and BV need no value.
+  const bool no_value = t[0] == "FR" || t[0] == "MI" || t[0] == "PL" || t[0] == "BV";
+  if (t.size() == (no_value ? 2u : 3u)) t.insert(t.begin() + 1, "");
+  if (no_value && t.size() == 3) t.push_back("0");
+  if (t.size() != 4) return rd.err("BOUNDS line needs a type, a column and a value");
+  const std::string& type = t[0];
+  const auto c = rd.col_index.find(t[2]);
+  if (c == rd.col_index.end()) return rd.err("unknown column '" + t[2] + "'");
+  HostMilp::Col& col = rd.m.cols[c->second];
+  double v = 0;
+  const bool needs_value = type == "UP" || type == "LO" || type == "FX" || type == "LI" || type == "UI";
+  if (needs_value && !parse_number(t[3], &v)) return rd.err("bad bound value '" + t[3] + "'");
+  if (type == "UP" || type == "UI") {
+    col.ub = v;
+    if (v < 0 && col.lb == 0) col.lb = -kInf;
+    if (type == "UI") col.integer = true;
+  } else if (type == "LO" || type == "LI") {
+    col.lb = v;
+    if (type == "LI") col.integer = true;
+  } else if (type == "FX") {
+    col.lb = col.ub = v;
+  } else if (type == "FR") {
+    col.lb = -kInf;
+    col.ub = kInf;
+  } else if (type == "MI") {
+    col.lb = -kInf;
+  } else if (type == "PL") {
+    col.ub = kInf;
+  } else if (type == "BV") {
+    col.lb = 0;
+    col.ub = 1;
+    col.integer = true;
+  } else {
+    return rd.err("unsupported bound type '" + type + "'");
+  }
+  return {};
+}
+
+/// One data line's tokens, by the current section.
+std::string data_line(Reader& rd, const std::vector<std::string>& t) {
+  if (t.empty()) return rd.err("empty data line");  // "   1" read as fixed MPS: columns 2-3 blank, no field 2
+  switch (rd.sec) {
+    case Section::Rows: return rows_line(rd, t);
+    case Section::Cols: return columns_line(rd, t);
+    case Section::Rhs:
+    case Section::Ranges: return rhs_or_ranges_line(rd, t);
+    case Section::Bounds: return bounds_line(rd, t);
+    case Section::Name: return {};
+    default: return rd.err("data outside a section");
+  }
+}
+
+/// Row bounds from type, RHS and RANGES; the column-wise entries into the rows.
+std::string finish_model(Reader& rd) {
+  HostMilp& m = rd.m;
   for (std::size_t i = 0; i < m.rows.size(); ++i) {
     HostMilp::Row& r = m.rows[i];
     const double range = rd.range[i];
@@ -270,8 +261,43 @@ std::string read_mps(const std::string& text, HostMilp& out) {
   }
   for (std::size_t j = 0; j < m.cols.size(); ++j) {
     if (!(m.cols[j].lb <= m.cols[j].ub)) return "column '" + m.cols[j].name + "': lower bound above upper bound";
-    for (const auto& e : col_entries[j]) m.rows[e.first].entries.emplace_back(static_cast<std::uint32_t>(j), e.second);
+    for (const auto& e : rd.col_entries[j]) m.rows[e.first].entries.emplace_back(static_cast<std::uint32_t>(j), e.second);
   }
+  return {};
+}
+
+}  // namespace
+
+std::string read_mps(const std::string& text, HostMilp& out) {
+  HostMilp m;
+  Reader rd{m, {}, {}, {}, {}, {}, {}, {}, false, Section::None, false, false, 0};
+  std::istringstream is(text);
+  std::string raw;
+  while (std::getline(is, raw)) {
+    ++rd.line_no;
+    if (!raw.empty() && raw.back() == '\r') raw.pop_back();
+    if (raw.empty() || raw[0] == '*') continue;
+    if (raw.find_first_not_of(" \t") == std::string::npos) continue;
+    if (split(raw).empty()) continue;  // only other white space (\v, \f): a blank line
+    if (raw[0] != ' ' && raw[0] != '\t') {
+      const std::string e = section_line(rd, split(raw), is);
+      if (!e.empty()) return e;
+      if (rd.sec == Section::End) break;
+      continue;
+    }
+    // A data line is read as free MPS first, then (names with blanks) as fixed MPS.
+    std::string e = data_line(rd, split(raw));
+    if (!e.empty()) {
+      std::vector<std::string> f = split_fixed(raw);
+      if (rd.sec != Section::Rows && rd.sec != Section::Bounds && !f.empty() && f[0].empty()) f.erase(f.begin());
+      if (data_line(rd, f).empty()) e.clear();
+    }
+    if (!e.empty()) return e;
+  }
+  if (!rd.saw_rows || !rd.saw_columns) return "line " + std::to_string(rd.line_no) + ": missing ROWS or COLUMNS section";
+  if (rd.sec != Section::End) return "line " + std::to_string(rd.line_no) + ": missing ENDATA";
+  const std::string e = finish_model(rd);
+  if (!e.empty()) return e;
   out = std::move(m);
   return {};
 }
