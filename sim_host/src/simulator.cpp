@@ -303,189 +303,257 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
   return "";
 }
 
+/// One ETA run: every robot's planner on the simulated medium, period by period (start(), then
+/// per step: begin_step(), share, plan, the exchange rounds, move_and_score(); finish()).
 template <typename Memory>
-std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResult& out) {
-  Truth tr(s);
-  const std::size_t n = s.robots.size();
-  auto mem = std::make_unique<Memory>();
-  const planner::PlannerMemory view = mem->view();
-  std::vector<std::unique_ptr<planner::PlannerCore>> robots;
-  Medium medium(n, o.seed, o.loss, s.box);
-  const planner::PlannerSettings ps = planner_settings(s, m, o);
-  for (std::size_t i = 0; i < n; ++i) {
-    robots.push_back(std::make_unique<planner::PlannerCore>(view));
-    if (robots.back()->init(medium.radio(i), ps) != Status::Ok) return "planner init failed";
+class EtaRun {
+ public:
+  EtaRun(const Scenario& s, Method m, const SimOptions& o, MethodResult& out)
+      : s_(s), method_(m), o_(o), out_(out), tr_(s), n_(s.robots.size()), mem_(std::make_unique<Memory>()),
+        medium_(n_, o.seed, o.loss, s.box), ps_(planner_settings(s, m, o)), name_(method_name(m)), down_(n_, false) {}
+
+  std::string run() {
+    std::string e = start();
+    for (int step = 1; step <= o_.steps && e.empty(); ++step) {
+      rec_ = StepRecord{};
+      rec_.step = step;
+      e = begin_step();
+      if (e.empty()) share_phase();
+      if (e.empty()) e = plan_phase();
+      if (e.empty()) exchange_rounds();
+      if (e.empty()) move_and_score();
+    }
+    if (!e.empty()) return e;
+    finish();
+    return recording_ ? write_recording(tape_, s_, method_, o_) : "";
   }
-  Recording tape;
-  const bool recording = !o.record_file.empty();
-  if (recording) {
-    tape.current.assign(n, 0);
-    medium.tap = [&tape](std::size_t robot, const std::uint8_t* fr, std::size_t len) {
-      auto& c = tape.calls[tape.current[robot]];
-      (tape.phase == 0 ? c.share : c.exchange).emplace_back(fr, fr + len);
-    };
+
+ private:
+  /// The planners (one memory, used one call at a time), and the recording tap.
+  std::string start() {
+    const planner::PlannerMemory view = mem_->view();
+    for (std::size_t i = 0; i < n_; ++i) {
+      robots_.push_back(std::make_unique<planner::PlannerCore>(view));
+      if (robots_.back()->init(medium_.radio(i), ps_) != Status::Ok) return "planner init failed";
+    }
+    recording_ = !o_.record_file.empty();
+    if (recording_) {
+      tape_.current.assign(n_, 0);
+      medium_.tap = [this](std::size_t robot, const std::uint8_t* fr, std::size_t len) {
+        auto& c = tape_.calls[tape_.current[robot]];
+        (tape_.phase == 0 ? c.share : c.exchange).emplace_back(fr, fr + len);
+      };
+    }
+    return "";
   }
-  const auto name = std::string(method_name(m));
-  auto has_fault = [&o, &s](std::size_t i, Fault::Kind k, int step) {
-    for (const Fault& f : o.faults) {
-      if (f.robot == s.robots[i].id && f.kind == k && (k == Fault::Skew || (k == Fault::Restart ? step == f.step : step >= f.step))) {
+
+  bool has_fault(std::size_t i, Fault::Kind k, int step) const {
+    for (const Fault& f : o_.faults) {
+      if (f.robot == s_.robots[i].id && f.kind == k && (k == Fault::Skew || (k == Fault::Restart ? step == f.step : step >= f.step))) {
         return true;
       }
     }
     return false;
-  };
-  std::vector<bool> down(n, false);
-  for (int step = 1; step <= o.steps; ++step) {
-    StepRecord rec;
-    rec.step = step;
-    rec.before = tr.pos;
-    medium.set_step(step);
-    for (std::size_t i = 0; i < n; ++i) {
-      down[i] = has_fault(i, Fault::Crash, step);
-      medium.mute(i, has_fault(i, Fault::Silent, step) || down[i]);
-      if (has_fault(i, Fault::Restart, step) && robots[i]->init(medium.radio(i), ps) != Status::Ok) return "restart failed";
+  }
+
+  /// Faults of this step, then each robot senses and begins its planning period.
+  std::string begin_step() {
+    const int step = rec_.step;
+    rec_.before = tr_.pos;
+    medium_.set_step(step);
+    for (std::size_t i = 0; i < n_; ++i) {
+      down_[i] = has_fault(i, Fault::Crash, step);
+      medium_.mute(i, has_fault(i, Fault::Silent, step) || down_[i]);
+      if (has_fault(i, Fault::Restart, step) && robots_[i]->init(medium_.radio(i), ps_) != Status::Ok) return "restart failed";
     }
-    std::vector<bool> known(s.targets.size(), false);
-    tape.phase = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& r = s.robots[i];
-      if (recording) {
-        tape.current[i] = tape.calls.size();
-        tape.calls.push_back(Recording::Call{i, step, tr.pos[i].x, tr.pos[i].y, {}, {}, {}});
+    known_.assign(s_.targets.size(), false);
+    tape_.phase = 0;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const auto& r = s_.robots[i];
+      if (recording_) {
+        tape_.current[i] = tape_.calls.size();
+        tape_.calls.push_back(Recording::Call{i, step, tr_.pos[i].x, tr_.pos[i].y, {}, {}, {}});
       }
-      auto record_obs = [&](int kind, int id, int req, double x0, double y0, double x1, double y1) {
-        if (recording) tape.calls[tape.current[i]].obs.push_back(Recording::Obs{kind, id, req, x0, y0, x1, y1});
+      auto record_obs = [this, i](int kind, int id, int req, double x0, double y0, double x1, double y1) {
+        if (recording_) tape_.calls[tape_.current[i]].obs.push_back(Recording::Obs{kind, id, req, x0, y0, x1, y1});
       };
-      medium.place(i, r.id, tr.pos[i], r.comm);
-      if (down[i]) continue;  // crashed: no sensing, no planning, no radio
+      medium_.place(i, r.id, tr_.pos[i], r.comm);
+      if (down_[i]) continue;  // crashed: no sensing, no planning, no radio
       const auto round = static_cast<std::uint16_t>(step + (has_fault(i, Fault::Skew, step) ? 1 : 0));
-      const std::string e = begin_robot_period(tr, i, step, round, *robots[i], known, recording ? ObservationHook(record_obs) : nullptr);
+      const std::string e =
+          begin_robot_period(tr_, i, step, round, *robots_[i], known_, recording_ ? ObservationHook(record_obs) : nullptr);
       if (!e.empty()) return e;
     }
-    for (std::size_t k = 0; k < s.targets.size(); ++k) rec.known += known[k] ? 1 : 0;
-    // Every phase's result is checked: one that is not Ok is a warning line (a refused frame, a
-    // local world refused, a problem that did not fit even cut down).
-    auto phase = [&](std::size_t i, const char* what, Status st) {
-      if (st != Status::Ok) {
-        out.warnings.push_back(name + " step " + std::to_string(step) + " robot " + std::to_string(s.robots[i].id) + " " + what +
-                               ": " + to_string(st));
-      }
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!down[i]) phase(i, "share", robots[i]->share());
+    for (std::size_t k = 0; k < s_.targets.size(); ++k) rec_.known += known_[k] ? 1 : 0;
+    spent_.assign(n_, 0.0);
+    return "";
+  }
+
+  /// Every phase's result is checked: one that is not Ok is a warning line (a refused frame, a
+  /// local world refused, a problem that did not fit even cut down).
+  void phase(std::size_t i, const char* what, Status st) {
+    if (st != Status::Ok) {
+      out_.warnings.push_back(name_ + " step " + std::to_string(rec_.step) + " robot " + std::to_string(s_.robots[i].id) + " " +
+                              what + ": " + to_string(st));
     }
-    medium.advance();
-    std::vector<double> spent(n, 0.0);
-    // After plan() (round 0) or update() (round r): the solve it ran, if it ran one, as a row of
-    // out.solves; one without an answer is counted and warned about.
-    auto record_solve = [&](std::size_t i, int round, std::uint32_t solves_before, std::uint32_t failed_before, double us) {
-      const planner::Telemetry& t = robots[i]->telemetry();
-      if (t.solves == solves_before) return;
-      const auto& info = robots[i]->info();
-      GroupSolve gs;
-      gs.step = step;
-      gs.group = s.robots[i].id;
-      gs.round = round;
-      gs.robots = info.local_robots;
-      gs.status = info.status;
-      gs.nodes = info.nodes;
-      gs.pivots = info.pivots;
-      gs.objective = static_cast<double>(info.objective);
-      gs.bound = static_cast<double>(info.bound);
-      gs.gap = std::fabs(gs.objective - gs.bound);  // inf (JSON null) without an incumbent
-      gs.alpha = info.weights.alpha;
-      gs.rows = info.stats.rows;
-      gs.cols = info.stats.cols;
-      gs.binaries = info.stats.binaries;
-      gs.binaries_naive = info.stats.binaries_naive;
-      gs.time_us = us;
-      gs.robot_ids.push_back(s.robots[i].id);
-      out.solves.push_back(gs);
-      const std::uint32_t failed = solves_without_answer(t) - failed_before;
-      if (failed > 0) {
-        rec.unsolved += static_cast<int>(failed);
-        out.warnings.push_back(name + " step " + std::to_string(step) + " robot " + std::to_string(s.robots[i].id) +
-                               (round == 0 ? " plan" : " update round " + std::to_string(round)) + ": " +
-                               std::to_string(failed) + " solve(s) without an answer (last: " + milp::to_string(info.status) +
-                               (round == 0 ? "): it stays where it is" : "): it keeps its plan"));
-      }
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      if (down[i]) continue;
-      (void)robots[i]->receive();
-      const std::uint32_t solves0 = robots[i]->telemetry().solves, failed0 = solves_without_answer(robots[i]->telemetry());
-      const double t0 = now_us();
-      phase(i, "plan", robots[i]->plan());
-      spent[i] += now_us() - t0;
-      record_solve(i, 0, solves0, failed0, spent[i]);
-      const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_" + name + "_robot" + std::to_string(s.robots[i].id), mem->problem.view());
+  }
+
+  /// After plan() (round 0) or update() (round r): the solve it ran, if it ran one, as a row of
+  /// out.solves; one without an answer is counted and warned about.
+  void record_solve(std::size_t i, int round, std::uint32_t solves_before, std::uint32_t failed_before, double us) {
+    const planner::Telemetry& t = robots_[i]->telemetry();
+    if (t.solves == solves_before) return;
+    const auto& info = robots_[i]->info();
+    GroupSolve gs;
+    gs.step = rec_.step;
+    gs.group = s_.robots[i].id;
+    gs.round = round;
+    gs.robots = info.local_robots;
+    gs.status = info.status;
+    gs.nodes = info.nodes;
+    gs.pivots = info.pivots;
+    gs.objective = static_cast<double>(info.objective);
+    gs.bound = static_cast<double>(info.bound);
+    gs.gap = std::fabs(gs.objective - gs.bound);  // inf (JSON null) without an incumbent
+    gs.alpha = info.weights.alpha;
+    gs.rows = info.stats.rows;
+    gs.cols = info.stats.cols;
+    gs.binaries = info.stats.binaries;
+    gs.binaries_naive = info.stats.binaries_naive;
+    gs.time_us = us;
+    gs.robot_ids.push_back(s_.robots[i].id);
+    out_.solves.push_back(gs);
+    const std::uint32_t failed = solves_without_answer(t) - failed_before;
+    if (failed > 0) {
+      rec_.unsolved += static_cast<int>(failed);
+      out_.warnings.push_back(name_ + " step " + std::to_string(rec_.step) + " robot " + std::to_string(s_.robots[i].id) +
+                              (round == 0 ? " plan" : " update round " + std::to_string(round)) + ": " + std::to_string(failed) +
+                              " solve(s) without an answer (last: " + milp::to_string(info.status) +
+                              (round == 0 ? "): it stays where it is" : "): it keeps its plan"));
+    }
+  }
+
+  /// A planner call whose solves are recorded and whose time counts for the robot.
+  template <typename Call>
+  void timed(std::size_t i, int round, const char* what, Call call) {
+    const std::uint32_t solves0 = robots_[i]->telemetry().solves, failed0 = solves_without_answer(robots_[i]->telemetry());
+    const double t0 = now_us();
+    phase(i, what, call());
+    const double t1 = now_us();
+    spent_[i] += t1 - t0;
+    record_solve(i, round, solves0, failed0, t1 - t0);
+  }
+
+  void share_phase() {
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!down_[i]) phase(i, "share", robots_[i]->share());
+    }
+    medium_.advance();
+  }
+
+  std::string plan_phase() {
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (down_[i]) continue;
+      (void)robots_[i]->receive();  // frames accepted (counted in the telemetry)
+      timed(i, 0, "plan", [&] { return robots_[i]->plan(); });
+      const std::string e = export_problem(
+          o_.export_dir, "step" + std::to_string(rec_.step) + "_" + name_ + "_robot" + std::to_string(s_.robots[i].id), mem_->problem.view());
       if (!e.empty()) return e;
     }
-    tape.phase = 1;
-    for (int rnd = 0; rnd < o.rounds; ++rnd) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!down[i]) phase(i, "exchange", robots[i]->exchange());
+    return "";
+  }
+
+  void exchange_rounds() {
+    tape_.phase = 1;
+    for (int rnd = 0; rnd < o_.rounds; ++rnd) {
+      for (std::size_t i = 0; i < n_; ++i) {
+        if (!down_[i]) phase(i, "exchange", robots_[i]->exchange());
       }
-      medium.advance();
-      for (std::size_t i = 0; i < n; ++i) {
-        if (down[i]) continue;
-        (void)robots[i]->receive();
-        const std::uint32_t solves0 = robots[i]->telemetry().solves, failed0 = solves_without_answer(robots[i]->telemetry());
-        const double t0 = now_us();
-        phase(i, "update", robots[i]->update());
-        const double t1 = now_us();
-        spent[i] += t1 - t0;
-        record_solve(i, rnd + 1, solves0, failed0, t1 - t0);
+      medium_.advance();
+      for (std::size_t i = 0; i < n_; ++i) {
+        if (down_[i]) continue;
+        (void)robots_[i]->receive();
+        timed(i, rnd + 1, "update", [&] { return robots_[i]->update(); });
       }
     }
+  }
+
+  /// Claims, every robot's move along its true path, the invariants and the step's metrics.
+  void move_and_score() {
     std::map<int, int> claimers;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (down[i]) continue;
-      for (std::uint8_t id : robots[i]->claims()) ++claimers[id];
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (down_[i]) continue;
+      for (std::uint8_t id : robots_[i]->claims()) ++claimers[id];
     }
-    rec.conflicts = claim_conflicts(s, claimers);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (recording) {
-        tape.calls[tape.current[i]].out_x = static_cast<float>(robots[i]->next_position().x);
-        tape.calls[tape.current[i]].out_y = static_cast<float>(robots[i]->next_position().y);
+    rec_.conflicts = claim_conflicts(s_, claimers);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (recording_) {
+        tape_.calls[tape_.current[i]].out_x = static_cast<float>(robots_[i]->next_position().x);
+        tape_.calls[tape_.current[i]].out_y = static_cast<float>(robots_[i]->next_position().y);
       }
-      const Point2d plan = down[i] ? tr.pos[i] : to_double(robots[i]->next_position());
-      if (!tr.move(i, plan)) ++rec.blocked;
-      rec.violations += tr.violations(i, rec.before[i]);
-      tr.mark_explored(i);
-      rec.plan_us.push_back(spent[i]);
-      out.plan_us.push_back(spent[i]);
+      const Point2d plan = down_[i] ? tr_.pos[i] : to_double(robots_[i]->next_position());
+      if (!tr_.move(i, plan)) ++rec_.blocked;
+      rec_.violations += tr_.violations(i, rec_.before[i]);
+      tr_.mark_explored(i);
+      rec_.plan_us.push_back(spent_[i]);
+      out_.plan_us.push_back(spent_[i]);
     }
-    rec.after = tr.pos;
-    score_step(tr, step, known, rec);
-    out.violations += rec.violations;
-    out.conflicts += rec.conflicts;
-    out.blocked += rec.blocked;
-    if (o.progress) {
-      o.progress(name + " step " + std::to_string(step) + "/" + std::to_string(o.steps) + ": covered " +
-                 std::to_string(rec.covered) + "/" + std::to_string(rec.known) + ", plan median " +
-                 std::to_string(static_cast<long long>(median(rec.plan_us) / 1000)) + " ms");
+    rec_.after = tr_.pos;
+    score_step(tr_, rec_.step, known_, rec_);
+    out_.violations += rec_.violations;
+    out_.conflicts += rec_.conflicts;
+    out_.blocked += rec_.blocked;
+    if (o_.progress) {
+      o_.progress(name_ + " step " + std::to_string(rec_.step) + "/" + std::to_string(o_.steps) + ": covered " +
+                  std::to_string(rec_.covered) + "/" + std::to_string(rec_.known) + ", plan median " +
+                  std::to_string(static_cast<long long>(median(rec_.plan_us) / 1000)) + " ms");
     }
-    out.steps.push_back(std::move(rec));
+    out_.steps.push_back(std::move(rec_));
   }
-  out.link_total = medium.total();
-  out.links = medium.links();
-  out.frames_per_robot_period = static_cast<double>(medium.frames_sent()) / static_cast<double>(n * static_cast<std::size_t>(o.steps));
-  out.bytes_per_robot_period = static_cast<double>(medium.bytes_sent()) / static_cast<double>(n * static_cast<std::size_t>(o.steps));
-  out.max_frame_bytes = medium.max_frame();
-  for (const auto& r : robots) {
-    const planner::Telemetry& t = r->telemetry();
-    out.robot_frames_sent.push_back(t.frames_sent);
-    out.robot_frames_received.push_back(t.frames_received);
-    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out.frames_dropped[d] += t.dropped[d];
-    out.shrinks += t.shrinks;
-    out.factorizations += t.factorizations;
-    out.forced_factorizations += t.forced_factorizations;
-    out.factor_peak = std::max<std::uint64_t>(out.factor_peak, t.factor_peak);
+
+  /// Link statistics and every planner's telemetry; the trace hash.
+  void finish() {
+    out_.link_total = medium_.total();
+    out_.links = medium_.links();
+    const auto periods = static_cast<double>(n_ * static_cast<std::size_t>(o_.steps));
+    out_.frames_per_robot_period = static_cast<double>(medium_.frames_sent()) / periods;
+    out_.bytes_per_robot_period = static_cast<double>(medium_.bytes_sent()) / periods;
+    out_.max_frame_bytes = medium_.max_frame();
+    for (const auto& r : robots_) {
+      const planner::Telemetry& t = r->telemetry();
+      out_.robot_frames_sent.push_back(t.frames_sent);
+      out_.robot_frames_received.push_back(t.frames_received);
+      for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out_.frames_dropped[d] += t.dropped[d];
+      out_.shrinks += t.shrinks;
+      out_.factorizations += t.factorizations;
+      out_.forced_factorizations += t.forced_factorizations;
+      out_.factor_peak = std::max<std::uint64_t>(out_.factor_peak, t.factor_peak);
+    }
+    out_.trace_hash = trace_hash(out_, medium_.hash());
   }
-  out.trace_hash = trace_hash(out, medium.hash());
-  if (recording) return write_recording(tape, s, m, o);
-  return "";
+
+  const Scenario& s_;
+  const Method method_;
+  const SimOptions& o_;
+  MethodResult& out_;
+  Truth tr_;
+  const std::size_t n_;
+  std::unique_ptr<Memory> mem_;
+  std::vector<std::unique_ptr<planner::PlannerCore>> robots_;
+  Medium medium_;
+  const planner::PlannerSettings ps_;
+  const std::string name_;
+  Recording tape_;
+  bool recording_ = false;
+  std::vector<bool> down_;   ///< crashed this step
+  StepRecord rec_;           ///< the step being run
+  std::vector<bool> known_;  ///< targets some robot senses this step
+  std::vector<double> spent_;  ///< each robot's planning time this step [us]
+};
+
+template <typename Memory>
+std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResult& out) {
+  return EtaRun<Memory>(s, m, o, out).run();
 }
 
 }  // namespace
