@@ -33,7 +33,10 @@ const MethodResult* find(const RunReport& r, Method m) {
   }
   return nullptr;
 }
-const char* long_name(Method m) {
+
+}  // namespace
+
+const char* method_long_name(Method m) {
   switch (m) {
     case Method::Cgo: return "CGO";
     case Method::Int: return "ETA w/Int.";
@@ -44,8 +47,6 @@ const char* long_name(Method m) {
   return "?";
 }
 
-}  // namespace
-
 void print_tables(const RunReport& r, std::ostream& os) {
   os << "Table II: targets covered / known per step\n";
   os << std::left << std::setw(20) << "method";
@@ -54,7 +55,7 @@ void print_tables(const RunReport& r, std::ostream& os) {
   os << "\n";
   bool unsolved = false;
   for (const auto& m : r.methods) {
-    os << std::setw(20) << long_name(m.method);
+    os << std::setw(20) << method_long_name(m.method);
     for (const auto& st : m.steps) {
       os << std::setw(7) << (std::to_string(st.covered) + "/" + std::to_string(st.known) + (st.unsolved > 0 ? "*" : ""));
       unsolved = unsolved || st.unsolved > 0;
@@ -67,7 +68,7 @@ void print_tables(const RunReport& r, std::ostream& os) {
   os << std::setw(20) << "method" << std::setw(12) << "median" << std::setw(12) << "max" << std::setw(12) << "calls"
      << "\n";
   for (const auto& m : r.methods) {
-    os << std::setw(20) << long_name(m.method) << std::setw(12) << fmt(median(m.plan_us) / 1000, 2) << std::setw(12)
+    os << std::setw(20) << method_long_name(m.method) << std::setw(12) << fmt(median(m.plan_us) / 1000, 2) << std::setw(12)
        << fmt(max_of(m.plan_us) / 1000, 2) << std::setw(12) << m.plan_us.size() << "\n";
   }
   const MethodResult* cgo = find(r, Method::Cgo);
@@ -75,7 +76,7 @@ void print_tables(const RunReport& r, std::ostream& os) {
     for (const auto& m : r.methods) {
       if (m.method == Method::Cgo || m.plan_us.empty()) continue;
       const double eta = median(m.plan_us);
-      os << "CGO / " << long_name(m.method) << " (median time ratio): " << fmt(eta > 0 ? median(cgo->plan_us) / eta : 0, 0)
+      os << "CGO / " << method_long_name(m.method) << " (median time ratio): " << fmt(eta > 0 ? median(cgo->plan_us) / eta : 0, 0)
          << "\n";
     }
     std::vector<double> all, groups;
@@ -98,7 +99,7 @@ void print_tables(const RunReport& r, std::ostream& os) {
   for (const auto& m : r.methods) {
     if (m.method == Method::Cgo) continue;
     const auto& t = m.link_total;
-    os << std::setw(20) << long_name(m.method) << std::setw(12) << fmt(m.frames_per_robot_period) << std::setw(12)
+    os << std::setw(20) << method_long_name(m.method) << std::setw(12) << fmt(m.frames_per_robot_period) << std::setw(12)
        << fmt(m.bytes_per_robot_period) << std::setw(10) << m.max_frame_bytes << std::setw(10) << t.sent << std::setw(10)
        << t.delivered << std::setw(8) << t.lost << std::setw(8) << t.duplicated << std::setw(8) << t.corrupted << std::setw(8)
        << t.delayed << std::setw(10) << m.conflicts << "\n";

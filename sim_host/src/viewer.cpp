@@ -31,16 +31,6 @@ std::string str(const std::string& s) {
   }
   return o + "\"";
 }
-const char* long_name(Method m) {
-  switch (m) {
-    case Method::Cgo: return "CGO";
-    case Method::Int: return "ETA w/Int.";
-    case Method::Dir: return "ETA w/Dir.";
-    case Method::IntDir: return "ETA w/Int.Dir.";
-    case Method::IntDirTgt: return "ETA w/Int.Dir.Tgt";
-  }
-  return "?";
-}
 std::string rect(const Rect2d& r) { return "[" + num(r.lo.x) + "," + num(r.lo.y) + "," + num(r.hi.x) + "," + num(r.hi.y) + "]"; }
 std::string point(const Point2d& p) { return "[" + num(p.x) + "," + num(p.y) + "]"; }
 
@@ -66,7 +56,7 @@ std::string run_json(const RunReport& r) {
   for (std::size_t mi = 0; mi < r.methods.size(); ++mi) {
     const MethodResult& m = r.methods[mi];
     const auto& t = m.link_total;
-    o << (mi ? "," : "") << "{\"name\":" << str(method_name(m.method)) << ",\"long\":" << str(long_name(m.method))
+    o << (mi ? "," : "") << "{\"name\":" << str(method_name(m.method)) << ",\"long\":" << str(method_long_name(m.method))
       << ",\"plan_ms_median\":" << num(median(m.plan_us) / 1000);
     double mx = 0;
     for (double v : m.plan_us) mx = v > mx ? v : mx;

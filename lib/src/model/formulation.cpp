@@ -236,15 +236,17 @@ struct Build {
   PointTerm<T> pt[kMaxRobots];
   T offset = 0;
   std::uint32_t naive = 0;
+  void add_positions() noexcept;     ///< 1.
+  Status add_obstacles() noexcept;   ///< 2. InvalidArgument: a robot can never end outside one
+  void add_targets() noexcept;       ///< 3.
+  void add_apart() noexcept;         ///< 4.
+  void add_explored() noexcept;      ///< 5.
+  Status add_connectivity(std::uint8_t max_hops, Formulation& out) noexcept;  ///< 6.
 };
 
 /// 1. Positions: box and L1 motion budget (the diamond's four rows, where not implied).
 template <typename T>
-void add_positions(Build<T>& build) noexcept {
-  milp::ProblemView<T>& p = build.p;
-  const WorldView<T>& w = build.w;
-  const std::size_t n = build.n;
-  PointTerm<T>* pt = build.pt;
+void Build<T>::add_positions() noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const Robot<T>& r = w.robots[i];
     const T b = r.speed * w.tau;
@@ -268,12 +270,7 @@ void add_positions(Build<T>& build) noexcept {
 
 /// 2. Known obstacles: end outside each one.
 template <typename T>
-Status add_obstacles(Build<T>& build) noexcept {
-  milp::ProblemView<T>& p = build.p;
-  const WorldView<T>& w = build.w;
-  const std::size_t n = build.n;
-  PointTerm<T>* pt = build.pt;
-  std::uint32_t& naive = build.naive;
+Status Build<T>::add_obstacles() noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     for (const Rect<T>& o : w.obstacles) {
       naive += 4;
@@ -287,14 +284,7 @@ Status add_obstacles(Build<T>& build) noexcept {
 
 /// 3. T: target k is covered when `required` robots sense it.
 template <typename T>
-void add_targets(Build<T>& build) noexcept {
-  milp::ProblemView<T>& p = build.p;
-  const WorldView<T>& w = build.w;
-  const std::size_t n = build.n;
-  PointTerm<T>* pt = build.pt;
-  T& offset = build.offset;
-  std::uint32_t& naive = build.naive;
-  const T alpha = build.alpha;
+void Build<T>::add_targets() noexcept {
   for (const Target<T>& t : w.targets) {
     PointTerm<T> target;
     target.constant = t.pos;
@@ -322,14 +312,7 @@ void add_targets(Build<T>& build) noexcept {
 
 /// 4. A: sensing discs apart.
 template <typename T>
-void add_apart(Build<T>& build) noexcept {
-  milp::ProblemView<T>& p = build.p;
-  const WorldView<T>& w = build.w;
-  const std::size_t n = build.n;
-  PointTerm<T>* pt = build.pt;
-  T& offset = build.offset;
-  std::uint32_t& naive = build.naive;
-  const T gamma = build.gamma;
+void Build<T>::add_apart() noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       naive += 5;
@@ -342,14 +325,7 @@ void add_apart(Build<T>& build) noexcept {
 
 /// 5. E: outside each explored rectangle.
 template <typename T>
-void add_explored(Build<T>& build) noexcept {
-  milp::ProblemView<T>& p = build.p;
-  const WorldView<T>& w = build.w;
-  const std::size_t n = build.n;
-  PointTerm<T>* pt = build.pt;
-  T& offset = build.offset;
-  std::uint32_t& naive = build.naive;
-  const T delta = build.delta;
+void Build<T>::add_explored() noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     for (const Rect<T>& e : w.explored) {
       naive += 5;
@@ -362,14 +338,7 @@ void add_explored(Build<T>& build) noexcept {
 
 /// 6. C: direct links, then hop-indexed reachability. W^1 = L; W^h_ij <= W^(h-1)_ij +
 template <typename T>
-Status add_connectivity(Build<T>& build, std::uint8_t max_hops, Formulation& out) noexcept {
-  milp::ProblemView<T>& p = build.p;
-  const WorldView<T>& w = build.w;
-  const std::size_t n = build.n;
-  PointTerm<T>* pt = build.pt;
-  T& offset = build.offset;
-  std::uint32_t& naive = build.naive;
-  const T beta = build.beta;
+Status Build<T>::add_connectivity(std::uint8_t max_hops, Formulation& out) noexcept {
   // sum_k Q_ikj with Q_ikj <= L_ik, Q_ikj <= W^(h-1)_kj. Every bound is an upper bound and the
   // objective maximises, so W may be continuous: W^h_ij > 0 only if a path of <= h links exists.
   Term link[kMaxRobots][kMaxRobots];
@@ -454,12 +423,12 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   const Weights wt = resolve_weights(weights_in, n, w.explored.size());
   out.weights = wt;
   Build<T> build{p, w, n, static_cast<T>(wt.alpha), static_cast<T>(wt.beta), static_cast<T>(wt.gamma), static_cast<T>(wt.delta), {}, 0, 0};
-  add_positions(build);
-  if (const Status s = add_obstacles(build); s != Status::Ok) return s;
-  add_targets(build);
-  add_apart(build);
-  add_explored(build);
-  if (const Status s = add_connectivity(build, max_hops, out); s != Status::Ok) return s;
+  build.add_positions();
+  if (const Status s = build.add_obstacles(); s != Status::Ok) return s;
+  build.add_targets();
+  build.add_apart();
+  build.add_explored();
+  if (const Status s = build.add_connectivity(max_hops, out); s != Status::Ok) return s;
   for (std::size_t i = 0; i < n; ++i) {
     out.x[i] = build.pt[i].x;
     out.y[i] = build.pt[i].y;

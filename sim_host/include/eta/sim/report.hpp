@@ -16,6 +16,8 @@ struct RunReport {
   std::uint64_t trace_hash = 0;  ///< over every method's trace
 };
 
+/// The method's name in the tables and the viewer ("CGO", "ETA w/Int.Dir.Tgt", ...).
+const char* method_long_name(Method m);
 void print_tables(const RunReport& r, std::ostream& os);
 /// Every method's warnings (solves without an answer), one "PROGRAM: warning: ..." line each, at
 /// most `limit` per method (then how many more). @return the number of warnings.
