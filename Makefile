@@ -41,12 +41,19 @@ test: test-host-release test-m4 test-determinism test-fuzz test-host-debug  # en
 clean:
 	rm -rf build
 
-.PHONY: bench bench-m4 record-m4 loss-sweep
+.PHONY: bench bench-m4 record-m4 loss-sweep quality
 # The loss sweep of the ETA modes on the paper's scenario (table + SVG in build/host-release/loss_sweep).
 loss-sweep: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS) --target eta_sim
 	python3 sim_host/tools/loss_sweep.py build/host-release/bin/eta_sim build/host-release/loss_sweep --steps 5 --seeds 3
+
+# The allocation-quality benchmark: every method on 20 generated scenarios x 20 periods and the
+# rounds table (tables and plot in build/host-release/quality; a benchmark, never a test).
+quality: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS) --target eta_sim
+	python3 sim_host/tools/quality.py build/host-release/bin/eta_sim build/host-release/quality
 
 # Re-records the paper scenario's planning calls that the M4 planner benchmark replays (run it
 # after changing the planner; eta.m4.planner_replay_matches_host then checks bit identity).

@@ -138,6 +138,10 @@ void write_json(const RunReport& r, std::ostream& os) {
   os << "{\n  \"scenario\": \"" << (r.scenario != nullptr ? r.scenario->name : "") << "\",\n";
   os << "  \"seed\": " << r.options.seed << ",\n  \"steps\": " << r.options.steps << ",\n  \"rounds\": " << r.options.rounds
      << ",\n  \"loss\": \"" << r.loss_spec << "\",\n";
+  if (r.scenario != nullptr) {
+    const auto& b = r.scenario->box;
+    os << "  \"box\": [" << b.lo.x << ", " << b.lo.y << ", " << b.hi.x << ", " << b.hi.y << "],\n";
+  }
   os << "  \"trace_hash\": \"" << hex(r.trace_hash) << "\",\n  \"methods\": [\n";
   for (std::size_t i = 0; i < r.methods.size(); ++i) {
     const auto& m = r.methods[i];
@@ -154,6 +158,9 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"objective\": " << list([](const StepRecord& s) { return s.objective; }) << ", ";
     os << "\"connected\": " << list([](const StepRecord& s) { return s.connected; }) << ", ";
     os << "\"unsolved\": " << list([](const StepRecord& s) { return s.unsolved; }) << ", ";
+    os << "\"apart\": " << list([](const StepRecord& s) { return s.apart; }) << ", ";
+    os << "\"outside\": " << list([](const StepRecord& s) { return s.outside; }) << ", ";
+    os << "\"explored_area\": " << list([](const StepRecord& s) { return s.explored_area; }) << ", ";
     // Per robot and period (ETA) or per period for the whole team (CGO); and per solve.
     std::vector<double> solve_us;
     for (const auto& g : m.solves) solve_us.push_back(g.time_us);

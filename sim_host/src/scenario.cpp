@@ -202,6 +202,7 @@ std::string load_scenario_arg(const std::string& arg, Scenario& out) {
     out = generated_scenario(std::stoul(n), std::stoull(seed));
     return "";
   }
+  if (arg.rfind("random:", 0) == 0) return random_scenario_arg(arg.substr(7), out);
   if (arg != "paper") return load_scenario(arg, out);
   const std::string e = parse_scenario(kPaperText, out);
   if (!e.empty()) return "paper (built in): " + e;
@@ -254,6 +255,119 @@ Scenario generated_scenario(std::size_t robots, std::uint64_t seed) {
     s.targets.push_back(t);
   }
   return s;
+}
+
+namespace {
+/// SplitMix64 -> uniform [0, 1).
+struct Draw {
+  std::uint64_t state;
+  double next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * (1.0 / 9007199254740992.0);
+  }
+  double range(double lo, double hi) { return lo + (hi - lo) * next(); }
+  int integer(int lo, int hi) { return lo + static_cast<int>(next() * (hi - lo + 1) * 0.999999999); }
+};
+}  // namespace
+
+std::string random_scenario(std::uint64_t seed, const RandomScenarioOptions& o, Scenario& out) {
+  Draw d{seed * 0xD1B54A32D192ED03ull + 7};
+  const int robots = o.robots >= 0 ? o.robots : d.integer(8, 12);
+  const double width = o.width > 0 ? o.width : d.range(13, 26);
+  const double height = o.height > 0 ? o.height : d.range(13, 28);
+  const int obstacles = o.obstacles >= 0 ? o.obstacles : d.integer(0, 3);
+  const int targets = o.targets >= 0 ? o.targets : d.integer(4, 10);
+  const int layout = o.layout >= 0 ? o.layout : d.integer(0, 1);
+  const int required = o.required >= 1 ? o.required : d.integer(1, 2);
+  if (robots < 1 || robots > static_cast<int>(kMaxRobots) * 64) return "random: robots must be in [1, " + std::to_string(kMaxRobots * 64) + "]";
+  if (!(width >= 6 && width <= 1000 && height >= 6 && height <= 1000)) return "random: width and height must be in [6, 1000] m";
+  if (obstacles > static_cast<int>(kMaxObstacles)) return "random: more obstacles than ETA_MAX_OBSTACLES";
+  if (targets < 0 || targets > static_cast<int>(kMaxTargets)) return "random: targets must be in [0, ETA_MAX_TARGETS]";
+  if (required < 1 || required > 8) return "random: required must be in [1, 8]";
+  Scenario s;
+  s.name = "random-" + std::to_string(seed);
+  s.box = Rect2d{{0, 0}, {width, height}};
+  s.tau = 4;
+  s.k = 4;
+  for (int k = 0; k < obstacles; ++k) {
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      const double w = d.range(2, 3), h = d.range(2, 3);
+      const double x = d.range(1, width - 1 - w), y = d.range(1, height - 1 - h);
+      const Rect2d r{{x, y}, {x + w, y + h}};
+      bool apart = true;
+      for (const auto& q : s.obstacles) apart = apart && (r.lo.x > q.hi.x + 1 || q.lo.x > r.hi.x + 1 || r.lo.y > q.hi.y + 1 || q.lo.y > r.hi.y + 1);
+      if (apart) {
+        s.obstacles.push_back(r);
+        break;
+      }
+    }
+  }
+  auto free = [&s](const Point2d& p) {
+    if (!s.box.contains(p)) return false;
+    for (const auto& q : s.obstacles) {
+      if (p.x >= q.lo.x - 0.1 && p.x <= q.hi.x + 0.1 && p.y >= q.lo.y - 0.1 && p.y <= q.hi.y + 0.1) return false;
+    }
+    return true;
+  };
+  // Clustered: a 4 x 4 m corner patch (all in radio range of each other); spread: anywhere.
+  const double cw = layout == 0 ? std::min(4.0, width) : width, ch = layout == 0 ? std::min(4.0, height) : height;
+  for (int i = 0; i < robots; ++i) {
+    Point2d p{0, 0};
+    bool placed = false;
+    for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
+      p = Point2d{d.range(0.2, cw - 0.2), d.range(0.2, ch - 0.2)};
+      placed = free(p);
+    }
+    if (!placed) return "random: no free start position for robot " + std::to_string(i);
+    s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(i), p, d.range(1, 2), d.range(1, 2), 4});
+  }
+  for (int k = 0; k < targets; ++k) {
+    ScenarioTarget t;
+    t.id = static_cast<std::uint8_t>(k + 1);
+    t.required = static_cast<std::uint8_t>(d.integer(1, required));
+    t.speed = d.range(0.1, 0.5);
+    t.path = {Point2d{d.range(0, width), d.range(0, height)}, Point2d{d.range(0, width), d.range(0, height)}};
+    s.targets.push_back(t);
+  }
+  out = std::move(s);
+  return "";
+}
+
+std::string random_scenario_arg(const std::string& spec, Scenario& out) {
+  const auto digits = [](const std::string& v) {
+    return !v.empty() && v.size() <= 9 && v.find_first_not_of("0123456789") == std::string::npos;
+  };
+  const std::size_t colon = spec.find(':');
+  const std::string seed = spec.substr(0, colon);
+  if (!digits(seed)) return "random:SEED[:key=value,...] needs a decimal seed, got '" + spec + "'";
+  RandomScenarioOptions o;
+  std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  while (!rest.empty()) {
+    const std::size_t comma = rest.find(',');
+    const std::string kv = rest.substr(0, comma);
+    rest = comma == std::string::npos ? "" : rest.substr(comma + 1);
+    const std::size_t eq = kv.find('=');
+    const std::string key = kv.substr(0, eq), value = eq == std::string::npos ? "" : kv.substr(eq + 1);
+    if (key == "layout") {
+      if (value != "clustered" && value != "spread") return "random: layout must be clustered or spread, got '" + value + "'";
+      o.layout = value == "spread" ? 1 : 0;
+      continue;
+    }
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(v)) return "random: '" + kv + "' needs a number";
+    const bool whole = v == std::floor(v) && v >= 0 && v <= 1e6;
+    if (key == "width" || key == "height") {
+      (key == "width" ? o.width : o.height) = v;
+    } else if ((key == "robots" || key == "obstacles" || key == "targets" || key == "required") && whole) {
+      (key == "robots" ? o.robots : key == "obstacles" ? o.obstacles : key == "targets" ? o.targets : o.required) = static_cast<int>(v);
+    } else {
+      return "random: unknown key or bad value '" + kv + "' (robots, width, height, obstacles, targets, layout, required)";
+    }
+  }
+  return random_scenario(std::stoull(seed), o, out);
 }
 
 std::string format_scenario(const Scenario& s) {

@@ -149,6 +149,9 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
     }
   }
   rec.explored_area = union_area(rec.explored);
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    for (const Rect2d& e : rec.explored) rec.outside += e.interior_contains(tr.pos[i]) ? 0 : 1;
+  }
   rec.obstacle_known.assign(s.obstacles.size(), false);
   for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
     for (std::size_t i = 0; i < s.robots.size(); ++i) {

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -235,6 +236,47 @@ TEST_SUITE("sim") {
     CHECK(json.str().find("\"unsolved\": [1]") != std::string::npos);
     CHECK(json.str().find("\"status\": \"capacity_exceeded\"") != std::string::npos);
     CHECK(warnings.str().rfind("eta_sim: warning: CGO step 1 group 0 (16 robots): capacity_exceeded", 0) == 0);
+  }
+
+  TEST_CASE("random scenarios: valid for every seed and deterministic and their options are checked") {
+    int clustered = 0, spread = 0, with_obstacles = 0, pairs = 0;
+    for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+      Scenario a, b;
+      REQUIRE(load_scenario_arg("random:" + std::to_string(seed), a) == "");
+      REQUIRE(load_scenario_arg("random:" + std::to_string(seed), b) == "");
+      CHECK(format_scenario(a) == format_scenario(b));
+      Scenario back;  // the parser's own validation: in the box, outside obstacles, paths, ids
+      CHECK(parse_scenario(format_scenario(a), back) == "");
+      CHECK(a.robots.size() >= 8);
+      CHECK(a.robots.size() <= 12);
+      CHECK(a.targets.size() >= 4);
+      CHECK(a.targets.size() <= 10);
+      CHECK(a.obstacles.size() <= 3);
+      double xmax = 0, ymax = 0;
+      for (const auto& r : a.robots) {
+        xmax = std::max(xmax, r.start.x);
+        ymax = std::max(ymax, r.start.y);
+        for (const auto& o : a.obstacles) CHECK_FALSE(o.interior_contains(r.start));
+      }
+      (xmax <= 4 && ymax <= 4 ? clustered : spread) += 1;
+      with_obstacles += a.obstacles.empty() ? 0 : 1;
+      for (const auto& t : a.targets) pairs += t.required == 2 ? 1 : 0;
+    }
+    CHECK(clustered >= 5);  // both start layouts, obstacles and two-robot targets all occur
+    CHECK(spread >= 5);
+    CHECK(with_obstacles >= 10);
+    CHECK(pairs >= 5);
+    Scenario s;
+    REQUIRE(load_scenario_arg("random:3:robots=16,width=20,height=20,obstacles=2,targets=6,layout=spread,required=1", s) == "");
+    CHECK(s.robots.size() == 16);
+    CHECK(s.obstacles.size() == 2);
+    CHECK(s.targets.size() == 6);
+    CHECK(s.box.hi.x == 20);
+    CHECK(load_scenario_arg("random:x", s).find("decimal seed") != std::string::npos);
+    CHECK(load_scenario_arg("random:1:robots=-2", s).find("unknown key or bad value") != std::string::npos);
+    CHECK(load_scenario_arg("random:1:layout=ring", s).find("clustered or spread") != std::string::npos);
+    CHECK(load_scenario_arg("random:1:colour=3", s).find("unknown key") != std::string::npos);
+    CHECK(load_scenario_arg("random:1:width=2", s).find("[6, 1000]") != std::string::npos);
   }
 
   TEST_CASE("ETA solves: plan() and the re-solves of update() are rows told apart by round") {

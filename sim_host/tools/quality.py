@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""The allocation-quality benchmark (`make quality`; a benchmark: it reports, it never fails on a
+number): every method on SEEDS generated scenarios (`eta_sim --scenario random:SEED`) for PERIODS
+periods, then target assignment with 1..5 exchange rounds on the same scenarios.
+
+Per method, summed over scenarios and periods: targets covered and known, robot pairs connected
+(C) and apart (A), robot-rectangle pairs outside the explored union (E), area explored (m^2 and
+as a fraction of the box), conflicts, violations, planning time (median per robot and period;
+CGO: per period), solves by status. Coverage is also given as a fraction of CGO's, with CGO's
+fraction of proven group solves.
+
+usage: quality.py ETA_SIM OUTDIR [--seeds N] [--periods N] [--rounds-max R]
+writes OUTDIR/quality.json, OUTDIR/quality.md (the README's tables) and OUTDIR/quality.svg"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt"]
+LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt"}
+
+
+def run(sim, scenario, method, periods, rounds, out):
+    cmd = [sim, "--scenario", scenario, "--method", method, "--steps", str(periods), "--rounds", str(rounds),
+           "--json", out, "--quiet"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("quality: %s failed (%d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()[-400:]))
+    with open(out) as fh:
+        d = json.load(fh)
+    b = d["box"]
+    return d["methods"][0], r.stderr.count("warning:"), (b[2] - b[0]) * (b[3] - b[1])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("sim")
+    ap.add_argument("out")
+    ap.add_argument("--seeds", type=int, default=20)
+    ap.add_argument("--periods", type=int, default=20)
+    ap.add_argument("--rounds-max", type=int, default=5)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    tmp = os.path.join(a.out, "run.json")
+    t0 = time.monotonic()
+    totals = {m: dict(covered=0, known=0, connected=0, apart=0, outside=0, area=0.0, box=0.0, conflicts=0, violations=0,
+                      warnings=0, status={}, times=[]) for m in METHODS}
+    per_scenario = []
+    for seed in range(1, a.seeds + 1):
+        sc = "random:%d" % seed
+        row = {"scenario": sc}
+        for m in METHODS:
+            r, warnings, box = run(a.sim, sc, m, a.periods, 1, tmp)
+            t = totals[m]
+            t["covered"] += sum(r["covered"])
+            t["known"] += sum(r["known"])
+            t["connected"] += sum(r["connected"])
+            t["apart"] += sum(r["apart"])
+            t["outside"] += sum(r["outside"])
+            t["area"] += sum(r["explored_area"])
+            t["box"] += box * a.periods
+            t["conflicts"] += r["conflicts"]
+            t["violations"] += r["violations"]
+            t["warnings"] += warnings
+            for g in r["solves"]:
+                t["status"][g["status"]] = t["status"].get(g["status"], 0) + 1
+            t["times"].append(r["plan_time_us_median"])
+            row[m] = sum(r["covered"])
+        per_scenario.append(row)
+        print("quality: %s done (%.0f s)" % (sc, time.monotonic() - t0), file=sys.stderr)
+    rounds = []
+    for rr in range(1, a.rounds_max + 1):
+        cov = obj = known = 0
+        for seed in range(1, a.seeds + 1):
+            r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp)
+            cov += sum(r["covered"])
+            known += sum(r["known"])
+            obj += sum(r["objective"])
+        rounds.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
+        print("quality: rounds %d done (%.0f s)" % (rr, time.monotonic() - t0), file=sys.stderr)
+    result = {"seeds": a.seeds, "periods": a.periods, "seconds": round(time.monotonic() - t0, 1), "methods": {}, "rounds": rounds,
+              "per_scenario": per_scenario}
+    cgo = totals["cgo"]
+    cgo_proven = cgo["status"].get("optimal", 0)
+    cgo_solves = sum(cgo["status"].values())
+    for m in METHODS:
+        t = totals[m]
+        result["methods"][m] = {k: v for k, v in t.items() if k != "times"}
+        result["methods"][m]["plan_time_us_median"] = statistics.median(t["times"]) if t["times"] else 0
+        result["methods"][m]["covered_vs_cgo"] = t["covered"] / cgo["covered"] if cgo["covered"] else None
+    with open(os.path.join(a.out, "quality.json"), "w") as fh:
+        json.dump(result, fh, indent=1)
+    # Tables.
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | known | connected (C) | apart (A) | outside (E) | explored (share of the box, mean) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+             % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for m in METHODS:
+        t = result["methods"][m]
+        st = t["status"]
+        lines.append("| %s | %d | %s | %d | %d | %d | %d | %.1f%% | %d | %d | %s | %d / %d | %d |" % (
+            LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-", t["known"],
+            t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0, t["conflicts"], t["violations"],
+            ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
+            st.get("optimal", 0), sum(st.values()), st.get("invalid_input", 0)))
+    lines.append("")
+    lines.append("CGO proved %d of its %d group solves optimal (the rest end at the 300-node limit with an incumbent)." % (cgo_proven, cgo_solves))
+    lines.append("")
+    lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) |")
+    lines.append("|---|---|---|---|")
+    for r in rounds:
+        lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
+    with open(os.path.join(a.out, "quality.md"), "w") as fh:
+        fh.write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    # Plot: covered, known and explored (scaled) per method, as bars.
+    W, H, L, B = 640, 300, 60, 40
+    hi = max(max(result["methods"][m]["known"] for m in METHODS), 1)
+    bw = (W - L - 20) / len(METHODS)
+    svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="11">' % (W, H),
+           '<rect width="100%" height="100%" fill="#fff"/>',
+           '<text x="%d" y="16" font-weight="bold">targets covered (dark) and known (light), %d scenarios x %d periods</text>' % (L, a.seeds, a.periods),
+           '<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="#000"/>' % (L, H - B, W - 10, H - B),
+           '<line x1="%d" y1="24" x2="%d" y2="%d" stroke="#000"/>' % (L, L, H - B),
+           '<text x="%d" y="%d" text-anchor="end">%d</text>' % (L - 4, 30, hi), '<text x="%d" y="%d" text-anchor="end">0</text>' % (L - 4, H - B)]
+    for k, m in enumerate(METHODS):
+        t = result["methods"][m]
+        x = L + 10 + k * bw
+        for value, colour, off in ((t["known"], "#c6dbef", 0), (t["covered"], "#2171b5", bw * 0.25)):
+            h = (H - B - 30) * value / hi
+            svg.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"/>' % (x + off, H - B - h, bw * 0.5, h, colour))
+        svg.append('<text x="%.1f" y="%d" text-anchor="middle">%s</text>' % (x + bw * 0.5, H - B + 14, LONG[m]))
+        svg.append('<text x="%.1f" y="%d" text-anchor="middle">%d / %d</text>' % (x + bw * 0.5, H - B + 28, t["covered"], t["known"]))
+    svg.append("</svg>")
+    with open(os.path.join(a.out, "quality.svg"), "w") as fh:
+        fh.write("\n".join(svg) + "\n")
+    print("quality: %.0f s; tables in %s/quality.md, plot %s/quality.svg" % (time.monotonic() - t0, a.out, a.out), file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
