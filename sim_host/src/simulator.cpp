@@ -429,6 +429,7 @@ class EtaRun {
       out_.warnings.push_back(name_ + " step " + std::to_string(rec_.step) + " robot " + std::to_string(s_.robots[i].id) +
                               (round == 0 ? " plan" : " update round " + std::to_string(round)) + ": " + std::to_string(failed) +
                               " solve(s) without an answer (last: " + milp::to_string(info.status) +
+                              (info.status == milp::MilpStatus::InvalidInput ? std::string(", world ") + model::to_string(info.world) : "") +
                               (round == 0 ? "): it stays where it is" : "): it keeps its plan"));
     }
   }

@@ -237,7 +237,7 @@ struct Build {
   T offset = 0;
   std::uint32_t naive = 0;
   void add_positions() noexcept;     ///< 1.
-  Status add_obstacles() noexcept;   ///< 2. InvalidArgument: a robot can never end outside one
+  Status add_obstacles() noexcept;   ///< 2. InvalidArgument: a moving robot can never end outside one
   void add_targets() noexcept;       ///< 3.
   void add_apart() noexcept;         ///< 4.
   void add_explored() noexcept;      ///< 5.
@@ -276,7 +276,10 @@ Status Build<T>::add_obstacles() noexcept {
       naive += 4;
       const Decided d = encode_outside(p, pt[i], o, true).decided;
       if (d == Decided::Refused) return Status::CapacityExceeded;  // out of rows or columns: shrink
-      if (d == Decided::AlwaysFalse) return Status::InvalidArgument;
+      // A robot that cannot move (speed 0: a neighbour fixed at its intention) stands where it
+      // stands; inside an obstacle's 2 cm clearance that is no verdict on the world (its position
+      // is a constant of the MILP). A robot that can move but never clear the obstacle can.
+      if (d == Decided::AlwaysFalse && w.robots[i].speed * w.tau > T(0)) return Status::InvalidArgument;
     }
   }
   return Status::Ok;

@@ -354,6 +354,27 @@ TEST_SUITE("model") {
     }
   }
 
+  TEST_CASE("formulation: a robot that cannot move may stand inside an obstacle's clearance") {
+    // Found by the quality benchmark (random:12, intentions): a neighbour fixed at its intention
+    // (speed 0) 1 cm from an obstacle this robot knows made the whole local world invalid_input.
+    World w;
+    w.box = Rect<double>{{0, 0}, {10, 10}};
+    w.tau = 1;
+    (void)w.obstacles.push_back(Rect<double>{{4, 4}, {6, 6}});
+    (void)w.robots.push_back({0, {2, 2}, 1, 1, 4});        // self, free to move
+    (void)w.robots.push_back({1, {3.99, 5}, 0, 1, 4});     // fixed, 1 cm west of the obstacle
+    (void)w.targets.push_back({1, {3, 5}, 1});
+    REQUIRE(eta::model::validate(eta::model::view(w)) == eta::model::WorldStatus::Ok);
+    eta::model::Formulation f;
+    auto p = g_problem.view();
+    CHECK(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, p, f) == eta::Status::Ok);
+    const auto r = eta::milp::solve(p, g_workspace.view(), eta::milp::Settings<double>{});
+    CHECK(eta::milp::has_solution(r.status));
+    // A robot that can move but never clears the 2 cm clearance is still a verdict on the world.
+    w.robots[1].speed = 0.005;
+    CHECK(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, p, f) == eta::Status::InvalidArgument);
+  }
+
   TEST_CASE("formulation rejects an invalid world and a too-small problem") {
     World w;
     w.box = Rect<double>{{0, 0}, {6, 6}};
