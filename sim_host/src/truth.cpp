@@ -15,28 +15,6 @@ std::uint32_t solves_without_answer(const planner::Telemetry& t) {
 
 double dist(const Point2d& a, const Point2d& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
-double union_area(const std::vector<Rect2d>& rects) {
-  std::vector<double> xs, ys;
-  for (const Rect2d& r : rects) {
-    xs.insert(xs.end(), {r.lo.x, r.hi.x});
-    ys.insert(ys.end(), {r.lo.y, r.hi.y});
-  }
-  std::sort(xs.begin(), xs.end());
-  std::sort(ys.begin(), ys.end());
-  double area = 0;
-  for (std::size_t a = 0; a + 1 < xs.size(); ++a) {
-    for (std::size_t b = 0; b + 1 < ys.size(); ++b) {
-      const double cx = (xs[a] + xs[a + 1]) / 2, cy = (ys[b] + ys[b + 1]) / 2;
-      for (const Rect2d& r : rects) {
-        if (cx > r.lo.x && cx < r.hi.x && cy > r.lo.y && cy < r.hi.y) {
-          area += (xs[a + 1] - xs[a]) * (ys[b + 1] - ys[b]);
-          break;
-        }
-      }
-    }
-  }
-  return area;
-}
 double dist_to_rect(const Point2d& p, const Rect2d& r) {
   const double dx = p.x < r.lo.x ? r.lo.x - p.x : (p.x > r.hi.x ? p.x - r.hi.x : 0.0);
   const double dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : 0.0);
@@ -52,6 +30,33 @@ Truth::Truth(const Scenario& sc) : s(sc) {
   explored.resize(sc.robots.size());
   for (auto& e : explored) {
     for (const auto& r : sc.explored) (void)model::add_explored(e.explored.view(), r);
+  }
+  const double w = sc.box.hi.x - sc.box.lo.x, h = sc.box.hi.y - sc.box.lo.y;
+  cell = std::max(0.1, std::max(w, h) / 2000);
+  grid_w = static_cast<std::size_t>(std::ceil(w / cell));
+  grid_h = static_cast<std::size_t>(std::ceil(h / cell));
+  swept.assign(grid_w * grid_h, 0);
+  for (const auto& r : sc.explored) sweep(r);
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    const double q = sc.robots[i].sensing * 0.70710678;
+    sweep(Rect2d{{pos[i].x - q, pos[i].y - q}, {pos[i].x + q, pos[i].y + q}});
+  }
+}
+
+void Truth::sweep(const Rect2d& r) {
+  // Cells whose centre lies in r (clipped to the box).
+  const auto first = [this](double lo, double origin, std::size_t n) {
+    const double k = std::ceil((lo - origin) / cell - 0.5);
+    return static_cast<std::size_t>(std::min(static_cast<double>(n), std::max(0.0, k)));
+  };
+  const std::size_t x0 = first(r.lo.x, s.box.lo.x, grid_w), x1 = first(r.hi.x, s.box.lo.x, grid_w);
+  const std::size_t y0 = first(r.lo.y, s.box.lo.y, grid_h), y1 = first(r.hi.y, s.box.lo.y, grid_h);
+  for (std::size_t y = y0; y < y1; ++y) {
+    for (std::size_t x = x0; x < x1; ++x) {
+      std::uint8_t& c = swept[y * grid_w + x];
+      swept_cells += c == 0 ? 1 : 0;
+      c = 1;
+    }
   }
 }
 
@@ -70,6 +75,7 @@ void Truth::mark_explored(std::size_t i) {
   Rect2d sq{{std::max(s.box.lo.x, pos[i].x - h), std::max(s.box.lo.y, pos[i].y - h)},
        {std::min(s.box.hi.x, pos[i].x + h), std::min(s.box.hi.y, pos[i].y + h)}};
   if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::add_explored(explored[i].explored.view(), sq);
+  sweep(sq);
 }
 
 bool Truth::move(std::size_t i, const Point2d& plan) {
@@ -148,7 +154,7 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
       if (dx * dx + dy * dy >= r * r) ++rec.apart;
     }
   }
-  rec.explored_area = union_area(rec.explored);
+  rec.explored_area = static_cast<double>(tr.swept_cells) * tr.cell * tr.cell;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     for (const Rect2d& e : rec.explored) rec.outside += e.interior_contains(tr.pos[i]) ? 0 : 1;
   }

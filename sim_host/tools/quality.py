@@ -4,8 +4,8 @@ number): every method on SEEDS generated scenarios (`eta_sim --scenario random:S
 periods, then target assignment with 1..5 exchange rounds on the same scenarios.
 
 Per method, summed over scenarios and periods: targets covered and known, robot pairs connected
-(C) and apart (A), robot-rectangle pairs outside the explored union (E), area explored (m^2 and
-as a fraction of the box), conflicts, violations, planning time (median per robot and period;
+(C) and apart (A), robot-rectangle pairs outside the explored union (E), the area any robot's
+sensing square has covered (eta_sim's ground-truth raster) as a share of the box, conflicts, violations, planning time (median per robot and period;
 CGO: per period), solves by status. Coverage is also given as a fraction of CGO's, with CGO's
 fraction of proven group solves.
 
@@ -46,7 +46,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     tmp = os.path.join(a.out, "run.json")
     t0 = time.monotonic()
-    totals = {m: dict(covered=0, known=0, connected=0, apart=0, outside=0, area=0.0, box=0.0, conflicts=0, violations=0,
+    totals = {m: dict(covered=0, known=0, connected=0, apart=0, outside=0, area=0.0, box=0.0, final=[], conflicts=0, violations=0,
                       warnings=0, status={}, times=[]) for m in METHODS}
     per_scenario = []
     for seed in range(1, a.seeds + 1):
@@ -62,6 +62,7 @@ def main():
             t["outside"] += sum(r["outside"])
             t["area"] += sum(r["explored_area"])
             t["box"] += box * a.periods
+            t["final"].append(r["explored_area"][-1] / box)
             t["conflicts"] += r["conflicts"]
             t["violations"] += r["violations"]
             t["warnings"] += warnings
@@ -94,14 +95,15 @@ def main():
     with open(os.path.join(a.out, "quality.json"), "w") as fh:
         json.dump(result, fh, indent=1)
     # Tables.
-    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | known | connected (C) | apart (A) | outside (E) | explored (share of the box, mean) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
              % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in METHODS:
         t = result["methods"][m]
         st = t["status"]
-        lines.append("| %s | %d | %s | %d | %d | %d | %d | %.1f%% | %d | %d | %s | %d / %d | %d |" % (
+        lines.append("| %s | %d | %s | %d | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
             LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-", t["known"],
-            t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0, t["conflicts"], t["violations"],
+            t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
+            100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
             ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
             st.get("optimal", 0), sum(st.values()), st.get("invalid_input", 0)))
     lines.append("")

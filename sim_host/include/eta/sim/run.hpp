@@ -58,7 +58,7 @@ struct StepRecord {
   std::int64_t objective = 0;    ///< exact evaluator, whole team, known targets, lexicographic
   int connected = 0;             ///< robot pairs connected through the link graph at the end
   int apart = 0;                 ///< robot pairs whose sensing discs do not overlap at the end (term A)
-  double explored_area = 0;      ///< area of the team's explored union after the step [m^2]
+  double explored_area = 0;      ///< area any robot's sensing square has covered so far (Truth::swept) [m^2]
   int outside = 0;               ///< robot-rectangle pairs with the robot outside an explored rectangle (term E)
   int violations = 0;
   int conflicts = 0;             ///< claims beyond a target's requirement

@@ -36,8 +36,6 @@ using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMa
 std::uint32_t solves_without_answer(const planner::Telemetry& t);
 
 double dist(const Point2d& a, const Point2d& b);
-/// Area covered by the union of the rectangles [m^2].
-double union_area(const std::vector<Rect2d>& rects);
 double dist_to_rect(const Point2d& p, const Rect2d& r);
 model::Point<Scalar> to_scalar(const Point2d& p);
 model::Rect<Scalar> to_scalar(const Rect2d& r);
@@ -49,12 +47,21 @@ struct Truth {
   std::vector<std::vector<bool>> knows_obstacle;   ///< [robot][obstacle]
   std::vector<model::World<double, 1>> explored;   ///< per robot: its explored rectangles (bounded)
   model::PathWorkspace<double> paths;
+  /// Ground truth of the area explored: a raster of the box (cell side `cell` m, at most 2,000
+  /// cells a side) marking every cell whose centre any robot's sensing square has covered (the
+  /// scenario's explored rectangles, every start and every end position): unbounded, unlike the
+  /// robots' own stores. Its area: swept_cells * cell^2.
+  double cell = 0.1;
+  std::size_t grid_w = 0, grid_h = 0, swept_cells = 0;
+  std::vector<std::uint8_t> swept;
   explicit Truth(const Scenario& sc);
+  void sweep(const Rect2d& r);
   double budget(std::size_t i) const { return s.robots[i].speed * s.tau; }
   /// Robot i senses target t at the start of step (targets at (step - 1) tau).
   bool senses(std::size_t i, const ScenarioTarget& t, int step) const;
   void sense_obstacles(std::size_t i);
-  /// Adds the square inscribed in robot i's sensing disc at its position to its explored record.
+  /// Adds the square inscribed in robot i's sensing disc at its position to its explored record
+  /// (and to the swept raster).
   void mark_explored(std::size_t i);
   /// Moves robot i to `plan` if a true rectilinear path within its budget exists. Otherwise
   /// (an obstacle it did not know is in the way) it goes along the straight segment towards
