@@ -58,12 +58,12 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
   const std::size_t n = positions.size() < w.robots.size() ? positions.size() : w.robots.size();
   if (n > kMaxRobots) return s;
   // T: coverage (squared distances: no square root, exact comparisons).
-  for (std::size_t k = 0; k < w.targets.size() && k < 32; ++k) {
+  for (std::size_t k = 0; k < w.targets.size() && k < kMaxTargets; ++k) {
     std::uint32_t count = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const T r = w.robots[i].sensing;
       if (dist2(positions[i], w.targets[k].pos) <= r * r) {
-        s.covers[i] |= std::uint32_t{1} << k;
+        s.covers[i][k / 32] |= std::uint32_t{1} << (k % 32);
         ++count;
       }
     }

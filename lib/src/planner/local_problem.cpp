@@ -191,7 +191,7 @@ std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   if (!claims) return s.weighted;
   std::uint32_t mine = 0;
   for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
-    if ((s.covers[0] >> k & 1u) != 0 && scoring_.targets[k].required <= 1) ++mine;
+    if (s.senses(0, k) && scoring_.targets[k].required <= 1) ++mine;
   }
   return weigh(w, mine, s.connected, s.apart, s.outside);
 }

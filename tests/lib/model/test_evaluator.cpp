@@ -26,9 +26,12 @@ TEST_SUITE("model") {
     const Point<T> pos[] = {{1, 0}, {5, T(0.5)}, {T(5.5), T(-0.5)}};
     const auto s = eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 3), wt);
     CHECK(s.covered == 2);
-    CHECK(s.covers[0] == 1u);
-    CHECK(s.covers[1] == 2u);
-    CHECK(s.covers[2] == 2u);
+    CHECK(s.covers[0][0] == 1u);
+    CHECK(s.covers[1][0] == 2u);
+    CHECK(s.covers[2][0] == 2u);
+    CHECK(s.senses(0, 0));
+    CHECK_FALSE(s.senses(0, 1));
+    CHECK(s.senses(2, 1));
     // Links: 0-1 distance 4.03 > 4: no; 1-2 distance 1.12 <= 2: yes; 0-2 4.53: no. One pair.
     CHECK(s.connected == 1);
     // Apart (>= 2): 0-1 yes, 0-2 yes, 1-2 no.

@@ -24,13 +24,20 @@ Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept
 /// w, or lexicographic_weights(robots, explored) when w.automatic().
 Weights resolve_weights(const Weights& w, std::size_t robots, std::size_t explored) noexcept;
 
+/// 32-bit words of a bit set over the targets of one world (ETA_MAX_TARGETS bits).
+inline constexpr std::size_t kTargetWords = (kMaxTargets + 31) / 32;
+
 struct Score {
   std::uint32_t covered = 0;    ///< T
   std::uint32_t connected = 0;  ///< C
   std::uint32_t apart = 0;      ///< A
   std::uint32_t outside = 0;    ///< E
   std::int64_t weighted = 0;    ///< alpha T + beta C + gamma A + delta E
-  std::uint32_t covers[kMaxRobots] = {};  ///< bit k: robot i senses target k (k < 32)
+  /// Bit k % 32 of word k / 32: robot i senses target k (every target of the world).
+  std::uint32_t covers[kMaxRobots][kTargetWords] = {};
+  constexpr bool senses(std::size_t robot, std::size_t target) const noexcept {
+    return ((covers[robot][target / 32] >> (target % 32)) & 1u) != 0;
+  }
 };
 
 /// Labels the connected components of the link graph of robots at `positions` (direct link:
