@@ -1,5 +1,5 @@
 # Thin wrappers over the CMake presets. `make demo` and `make test` set up everything they need.
-.PHONY: deps demo test test-host-release test-host-debug test-m4 test-determinism test-fuzz clean
+.PHONY: deps demo test test-host-release test-host-debug test-m4 test-determinism test-fuzz test-max-config clean
 
 JOBS ?= 2
 
@@ -36,7 +36,14 @@ test-fuzz: deps
 	cmake --build --preset fuzz -j $(JOBS)
 	ctest --preset fuzz
 
-test: test-host-release test-m4 test-determinism test-fuzz test-host-debug  # ends on a ctest summary
+# The largest configuration config.hpp accepts (255 robots, targets, obstacles, explored, MTU 255,
+# the solver's 16-bit limits): the whole doctest suite compiles and passes with it.
+test-max-config: deps
+	cmake --preset host-max >/dev/null
+	cmake --build --preset host-max -j $(JOBS)
+	build/host-max/bin/eta_tests
+
+test: test-host-release test-m4 test-determinism test-fuzz test-max-config test-host-debug  # ends on a ctest summary
 
 clean:
 	rm -rf build

@@ -85,7 +85,10 @@ TEST_SUITE("bad input") {
 
   TEST_CASE("a scenario over the compile-time capacity is refused with its reason") {
     std::string text = "eta-scenario 1\nbox 0 0 100 100\nrobot 0 1 1 1 1 3\n";
-    for (int k = 0; k < 17; ++k) text += "obstacle " + std::to_string(5 * k + 3) + " 50 " + std::to_string(5 * k + 4) + " 51\n";
+    for (std::size_t k = 0; k <= eta::kMaxObstacles; ++k) {  // one more than the capacity, in any configuration
+      const double x = 0.3 * static_cast<double>(k) + 0.5;
+      text += "obstacle " + std::to_string(x) + " 50 " + std::to_string(x + 0.2) + " 51\n";
+    }
     eta::sim::Scenario s;
     REQUIRE(eta::sim::parse_scenario(text, s) == "");
     eta::sim::MethodResult r;

@@ -193,7 +193,8 @@ TEST_SUITE("sim") {
   TEST_CASE("CGO: a group of ETA_MAX_ROBOTS robots is one MILP and one that does not fit is a warning and a marked step and a status") {
     Scenario s;
     REQUIRE(load_scenario(std::string(ETA_SCENARIO_DIR) + "/cluster16.scn", s) == "");
-    REQUIRE(s.robots.size() == eta::kMaxRobots);
+    REQUIRE(s.robots.size() == 16);  // ETA_MAX_ROBOTS by default
+    REQUIRE(s.robots.size() <= eta::kMaxRobots);
     SimOptions o;
     o.steps = 1;
     o.cgo_nodes = 20;

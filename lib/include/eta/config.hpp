@@ -75,8 +75,9 @@ static_assert(kMaxNeighbours >= 1 && kMaxNeighbours < kMaxRobots, "k must be bel
 static_assert(kMaxTargets >= 1 && kMaxTargets <= 255, "target ids are 8-bit on the wire");
 static_assert(kMaxObstacles <= 255 && kMaxExplored >= 1 && kMaxExplored <= 255, "8-bit counts");
 static_assert(kMilpMaxRows >= 1 && kMilpMaxRows <= 32767, "MILP row indices are 16-bit");
-static_assert(kMilpMaxCols >= 1 && kMilpMaxCols + kMilpMaxRows <= 65535, "MILP column indices are 16-bit");
-static_assert(kMilpMaxNnz >= kMilpMaxCols, "at least one nonzero per column");
+// The solver's own limits (milp::Workspace): an index of 0xFFFF means "none".
+static_assert(kMilpMaxCols >= 1 && kMilpMaxCols + kMilpMaxRows < 65535, "MILP column and row indices are 16-bit");
+static_assert(kMilpMaxNnz >= kMilpMaxCols && kMilpMaxNnz <= 65535, "at least one nonzero per column; 16-bit nonzero indices");
 static_assert(kMilpMaxNodes >= 2, "branching needs room for two children");
 // ETA_MTU's range (the smallest frame that carries every message) is checked in wire/codec.hpp.
 static_assert(kPolygonSides >= 4 && kPolygonSides <= 64, "inscribed polygon: 4..64 sides");
