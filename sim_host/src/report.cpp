@@ -161,6 +161,11 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"apart\": " << list([](const StepRecord& s) { return s.apart; }) << ", ";
     os << "\"outside\": " << list([](const StepRecord& s) { return s.outside; }) << ", ";
     os << "\"explored_area\": " << list([](const StepRecord& s) { return s.explored_area; }) << ", ";
+    os << "\"round_objective\": " << list([](const StepRecord& s) {
+      std::string v = "[";
+      for (std::size_t q = 0; q < s.round_objective.size(); ++q) v += (q ? ", " : "") + std::to_string(s.round_objective[q]);
+      return v + "]";
+    }) << ", ";
     // Per robot and period (ETA) or per period for the whole team (CGO); and per solve.
     std::vector<double> solve_us;
     for (const auto& g : m.solves) solve_us.push_back(g.time_us);

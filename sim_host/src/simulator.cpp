@@ -464,8 +464,18 @@ class EtaRun {
     return "";
   }
 
+  /// The team's objective of where every robot plans to go now (crashed robots: where they are).
+  void record_round_objective() {
+    std::vector<Point2d> at(n_);
+    for (std::size_t i = 0; i < n_; ++i) at[i] = down_[i] ? tr_.pos[i] : to_double(robots_[i]->next_position());
+    std::int64_t objective = 0;
+    int connected = 0;
+    if (team_objective(tr_, rec_.step, known_, at, &objective, &connected)) rec_.round_objective.push_back(objective);
+  }
+
   void exchange_rounds() {
     tape_.phase = 1;
+    record_round_objective();
     for (int rnd = 0; rnd < o_.rounds; ++rnd) {
       for (std::size_t i = 0; i < n_; ++i) {
         if (!down_[i]) phase(i, "exchange", robots_[i]->exchange());
@@ -476,6 +486,7 @@ class EtaRun {
         (void)robots_[i]->receive();
         timed(i, rnd + 1, "update", [&] { return robots_[i]->update(); });
       }
+      record_round_objective();
     }
   }
 

@@ -113,15 +113,36 @@ int Truth::violations(std::size_t i, const Point2d& before) {
   return v;
 }
 
-void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec) {
+bool team_objective(const Truth& tr, int step, const std::vector<bool>& known, const std::vector<Point2d>& at,
+                    std::int64_t* objective, int* connected) {
   const Scenario& s = tr.s;
+  if (s.robots.size() > kMaxRobots || at.size() != s.robots.size()) return false;
   model::World<double> w;
   w.box = s.box;
   w.tau = s.tau;
-  for (std::size_t i = 0; i < s.robots.size() && i < kMaxRobots; ++i) {
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
-    (void)w.robots.push_back(model::Robot<double>{r.id, tr.pos[i], r.speed, r.sensing, r.comm});
+    (void)w.robots.push_back(model::Robot<double>{r.id, at[i], r.speed, r.sensing, r.comm});
   }
+  for (std::size_t k = 0; k < s.targets.size(); ++k) {
+    const auto& t = s.targets[k];
+    if (!t.exists(step) || !known[k] || w.targets.size() >= kMaxTargets) continue;
+    (void)w.targets.push_back(model::Target<double>{t.id, t.at(step * s.tau, s.tau), t.required});
+  }
+  model::World<double, 1> all;  // the team's explored union (bounded like the robots' own stores)
+  for (const auto& e : tr.explored) {
+    for (const auto& r : e.explored) (void)model::add_explored(all.explored.view(), r);
+  }
+  for (const auto& r : all.explored) (void)w.explored.push_back(r);
+  const auto wt = model::resolve_weights(s.weights, w.robots.size(), w.explored.size());
+  const model::Score sc = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt);
+  *objective = sc.weighted;
+  *connected = static_cast<int>(sc.connected);
+  return true;
+}
+
+void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec) {
+  const Scenario& s = tr.s;
   for (std::size_t k = 0; k < s.targets.size(); ++k) {
     const auto& t = s.targets[k];
     if (!t.exists(step)) continue;
@@ -135,17 +156,13 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
     const bool covered = n >= t.required;
     rec.target_covered.push_back(covered);
     if (known[k] && covered) ++rec.covered;
-    if (known[k] && w.targets.size() < kMaxTargets) (void)w.targets.push_back(model::Target<double>{t.id, at, t.required});
   }
-  // The team's explored union (bounded like the robots' own stores).
+  // The team's explored union (bounded like the robots' own stores), for the pictures.
   model::World<double, 1> all;
   for (const auto& e : tr.explored) {
     for (const auto& r : e.explored) (void)model::add_explored(all.explored.view(), r);
   }
-  for (const auto& r : all.explored) {
-    rec.explored.push_back(r);
-    (void)w.explored.push_back(r);
-  }
+  for (const auto& r : all.explored) rec.explored.push_back(r);
   // Term A (as the evaluator counts it) and the explored union's area, for any team size.
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     for (std::size_t j = i + 1; j < s.robots.size(); ++j) {
@@ -164,13 +181,7 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
       if (tr.knows_obstacle[i][k]) rec.obstacle_known[k] = true;
     }
   }
-  if (w.robots.size() == s.robots.size()) {
-    const auto wt = model::resolve_weights(s.weights, w.robots.size(), w.explored.size());
-    std::vector<model::Point<double>> at(tr.pos.begin(), tr.pos.end());
-    const model::Score sc = model::evaluate(model::view(w), Span<const model::Point<double>>(at.data(), at.size()), wt);
-    rec.objective = sc.weighted;
-    rec.connected = static_cast<int>(sc.connected);
-  } else {
+  if (!team_objective(tr, step, known, tr.pos, &rec.objective, &rec.connected)) {
     // More robots than one model world holds: C as the evaluator counts it (pairs in one
     // component of the link graph), by union-find; the objective is left at 0.
     const std::size_t n = s.robots.size();

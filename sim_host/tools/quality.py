@@ -73,6 +73,7 @@ def main():
         per_scenario.append(row)
         print("quality: %s done (%.0f s)" % (sc, time.monotonic() - t0), file=sys.stderr)
     rounds = []
+    within = []  # with the most rounds: the team objective of the plans after plan() and each round, per step
     for rr in range(1, a.rounds_max + 1):
         cov = obj = known = 0
         for seed in range(1, a.seeds + 1):
@@ -80,9 +81,20 @@ def main():
             cov += sum(r["covered"])
             known += sum(r["known"])
             obj += sum(r["objective"])
+            if rr == a.rounds_max:
+                within += [x for x in r["round_objective"] if len(x) == rr + 1]
         rounds.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
+    # Convergence within a period: after round r, better / equal / worse than after round r-1;
+    # two-cycles (the objective after r equals the one after r-2 and differs from r-1).
+    conv = []
+    for r in range(1, a.rounds_max + 1):
+        better = sum(1 for x in within if x[r] > x[r - 1])
+        worse = sum(1 for x in within if x[r] < x[r - 1])
+        cycles = sum(1 for x in within if r >= 2 and x[r] == x[r - 2] and x[r] != x[r - 1])
+        conv.append({"round": r, "better": better, "equal": len(within) - better - worse, "worse": worse, "two_cycles": cycles})
         print("quality: rounds %d done (%.0f s)" % (rr, time.monotonic() - t0), file=sys.stderr)
     result = {"seeds": a.seeds, "periods": a.periods, "seconds": round(time.monotonic() - t0, 1), "methods": {}, "rounds": rounds,
+              "convergence": conv, "periods_measured": len(within),
               "per_scenario": per_scenario}
     cgo = totals["cgo"]
     cgo_proven = cgo["status"].get("optimal", 0)
@@ -113,6 +125,11 @@ def main():
     lines.append("|---|---|---|---|")
     for r in rounds:
         lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
+    lines.append("")
+    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before |" % (len(within), a.rounds_max))
+    lines.append("|---|---|---|---|---|")
+    for c in conv:
+        lines.append("| %d | %d | %d | %d | %d |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"]))
     with open(os.path.join(a.out, "quality.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -60,6 +60,10 @@ struct StepRecord {
   int apart = 0;                 ///< robot pairs whose sensing discs do not overlap at the end (term A)
   double explored_area = 0;      ///< area any robot's sensing square has covered so far (Truth::swept) [m^2]
   int outside = 0;               ///< robot-rectangle pairs with the robot outside an explored rectangle (term E)
+  /// ETA: the team objective (exact evaluator, this step's world) of the planned positions after
+  /// plan() (index 0) and after each exchange round r (index r): does the exchange converge?
+  /// Empty when the team is larger than one model world.
+  std::vector<std::int64_t> round_objective;
   int violations = 0;
   int conflicts = 0;             ///< claims beyond a target's requirement
   int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know

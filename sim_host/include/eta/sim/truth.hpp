@@ -75,6 +75,11 @@ struct Truth {
 /// Metrics of the configuration after step `step` (targets at step * tau, the end of the step),
 /// with tr.pos the positions after the move. known[k]: target k sensed by someone this step.
 void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec);
+/// The exact evaluator's lexicographic objective (and C) of the whole team at positions `at`,
+/// in step `step`'s world (known targets, the team's explored union). @return false when the
+/// team is larger than one model world (ETA_MAX_ROBOTS).
+bool team_objective(const Truth& tr, int step, const std::vector<bool>& known, const std::vector<Point2d>& at,
+                    std::int64_t* objective, int* connected);
 
 /// Claims beyond each target's requirement, from how many robots claim each target id.
 int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers);
