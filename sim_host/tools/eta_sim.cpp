@@ -13,7 +13,9 @@ namespace {
 
 const char* kUsage =
     "usage: eta_sim [options]\n"
-    "  --scenario paper|FILE   scenario (default: paper, built in; FILE in the format of sim_host/scenarios/paper.scn)\n"
+    "  --scenario paper|FILE   scenario (default: paper, built in; FILE in the format of sim_host/scenarios/paper.scn;\n"
+    "                          generated:ROBOTS[:SEED]; random:SEED[:robots=N,width=W,height=H,obstacles=K,\n"
+    "                          targets=M,layout=clustered|spread,required=R])\n"
     "  --method M              cgo|int|dir|intdir|intdirtgt|all (default: all)\n"
     "  --steps N               planning periods (default: 5)\n"
     "  --seed S                seed of the link models (default: 1)\n"
