@@ -712,7 +712,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
   bool have_lp = true;  // the LP of `current` is solved, status st
   for (;;) {
     if (current >= 0) {
-      if (!have_lp) {  // limits are checked before each new node LP
+      if (!have_lp) {  // the limits are checked before every node LP still to solve
         Limit why = Limit::Nodes;
         if (limit_before_node(&why)) return finish(stop_status(why), best_open_bound());
         apply_bounds(current);
