@@ -68,6 +68,11 @@ else()
   add_test(NAME eta.m4.production_image_has_no_allocator
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
+  # The production image's start-up (static constructors, then main) runs one planner period on
+  # the null port to a plan: exit 0 (before, the start-up skipped the constructors and the static
+  # planner's views were null: the image faulted in plan()).
+  add_test(NAME eta.m4.production_image_runs_a_period
+    COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-m4.sh $<TARGET_FILE:eta_m4_image_check>)
   add_test(NAME eta.m4.static_planner_is_bss
     COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_ARM_SIZE} -DIMAGE=$<TARGET_FILE:eta_m4_image> -DMAX_DATA=256
             -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)

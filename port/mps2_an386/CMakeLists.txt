@@ -4,6 +4,8 @@
 add_library(eta_m4_start_semihost OBJECT startup.c)
 target_compile_definitions(eta_m4_start_semihost PRIVATE ETA_START_NEWLIB)
 add_library(eta_m4_start_bare OBJECT startup.c)
+add_library(eta_m4_start_bare_exit OBJECT startup.c)  # the production start-up, reporting main's result
+target_compile_definitions(eta_m4_start_bare_exit PRIVATE ETA_EXIT_SEMIHOSTING)
 
 # Turns an executable into a semihosted QEMU test image (newlib rdimon: heap allowed, for doctest).
 function(eta_m4_semihosted_executable target)
@@ -16,9 +18,14 @@ endfunction()
 # Links a production image: nosys, NDEBUG, every allocator entry point wrapped to an undefined
 # symbol, so any use of the heap fails the link.
 function(eta_m4_production_executable target)
+  cmake_parse_arguments(ARG "EXIT_SEMIHOSTING" "" "" ${ARGN})
   set(ETA_M4_LDSCRIPT ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/mps2_an386.ld)
   set(ETA_HEAP_WRAP "-Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=_calloc_r,--wrap=realloc,--wrap=_realloc_r,--wrap=free,--wrap=_free_r,--wrap=_sbrk,--wrap=_sbrk_r")
-  target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_m4_start_bare>)
+  if(ARG_EXIT_SEMIHOSTING)
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_m4_start_bare_exit>)
+  else()
+    target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_m4_start_bare>)
+  endif()
   target_compile_definitions(${target} PRIVATE NDEBUG)
   target_link_options(${target} PRIVATE -T${ETA_M4_LDSCRIPT} --specs=nano.specs --specs=nosys.specs
     -nostartfiles ${ETA_HEAP_WRAP} -Wl,--print-memory-usage -Wl,-Map=$<TARGET_FILE:${target}>.map)
@@ -32,6 +39,11 @@ add_executable(eta_m4_image image_main.cpp)
 target_link_libraries(eta_m4_image PRIVATE eta::core eta::port_null)
 eta_strict_warnings(eta_m4_image)
 eta_m4_production_executable(eta_m4_image)
+# The same image with a start-up that reports main's result (ctest eta.m4.production_image_runs_a_period).
+add_executable(eta_m4_image_check image_main.cpp)
+target_link_libraries(eta_m4_image_check PRIVATE eta::core eta::port_null)
+eta_strict_warnings(eta_m4_image_check)
+eta_m4_production_executable(eta_m4_image_check EXIT_SEMIHOSTING)
 
 add_executable(eta_m4_whole_library empty_main.cpp)
 target_link_libraries(eta_m4_whole_library PRIVATE eta::core eta::port_null)

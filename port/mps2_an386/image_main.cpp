@@ -22,15 +22,18 @@ int main() {
   const eta::model::Robot<Scalar> self{0, {1, 3}, 2, Scalar(1.5), 4};
   if (g_planner.init(radio, eta::planner::PlannerSettings{}) != eta::Status::Ok) return 2;
   if (g_planner.begin_period(1, self, box, 4) != eta::Status::Ok) return 3;
-  // Every phase's result is checked, as firmware should: a distinct exit code per failure.
+  // Every phase's result is checked, as firmware should: a distinct exit code per failure. The
+  // null port refuses every frame (NotSupported), so share() and exchange() say Full, as they would
+  // on a radio that refused a frame; anything else is a failure.
+  auto sent = [](eta::Status st) { return st == eta::Status::Ok || st == eta::Status::Full; };
   if (g_planner.observe_target(eta::model::Target<Scalar>{0, {1, 7}, 1}) != eta::Status::Ok) return 4;
   if (g_planner.observe_obstacle(eta::model::Rect<Scalar>{{0, 4}, {5, 6}}) != eta::Status::Ok) return 5;
-  if (g_planner.share() != eta::Status::Ok) return 6;
+  if (!sent(g_planner.share())) return 6;
   (void)g_planner.receive();  // frames accepted (none: the null port is alone)
   if (g_planner.plan() != eta::Status::Ok) return 7;
-  if (g_planner.exchange() != eta::Status::Ok) return 8;
+  if (!sent(g_planner.exchange())) return 8;
   (void)g_planner.receive();
   if (g_planner.update() != eta::Status::Ok) return 9;
   g_sink = g_planner.next_position().x;
-  return static_cast<int>(g_planner.info().status);
+  return eta::milp::has_solution(g_planner.info().status) ? 0 : 10;  // 0: the period produced a plan
 }

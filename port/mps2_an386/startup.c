@@ -1,10 +1,14 @@
 /* Minimal start-up for Cortex-M4F on QEMU's mps2-an386 (code RAM at 0x0, data RAM at
  * 0x20000000): vector table, .data copy, FPU enable, then either newlib's _start (semihosted
- * test images, which also clears .bss and runs constructors) or main (production image). */
+ * test images, which also clears .bss and runs constructors) or, for the production image, .bss
+ * cleared, the static constructors (.preinit_array, .init_array: a static Planner wires its views
+ * there), then main. ETA_EXIT_SEMIHOSTING (a check build only) reports main's result to QEMU. */
 #include <stdint.h>
 
 extern uint32_t __etext, __data_start__, __data_end__, __bss_start__, __bss_end__, __StackTop;
 int main(void);
+typedef void (*Init)(void);
+extern Init __preinit_array_start[], __preinit_array_end[], __init_array_start[], __init_array_end[];
 #ifdef ETA_START_NEWLIB
 void _start(void) __attribute__((noreturn));
 #endif
@@ -29,7 +33,18 @@ void Reset_Handler(void) {
   _start();
 #else
   for (uint32_t* dst = &__bss_start__; dst < &__bss_end__;) *dst++ = 0;
-  (void)main();
+  for (Init* f = __preinit_array_start; f < __preinit_array_end; ++f) (*f)();
+  for (Init* f = __init_array_start; f < __init_array_end; ++f) (*f)();
+  const int rc = main();
+#ifdef ETA_EXIT_SEMIHOSTING
+  /* SYS_EXIT_EXTENDED (0x20): ADP_Stopped_ApplicationExit with the exit code. */
+  volatile uint32_t block[2] = {0x20026u, (uint32_t)rc};
+  register uint32_t r0 __asm("r0") = 0x20u;
+  register volatile uint32_t* r1 __asm("r1") = block;
+  __asm volatile("bkpt 0xab" : : "r"(r0), "r"(r1) : "memory");
+#else
+  (void)rc;
+#endif
   for (;;) {
   }
 #endif
