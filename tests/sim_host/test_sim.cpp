@@ -287,7 +287,7 @@ TEST_SUITE("sim") {
     o.steps = 2;
     o.rounds = 2;
     MethodResult r;
-    REQUIRE(run_method(s, Method::Int, o, r) == "");  // Intentions: every update() re-solves
+    REQUIRE(run_method(s, Method::Int, o, r) == "");  // Intentions: an update() that may change the plan re-solves
     int rounds[3] = {};
     for (const GroupSolve& g : r.solves) {
       REQUIRE(g.round >= 0);
@@ -298,7 +298,10 @@ TEST_SUITE("sim") {
     const int calls = static_cast<int>(s.robots.size()) * o.steps;
     CHECK(rounds[0] == calls);
     CHECK(rounds[1] == calls);
-    CHECK(rounds[2] == calls);
+    // From the second round on robots change their plans by turns: in round 2 those with an even id.
+    int even = 0;
+    for (const auto& q : s.robots) even += q.id % 2 == 0 ? 1 : 0;
+    CHECK(rounds[2] == even * o.steps);
     CHECK(r.warnings.empty());
     MethodResult d;
     REQUIRE(run_method(s, Method::Dir, o, d) == "");  // Directives: update() only compares

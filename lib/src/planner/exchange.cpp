@@ -150,6 +150,14 @@ Status PlannerCore::update() noexcept {
   const Mode mode = settings_.mode;
   const bool claims = mode == Mode::IntentionsDirectivesTargets;
   info_.resolved_alone = false;
+  // From the second exchange round on, robots change their plans by turns (round r: those with
+  // id + r even): neighbours that answer each other's intentions at the same time swap back and
+  // forth (measured: 2-cycles in 36-38 of 400 periods by round 4); one round is unchanged.
+  if (updates_ < 255) ++updates_;
+  if (updates_ >= 2 && ((self_.id + updates_) & 1u) != 0) {
+    info_.chosen_from = self_.id;
+    return Status::Ok;
+  }
   select_neighbours(true);
   if (mode == Mode::Intentions) {
     // Re-solve for self alone, neighbours fixed at their intentions.

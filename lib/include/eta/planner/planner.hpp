@@ -215,6 +215,7 @@ class PlannerCore {
   Point<Scalar> plan_{};
   std::uint8_t my_claims_[kMaxTargets] = {};
   std::uint8_t my_claim_count_ = 0;
+  std::uint8_t updates_ = 0;  ///< update() calls this period (its exchange round)
   std::uint8_t tx_[kMtu] = {};
   std::uint8_t rx_[wire::kMaxFrameBytes] = {};  ///< any frame up to the largest MTU the format allows
 };
