@@ -1,5 +1,5 @@
 # Thin wrappers over the CMake presets. `make demo` and `make test` set up everything they need.
-.PHONY: deps demo test test-host-release test-host-debug test-m4 test-determinism test-fuzz test-max-config clean
+.PHONY: deps demo test test-host-release test-host-debug test-m4 test-mcu $(addprefix test-,$(MCU_PRESETS)) test-determinism test-fuzz test-max-config clean
 
 JOBS ?= 2
 
@@ -21,14 +21,22 @@ test-host-debug: deps
 	cmake --build --preset host-debug -j $(JOBS)
 	ctest --preset host-debug
 
-test-m4: deps
-	cmake --preset cortex-m4f
-	cmake --build --preset cortex-m4f -j $(JOBS)
-	ctest --preset cortex-m4f
+# The MCU targets: doctest suite, heap proofs, stack bound and planner replay under QEMU.
+MCU_PRESETS = cortex-m4f cortex-m7 cortex-m7-double rv32imac
+$(addprefix test-,$(MCU_PRESETS)): test-%: deps
+	cmake --preset $*
+	cmake --build --preset $* -j $(JOBS)
+	ctest --preset $*
+test-m4: test-cortex-m4f
+test-mcu: $(addprefix test-,$(MCU_PRESETS))
 
-# Same inputs, same bits: the float results of the host release build and of the M4 image.
-test-determinism: test-host-release test-m4
-	bash scripts/compare_determinism.sh build/host-release build/cortex-m4f
+# Same inputs, same bits: the determinism digest on the host and on every MCU target (the
+# double-scalar M7 build against the double-scalar host build).
+test-determinism: test-host-release test-mcu
+	cmake --preset host-debug >/dev/null
+	cmake --build --preset host-debug -j $(JOBS) --target eta_digest
+	bash scripts/compare_determinism.sh build/host-release m4=build/cortex-m4f m7=build/cortex-m7 rv32=build/rv32imac
+	bash scripts/compare_determinism.sh build/host-debug m7=build/cortex-m7-double
 
 # libFuzzer targets (clang), 60 s each from the seed corpus in tests/fuzz/corpus.
 test-fuzz: deps
@@ -43,7 +51,7 @@ test-max-config: deps
 	cmake --build --preset host-max -j $(JOBS)
 	build/host-max/bin/eta_tests
 
-test: test-host-release test-m4 test-determinism test-fuzz test-max-config test-host-debug  # ends on a ctest summary
+test: test-host-release test-mcu test-determinism test-fuzz test-max-config test-host-debug  # ends on a ctest summary
 
 clean:
 	rm -rf build
@@ -68,15 +76,15 @@ record-m4: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS) --target eta_sim
 	build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --quiet \
-	  --record benchmarks/m4/paper_calls.inc
+	  --record benchmarks/mcu/paper_calls.inc
 bench: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)
 	build/host-release/bin/eta_bench_milp
-	build/host-release/bin/eta_bench --json build/host-release/bench.json $$( [ -x build/cortex-m4f/bin/eta_m4_bench_planner ] && echo --m4-build build/cortex-m4f )
+	build/host-release/bin/eta_bench --json build/host-release/bench.json $$( [ -x build/cortex-m4f/bin/eta_mcu_bench_planner ] && echo --m4-build build/cortex-m4f )
 
 bench-m4: deps
 	cmake --preset cortex-m4f >/dev/null
 	cmake --build --preset cortex-m4f -j $(JOBS)
-	scripts/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench | tail -n 6
-	scripts/qemu-m4-icount.sh build/cortex-m4f/bin/eta_m4_bench_planner | tail -n 5
+	scripts/qemu-mcu-icount.sh m4 build/cortex-m4f/bin/eta_mcu_bench | tail -n 6
+	scripts/qemu-mcu-icount.sh m4 build/cortex-m4f/bin/eta_mcu_bench_planner | tail -n 5

@@ -9,11 +9,11 @@ target_link_libraries(eta_bench PRIVATE eta::sim_host)
 target_compile_definitions(eta_bench PRIVATE ETA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 eta_strict_warnings(eta_bench)
 
-# The M4 planner replay (benchmarks/m4/bench_planner.cpp) on the host: wall ns per call, for
+# The MCU planner replay (benchmarks/mcu/bench_planner.cpp) on the host: wall ns per call, for
 # profilers (`valgrind --tool=callgrind build/host-release/bin/eta_bench_planner_replay`). With the
 # default configuration (float, DefaultConfig capacities: what `make record-m4` recorded) it
 # must reproduce the recorded outputs bit for bit, as the M4 image does.
-add_executable(eta_bench_planner_replay m4/bench_planner.cpp)
+add_executable(eta_bench_planner_replay mcu/bench_planner.cpp)
 target_link_libraries(eta_bench_planner_replay PRIVATE eta::core)
 eta_strict_warnings(eta_bench_planner_replay)
 if(ETA_CONFIG_DEFINES STREQUAL "")

@@ -254,7 +254,7 @@ int main(int argc, char** argv) {
   double planner_bytes = static_cast<double>(sizeof(eta::planner::Planner<eta::planner::DefaultConfig>));  // host
   if (!m4_dir.empty()) {
     const std::string root = std::string(ETA_SOURCE_DIR);
-    const std::string rep = run_capture(root + "/scripts/qemu-m4-icount.sh " + m4_dir + "/bin/eta_m4_bench_planner 2>&1");
+    const std::string rep = run_capture(root + "/scripts/qemu-mcu-icount.sh m4 " + m4_dir + "/bin/eta_mcu_bench_planner 2>&1");
     std::smatch mt;
     if (std::regex_search(rep, mt, std::regex("planning call \\(plan \\+ exchange \\+ update\\): median (\\d+) p90 (\\d+) max (\\d+)"))) {
       m4_med = std::stod(mt[1]);
@@ -263,7 +263,7 @@ int main(int argc, char** argv) {
     if (std::regex_search(rep, mt, std::regex("sizeof\\(Planner<DefaultConfig>\\) (\\d+) bytes"))) planner_bytes = std::stod(mt[1]);  // on the M4
     std::printf("emulated Cortex-M4 (QEMU mps2-an386, -icount shift=0), Planner<DefaultConfig> replaying the paper scenario:\n%s",
                 rep.substr(rep.find("planning calls") == std::string::npos ? 0 : rep.find("planning calls")).c_str());
-    const std::string size = run_capture("arm-none-eabi-size " + m4_dir + "/bin/eta_m4_image 2>&1");
+    const std::string size = run_capture("arm-none-eabi-size " + m4_dir + "/bin/eta_mcu_image 2>&1");
     if (std::regex_search(size, mt, std::regex("\\n\\s*(\\d+)\\s+(\\d+)\\s+(\\d+)"))) {
       m4_text = std::stod(mt[1]);
       m4_data = std::stod(mt[2]);

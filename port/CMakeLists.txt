@@ -9,7 +9,7 @@ target_link_libraries(eta_port_null PUBLIC eta::port_api)
 eta_embedded_profile(eta_port_null)
 
 if(CMAKE_CROSSCOMPILING)
-  add_subdirectory(mps2_an386)
+  add_subdirectory(${ETA_MCU_BOARD})
 endif()
 
 # Host network ports (POSIX hosts only).

@@ -51,38 +51,38 @@ else()
   target_compile_definitions(eta_tests PRIVATE DOCTEST_CONFIG_NO_POSIX_SIGNALS DOCTEST_CONFIG_NO_MULTITHREADING)
   # The test image (only) uses exceptions, for doctest's REQUIRE; lib/ stays -fno-exceptions.
   target_compile_options(eta_tests PRIVATE -Wno-psabi -fexceptions)
-  eta_m4_semihosted_executable(eta_tests)
+  eta_mcu_semihosted_executable(eta_tests)
   # Runs under QEMU through CMAKE_CROSSCOMPILING_EMULATOR.
-  add_test(NAME eta.m4.unit_tests COMMAND eta_tests)  # no --duration: no usable clock here
-  set_tests_properties(eta.m4.unit_tests PROPERTIES TIMEOUT 900)
+  add_test(NAME eta.${ETA_MCU}.unit_tests COMMAND eta_tests)  # no --duration: no usable clock here
+  set_tests_properties(eta.${ETA_MCU}.unit_tests PROPERTIES TIMEOUT 900)
 
   # The host/target determinism check (make test-determinism compares with eta_digest).
-  add_executable(eta_m4_digest determinism/digest.cpp)
-  target_include_directories(eta_m4_digest PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)
-  target_link_libraries(eta_m4_digest PRIVATE eta::core)
-  target_compile_options(eta_m4_digest PRIVATE -Wno-psabi)
-  eta_m4_semihosted_executable(eta_m4_digest)
+  add_executable(eta_mcu_digest determinism/digest.cpp)
+  target_include_directories(eta_mcu_digest PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)
+  target_link_libraries(eta_mcu_digest PRIVATE eta::core)
+  target_compile_options(eta_mcu_digest PRIVATE -Wno-psabi)
+  eta_mcu_semihosted_executable(eta_mcu_digest)
 
   # The link-time heap proof: the production image links (it is part of `all`), and an image
   # that calls malloc does not.
-  add_test(NAME eta.m4.production_image_has_no_allocator
-    COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_image>
+  add_test(NAME eta.${ETA_MCU}.production_image_has_no_allocator
+    COMMAND ${CMAKE_COMMAND} -DNM=${ETA_MCU_NM} -DIMAGE=$<TARGET_FILE:eta_mcu_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
   # The production image's start-up (static constructors, then main) runs one planner period on
   # the null port to a plan: exit 0 (before, the start-up skipped the constructors and the static
   # planner's views were null: the image faulted in plan()).
-  add_test(NAME eta.m4.production_image_runs_a_period
-    COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-m4.sh $<TARGET_FILE:eta_m4_image_check>)
-  add_test(NAME eta.m4.static_planner_is_bss
-    COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_ARM_SIZE} -DIMAGE=$<TARGET_FILE:eta_m4_image> -DMAX_DATA=256
+  add_test(NAME eta.${ETA_MCU}.production_image_runs_a_period
+    COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-mcu.sh ${ETA_MCU} $<TARGET_FILE:eta_mcu_image_check>)
+  add_test(NAME eta.${ETA_MCU}.static_planner_is_bss
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_MCU_SIZE} -DIMAGE=$<TARGET_FILE:eta_mcu_image> -DMAX_DATA=256
             -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)
-  add_test(NAME eta.m4.whole_library_has_no_allocator
-    COMMAND ${CMAKE_COMMAND} -DNM=${ETA_ARM_NM} -DIMAGE=$<TARGET_FILE:eta_m4_whole_library>
+  add_test(NAME eta.${ETA_MCU}.whole_library_has_no_allocator
+    COMMAND ${CMAKE_COMMAND} -DNM=${ETA_MCU_NM} -DIMAGE=$<TARGET_FILE:eta_mcu_whole_library>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
   # Worst-case stack of the solver and the model's entry points from -fcallgraph-info=su; fails
   # on recursion or dynamic frames.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
-  add_test(NAME eta.m4.stack_depth_bounded
+  add_test(NAME eta.${ETA_MCU}.stack_depth_bounded
     COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/stack_depth.py
             "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored(|eta::planner::PlannerCore::|eta::model::complete_lp_positions"
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
@@ -103,12 +103,12 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/exchange.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/assert.cpp.ci)
   # The heap proof must be able to fail: this image calls malloc and must not link.
-  add_executable(eta_m4_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)
-  target_link_libraries(eta_m4_heap_negative PRIVATE eta::core)
-  eta_m4_production_executable(eta_m4_heap_negative)
-  add_test(NAME eta.m4.heap_use_fails_the_link
-    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target eta_m4_heap_negative)
-  set_tests_properties(eta.m4.heap_use_fails_the_link PROPERTIES
+  add_executable(eta_mcu_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)
+  target_link_libraries(eta_mcu_heap_negative PRIVATE eta::core)
+  eta_mcu_production_executable(eta_mcu_heap_negative)
+  add_test(NAME eta.${ETA_MCU}.heap_use_fails_the_link
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target eta_mcu_heap_negative)
+  set_tests_properties(eta.${ETA_MCU}.heap_use_fails_the_link PROPERTIES
     PASS_REGULAR_EXPRESSION "undefined reference to `__wrap_malloc'")
 endif()
 

@@ -227,7 +227,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
   return "";
 }
 
-/// Every input of every planning call, for replay on the MCU (see benchmarks/m4/bench_planner.cpp).
+/// Every input of every planning call, for replay on the MCU (see benchmarks/mcu/bench_planner.cpp).
 struct Recording {
   struct Obs {
     int kind;  // 1 target, 2 obstacle, 3 explored

@@ -33,7 +33,7 @@ const char* kUsage =
     "  --profile mcu           (the only profile, kept for scripts) every robot plans in the capacity of\n"
     "                          Planner<DefaultConfig> (config.hpp), which holds the whole local problem\n"
     "  --record FILE           (one ETA method) every planner input and output as a C++ include, for the\n"
-    "                          replay benchmark on the emulated Cortex-M4 (benchmarks/m4)\n"
+    "                          replay benchmark on the emulated Cortex-M4 (benchmarks/mcu)\n"
     "  --quiet                 no progress lines on stderr\n";
 
 int usage_error(const std::string& what) {

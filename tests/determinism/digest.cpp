@@ -1,4 +1,4 @@
-// eta_digest / eta_m4_digest: the same computations on the host and on the emulated Cortex-M4,
+// eta_digest / eta_mcu_digest: the same computations on the host and on the emulated Cortex-M4,
 // printed bit for bit, so that `make test` can check that both give identical results
 // (Standards: same inputs, bit-identical results on host and target). Float, default capacity.
 #include <cstdint>

@@ -47,7 +47,7 @@ struct SimOptions {
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
   std::vector<Fault> faults;
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
-                                   ///< C++ include for replay on the MCU (benchmarks/m4)
+                                   ///< C++ include for replay on the MCU (benchmarks/mcu)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
 };
 

@@ -1,6 +1,5 @@
-// eta_m4_bench: the solver on the emulated Cortex-M4 (QEMU mps2-an386, run with -icount shift=0
-// so that virtual time advances 1 ns per instruction). SysTick on the processor clock (25 MHz
-// in QEMU's mps2 model) then counts one tick per 40 instructions, deterministically.
+// eta_mcu_bench: the solver on the emulated MCU (run with -icount shift=0: instructions are
+// counted deterministically, instruction_clock.hpp).
 // Solves the same seeded random local-shaped MILPs as the host benchmark (float, default local
 // capacity) and prints one line per instance plus a summary. A report, never a pass/fail.
 #include <algorithm>
@@ -10,48 +9,35 @@
 #include "eta/config.hpp"
 #include "eta/milp/solver.hpp"
 #include "eta/sim/random_milp.hpp"
+#include "instruction_clock.hpp"
 
 namespace {
-constexpr std::uint32_t kInstrPerTick = 40;  // 1 GHz virtual instruction rate / 25 MHz SysTick
 constexpr int kInstances = 200;
-
-volatile std::uint32_t g_wraps = 0;
 
 eta::milp::Problem<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz> g_problem;
 eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes> g_workspace;
 std::uint64_t g_instr[kInstances];
 
-volatile std::uint32_t& reg(std::uintptr_t a) { return *reinterpret_cast<volatile std::uint32_t*>(a); }
-
-void systick_start() {
-  reg(0xE000E014) = 0x00FFFFFF;  // SYST_RVR: full 24-bit period
-  reg(0xE000E018) = 0;           // SYST_CVR
-  reg(0xE000E010) = 7;           // SYST_CSR: enable, interrupt, processor clock
-  while (reg(0xE000E018) == 0) {  // the first reload (from the cleared value) raises no interrupt
-  }
-}
-
-std::uint64_t ticks() {
-  for (;;) {
-    const std::uint32_t w = g_wraps;
-    const std::uint32_t cvr = reg(0xE000E018);
-    if (w == g_wraps) return (static_cast<std::uint64_t>(w) << 24) + (0x00FFFFFFu - cvr);
-  }
-}
+using eta::bench::kInstrPerTick;
+using eta::bench::ticks;
 }  // namespace
 
-extern "C" void SysTick_Handler() { g_wraps = g_wraps + 1; }
+ETA_INSTRUCTION_CLOCK_ISR
 
 /// Instructions counted for a loop of exactly 2 x 1,000,000 instructions (subs + bne).
 std::uint64_t calibrate() {
   const std::uint64_t t0 = ticks();
   std::uint32_t count = 1000000;
+#if defined(__arm__)
   __asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(count) : : "cc");
+#else
+  __asm volatile("1: addi %0, %0, -1\n bnez %0, 1b" : "+r"(count));
+#endif
   return (ticks() - t0) * kInstrPerTick;
 }
 
 int main() {
-  systick_start();
+  eta::bench::clock_start();
   std::printf("calibration: a 2,000,000-instruction loop counts %lu\n", static_cast<unsigned long>(calibrate()));
   std::printf("seed status nodes pivots instructions\n");
   int n = 0;
@@ -69,7 +55,7 @@ int main() {
   std::sort(g_instr, g_instr + n);
   const std::uint64_t med = g_instr[n / 2], p90 = g_instr[(n * 9) / 10], mx = g_instr[n - 1];
   std::printf("instances %d\n", n);
-  std::printf("m4_instructions_median %lu\nm4_instructions_p90 %lu\nm4_instructions_max %lu\n",
+  std::printf("mcu_instructions_median %lu\nmcu_instructions_p90 %lu\nmcu_instructions_max %lu\n",
               static_cast<unsigned long>(med), static_cast<unsigned long>(p90), static_cast<unsigned long>(mx));
   std::printf("at 168 MHz, one instruction per cycle (an optimistic assumption: loads, FPU and branches\n"
               "often take more): median %.3f ms, p90 %.3f ms, max %.3f ms\n",

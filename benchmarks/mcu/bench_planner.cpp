@@ -1,7 +1,7 @@
-// eta_m4_bench_planner: Planner<DefaultConfig> on the emulated Cortex-M4, replaying every
+// eta_mcu_bench_planner: Planner<DefaultConfig> on the emulated MCU (M4, M7, RV32), replaying every
 // planning call of the paper's scenario as the host simulator recorded it (paper_calls.inc:
 // each robot's state, sensing and received frames per period, and the position the host chose).
-// Counts instructions per planning call with SysTick under -icount shift=0 (see bench_m4.cpp),
+// Counts instructions per planning call under -icount shift=0 (instruction_clock.hpp),
 // and checks that every output is bit-identical to the host's: exit code 1 on a mismatch.
 // Built for the host too (eta_bench_planner_replay: nanoseconds instead of instructions), so
 // the same calls can be profiled there and the recording checked against the host planner.
@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 
 #include "eta/planner/planner.hpp"
+#include "instruction_clock.hpp"
 
 namespace {
 
@@ -65,37 +65,8 @@ eta::planner::Planner<eta::planner::DefaultConfig> g_planner;
 std::uint64_t g_plan[kCallCount];
 std::uint64_t g_period[kCallCount];
 
-#if defined(__arm__)
-// SysTick on the processor clock: one tick per kInstrPerTick instructions under -icount shift=0.
-constexpr std::uint32_t kInstrPerTick = 40;
-constexpr const char* kUnit = "instructions";
-volatile std::uint32_t g_wraps = 0;
-volatile std::uint32_t& reg(std::uintptr_t a) { return *reinterpret_cast<volatile std::uint32_t*>(a); }
-void systick_start() {
-  reg(0xE000E014) = 0x00FFFFFF;
-  reg(0xE000E018) = 0;
-  reg(0xE000E010) = 7;
-  while (reg(0xE000E018) == 0) {
-  }
-}
-std::uint64_t ticks() {
-  for (;;) {
-    const std::uint32_t w = g_wraps;
-    const std::uint32_t cvr = reg(0xE000E018);
-    if (w == g_wraps) return (static_cast<std::uint64_t>(w) << 24) + (0x00FFFFFFu - cvr);
-  }
-}
-#else
-// Host build (eta_bench_planner_replay, for profilers such as callgrind): CLOCK_MONOTONIC ns.
-constexpr std::uint32_t kInstrPerTick = 1;
-constexpr const char* kUnit = "ns";
-void systick_start() {}
-std::uint64_t ticks() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::uint64_t>(t.tv_sec) * 1000000000u + static_cast<std::uint64_t>(t.tv_nsec);
-}
-#endif
+using eta::bench::kInstrPerTick;
+using eta::bench::ticks;
 std::uint32_t bits(float f) {
   std::uint32_t u;
   std::memcpy(&u, &f, sizeof u);
@@ -108,12 +79,10 @@ std::uint64_t percentile(std::uint64_t* v, std::size_t n, std::size_t pct) {
 
 }  // namespace
 
-#if defined(__arm__)
-extern "C" void SysTick_Handler() { g_wraps = g_wraps + 1; }
-#endif
+ETA_INSTRUCTION_CLOCK_ISR
 
 int main() {
-  systick_start();
+  eta::bench::clock_start();
   using T = eta::Scalar;
   eta::planner::PlannerSettings settings;
   settings.mode = static_cast<eta::planner::Mode>(kMode);
@@ -170,9 +139,9 @@ int main() {
   const std::uint64_t qmed = percentile(g_period, n, 50);
   std::printf("planning calls %lu, outputs bit-identical to the host: %lu, mismatches %u\n", static_cast<unsigned long>(n),
               static_cast<unsigned long>(n - mismatches), mismatches);
-  std::printf("%s per planning call (plan + exchange + update): median %lu p90 %lu max %lu\n", kUnit,
+  std::printf("%s per planning call (plan + exchange + update): median %lu p90 %lu max %lu\n", eta::bench::kClockUnit,
               static_cast<unsigned long>(pmed), static_cast<unsigned long>(p90), static_cast<unsigned long>(pmax));
-  std::printf("%s per period (all phases): median %lu max %lu\n", kUnit, static_cast<unsigned long>(qmed),
+  std::printf("%s per period (all phases): median %lu max %lu\n", eta::bench::kClockUnit, static_cast<unsigned long>(qmed),
               static_cast<unsigned long>(qmax));
   std::printf("frames sent per robot period %lu.%02lu, bytes %lu\n", static_cast<unsigned long>(g_port.sent / n),
               static_cast<unsigned long>((g_port.sent % n) * 100 / n), static_cast<unsigned long>(g_port.bytes / n));
