@@ -24,11 +24,18 @@ add_library(eta::core ALIAS eta_core)
 target_include_directories(eta_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_compile_features(eta_core PUBLIC cxx_std_17)
+# The capacities are part of the ABI: a consumer compiles with the same ones (exported).
 target_compile_definitions(eta_core PUBLIC ${ETA_CONFIG_DEFINES})
+# No fused multiply-add in code that instantiates eta's templates either: the same bits everywhere.
+target_compile_options(eta_core INTERFACE -ffp-contract=off)
+set_target_properties(eta_core PROPERTIES EXPORT_NAME core)
 # Eigen: nothing in the library needs linear algebra beyond 2-D points (lib/model/geometry.hpp),
 # so eta_core does not link it. eta::eigen is eta's Eigen configuration (fixed-size only, no
 # malloc, eigen_assert routed to ETA_ASSERT: eta/detail/eigen.hpp) for code that wants it.
-add_library(eta_eigen INTERFACE)
-add_library(eta::eigen ALIAS eta_eigen)
-target_link_libraries(eta_eigen INTERFACE eta_core Eigen3::Eigen)
+if(TARGET Eigen3::Eigen)
+  add_library(eta_eigen INTERFACE)
+  add_library(eta::eigen ALIAS eta_eigen)
+  target_link_libraries(eta_eigen INTERFACE eta_core Eigen3::Eigen)
+  set_target_properties(eta_eigen PROPERTIES EXPORT_NAME eigen)
+endif()
 eta_embedded_profile(eta_core)

@@ -1,14 +1,17 @@
 add_library(eta_port_api INTERFACE)
 add_library(eta::port_api ALIAS eta_port_api)
-target_include_directories(eta_port_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(eta_port_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(eta_port_api INTERFACE eta::core)
+set_target_properties(eta_port_api PROPERTIES EXPORT_NAME port_api)
 
 add_library(eta_port_null STATIC null/null_port.cpp)
 add_library(eta::port_null ALIAS eta_port_null)
 target_link_libraries(eta_port_null PUBLIC eta::port_api)
 eta_embedded_profile(eta_port_null)
+set_target_properties(eta_port_null PROPERTIES EXPORT_NAME port_null)
 
-if(CMAKE_CROSSCOMPILING)
+if(CMAKE_CROSSCOMPILING AND ETA_MCU_BOARD AND PROJECT_IS_TOP_LEVEL)
   add_subdirectory(${ETA_MCU_BOARD})
 endif()
 
@@ -18,6 +21,7 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
   add_library(eta::port_posix_udp ALIAS eta_port_posix_udp)
   target_link_libraries(eta_port_posix_udp PUBLIC eta::port_api)
   eta_embedded_profile(eta_port_posix_udp)
+  set_target_properties(eta_port_posix_udp PROPERTIES EXPORT_NAME port_posix_udp)
 
   # Cyclone DDS: optional; built when the package (cyclonedds-dev, idlc from cyclonedds-tools)
   # is present. ETA_REQUIRE_CYCLONEDDS=ON makes its absence an error (CI installs it).

@@ -102,6 +102,13 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/local_problem.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/exchange.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/assert.cpp.ci)
+  # A firmware project consuming the installed cross build (examples/minimal_firmware).
+  if(ETA_MCU STREQUAL "m4")
+    add_test(NAME eta.package.cortex_m4f_example_against_installed_cross_build
+      COMMAND ${CMAKE_COMMAND} -DMODE=installed -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_m4 -DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE} -DSIZE=${ETA_MCU_SIZE}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_package.cmake)
+  endif()
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_mcu_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)
   target_link_libraries(eta_mcu_heap_negative PRIVATE eta::core)
@@ -239,6 +246,14 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
       COMMAND ${view} team $<TARGET_FILE:eta_team> ${CMAKE_CURRENT_BINARY_DIR}/view/team --steps 2 --udp-base 47900)
     set_tests_properties(eta.view.team_page_from_node_logs PROPERTIES RUN_SERIAL ON)
   endif()
+  # The CMake package and add_subdirectory, as a firmware project consumes eta
+  # (examples/minimal_firmware, run: one planner period to a plan).
+  foreach(mode installed subdirectory)
+    add_test(NAME eta.package.host_example_${mode}
+      COMMAND ${CMAKE_COMMAND} -DMODE=${mode} -DSOURCE=${PROJECT_SOURCE_DIR} -DBUILD=${PROJECT_BINARY_DIR}
+              -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_package.cmake)
+    set_tests_properties(eta.package.host_example_${mode} PROPERTIES TIMEOUT 600)
+  endforeach()
   # lib/ includes only lib/include, the allowed standard headers and Eigen (no port, no sim_host).
   add_test(NAME eta.lib.includes_stay_inside_lib
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_includes.py ${CMAKE_SOURCE_DIR})

@@ -1,7 +1,9 @@
-// The production image (nosys, NDEBUG, no heap): links the library the way firmware does -- one
-// static Planner<DefaultConfig> running a period on the null port -- so that its size, its
-// stack use and the absence of any allocator can be checked at build time. Never run for
-// results; see benchmarks/ for that.
+// A minimal firmware main: one static Planner<DefaultConfig> running a planning period on the
+// null port, every phase's result checked; exit code 0 when the period produced a plan.
+// Built three ways by eta's ctest (against the installed package on the host, through
+// add_subdirectory, cross-compiled for cortex-m4f against an installed cross build), and it is
+// eta's own production image on the MCU targets (nosys, NDEBUG, no heap: its size, stack use and
+// the absence of any allocator are checked at build time).
 #include "eta/containers/fixed_vector.hpp"
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
