@@ -3,15 +3,21 @@
 #   ETA_MCU_BOARD   the board support folder under port/ (start-up, linker script, image functions)
 #   ETA_MCU_PREFIX  the GNU toolchain prefix (arm-none-eabi-, riscv64-unknown-elf-)
 #   ETA_MCU_FLAGS   the code-generation flags (CPU, ISA, float ABI)
+#   ETA_MCU_EXTRA_CXXFLAGS (optional) C++-only compile flags
+#   ETA_MCU_LINK_FLAGS (optional) the link's own flags, where the compile flags (which the link
+#                   command repeats) must not appear twice; ETA_MCU_FLAGS otherwise
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_C_COMPILER ${ETA_MCU_PREFIX}gcc)
 set(CMAKE_CXX_COMPILER ${ETA_MCU_PREFIX}g++)
 set(CMAKE_ASM_COMPILER ${ETA_MCU_PREFIX}gcc)
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
 
-set(CMAKE_C_FLAGS_INIT "${ETA_MCU_FLAGS} ${ETA_MCU_EXTRA_CFLAGS} -ffunction-sections -fdata-sections")
-set(CMAKE_CXX_FLAGS_INIT "${ETA_MCU_FLAGS} ${ETA_MCU_EXTRA_CFLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -Wno-psabi")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "${ETA_MCU_FLAGS} -Wl,--gc-sections")
+set(CMAKE_C_FLAGS_INIT "${ETA_MCU_FLAGS} -ffunction-sections -fdata-sections")
+set(CMAKE_CXX_FLAGS_INIT "${ETA_MCU_FLAGS} ${ETA_MCU_EXTRA_CXXFLAGS} -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-threadsafe-statics -Wno-psabi")
+if(NOT DEFINED ETA_MCU_LINK_FLAGS)
+  set(ETA_MCU_LINK_FLAGS "${ETA_MCU_FLAGS}")
+endif()
+set(CMAKE_EXE_LINKER_FLAGS_INIT "${ETA_MCU_LINK_FLAGS} -Wl,--gc-sections")
 
 find_program(ETA_MCU_SIZE ${ETA_MCU_PREFIX}size REQUIRED)
 find_program(ETA_MCU_NM ${ETA_MCU_PREFIX}nm REQUIRED)

@@ -12,7 +12,8 @@ eta_embedded_profile(eta_port_null)
 set_target_properties(eta_port_null PROPERTIES EXPORT_NAME port_null)
 
 if(CMAKE_CROSSCOMPILING AND ETA_MCU_BOARD AND PROJECT_IS_TOP_LEVEL)
-  add_subdirectory(${ETA_MCU_BOARD})
+  add_subdirectory(${ETA_MCU_BOARD})  # the board: eta_mcu_semihosted_executable, eta_mcu_production_executable
+  add_subdirectory(mcu_images)
 endif()
 
 # Host network ports (POSIX hosts only).

@@ -7,16 +7,17 @@ set -eu
 target=$1
 elf=$2
 shift 2
-args="arg=$(basename "$elf")"
+# The semihosted command line: newlib (Arm) takes its first word as argv[0]; picolibc (RISC-V)
+# supplies argv[0] itself. RISC-V semihosting output goes to the console chardev (stdout here).
+case "$target" in
+  m4) qemu="qemu-system-arm -M mps2-an386 -cpu cortex-m4" args="arg=$(basename "$elf")" ;;
+  m7) qemu="qemu-system-arm -M mps2-an500 -cpu cortex-m7" args="arg=$(basename "$elf")" ;;
+  rv32) qemu="qemu-system-riscv32 -M virt -bios none -chardev stdio,id=eta_semihosting" args="chardev=eta_semihosting" ;;
+  *) echo "qemu-mcu.sh: unknown target '$target' (m4, m7, rv32)" >&2; exit 2 ;;
+esac
 for a in "$@"; do
   args="$args,arg=$(printf '%s' "$a" | sed 's/,/,,/g')"
 done
-case "$target" in
-  m4) qemu="qemu-system-arm -M mps2-an386 -cpu cortex-m4" ;;
-  m7) qemu="qemu-system-arm -M mps2-an500 -cpu cortex-m7" ;;
-  rv32) qemu="qemu-system-riscv32 -M virt -bios none" ;;
-  *) echo "qemu-mcu.sh: unknown target '$target' (m4, m7, rv32)" >&2; exit 2 ;;
-esac
 icount=""
 [ "${ETA_QEMU_ICOUNT:-0}" = 1 ] && icount="-icount shift=0"
 # shellcheck disable=SC2086

@@ -40,17 +40,23 @@ if(NOT CMAKE_CROSSCOMPILING)
   doctest_discover_tests(eta_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 else()
-  # doctest is a host header package: expose only its own folder to the cross compiler.
-  set(ETA_DOCTEST_INCLUDE ${CMAKE_BINARY_DIR}/doctest_include)
-  file(MAKE_DIRECTORY ${ETA_DOCTEST_INCLUDE})
-  find_path(ETA_DOCTEST_DIR doctest/doctest.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
-  file(CREATE_LINK ${ETA_DOCTEST_DIR}/doctest ${ETA_DOCTEST_INCLUDE}/doctest SYMBOLIC)
-  target_include_directories(eta_tests SYSTEM PRIVATE ${ETA_DOCTEST_INCLUDE})
+  if(ETA_MCU STREQUAL "rv32")
+    # No C++ library to link on this target: doctest_lite, doctest's API subset, header-only.
+    target_include_directories(eta_tests SYSTEM PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_lite)
+  else()
+    # doctest is a host header package: expose only its own folder to the cross compiler.
+    set(ETA_DOCTEST_INCLUDE ${CMAKE_BINARY_DIR}/doctest_include)
+    file(MAKE_DIRECTORY ${ETA_DOCTEST_INCLUDE})
+    find_path(ETA_DOCTEST_DIR doctest/doctest.h PATHS /usr/include NO_CMAKE_FIND_ROOT_PATH REQUIRED)
+    file(CREATE_LINK ${ETA_DOCTEST_DIR}/doctest ${ETA_DOCTEST_INCLUDE}/doctest SYMBOLIC)
+    target_include_directories(eta_tests SYSTEM PRIVATE ${ETA_DOCTEST_INCLUDE})
+    # The Arm test image (only) uses exceptions, for doctest's REQUIRE; lib/ stays -fno-exceptions.
+    target_compile_options(eta_tests PRIVATE -fexceptions)
+  endif()
   target_sources(eta_tests PRIVATE support/no_alloc_guard.cpp)
   target_include_directories(eta_tests PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)  # header-only, heap-free parts
   target_compile_definitions(eta_tests PRIVATE DOCTEST_CONFIG_NO_POSIX_SIGNALS DOCTEST_CONFIG_NO_MULTITHREADING)
-  # The test image (only) uses exceptions, for doctest's REQUIRE; lib/ stays -fno-exceptions.
-  target_compile_options(eta_tests PRIVATE -Wno-psabi -fexceptions)
+  target_compile_options(eta_tests PRIVATE -Wno-psabi)
   eta_mcu_semihosted_executable(eta_tests)
   # Runs under QEMU through CMAKE_CROSSCOMPILING_EMULATOR.
   add_test(NAME eta.${ETA_MCU}.unit_tests COMMAND eta_tests)  # no --duration: no usable clock here
@@ -154,6 +160,15 @@ if(NOT CMAKE_CROSSCOMPILING)
       set_tests_properties(eta.sim.local_milps_vs_cbc PROPERTIES TIMEOUT 1200)
     endif()
   endif()
+  # doctest_lite (the rv32imac suite's harness) reports failures, goes on after a CHECK and ends
+  # a test case at a REQUIRE: 6 cases, 2 failing, with the values and captures of the failure.
+  add_executable(eta_doctest_lite_selftest support/doctest_lite/selftest.cpp)
+  target_include_directories(eta_doctest_lite_selftest PRIVATE support/doctest_lite)
+  eta_strict_warnings(eta_doctest_lite_selftest)
+  add_test(NAME eta.doctest_lite.reports_failures COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:eta_doctest_lite_selftest>
+    -DEXPECT_RC=1 -DEXPECT_STREAM=stdout
+    "-DEXPECT_REGEX=CHECK\\( one == two \\) is NOT correct!\n  values: CHECK\\( 1 == 2 \\)\n  logged: two := 2\n.*REQUIRE_FALSE\\( true \\) is NOT correct!.*test cases: 6 \\| 4 passed \\| 2 failed \\| 0 skipped\n\\[doctest\\] assertions: 13 \\| 11 passed \\| 2 failed"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
   eta_cli_test(eta_milp_afiro_line 0 stdout
     "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0\n$"
     ${data}/netlib/afiro.mps)

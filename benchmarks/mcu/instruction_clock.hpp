@@ -42,7 +42,8 @@ inline void clock_start() {}
 inline std::uint64_t ticks() {
   for (;;) {
     std::uint32_t hi = 0, lo = 0, hi2 = 0;
-    __asm volatile("csrr %0, minstreth\n csrr %1, minstret\n csrr %2, minstreth" : "=r"(hi), "=r"(lo), "=r"(hi2));
+    __asm volatile(".option push\n .option arch, +zicsr\n csrr %0, minstreth\n csrr %1, minstret\n csrr %2, minstreth\n .option pop"
+                   : "=r"(hi), "=r"(lo), "=r"(hi2));
     if (hi == hi2) return (static_cast<std::uint64_t>(hi) << 32) | lo;
   }
 }

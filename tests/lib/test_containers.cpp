@@ -4,7 +4,6 @@
 #include "eta/containers/fixed_vector.hpp"
 #include "eta/status.hpp"
 
-#include <string>
 
 namespace {
 // Algorithms take the capacity-erased view: one function serves every capacity.
@@ -69,12 +68,12 @@ TEST_SUITE("containers") {
   TEST_CASE("every status and error code has a distinct name") {
     for (int i = 0; i < static_cast<int>(eta::Status::kCount); ++i) {
       const char* a = eta::to_string(static_cast<eta::Status>(-i));
-      CHECK(std::string(a) != "unknown");
-      for (int j = 0; j < i; ++j) CHECK(std::string(a) != eta::to_string(static_cast<eta::Status>(-j)));
+      CHECK_FALSE(eta::test::same_text(a, "unknown"));
+      for (int j = 0; j < i; ++j) CHECK_FALSE(eta::test::same_text(a, eta::to_string(static_cast<eta::Status>(-j))));
     }
-    CHECK(std::string(eta::to_string(static_cast<eta::Status>(-100))) == "unknown");
+    CHECK(eta::test::same_text(eta::to_string(static_cast<eta::Status>(-100)), "unknown"));
     for (int i = 0; i < static_cast<int>(eta::ErrorCode::kCount); ++i) {
-      CHECK(std::string(eta::to_string(static_cast<eta::ErrorCode>(i))) != "unknown");
+      CHECK_FALSE(eta::test::same_text(eta::to_string(static_cast<eta::ErrorCode>(i)), "unknown"));
     }
   }
 

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "eta/assert.hpp"
 
@@ -17,5 +18,8 @@ void reset_asserts() noexcept;
 std::uint64_t heap_calls() noexcept;
 /// True when heap_calls() really counts (false on targets without the allocation guard).
 bool heap_counting_enabled() noexcept;
+
+/// Equal C strings (the names from to_string(); no std::string: some targets have no C++ library).
+inline bool same_text(const char* a, const char* b) noexcept { return std::strcmp(a, b) == 0; }
 
 }  // namespace eta::test

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <limits>
-#include <string>
 
 #include "../../support/milp_fixture.hpp"
 #include "../../support/test_profile.hpp"
@@ -300,9 +299,9 @@ TEST_SUITE("milp") {
 
   TEST_CASE("every solver status has a distinct name") {
     for (int i = 0; i < static_cast<int>(MilpStatus::kCount); ++i) {
-      const std::string a = eta::milp::to_string(static_cast<MilpStatus>(i));
-      CHECK(a != "unknown");
-      for (int j = 0; j < i; ++j) CHECK(a != eta::milp::to_string(static_cast<MilpStatus>(j)));
+      const char* a = eta::milp::to_string(static_cast<MilpStatus>(i));
+      CHECK_FALSE(eta::test::same_text(a, "unknown"));
+      for (int j = 0; j < i; ++j) CHECK_FALSE(eta::test::same_text(a, eta::milp::to_string(static_cast<MilpStatus>(j))));
     }
   }
 }

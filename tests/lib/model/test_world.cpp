@@ -1,8 +1,8 @@
 #include <doctest/doctest.h>
 
 #include <limits>
-#include <string>
 
+#include "../../support/test_profile.hpp"
 #include "eta/model/explored.hpp"
 #include "eta/model/world.hpp"
 
@@ -74,7 +74,7 @@ TEST_SUITE("model") {
     (void)w.targets.push_back(eta::model::Target<T>{0, {1, 1}, 2});
     CHECK(validate(view(w)) == WorldStatus::DuplicateId);
     for (int i = 0; i < static_cast<int>(WorldStatus::kCount); ++i) {
-      CHECK(std::string(to_string(static_cast<WorldStatus>(i))) != "unknown");
+      CHECK_FALSE(eta::test::same_text(to_string(static_cast<WorldStatus>(i)), "unknown"));
     }
   }
 
