@@ -12,6 +12,7 @@ add_library(eta_core STATIC
   src/model/formulation.cpp
   src/model/position_search.cpp
   src/model/cgo.cpp
+  src/wire/auth.cpp
   src/wire/codec.cpp
   src/planner/knowledge.cpp
   src/planner/intake.cpp
@@ -29,6 +30,9 @@ target_compile_definitions(eta_core PUBLIC ${ETA_CONFIG_DEFINES})
 # No fused multiply-add in code that instantiates eta's templates either: the same bits everywhere.
 target_compile_options(eta_core INTERFACE -ffp-contract=off)
 set_target_properties(eta_core PROPERTIES EXPORT_NAME core)
+if(ETA_SANITIZE AND NOT CMAKE_CROSSCOMPILING)  # an instrumented library needs the sanitizer runtimes
+  target_link_options(eta_core INTERFACE -fsanitize=address,undefined)
+endif()
 # Eigen: nothing in the library needs linear algebra beyond 2-D points (lib/model/geometry.hpp),
 # so eta_core does not link it. eta::eigen is eta's Eigen configuration (fixed-size only, no
 # malloc, eigen_assert routed to ETA_ASSERT: eta/detail/eigen.hpp) for code that wants it.

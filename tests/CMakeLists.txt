@@ -14,6 +14,7 @@ set(ETA_UNIT_TESTS
   lib/model/test_formulation.cpp
   lib/model/test_cgo.cpp
   lib/wire/test_codec.cpp
+  lib/wire/test_auth.cpp
   lib/planner/test_planner.cpp
   port/test_null_port.cpp
 )
@@ -102,6 +103,7 @@ else()
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/formulation.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/position_search.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/cgo.cpp.ci
+            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/auth.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/codec.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/knowledge.cpp.ci
             ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/intake.cpp.ci
@@ -169,6 +171,19 @@ if(NOT CMAKE_CROSSCOMPILING)
     -DEXPECT_RC=1 -DEXPECT_STREAM=stdout
     "-DEXPECT_REGEX=CHECK\\( one == two \\) is NOT correct!\n  values: CHECK\\( 1 == 2 \\)\n  logged: two := 2\n.*REQUIRE_FALSE\\( true \\) is NOT correct!.*test cases: 6 \\| 4 passed \\| 2 failed \\| 0 skipped\n\\[doctest\\] assertions: 13 \\| 11 passed \\| 2 failed"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
+  # Frame authentication and the attacker (tests/tools/check_attack.py, eta_sim --json): with
+  # --auth the allocation is the plain one; forged, replayed and spoofed frames are all refused
+  # and change nothing; without authentication a spoofer gets in; the 1,000-period soak.
+  if(NOT ETA_SANITIZE)
+    set(attack ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_attack.py $<TARGET_FILE:eta_sim>)
+    add_test(NAME eta.sim.auth_allocation_equals_plain COMMAND ${attack} equal)
+    add_test(NAME eta.sim.attack_forge_with_auth_changes_nothing COMMAND ${attack} attack forge:0.5)
+    add_test(NAME eta.sim.attack_replay_with_auth_changes_nothing COMMAND ${attack} attack replay:0.5)
+    add_test(NAME eta.sim.attack_spoof_with_auth_changes_nothing COMMAND ${attack} attack spoof:3)
+    add_test(NAME eta.sim.attack_spoof_without_auth_steers_the_team COMMAND ${attack} threat spoof:3)
+    add_test(NAME eta.sim.soak_16_robots_1000_periods_auth_loss_restarts_forgery COMMAND ${attack} soak)
+    set_tests_properties(eta.sim.soak_16_robots_1000_periods_auth_loss_restarts_forgery PROPERTIES TIMEOUT 900)
+  endif()
   eta_cli_test(eta_milp_afiro_line 0 stdout
     "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0\n$"
     ${data}/netlib/afiro.mps)

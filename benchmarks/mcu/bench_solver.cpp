@@ -9,6 +9,7 @@
 #include "eta/config.hpp"
 #include "eta/milp/solver.hpp"
 #include "eta/sim/random_milp.hpp"
+#include "eta/wire/codec.hpp"
 #include "instruction_clock.hpp"
 
 namespace {
@@ -36,9 +37,49 @@ std::uint64_t calibrate() {
   return (ticks() - t0) * kInstrPerTick;
 }
 
+/// Frame authentication: instructions to build and tag a State frame, to parse and verify it, and
+/// a full-MTU tag (the MAC alone), each the mean of 100 repetitions.
+void bench_auth() {
+  eta::wire::AuthKey key;
+  for (std::uint8_t i = 0; i < eta::wire::kAuthKeyBytes; ++i) key.bytes[i] = i;
+  static std::uint8_t frame[eta::kMtu], plain[eta::kMtu];
+  volatile std::size_t sink = 0;
+  const eta::wire::StateMsg st{{1.5f, 2.5f}, 1, 1.5f, 4};
+  auto build = [&](const eta::wire::AuthKey* k) {
+    eta::wire::FrameWriter w(k != nullptr ? frame : plain, eta::kMtu, k);
+    w.begin(eta::wire::Header{eta::wire::kVersion, eta::wire::MsgType::State, 1, 2, 3});
+    (void)w.put_state(st);
+    return w.finish();
+  };
+  auto mean = [](std::uint64_t t0, std::uint64_t t1) { return static_cast<unsigned long>((t1 - t0) * kInstrPerTick / 100); };
+  std::uint64_t t0 = ticks();
+  for (int r = 0; r < 100; ++r) sink = sink + build(nullptr);
+  std::uint64_t t1 = ticks();
+  for (int r = 0; r < 100; ++r) sink = sink + build(&key);
+  std::uint64_t t2 = ticks();
+  const std::size_t len = build(&key), plain_len = build(nullptr);
+  for (int r = 0; r < 100; ++r) {
+    eta::wire::FrameView v;
+    sink = sink + (eta::wire::parse_frame(frame, len, v) == eta::wire::Drop::None && eta::wire::authentic(v, key) ? 1u : 0u);
+  }
+  std::uint64_t t3 = ticks();
+  for (int r = 0; r < 100; ++r) {
+    eta::wire::FrameView v;
+    sink = sink + (eta::wire::parse_frame(plain, plain_len, v) == eta::wire::Drop::None ? 1u : 0u);
+  }
+  std::uint64_t t4 = ticks();
+  for (int r = 0; r < 100; ++r) sink = sink + static_cast<std::size_t>(eta::wire::siphash24(key, frame, eta::kMtu - 10) & 1u);
+  std::uint64_t t5 = ticks();
+  std::printf("auth: State frame built plain %lu, built and tagged %lu instructions (%u + %u bytes)\n", mean(t0, t1),
+              mean(t1, t2), static_cast<unsigned>(len - eta::wire::kTagBytes), static_cast<unsigned>(eta::wire::kTagBytes));
+  std::printf("auth: parsed and verified %lu instructions (a plain frame parsed: %lu); tag of %u bytes %lu\n",
+              mean(t2, t3), mean(t3, t4), static_cast<unsigned>(eta::kMtu - 10), mean(t4, t5));
+}
+
 int main() {
   eta::bench::clock_start();
   std::printf("calibration: a 2,000,000-instruction loop counts %lu\n", static_cast<unsigned long>(calibrate()));
+  bench_auth();
   std::printf("seed status nodes pivots instructions\n");
   int n = 0;
   for (int seed = 1; seed <= kInstances; ++seed) {

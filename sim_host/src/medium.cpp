@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "eta/wire/codec.hpp"
+
 namespace eta::sim {
 namespace {
 
@@ -20,7 +22,14 @@ bool parse_prob(const std::string& s, double& p) {
   return end != s.c_str() && *end == '\0' && p >= 0 && p <= 1;
 }
 
-enum Purpose : std::uint64_t { kBernoulli = 1, kBurst, kDistance, kDelay, kDup, kCorrupt, kCorruptBit };
+enum Purpose : std::uint64_t { kBernoulli = 1, kBurst, kDistance, kDelay, kDup, kCorrupt, kCorruptBit, kAttack };
+
+void put_u16(std::vector<std::uint8_t>& f, std::size_t at, std::uint16_t v) {
+  f[at] = static_cast<std::uint8_t>(v & 0xFF);
+  f[at + 1] = static_cast<std::uint8_t>(v >> 8);
+}
+/// The CRC over all but the last two bytes, written into them.
+void seal(std::vector<std::uint8_t>& f) { put_u16(f, f.size() - wire::kCrcBytes, wire::crc16(f.data(), f.size() - wire::kCrcBytes)); }
 
 }  // namespace
 
@@ -75,9 +84,31 @@ std::string parse_loss(const std::string& spec, LossModel& m) {
   return "unknown loss model '" + name + "' (bernoulli, burst, distance, partition, delay, dup, corrupt)";
 }
 
-Medium::Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box)
+std::string parse_attack(const std::string& spec, Attack& a) {
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) return "bad attack '" + spec + "' (expected forge:P, replay:P or spoof:ID)";
+  const std::string name = spec.substr(0, colon), value = spec.substr(colon + 1);
+  if (name == "forge" || name == "replay") {
+    if (!parse_prob(value, a.p)) return "bad probability in '" + spec + "' (expected a number in [0, 1])";
+    a.kind = name == "forge" ? Attack::Forge : Attack::Replay;
+    return "";
+  }
+  if (name == "spoof") {
+    char* end = nullptr;
+    const long id = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || id < 0 || id > 65534) return "spoof: expected a robot id in [0, 65534]";
+    a.kind = Attack::Spoof;
+    a.spoof_id = static_cast<std::uint16_t>(id);
+    return "";
+  }
+  return "unknown attack '" + name + "' (forge, replay, spoof)";
+}
+
+Medium::Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box,
+               const Attack& attack)
     : seed_(seed), loss_(loss), box_(box), slots_(robots), ids_(robots), pos_(robots), comm_(robots), counter_(robots),
-      muted_(robots, false), inbox_(robots), inbox_head_(robots) {
+      muted_(robots, false), inbox_(robots), inbox_head_(robots), attack_(attack), inject_end_(robots, 0),
+      barrier_read_(robots, false) {
   for (std::size_t i = 0; i < robots; ++i) slots_[i] = Slot{this, i};
 }
 
@@ -171,6 +202,13 @@ void Medium::advance() {
   std::stable_sort(due.begin(), due.end(), [](const Pending& a, const Pending& b) {
     return a.to != b.to ? a.to < b.to : a.sender != b.sender ? a.sender < b.sender : a.counter < b.counter;
   });
+  if (attack_.kind == Attack::Replay) {  // what the attacker captures: every frame delivered (bounded)
+    for (const auto& p : due) {
+      if (captured_.size() == 512) captured_.erase(captured_.begin());
+      captured_.emplace_back(step_, p.bytes);
+    }
+  }
+  if (attack_.kind != Attack::None) inject(due);
   for (auto& p : due) {
     hash_ ^= p.sender;
     hash_ *= 1099511628211ull;
@@ -184,12 +222,112 @@ void Medium::advance() {
   }
 }
 
+std::vector<std::uint8_t> Medium::forged(std::size_t to, std::uint64_t k) const {
+  auto u = [&](std::uint64_t what) { return uniform(seed_, kAttack, phase_, to * 16 + k, what); };
+  auto pick = [&](std::uint64_t what, std::size_t n) {
+    return std::min(n - 1, static_cast<std::size_t>(u(what) * static_cast<double>(n)));
+  };
+  const bool tagged = attack_.authenticated;
+  const std::size_t head = wire::kHeaderBytes, tail = wire::kCrcBytes + (tagged ? wire::kTagBytes : 0);
+  const std::size_t len = head + tail + pick(1, kMtu - head - tail + 1);
+  std::vector<std::uint8_t> f(len);
+  for (std::size_t b = 0; b < len; ++b) f[b] = static_cast<std::uint8_t>(pick(100 + b, 256));
+  f[0] = tagged ? wire::kVersionAuth : wire::kVersion;
+  f[1] = static_cast<std::uint8_t>(1 + pick(2, wire::kMsgTypeCount - 1));
+  std::size_t from = pick(3, ids_.size());
+  if (from == to) from = (from + 1) % ids_.size();
+  put_u16(f, 2, ids_[from]);
+  put_u16(f, 6, static_cast<std::uint16_t>(step_));
+  seal(f);
+  return f;
+}
+
+void Medium::inject(std::vector<Pending>& due) {
+  std::vector<Pending> front;
+  const std::uint16_t round = static_cast<std::uint16_t>(step_);
+  for (std::size_t to = 0; to < ids_.size(); ++to) {
+    std::vector<std::vector<std::uint8_t>> frames;
+    if (attack_.kind == Attack::Forge && uniform(seed_, kAttack, phase_, to, 1) < attack_.p) {
+      frames.push_back(forged(to, 0));
+    } else if (attack_.kind == Attack::Replay && uniform(seed_, kAttack, phase_, to, 2) < attack_.p) {
+      std::vector<std::size_t> old;  // frames of an earlier period
+      for (std::size_t c = 0; c < captured_.size(); ++c) {
+        if (captured_[c].first < step_) old.push_back(c);
+      }
+      if (!old.empty()) {
+        const auto c = old[std::min(old.size() - 1, static_cast<std::size_t>(uniform(seed_, kAttack, phase_, to, 3) *
+                                                                              static_cast<double>(old.size())))];
+        std::vector<std::uint8_t> f = captured_[c].second;
+        if (f.size() >= wire::kHeaderBytes + wire::kCrcBytes) {
+          put_u16(f, 6, round);
+          seal(f);
+          frames.push_back(f);
+        }
+      }
+    } else if (attack_.kind == Attack::Spoof && ids_[to] != attack_.spoof_id) {
+      // Well-formed frames as spoof_id; an authenticated team sees a tag of zeros (no key).
+      const wire::AuthKey* none = nullptr;
+      std::uint8_t buf[wire::kMaxFrameBytes];
+      const wire::Pt corner{static_cast<float>(box_.lo.x) + 0.5f, static_cast<float>(box_.lo.y) + 0.5f};
+      auto frame = [&](wire::MsgType t, auto&& fill) {
+        wire::FrameWriter w(buf, kMtu, none);
+        w.begin(wire::Header{wire::kVersion, t, attack_.spoof_id, spoof_seq_++, round});
+        fill(w);
+        std::vector<std::uint8_t> f(buf, buf + w.finish());
+        if (attack_.authenticated) {  // relabelled as authenticated, a zero tag before the CRC
+          f[0] = wire::kVersionAuth;
+          f.insert(f.end() - wire::kCrcBytes, wire::kTagBytes, 0);
+          seal(f);
+        }
+        frames.push_back(f);
+      };
+      frame(wire::MsgType::State, [&](wire::FrameWriter& w) { (void)w.put_state(wire::StateMsg{corner, 1, 1, 50}); });
+      frame(wire::MsgType::Directive, [&](wire::FrameWriter& w) {
+        (void)w.begin_directives(wire::ScoreTag{255, 255, 255, 255});
+        (void)w.put_directive(wire::DirectiveEntry{ids_[to], corner});
+      });
+      frame(wire::MsgType::Assignment, [&](wire::FrameWriter& w) {
+        (void)w.begin_list();
+        for (std::uint8_t id = 0; id < 12; ++id) (void)w.put_assignment(id);
+      });
+    }
+    for (auto& f : frames) {
+      const std::uint16_t sender = f.size() >= 4 ? static_cast<std::uint16_t>(f[2] | (f[3] << 8)) : 0;
+      front.push_back(Pending{phase_, sender, 0, to, std::move(f)});
+      ++injected_total_;
+    }
+  }
+  // Attacker frames first among each receiver's new frames (all is sorted by receiver again). A
+  // receiver that read everything before gets a "no more" after them (inject_end_, an index into
+  // its inbox), so the caller can count what it accepted of them.
+  std::vector<Pending> all;
+  all.reserve(front.size() + due.size());
+  std::size_t a = 0, b = 0;
+  for (std::size_t to = 0; to < ids_.size(); ++to) {
+    std::size_t n = 0;
+    while (a < front.size() && front[a].to == to) {
+      all.push_back(std::move(front[a++]));
+      ++n;
+    }
+    while (b < due.size() && due[b].to == to) all.push_back(std::move(due[b++]));
+    const bool read_all = inbox_head_[to] >= inbox_[to].size();
+    inject_end_[to] = read_all && n > 0 ? inbox_[to].size() + n : 0;
+    barrier_read_[to] = false;
+  }
+  due = std::move(all);
+}
+
 std::int32_t Medium::recv(std::size_t at, std::uint8_t* buf, std::size_t cap, port::RxMeta* meta) {
   auto& box = inbox_[at];
   std::size_t& head = inbox_head_[at];
+  if (inject_end_[at] > 0 && head == inject_end_[at] && !barrier_read_[at]) {
+    barrier_read_[at] = true;  // the attacker's frames are read: "no more" once
+    return 0;
+  }
   if (head >= box.size()) {
     box.clear();
     head = 0;
+    inject_end_[at] = 0;
     return 0;
   }
   const Pending& p = box[head++];

@@ -111,6 +111,10 @@ void print_tables(const RunReport& r, std::ostream& os) {
       if (m.frames_dropped[d] != 0) drops << ' ' << wire::to_string(static_cast<wire::Drop>(d)) << '=' << m.frames_dropped[d];
     }
     if (!drops.str().empty()) os << "frames dropped by receivers, " << method_name(m.method) << ":" << drops.str() << "\n";
+    if (r.options.attack.kind != Attack::None) {
+      os << "attacker frames, " << method_name(m.method) << ": injected " << m.attack_injected << ", accepted "
+         << m.attack_accepted << (r.options.authenticate ? " (frames authenticated)" : " (no authentication)") << "\n";
+    }
   }
   int violations = 0, blocked = 0;
   for (const auto& m : r.methods) {
@@ -185,6 +189,13 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"frames_per_robot_period\": " << fmt(m.frames_per_robot_period, 3)
        << ", \"bytes_per_robot_period\": " << fmt(m.bytes_per_robot_period, 3) << ", \"max_frame_bytes\": " << m.max_frame_bytes
        << ", \"trace_hash\": \"" << hex(m.trace_hash) << "\", ";
+    os << "\"authenticated\": " << (r.options.authenticate ? "true" : "false") << ", \"attack_injected\": " << m.attack_injected
+       << ", \"attack_accepted\": " << m.attack_accepted << ", \"knowledge_full\": " << m.knowledge_full
+       << ", \"peers_full\": " << m.peers_full << ", \"dropped\": {";
+    for (std::size_t d = 1; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
+      os << (d > 1 ? ", " : "") << '"' << wire::to_string(static_cast<wire::Drop>(d)) << "\": " << m.frames_dropped[d];
+    }
+    os << "}, ";
     os << "\"shrinks\": " << m.shrinks << ", \"factorizations\": " << m.factorizations
        << ", \"forced_factorizations\": " << m.forced_factorizations << ", \"factor_peak\": " << m.factor_peak << ", ";
     os << "\"solves\": [";

@@ -310,7 +310,8 @@ class EtaRun {
  public:
   EtaRun(const Scenario& s, Method m, const SimOptions& o, MethodResult& out)
       : s_(s), method_(m), o_(o), out_(out), tr_(s), n_(s.robots.size()), mem_(std::make_unique<Memory>()),
-        medium_(n_, o.seed, o.loss, s.box), ps_(planner_settings(s, m, o)), name_(method_name(m)), down_(n_, false) {}
+        medium_(n_, o.seed, o.loss, s.box, attack_of(o)), ps_(planner_settings(s, m, o)), name_(method_name(m)),
+        down_(n_, false) {}
 
   std::string run() {
     std::string e = start();
@@ -347,6 +348,19 @@ class EtaRun {
     return "";
   }
 
+  static Attack attack_of(const SimOptions& o) {
+    Attack a = o.attack;
+    a.authenticated = o.authenticate;
+    return a;
+  }
+
+  /// Drains robot i's radio; attacker frames waiting first are read alone and what the planner
+  /// accepted of them is counted.
+  void receive(std::size_t i) {
+    if (medium_.attack_waiting(i)) out_.attack_accepted += robots_[i]->receive();
+    (void)robots_[i]->receive();  // frames accepted (counted in the telemetry)
+  }
+
   bool has_fault(std::size_t i, Fault::Kind k, int step) const {
     for (const Fault& f : o_.faults) {
       if (f.robot == s_.robots[i].id && f.kind == k && (k == Fault::Skew || (k == Fault::Restart ? step == f.step : step >= f.step))) {
@@ -364,7 +378,10 @@ class EtaRun {
     for (std::size_t i = 0; i < n_; ++i) {
       down_[i] = has_fault(i, Fault::Crash, step);
       medium_.mute(i, has_fault(i, Fault::Silent, step) || down_[i]);
-      if (has_fault(i, Fault::Restart, step) && robots_[i]->init(medium_.radio(i), ps_) != Status::Ok) return "restart failed";
+      if (has_fault(i, Fault::Restart, step)) {
+        add_telemetry(robots_[i]->telemetry());
+        if (robots_[i]->init(medium_.radio(i), ps_) != Status::Ok) return "restart failed";
+      }
     }
     known_.assign(s_.targets.size(), false);
     tape_.phase = 0;
@@ -455,7 +472,7 @@ class EtaRun {
   std::string plan_phase() {
     for (std::size_t i = 0; i < n_; ++i) {
       if (down_[i]) continue;
-      (void)robots_[i]->receive();  // frames accepted (counted in the telemetry)
+      receive(i);
       timed(i, 0, "plan", [&] { return robots_[i]->plan(); });
       const std::string e = export_problem(
           o_.export_dir, "step" + std::to_string(rec_.step) + "_" + name_ + "_robot" + std::to_string(s_.robots[i].id), mem_->problem.view());
@@ -483,7 +500,7 @@ class EtaRun {
       medium_.advance();
       for (std::size_t i = 0; i < n_; ++i) {
         if (down_[i]) continue;
-        (void)robots_[i]->receive();
+        receive(i);
         timed(i, rnd + 1, "update", [&] { return robots_[i]->update(); });
       }
       record_round_objective();
@@ -523,6 +540,17 @@ class EtaRun {
     out_.steps.push_back(std::move(rec_));
   }
 
+  /// A planner's counters into the method's totals (at the end, and before a restart clears them).
+  void add_telemetry(const planner::Telemetry& t) {
+    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out_.frames_dropped[d] += t.dropped[d];
+    out_.shrinks += t.shrinks;
+    out_.factorizations += t.factorizations;
+    out_.forced_factorizations += t.forced_factorizations;
+    out_.factor_peak = std::max<std::uint64_t>(out_.factor_peak, t.factor_peak);
+    out_.knowledge_full += t.knowledge_full;
+    out_.peers_full += t.dropped[static_cast<std::size_t>(wire::Drop::Overflow)];
+  }
+
   /// Link statistics and every planner's telemetry; the trace hash.
   void finish() {
     out_.link_total = medium_.total();
@@ -535,12 +563,9 @@ class EtaRun {
       const planner::Telemetry& t = r->telemetry();
       out_.robot_frames_sent.push_back(t.frames_sent);
       out_.robot_frames_received.push_back(t.frames_received);
-      for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) out_.frames_dropped[d] += t.dropped[d];
-      out_.shrinks += t.shrinks;
-      out_.factorizations += t.factorizations;
-      out_.forced_factorizations += t.forced_factorizations;
-      out_.factor_peak = std::max<std::uint64_t>(out_.factor_peak, t.factor_peak);
+      add_telemetry(t);
     }
+    out_.attack_injected = medium_.frames_injected();
     out_.trace_hash = trace_hash(out_, medium_.hash());
   }
 
@@ -581,6 +606,29 @@ std::uint64_t trace_hash(const MethodResult& r, std::uint64_t medium_hash) {
   }
   fnv(h, &medium_hash, sizeof medium_hash);
   return h;
+}
+
+std::string parse_auth_key(const std::string& hex, wire::AuthKey& out) {
+  if (hex.size() != 2 * wire::kAuthKeyBytes) return "--auth-key needs 32 hex digits (128 bits)";
+  for (std::size_t i = 0; i < wire::kAuthKeyBytes; ++i) {
+    unsigned v = 0;
+    for (std::size_t d = 0; d < 2; ++d) {
+      const char c = hex[2 * i + d];
+      const int x = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+      if (x < 0) return "--auth-key needs 32 hex digits (128 bits)";
+      v = v * 16 + static_cast<unsigned>(x);
+    }
+    out.bytes[i] = static_cast<std::uint8_t>(v);
+  }
+  return "";
+}
+
+wire::AuthKey simulation_key(std::uint64_t seed) {
+  wire::AuthKey k;
+  for (std::size_t i = 0; i < wire::kAuthKeyBytes; ++i) {
+    k.bytes[i] = static_cast<std::uint8_t>(uniform(seed, 0xA117u, i, 0, 0) * 256.0);
+  }
+  return k;
 }
 
 std::string parse_fault(const std::string& spec, Fault& out) {

@@ -223,6 +223,8 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   ps.max_nodes = o.eta_nodes;
   ps.weights = s.weights;
   ps.neighbours = static_cast<std::uint8_t>(s.k);
+  ps.authenticate = o.authenticate;
+  ps.key = o.key;
   return ps;
 }
 

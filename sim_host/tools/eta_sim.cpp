@@ -23,6 +23,10 @@ const char* kUsage =
     "  --loss MODEL            bernoulli:P | burst:PGB,PBG[,LB] | distance:P | partition:A-B | delay:P | dup:P |\n"
     "                          corrupt:P; repeat the flag to combine models\n"
     "  --fault F               crash:ID@STEP | restart:ID@STEP | silent:ID@STEP | skew:ID (repeatable; ETA)\n"
+    "  --auth                  authenticate every frame (SipHash-2-4 tag; ETA), a team key derived from the seed\n"
+    "  --auth-key HEX          the same with this key (32 hex digits)\n"
+    "  --attack A              forge:P | replay:P | spoof:ID: an attacker in range of every robot (ETA); the\n"
+    "                          tables and JSON count its frames injected and accepted\n"
     "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
     "  --cgo-rows N            rows of MILP memory CGO may use (default: all, enough for any group of\n"
@@ -50,7 +54,7 @@ int main(int argc, char** argv) {
   std::string scenario_arg = "paper", method_arg = "all", svg_dir, json_file;
   eta::sim::SimOptions opt;
   std::string loss_spec;
-  bool quiet = false;
+  bool quiet = false, auth = false, key_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& out) {
@@ -103,6 +107,17 @@ int main(int argc, char** argv) {
       const std::string e = eta::sim::parse_fault(v, f);
       if (!e.empty()) return usage_error(e);
       opt.faults.push_back(f);
+    } else if (a == "--auth") {
+      auth = true;
+    } else if (a == "--auth-key") {
+      if (!value(v)) return usage_error("--auth-key needs 32 hex digits (128 bits)");
+      const std::string e = eta::sim::parse_auth_key(v, opt.key);
+      if (!e.empty()) return usage_error(e);
+      auth = key_given = true;
+    } else if (a == "--attack") {
+      if (!value(v)) return usage_error("--attack needs forge:P, replay:P or spoof:ID");
+      const std::string e = eta::sim::parse_attack(v, opt.attack);
+      if (!e.empty()) return usage_error(e);
     } else if (a == "--record") {
       if (!value(opt.record_file)) return usage_error("--record needs a file");
     } else if (a == "--export-milp") {
@@ -111,6 +126,8 @@ int main(int argc, char** argv) {
       return usage_error("unknown option '" + a + "'");
     }
   }
+  opt.authenticate = auth;
+  if (auth && !key_given) opt.key = eta::sim::simulation_key(opt.seed);
   std::vector<eta::sim::Method> methods;
   if (method_arg == "all") {
     methods = {eta::sim::Method::Int, eta::sim::Method::Dir, eta::sim::Method::IntDir, eta::sim::Method::IntDirTgt,

@@ -47,6 +47,9 @@
 #ifndef ETA_CHECK_BOUNDS          // 1: container indices are checked (handler + safe return)
 #define ETA_CHECK_BOUNDS 1
 #endif
+#ifndef ETA_WIRE_AUTH             // 1: frame authentication (SipHash-2-4 tags) is built in
+#define ETA_WIRE_AUTH 1
+#endif
 
 namespace eta {
 
@@ -69,6 +72,7 @@ inline constexpr std::size_t kMilpMaxNodes = ETA_MILP_MAX_NODES;
 inline constexpr std::size_t kMtu = ETA_MTU;
 inline constexpr std::size_t kPolygonSides = ETA_POLYGON_SIDES;
 inline constexpr bool kCheckBounds = ETA_CHECK_BOUNDS != 0;
+inline constexpr bool kWireAuth = ETA_WIRE_AUTH != 0;
 
 static_assert(kMaxRobots >= 2 && kMaxRobots <= 255, "robot ids are 8-bit on the wire");
 static_assert(kMaxNeighbours >= 1 && kMaxNeighbours < kMaxRobots, "k must be below the robot count");

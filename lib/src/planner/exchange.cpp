@@ -11,6 +11,10 @@ wire::Header PlannerCore::header(wire::MsgType t) noexcept {
   return wire::Header{wire::kVersion, t, self_.id, seq_++, round_};
 }
 
+wire::FrameWriter PlannerCore::writer() noexcept {
+  return wire::FrameWriter(tx_, kMtu, kWireAuth && settings_.authenticate ? &settings_.key : nullptr);
+}
+
 bool PlannerCore::send(wire::FrameWriter& w) noexcept {
   const std::size_t len = w.finish();
   const std::int32_t r = radio_.ops->send(radio_.ctx, port::kBroadcastId, tx_, len);
@@ -25,7 +29,7 @@ bool PlannerCore::send(wire::FrameWriter& w) noexcept {
 
 Status PlannerCore::share() noexcept {
   if (!started_) return Status::InvalidArgument;
-  wire::FrameWriter w(tx_, kMtu);
+  wire::FrameWriter w = writer();
   w.begin(header(wire::MsgType::State));
   if (!w.put_state(wire::StateMsg{to_wire(self_.pos), static_cast<float>(self_.speed),
                                   static_cast<float>(self_.sensing), static_cast<float>(self_.comm)})) {
@@ -112,7 +116,7 @@ void PlannerCore::compute_claims(const model::World<T, kMaxLocalRobots>& world) 
 Status PlannerCore::exchange() noexcept {
   if (!started_) return Status::InvalidArgument;
   bool ok = true;
-  wire::FrameWriter w(tx_, kMtu);
+  wire::FrameWriter w = writer();
   if (has_intentions(settings_.mode)) {
     w.begin(header(wire::MsgType::Intention));
     ok = w.put_state(wire::StateMsg{to_wire(plan_), static_cast<float>(self_.speed), static_cast<float>(self_.sensing),

@@ -31,6 +31,8 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
   wire::FrameView f;
   wire::Drop d = wire::parse_frame(buf, len, f);
   if (d != wire::Drop::None) return drop(d);
+  // Authenticated first: nothing of a frame without the team's tag is looked at further.
+  if (kWireAuth && settings_.authenticate && !wire::authentic(f, settings_.key)) return drop(wire::Drop::Auth);
   if (f.header.sender == self_.id || f.header.sender == port::kBroadcastId) return drop(wire::Drop::Malformed);
   // Decoded once, before anything about its sender is touched: a malformed payload is refused
   // first, and it cannot burn a sequence number in the replay window.

@@ -24,6 +24,8 @@ Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noe
       settings.neighbours > kMaxNeighbours) {
     return Status::InvalidArgument;
   }
+  if (settings.authenticate && !kWireAuth) return Status::NotSupported;
+  if (settings.authenticate && kMtu < wire::kMinMtuAuth) return Status::InvalidArgument;
   radio_ = radio;
   settings_ = settings;
   tel_ = Telemetry{};
@@ -57,7 +59,13 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   plan_ = self.pos;
   seen_targets_.clear();
   seen_obstacles_.clear();
-  for (Peer& p : peers_) p.heard = HeardThisPeriod{};  // what peers said last period is stale now
+  for (Peer& p : peers_) {
+    p.heard = HeardThisPeriod{};  // what peers said last period is stale now
+    // A frame counts only in its own round (the round is in the header, and under its tag when
+    // authenticated), so the replay window starts afresh: each sequence number once per round.
+    // A restarted peer (its sequence numbers start over) is heard at once.
+    p.replay.reset();
+  }
   nbr_count_ = 0;
   directive_count_ = 0;
   my_claim_count_ = 0;

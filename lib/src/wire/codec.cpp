@@ -40,6 +40,7 @@ const char* to_string(Drop d) noexcept {
     case Drop::Stale: return "stale";
     case Drop::Duplicate: return "duplicate";
     case Drop::Overflow: return "overflow";
+    case Drop::Auth: return "auth";
     case Drop::kCount: break;
   }
   return "unknown";
@@ -76,7 +77,7 @@ bool FrameWriter::pos(const Pt& p, std::uint8_t* out) const noexcept {
 void FrameWriter::begin(const Header& h) noexcept {
   len_ = 0;
   count_pos_ = 0;
-  u8(h.version);
+  u8(key_ != nullptr ? kVersionAuth : h.version);
   u8(static_cast<std::uint8_t>(h.type));
   u16(h.sender);
   u16(h.seq);
@@ -148,6 +149,10 @@ bool FrameWriter::put_assignment(std::uint8_t target_id) noexcept {
 }
 
 std::size_t FrameWriter::finish() noexcept {
+  if (key_ != nullptr) {
+    make_tag(*key_, buf_, len_, buf_ + len_);
+    len_ += kTagBytes;
+  }
   const std::uint16_t crc = crc16(buf_, len_);
   u16(crc);
   return len_;
@@ -156,7 +161,9 @@ std::size_t FrameWriter::finish() noexcept {
 Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexcept {
   if (buf == nullptr || len < kHeaderBytes + kCrcBytes) return Drop::Short;
   if (crc16(buf, len - kCrcBytes) != get_u16(buf + len - kCrcBytes)) return Drop::Corrupt;
-  if (buf[0] != kVersion) return Drop::Version;
+  if (buf[0] != kVersion && buf[0] != kVersionAuth) return Drop::Version;
+  const std::size_t tag = buf[0] == kVersionAuth ? kTagBytes : 0;
+  if (len < kHeaderBytes + tag + kCrcBytes) return Drop::Short;
   if (buf[1] == 0 || buf[1] >= kMsgTypeCount) return Drop::Type;
   out.header.version = buf[0];
   out.header.type = static_cast<MsgType>(buf[1]);
@@ -164,12 +171,18 @@ Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexc
   out.header.seq = get_u16(buf + 4);
   out.header.round = get_u16(buf + 6);
   out.payload = buf + kHeaderBytes;
-  out.payload_len = len - kHeaderBytes - kCrcBytes;
+  out.payload_len = len - kHeaderBytes - kCrcBytes - tag;
+  out.frame = buf;
+  out.tag = tag != 0 ? buf + len - kCrcBytes - tag : nullptr;
   const bool state = out.header.type == MsgType::State || out.header.type == MsgType::Intention;
   const std::size_t fixed = state ? kStatePayloadBytes : out.header.type == MsgType::Directive ? kDirectiveHeadBytes : kListHeadBytes;
   if (out.payload_len < fixed) return Drop::Short;
   if (!list_type(out.header.type) && out.payload_len != fixed) return Drop::Malformed;
   return Drop::None;
+}
+
+bool authentic(const FrameView& f, const AuthKey& key) noexcept {
+  return f.tag != nullptr && f.frame != nullptr && tag_matches(key, f.frame, static_cast<std::size_t>(f.tag - f.frame), f.tag);
 }
 
 Drop decode_state(const FrameView& f, StateMsg& out) noexcept {

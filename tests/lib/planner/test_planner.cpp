@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <initializer_list>
 
 #include "eta/model/geometry.hpp"
@@ -44,8 +45,7 @@ T dist(const Pt& a, const Pt& b) {
   return static_cast<T>(__builtin_sqrt(static_cast<double>(dx * dx + dy * dy)));
 }
 
-void start(const Team& team, Mode mode) {
-  eta::planner::PlannerSettings s;
+void start(const Team& team, Mode mode, eta::planner::PlannerSettings s = {}) {
   s.mode = mode;
   s.max_nodes = 400;  // these cases test the update rules: let the local MILPs reach their optimum
   for (std::size_t i = 0; i < team.n; ++i) {
@@ -251,6 +251,80 @@ TEST_SUITE("planner") {
     CHECK(g_planners[0].begin_period(7, nan_robot, kBox, kTau) == eta::Status::InvalidArgument);
     CHECK(g_planners[0].observe_target(Target{3, {1, 1}, 0}) == eta::Status::InvalidArgument);
     CHECK(g_planners[0].observe_obstacle(Rc{{2, 2}, {1, 3}}) == eta::Status::InvalidArgument);
+  }
+
+  TEST_CASE("authentication: only the team's tagged frames count; forged, relabelled and replayed frames are dropped") {
+    Team team = two_robots_one_target();
+    team.robots[2] = Robot{2, {2, 3}, 2, 1, 4};  // an outsider in range, with another key
+    team.n = 3;
+    eta::planner::PlannerSettings s;
+    s.authenticate = true;
+    for (std::uint8_t i = 0; i < eta::wire::kAuthKeyBytes; ++i) s.key.bytes[i] = static_cast<std::uint8_t>(0x5A ^ i);
+    start(team, Mode::IntentionsDirectivesTargets, s);
+    eta::planner::PlannerSettings outsider = s;
+    outsider.key.bytes[0] ^= 1;
+    REQUIRE(g_planners[2].init(g_bus.radio(2), outsider) == eta::Status::Ok);
+    const auto& tel = g_planners[0].telemetry();
+    auto dropped = [&](eta::wire::Drop d) { return tel.dropped[static_cast<std::size_t>(d)]; };
+    sense_and_share(team, 5);
+    // Robot 0 hears robot 1 (its State and observation) and nothing of robot 2.
+    plan_and_exchange(team);
+    REQUIRE(g_planners[0].neighbours().size() == 1);
+    CHECK(g_planners[0].neighbours()[0] == 1);
+    CHECK(dropped(eta::wire::Drop::Auth) >= 2);  // robot 2's State and Intention at least
+    const std::uint32_t auth_before = dropped(eta::wire::Drop::Auth);
+    // Capture robot 1's State of period 6 as robot 0 receives it.
+    REQUIRE(g_planners[1].begin_period(6, team.robots[1], kBox, kTau) == eta::Status::Ok);
+    REQUIRE(g_planners[1].share() == eta::Status::Ok);
+    std::uint8_t frame[256];
+    eta::port::RxMeta meta{};
+    const auto len = static_cast<std::size_t>(g_bus.radio(0).ops->recv(g_bus.radio(0).ctx, frame, sizeof frame, &meta));
+    REQUIRE(len > eta::wire::kTagBytes);
+    while (g_bus.pending(0) > 0) (void)g_bus.radio(0).ops->recv(g_bus.radio(0).ctx, frame + 128, 128, &meta);
+    CHECK(frame[0] == eta::wire::kVersionAuth);
+    REQUIRE(g_planners[0].begin_period(6, team.robots[0], kBox, kTau) == eta::Status::Ok);
+    auto inject = [&](const std::uint8_t* f, std::size_t n) { REQUIRE(g_bus.inject(0, f, n)); };
+    auto fix_crc = [](std::uint8_t* f, std::size_t n) {
+      const std::uint16_t c = eta::wire::crc16(f, n - eta::wire::kCrcBytes);
+      f[n - 2] = static_cast<std::uint8_t>(c & 0xFF);
+      f[n - 1] = static_cast<std::uint8_t>(c >> 8);
+    };
+    inject(frame, len);  // genuine
+    inject(frame, len);  // replayed in the same round
+    CHECK(g_planners[0].receive() == 1);
+    CHECK(dropped(eta::wire::Drop::Duplicate) >= 1);
+    // Replayed in the next round with the round field rewritten (and the CRC fixed): the tag
+    // covers the round, so it is refused; a planner without authentication would take it.
+    REQUIRE(g_planners[0].begin_period(7, team.robots[0], kBox, kTau) == eta::Status::Ok);
+    std::uint8_t moved[256];
+    std::memcpy(moved, frame, len);
+    moved[6] = 7;
+    moved[7] = 0;
+    fix_crc(moved, len);
+    inject(moved, len);
+    // A plain (unauthenticated) copy of the same content: refused too.
+    std::uint8_t plain[256];
+    const std::size_t plain_len = len - eta::wire::kTagBytes;
+    std::memcpy(plain, moved, plain_len - eta::wire::kCrcBytes);
+    plain[0] = eta::wire::kVersion;
+    fix_crc(plain, plain_len);
+    inject(plain, plain_len);
+    CHECK(g_planners[0].receive() == 0);
+    CHECK(dropped(eta::wire::Drop::Auth) == auth_before + 2);
+    eta::planner::PlannerSettings open = s;
+    open.authenticate = false;
+    REQUIRE(g_planners[2].init(g_bus.radio(2), open) == eta::Status::Ok);
+    REQUIRE(g_planners[2].begin_period(7, team.robots[2], kBox, kTau) == eta::Status::Ok);
+    REQUIRE(g_bus.inject(2, moved, len));
+    CHECK(g_planners[2].receive() == 1);  // without authentication the rewritten replay gets in
+    // A restarted robot (its sequence numbers start over) is heard in the next round at once.
+    REQUIRE(g_planners[1].init(g_bus.radio(1), s) == eta::Status::Ok);
+    REQUIRE(g_planners[0].begin_period(8, team.robots[0], kBox, kTau) == eta::Status::Ok);
+    REQUIRE(g_planners[1].begin_period(8, team.robots[1], kBox, kTau) == eta::Status::Ok);
+    REQUIRE(g_planners[1].share() == eta::Status::Ok);
+    CHECK(g_planners[0].receive() >= 1);
+    // Authentication needs it built in and an MTU that carries a tag; bad settings are refused.
+    CHECK(eta::wire::kMinMtuAuth <= eta::kMtu);
   }
 
   TEST_CASE("a robot just inside a neighbour's rounded copy of an obstacle still plans, and ends outside it") {

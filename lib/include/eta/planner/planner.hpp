@@ -57,6 +57,12 @@ struct PlannerSettings {
   model::Weights weights{};              ///< all zero: lexicographic
   std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
                               ///< (0: any path). Neighbours all link to self, so 2 sees the star.
+  /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
+  /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
+  /// used. Needs ETA_WIRE_AUTH and ETA_MTU >= wire::kMinMtuAuth. Off: tags are neither written
+  /// nor checked (an authenticated frame is read as a plain one).
+  bool authenticate = false;
+  wire::AuthKey key{};  ///< the team's key: provisioned, never sent
 };
 
 /// Counters since init(); nothing here is reset by a period.
@@ -176,6 +182,7 @@ class PlannerCore {
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
   bool reachable_for_me(const Point<Scalar>& p, const model::World<Scalar, kMaxLocalRobots>& world) noexcept;
+  wire::FrameWriter writer() noexcept;  ///< into tx_, authenticated when the settings say so
   bool send(wire::FrameWriter& w) noexcept;
   void compute_claims(const model::World<Scalar, kMaxLocalRobots>& world) noexcept;
   wire::Header header(wire::MsgType t) noexcept;

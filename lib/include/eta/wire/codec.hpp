@@ -1,8 +1,10 @@
 // The wire format (spec section 5): explicit little-endian frames, no struct memcpy.
 //
 // Frame, byte offsets:
-//   0 version (kVersion)   1 type (MsgType)   2-3 sender id (u16 LE)   4-5 sequence (u16 LE)
-//   6-7 planning round (u16 LE)   8.. payload   last 2: CRC-16/CCITT-FALSE (LE) over all before it
+//   0 version (kVersion; kVersionAuth: authenticated)   1 type (MsgType)   2-3 sender id (u16 LE)
+//   4-5 sequence (u16 LE)   6-7 planning round (u16 LE)   8.. payload
+//   [kVersionAuth: 8-byte SipHash-2-4 tag over header and payload (eta/wire/auth.hpp)]
+//   last 2: CRC-16/CCITT-FALSE (LE) over all before it
 // Every frame stands alone: a message too large for the MTU is split into several complete
 // frames (observations, directives), each decodable without the others.
 // Positions: signed 16-bit fixed point, 1/kPositionScale m (7.8 mm resolution, +-256 m range);
@@ -22,10 +24,12 @@
 #include "eta/config.hpp"
 #include "eta/containers/span.hpp"
 #include "eta/model/world.hpp"
+#include "eta/wire/auth.hpp"
 
 namespace eta::wire {
 
-inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::uint8_t kVersion = 1;      ///< a plain frame
+inline constexpr std::uint8_t kVersionAuth = 2;  ///< an authenticated frame (a tag before the CRC)
 inline constexpr std::size_t kHeaderBytes = 8;
 inline constexpr std::size_t kCrcBytes = 2;
 inline constexpr std::int32_t kPositionScale = 128;  ///< fixed-point units per metre (positions)
@@ -41,7 +45,10 @@ inline constexpr std::size_t kMaxFrameBytes = 255;       ///< frame lengths are 
 /// The smallest MTU that carries every message (one item per frame): the Directive's.
 inline constexpr std::size_t kMinMtu = kHeaderBytes + kDirectiveHeadBytes + kDirectiveEntryBytes + kCrcBytes;
 static_assert(kMtu >= kMinMtu && kMtu <= kMaxFrameBytes, "ETA_MTU must be in [wire::kMinMtu, wire::kMaxFrameBytes] = [21, 255]");
-/// The most items one frame of kMtu bytes carries (a receiver's decode buffers are this big).
+/// The smallest MTU that carries every message authenticated (29).
+inline constexpr std::size_t kMinMtuAuth = kMinMtu + kTagBytes;
+/// The most items one frame of kMtu bytes carries (a receiver's decode buffers are this big; an
+/// authenticated frame carries kTagBytes less payload).
 inline constexpr std::size_t kPayloadBytes = kMtu - kHeaderBytes - kCrcBytes;
 inline constexpr std::size_t kMaxObsItems = (kPayloadBytes - kListHeadBytes) / kTargetItemBytes;
 inline constexpr std::size_t kMaxDirectiveEntries = (kPayloadBytes - kDirectiveHeadBytes) / kDirectiveEntryBytes;
@@ -61,6 +68,7 @@ enum class [[nodiscard]] Drop : std::uint8_t {
   Stale,        ///< from another planning round, or older than the replay window
   Duplicate,    ///< sequence already seen from that sender
   Overflow,     ///< no room to keep what it says (neighbour table or knowledge full)
+  Auth,         ///< not authenticated, or its tag is wrong (a receiver that requires authentication)
   kCount
 };
 const char* to_string(Drop d) noexcept;
@@ -103,9 +111,11 @@ struct ScoreTag {  ///< the sender's score components (saturated at 255)
 
 /// Builds frames into a caller buffer of `mtu` bytes. Each put_* returns false (and writes
 /// nothing) when the item does not fit the frame or a value is outside the fixed-point range.
+/// With a key, frames are authenticated (kVersionAuth, the tag written by finish()).
 class FrameWriter {
  public:
-  FrameWriter(std::uint8_t* buf, std::size_t mtu) noexcept : buf_(buf), cap_(mtu) {}
+  FrameWriter(std::uint8_t* buf, std::size_t mtu, const AuthKey* key = nullptr) noexcept
+      : buf_(buf), cap_(mtu), key_(key) {}
   void begin(const Header& h) noexcept;
   bool put_state(const StateMsg& s) noexcept;
   /// Observation / Directive / Assignment: a counted list; begin_list first, then items.
@@ -115,27 +125,34 @@ class FrameWriter {
   bool put_directive(const DirectiveEntry& d) noexcept;
   bool put_assignment(std::uint8_t target_id) noexcept;
   std::size_t items() const noexcept { return count_pos_ ? buf_[count_pos_] : 0; }
-  /// Writes the CRC. @return the frame length.
+  /// Writes the tag (with a key) and the CRC. @return the frame length.
   std::size_t finish() noexcept;
 
  private:
-  bool room(std::size_t n) const noexcept { return len_ + n + kCrcBytes <= cap_; }
+  std::size_t trailer() const noexcept { return kCrcBytes + (key_ != nullptr ? kTagBytes : 0); }
+  bool room(std::size_t n) const noexcept { return len_ + n + trailer() <= cap_; }
   void u8(std::uint8_t v) noexcept { buf_[len_++] = v; }
   void u16(std::uint16_t v) noexcept;
   bool pos(const Pt& p, std::uint8_t* out) const noexcept;
   std::uint8_t* buf_;
   std::size_t cap_;
+  const AuthKey* key_;
   std::size_t len_ = 0;
   std::size_t count_pos_ = 0;  ///< offset of the list count (0: no list)
 };
 
-/// A validated frame: header checked (length, CRC, version, type); payload not yet parsed.
+/// A validated frame: header checked (length, CRC, version, type); payload not yet parsed, tag
+/// (of an authenticated frame) not yet checked.
 struct FrameView {
   Header header;
   const std::uint8_t* payload = nullptr;
   std::size_t payload_len = 0;
+  const std::uint8_t* frame = nullptr;  ///< the frame's first byte
+  const std::uint8_t* tag = nullptr;    ///< kVersionAuth: the tag; else nullptr
 };
 Drop parse_frame(const std::uint8_t* buf, std::size_t len, FrameView& out) noexcept;
+/// True when f is authenticated and its tag is right under key.
+bool authentic(const FrameView& f, const AuthKey& key) noexcept;
 
 // Payload decoders. Lists: up to `cap` items are written to out, `n` receives the count
 // (out == nullptr: only checked and counted).

@@ -11,6 +11,13 @@
 //   delay:P              delivered one phase late with probability P
 //   dup:P                delivered twice with probability P
 //   corrupt:P            one random bit flipped with probability P
+// An attacker in range of every robot (--attack), its frames put before the phase's others:
+//   forge:P      per robot and phase with probability P: a random frame with a valid CRC, a real
+//                sender id, the current round, a random type, payload (and tag)
+//   replay:P     per robot and phase with probability P: a frame delivered in an earlier period,
+//                its round rewritten to the current one and its CRC fixed
+//   spoof:ID     an outsider sending as robot ID, every phase to every robot: a State at the box's
+//                corner, a Directive sending the receiver there, an Assignment claiming every target
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -34,6 +41,15 @@ struct LossModel {
 /// Adds one "--loss" spec to m. @return empty on success, else the error.
 std::string parse_loss(const std::string& spec, LossModel& m);
 
+struct Attack {
+  enum Kind { None, Forge, Replay, Spoof } kind = None;
+  double p = 0;             ///< forge, replay: per robot and phase
+  std::uint16_t spoof_id = 0;
+  bool authenticated = false;  ///< the team authenticates: forged frames carry a (random) tag too
+};
+/// Parses one "--attack" spec. @return empty on success, else the error.
+std::string parse_attack(const std::string& spec, Attack& a);
+
 struct LinkStats {
   std::uint64_t sent = 0;       ///< frames offered on this link (receiver in range)
   std::uint64_t delivered = 0;  ///< copies put in the receiver's inbox
@@ -46,7 +62,8 @@ double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64
 
 class Medium {
  public:
-  Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box);
+  Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box,
+         const Attack& attack = Attack{});
   void place(std::size_t i, std::uint16_t id, model::Point<double> pos, double comm);
   void set_step(int step) { step_ = step; }
   /// A muted robot's frames reach nobody (a silent or crashed robot); it still receives.
@@ -61,6 +78,11 @@ class Medium {
   std::size_t max_frame() const { return max_frame_; }
   /// FNV-1a over every delivered frame (sender, receiver, bytes), in delivery order.
   std::uint64_t hash() const { return hash_; }
+  /// Attacker frames put into inboxes so far.
+  std::uint64_t frames_injected() const { return injected_total_; }
+  /// True when robot i's inbox starts with attacker frames not read yet: its next receive() reads
+  /// just those (recv says "no more" after them once), so the caller can count what was accepted.
+  bool attack_waiting(std::size_t i) const { return inject_end_[i] > inbox_head_[i]; }
   /// Called with every frame a robot receives (for recording planner inputs).
   std::function<void(std::size_t robot, const std::uint8_t* frame, std::size_t len)> tap;
 
@@ -79,6 +101,8 @@ class Medium {
   static const port::RadioOps& ops();
   std::int32_t send(std::size_t from, std::uint16_t dest, const std::uint8_t* frame, std::size_t len);
   std::int32_t recv(std::size_t at, std::uint8_t* buf, std::size_t cap, port::RxMeta* meta);
+  void inject(std::vector<Pending>& due);
+  std::vector<std::uint8_t> forged(std::size_t to, std::uint64_t k) const;
 
   std::uint64_t seed_;
   LossModel loss_;
@@ -96,6 +120,12 @@ class Medium {
   std::vector<std::size_t> inbox_head_;
   std::map<std::pair<std::uint16_t, std::uint16_t>, LinkStats> links_;
   std::map<std::pair<std::uint16_t, std::uint16_t>, bool> burst_bad_;
+  Attack attack_;
+  std::vector<std::size_t> inject_end_;      ///< per inbox: index after its attacker frames (0: none waiting)
+  std::vector<bool> barrier_read_;           ///< the "no more" after them was returned
+  std::vector<std::pair<int, std::vector<std::uint8_t>>> captured_;  ///< (step, frame) for replay:P
+  std::uint64_t injected_total_ = 0;
+  std::uint16_t spoof_seq_ = 0x4000;
   std::uint64_t frames_sent_ = 0, bytes_sent_ = 0;
   std::size_t max_frame_ = 0;
   std::uint64_t hash_ = 1469598103934665603ull;

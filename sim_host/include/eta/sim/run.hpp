@@ -32,6 +32,11 @@ struct Fault {
 /// nothing it sends is delivered), "skew:ID" (its planning round is one ahead of the team's).
 std::string parse_fault(const std::string& spec, Fault& out);
 
+/// A team key from 32 hex digits (byte 0 first). @return empty on success, else the error.
+std::string parse_auth_key(const std::string& hex, wire::AuthKey& out);
+/// The simulation's team key when none is given: derived from the seed (a test key, not a secret).
+wire::AuthKey simulation_key(std::uint64_t seed);
+
 struct SimOptions {
   int steps = 5;
   std::uint64_t seed = 1;
@@ -46,6 +51,9 @@ struct SimOptions {
   std::uint32_t cgo_rows = 0;
   std::string export_dir;          ///< non-empty: write every MILP solved, in MPS
   std::vector<Fault> faults;
+  bool authenticate = false;  ///< ETA: every frame authenticated under `key` (--auth)
+  wire::AuthKey key{};        ///< the team's key (--auth-key, or one derived from the seed)
+  Attack attack;              ///< ETA: an attacker on the medium (--attack)
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
                                    ///< C++ include for replay on the MCU (benchmarks/mcu)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
@@ -107,6 +115,10 @@ struct MethodResult {
   std::uint64_t factorizations = 0, forced_factorizations = 0;  ///< ETA: basis factorizations, all robots
   std::uint64_t factor_peak = 0;           ///< ETA: peak factor pool use of any robot [entries]
   std::vector<std::uint64_t> robot_frames_sent, robot_frames_received;  ///< ETA: per robot (scenario order)
+  std::uint64_t attack_injected = 0;  ///< ETA: attacker frames put into inboxes
+  std::uint64_t attack_accepted = 0;  ///< ETA: of those, frames a planner accepted
+  std::uint64_t knowledge_full = 0;   ///< ETA: items dropped because a knowledge table was full (telemetry)
+  std::uint64_t peers_full = 0;       ///< ETA: frames dropped because the peer table was full (Drop::Overflow)
   std::uint64_t trace_hash = 0;
 };
 
