@@ -253,7 +253,7 @@ TEST_SUITE("planner") {
     CHECK(g_planners[0].observe_obstacle(Rc{{2, 2}, {1, 3}}) == eta::Status::InvalidArgument);
   }
 
-  TEST_CASE("authentication: only the team's tagged frames count; forged, relabelled and replayed frames are dropped") {
+  TEST_CASE("authentication: only the team's tagged frames count, forged, relabelled and replayed frames are dropped") {
     Team team = two_robots_one_target();
     team.robots[2] = Robot{2, {2, 3}, 2, 1, 4};  // an outsider in range, with another key
     team.n = 3;

@@ -201,7 +201,7 @@ TEST_SUITE("wire") {
   TEST_CASE("unknown version and type, inconsistent payloads, out-of-range values") {
     std::uint8_t buf[64];
     FrameWriter w(buf, sizeof buf);
-    w.begin(Header{2, MsgType::State, 1, 1, 1});
+    w.begin(Header{3, MsgType::State, 1, 1, 1});  // 1 plain, 2 authenticated
     REQUIRE(w.put_state(StateMsg{Pt{0, 0}, 1, 1, 1}));
     FrameView v;
     CHECK(parse_frame(buf, w.finish(), v) == Drop::Version);
