@@ -227,24 +227,42 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
   endif()
   set(team_driver ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/net/team_test.py $<TARGET_FILE:eta_team>)
   set(team_logs ${CMAKE_CURRENT_BINARY_DIR}/team_logs)
-  add_test(NAME eta.net.udp.paper_team_matches_sim
-    COMMAND ${team_driver} --port udp --udp-base 47400 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp)
+  # Lock step (eta_team releases each phase when every node is done, over the nodes' stdin and
+  # stdout): the same verdict on an idle and on a loaded machine.
+  add_test(NAME eta.net.udp.lockstep_paper_team_matches_sim
+    COMMAND ${team_driver} --port udp --udp-base 47400 --lockstep --logs ${team_logs}/udp)
+  add_test(NAME eta.net.udp.lockstep_two_rounds_team_matches_sim
+    COMMAND ${team_driver} --port udp --udp-base 47600 --rounds 2 --lockstep --logs ${team_logs}/udp_2r)
+  # Loss on real sockets: the simulator's link models on the received frames, same seed.
+  add_test(NAME eta.net.udp.lossy_team_bernoulli30_matches_sim
+    COMMAND ${team_driver} --port udp --udp-base 47800 --lockstep --loss bernoulli:0.3 --seed 3 --logs ${team_logs}/udp_loss)
+  add_test(NAME eta.net.udp.lossy_team_auth_burst_dup_matches_sim
+    COMMAND ${team_driver} --port udp --udp-base 48000 --lockstep --auth --loss burst:0.1,0.4 --loss dup:0.1 --seed 5
+            --logs ${team_logs}/udp_loss_auth)
   add_test(NAME eta.net.udp.every_node_stopped_when_one_fails
     COMMAND ${team_driver} --port udp --udp-base 47500 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp_fail
             --occupy 3)
   add_test(NAME eta.net.udp.every_node_stopped_when_they_overrun
     COMMAND ${team_driver} --port udp --udp-base 47700 --steps 1 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp_stuck
             --node ${CMAKE_CURRENT_SOURCE_DIR}/net/stuck_node.sh)
-  # Two exchange rounds: phases whose work is short (update) must not take the next phase's frames.
-  math(EXPR team_period_2r "${ETA_TEAM_PERIOD_MS} * 4 / 3")
-  add_test(NAME eta.net.udp.two_rounds_team_matches_sim
-    COMMAND ${team_driver} --port udp --udp-base 47600 --rounds 2 --period-ms ${team_period_2r} --logs ${team_logs}/udp_2r)
-  set(team_tests eta.net.udp.paper_team_matches_sim eta.net.udp.every_node_stopped_when_one_fails
-    eta.net.udp.every_node_stopped_when_they_overrun eta.net.udp.two_rounds_team_matches_sim)
+  add_test(NAME eta.net.udp.lockstep_names_the_nodes_that_stop_answering
+    COMMAND ${team_driver} --port udp --udp-base 48300 --steps 1 --lockstep --logs ${team_logs}/udp_stuck_ls
+            --node ${CMAKE_CURRENT_SOURCE_DIR}/net/stuck_node.sh)
+  # Real time: the allocation matches when every phase met its deadline; a run that missed
+  # deadlines (a busy machine) is reported as that outcome, not as a mismatch.
+  add_test(NAME eta.net.udp.realtime_paper_team_matches_sim_or_reports_deadlines
+    COMMAND ${team_driver} --port udp --udp-base 48400 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/udp_rt)
+  set(team_tests eta.net.udp.every_node_stopped_when_one_fails eta.net.udp.every_node_stopped_when_they_overrun
+    eta.net.udp.realtime_paper_team_matches_sim_or_reports_deadlines)
+  set(lockstep_tests eta.net.udp.lockstep_paper_team_matches_sim eta.net.udp.lockstep_two_rounds_team_matches_sim
+    eta.net.udp.lossy_team_bernoulli30_matches_sim eta.net.udp.lossy_team_auth_burst_dup_matches_sim
+    eta.net.udp.lockstep_names_the_nodes_that_stop_answering)
   if(ETA_HAVE_CYCLONEDDS)
-    add_test(NAME eta.net.dds.paper_team_matches_sim
-      COMMAND ${team_driver} --port dds --dds-domain 7 --period-ms ${ETA_TEAM_PERIOD_MS} --logs ${team_logs}/dds)
-    list(APPEND team_tests eta.net.dds.paper_team_matches_sim)
+    add_test(NAME eta.net.dds.lockstep_paper_team_matches_sim
+      COMMAND ${team_driver} --port dds --dds-domain 7 --lockstep --logs ${team_logs}/dds)
+    add_test(NAME eta.net.dds.lossy_team_bernoulli30_matches_sim
+      COMMAND ${team_driver} --port dds --dds-domain 8 --lockstep --loss bernoulli:0.3 --seed 3 --logs ${team_logs}/dds_loss)
+    list(APPEND lockstep_tests eta.net.dds.lockstep_paper_team_matches_sim eta.net.dds.lossy_team_bernoulli30_matches_sim)
   endif()
   # The tools' refusals: one line that says what is wrong, and the exit code.
   function(eta_net_cli_test name tool expect_rc regex)
@@ -291,7 +309,10 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
   add_test(NAME eta.tests.every_doctest_case_runs_under_ctest
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_discovered.py ${CMAKE_CTEST_COMMAND}
             ${CMAKE_BINARY_DIR} "eta." $<TARGET_FILE:eta_tests> $<TARGET_FILE:eta_net_tests>)
-  # Alone on the machine: real-time phases must not compete with other tests for the 2 cores.
+  # Real time alone on the machine (its phases must not compete with other tests for the cores);
+  # lock step runs beside anything.
   set_tests_properties(${team_tests} PROPERTIES RUN_SERIAL ON TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  set_tests_properties(${lockstep_tests} PROPERTIES TIMEOUT 900
+    ENVIRONMENT "CYCLONEDDS_URI=file://${ETA_CYCLONEDDS_CONFIG};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 endif()

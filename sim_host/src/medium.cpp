@@ -38,6 +38,28 @@ double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64
   return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
 }
 
+LinkFate link_fate(const LossModel& m, std::uint64_t seed, std::uint16_t s, std::uint16_t r, std::uint64_t n,
+                   std::size_t len, bool lost_before, double distance2, bool& burst_bad) {
+  auto u = [&](std::uint64_t purpose) { return uniform(seed, s, r, n, purpose); };
+  LinkFate f;
+  f.lost = lost_before;
+  if (!f.lost && m.bernoulli > 0 && u(kBernoulli) < m.bernoulli) f.lost = true;
+  if (!f.lost && m.distance > 0 && u(kDistance) < m.distance * distance2) f.lost = true;
+  if (m.burst) {
+    // The link's state moves along its own frames (in the sender's order): deterministic.
+    const double t = u(kBurst);
+    burst_bad = burst_bad ? !(t < m.burst_bg) : t < m.burst_gb;
+    if (!f.lost && burst_bad && u(kBernoulli + 100) < m.burst_loss) f.lost = true;
+  }
+  if (f.lost) return f;
+  if (m.corrupt > 0 && u(kCorrupt) < m.corrupt && len > 0) {
+    f.corrupt_bit = static_cast<long>(u(kCorruptBit) * static_cast<double>(len * 8));
+  }
+  f.delayed = m.delay > 0 && u(kDelay) < m.delay;
+  f.twice = m.dup > 0 && u(kDup) < m.dup;
+  return f;
+}
+
 std::string parse_loss(const std::string& spec, LossModel& m) {
   const auto colon = spec.find(':');
   if (colon == std::string::npos) return "bad loss model '" + spec + "' (expected NAME:VALUE)";
@@ -152,36 +174,26 @@ std::int32_t Medium::send(std::size_t from, std::uint16_t dest, const std::uint8
     const std::uint16_t r = ids_[to];
     LinkStats& st = links_[{s, r}];
     ++st.sent;
-    auto u = [&](std::uint64_t purpose) { return uniform(seed_, s, r, n, purpose); };
-    bool lost = false;
-    if (loss_.partition_from >= 0 && step_ >= loss_.partition_from && step_ <= loss_.partition_to &&
-        ((pos_[from].x < mid) != (pos_[to].x < mid))) {
-      lost = true;
-    }
-    if (!lost && loss_.bernoulli > 0 && u(kBernoulli) < loss_.bernoulli) lost = true;
-    if (!lost && loss_.distance > 0 && range > 0 && u(kDistance) < loss_.distance * d2 / (range * range)) lost = true;
-    if (loss_.burst) {
-      // The link's state moves along its own frames (in the sender's order): deterministic.
-      bool& bad = burst_bad_[{s, r}];
-      const double t = u(kBurst);
-      bad = bad ? !(t < loss_.burst_bg) : t < loss_.burst_gb;
-      if (!lost && bad && u(kBernoulli + 100) < loss_.burst_loss) lost = true;
-    }
-    if (lost) {
+    const bool partitioned = loss_.partition_from >= 0 && step_ >= loss_.partition_from && step_ <= loss_.partition_to &&
+                             ((pos_[from].x < mid) != (pos_[to].x < mid));
+    bool no_burst = false;
+    const LinkFate fate = link_fate(loss_, seed_, s, r, n, len, partitioned, range > 0 ? d2 / (range * range) : 0,
+                                    loss_.burst ? burst_bad_[{s, r}] : no_burst);
+    if (fate.lost) {
       ++st.lost;
       continue;
     }
     Pending p{phase_ + 1, s, n, to, std::vector<std::uint8_t>(frame, frame + len)};
-    if (loss_.corrupt > 0 && u(kCorrupt) < loss_.corrupt && len > 0) {
-      const auto bit = static_cast<std::size_t>(u(kCorruptBit) * static_cast<double>(len * 8));
+    if (fate.corrupt_bit >= 0) {
+      const auto bit = static_cast<std::size_t>(fate.corrupt_bit);
       p.bytes[bit / 8] = static_cast<std::uint8_t>(p.bytes[bit / 8] ^ (1u << (bit % 8)));
       ++st.corrupted;
     }
-    if (loss_.delay > 0 && u(kDelay) < loss_.delay) {
+    if (fate.delayed) {
       p.due += 1;
       ++st.delayed;
     }
-    const bool twice = loss_.dup > 0 && u(kDup) < loss_.dup;
+    const bool twice = fate.twice;
     st.bytes += len;
     ++st.delivered;
     pending_.push_back(p);

@@ -37,11 +37,12 @@ void PhaseRadio::poll() {
       return;
     }
     ++stats_.received;
+    const std::uint64_t number = arrived_[meta.sender]++;
     if (held_.size() >= kMaxHeld) {
       ++stats_.overflow;
       continue;
     }
-    held_.push_back(Held{meta.sender, meta.rx_time_us, std::vector<std::uint8_t>(buf, buf + n)});
+    held_.push_back(Held{meta.sender, meta.rx_time_us, number, std::vector<std::uint8_t>(buf, buf + n)});
   }
 }
 
@@ -52,6 +53,34 @@ void PhaseRadio::release(std::uint64_t boundary_us) {
   std::vector<Held> now, later;
   for (Held& h : held_) (h.rx_us < boundary_us ? now : later).push_back(std::move(h));
   held_ = std::move(later);
+  hand_over(now);
+}
+
+bool PhaseRadio::release_counts(const Counts& sent, const std::vector<Position>& exact) {
+  poll();
+  for (const auto& [id, n] : sent) {
+    const auto it = arrived_.find(id);
+    if (id != self_ && n > 0 && (it == arrived_.end() || it->second < n)) return false;
+  }
+  std::vector<Held> now, later;
+  for (Held& h : held_) {
+    const auto it = sent.find(h.sender);
+    (it != sent.end() && h.n < it->second ? now : later).push_back(std::move(h));
+  }
+  held_ = std::move(later);
+  exact_ = exact;
+  hand_over(now);
+  return true;
+}
+
+std::string link_models_supported(const LossModel& m) {
+  if (m.distance > 0) return "distance:P needs the robots' true distance (the simulator's medium only)";
+  if (m.partition_from >= 0) return "partition:A-B needs the robots' true positions (the simulator's medium only)";
+  if (m.delay > 0) return "delay:P needs the medium's phase clock (the simulator's medium only)";
+  return "";
+}
+
+void PhaseRadio::hand_over(std::vector<Held>& now) {
   // This phase's States first: they place their senders for the range gate.
   for (const Held& h : now) {
     wire::FrameView f;
@@ -62,13 +91,16 @@ void PhaseRadio::release(std::uint64_t boundary_us) {
     positions_.push_back(Position{h.sender, static_cast<double>(st.pos.x), static_cast<double>(st.pos.y),
                                   static_cast<double>(st.comm)});
   }
-  std::stable_sort(now.begin(), now.end(), [](const Held& a, const Held& b) { return a.sender < b.sender; });
+  std::stable_sort(now.begin(), now.end(), [](const Held& a, const Held& b) {
+    return a.sender != b.sender ? a.sender < b.sender : a.n < b.n;
+  });
   ready_.erase(ready_.begin(), ready_.begin() + static_cast<std::ptrdiff_t>(next_));
   next_ = 0;
   for (Held& h : now) {
     if (gate_) {
-      const auto it = std::find_if(positions_.begin(), positions_.end(), [&h](const Position& p) { return p.id == h.sender; });
-      if (it == positions_.end()) {
+      const std::vector<Position>& where = exact_.empty() ? positions_ : exact_;
+      const auto it = std::find_if(where.begin(), where.end(), [&h](const Position& p) { return p.id == h.sender; });
+      if (it == where.end()) {
         ++stats_.no_state;
         continue;
       }
@@ -77,6 +109,21 @@ void PhaseRadio::release(std::uint64_t boundary_us) {
         ++stats_.out_of_range;
         continue;
       }
+    }
+    // In range: the link models, as the medium applies them to this link's frame number n.
+    const LinkFate fate = link_fate(links_, seed_, h.sender, self_, h.n, h.bytes.size(), false, 0, burst_bad_[h.sender]);
+    if (fate.lost) {
+      ++stats_.lost;
+      continue;
+    }
+    if (fate.corrupt_bit >= 0) {
+      const auto bit = static_cast<std::size_t>(fate.corrupt_bit);
+      h.bytes[bit / 8] = static_cast<std::uint8_t>(h.bytes[bit / 8] ^ (1u << (bit % 8)));
+      ++stats_.corrupted;
+    }
+    if (fate.twice) {
+      ++stats_.duplicated;
+      ready_.push_back(h);
     }
     ready_.push_back(std::move(h));
   }
@@ -88,6 +135,7 @@ const port::RadioOps& PhaseRadio::ops() {
       [](void* ctx, std::uint16_t dest, const std::uint8_t* f, std::size_t len) {
         auto* r = static_cast<PhaseRadio*>(ctx);
         r->stats_.max_sent = std::max(r->stats_.max_sent, len);
+        ++r->stats_.sent;
         return r->inner_.ops->send(r->inner_.ctx, dest, f, len);
       },
       [](void* ctx, std::uint8_t* buf, std::size_t cap, port::RxMeta* meta) -> std::int32_t {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -28,7 +29,10 @@ const char* kUsage =
     "                          prints 'READY ID' when its port is up and reads 'START T' from stdin\n"
     "  --discovery-timeout-ms T  DDS: wait at most T for every peer to match (default 20000);\n"
     "                          configure Cyclone DDS with CYCLONEDDS_URI\n"
-    "  --log FILE              the node's log (default: node<ID>.log)\n";
+    "  --log FILE              the node's log (default: node<ID>.log)\n"
+    "  With --lockstep the node closes each phase only when the launcher says so: it prints\n"
+    "  'DONE STEP K SENT' (frames sent so far) and reads 'GO STEP K ID:N ...' (each robot's frames\n"
+    "  sent so far), then waits until those have all arrived.\n";
 
 int fail(const std::string& what, int code = 2) {
   std::cerr << "eta_node: " << what << "\n";
@@ -126,6 +130,7 @@ int main(int argc, char** argv) {
     std::string word;
     long long t = -1;
     if (!(std::cin >> word >> t) || word != "START" || t < 0) return fail("expected 'START T' on stdin", 1);
+    std::getline(std::cin, word);  // the rest of the START line: lock step reads lines after it
     start_us = t;
   }
   std::ofstream log(log_file);
@@ -135,6 +140,7 @@ int main(int argc, char** argv) {
   const auto mem = std::make_unique<RobotMemory>();
   eta::planner::PlannerCore planner(mem->view());
   PhaseRadio phases(radio, flags.range_gate);
+  phases.set_links(opt.loss, opt.seed, me);
   if (planner.init(phases.radio(), planner_settings(sc, method, opt)) != eta::Status::Ok) return fail("planner init failed", 1);
 
   const Schedule sched{static_cast<std::uint64_t>(start_us), static_cast<std::uint64_t>(period_ms) * 1000u, opt.rounds};
@@ -147,12 +153,57 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::microseconds(left < 1000 ? left : 1000));
     }
   };
+  // Closes phase k of period step: in real time at its boundary; in lock step when eta_team
+  // says every node is done with it, and this node has each robot's frames of it.
+  auto close_phase = [&](int step, int k) -> std::string {
+    if (!flags.lockstep) {
+      wait_until(sched.boundary(step, k));
+      phases.release(sched.boundary(step, k));
+      return "";
+    }
+    char where[96];  // this period's true position (exact, %a), which the launcher relays to every node's range gate
+    std::snprintf(where, sizeof where, "%a %a", tr.pos[self].x, tr.pos[self].y);
+    std::cout << "DONE " << step << ' ' << k << ' ' << phases.stats().sent << ' ' << where << std::endl;
+    std::string line;
+    if (!std::getline(std::cin, line)) return "lockstep: the launcher went away";
+    std::istringstream is(line);
+    std::string word, pair;
+    int s2 = 0, k2 = 0;
+    if (!(is >> word >> s2 >> k2) || word != "GO" || s2 != step || k2 != k) return "lockstep: expected 'GO " +
+        std::to_string(step) + " " + std::to_string(k) + " ...', got '" + line + "'";
+    PhaseRadio::Counts sent;
+    std::vector<PhaseRadio::Position> exact;
+    std::string x, y;
+    while (is >> pair >> x >> y) {  // ID:SENT X Y
+      const auto colon = pair.find(':');
+      long id_of = 0, n = 0;
+      char* ex = nullptr;
+      char* ey = nullptr;
+      const double px = std::strtod(x.c_str(), &ex), py = std::strtod(y.c_str(), &ey);
+      std::size_t j = 0;
+      if (colon == std::string::npos || !to_long(pair.substr(0, colon), 0, 65534, id_of) ||
+          !to_long(pair.substr(colon + 1), 0, 0x7FFFFFFFFFFFFFFFL, n) || *ex != '\0' || *ey != '\0') {
+        return "lockstep: bad count '" + pair + " " + x + " " + y + "'";
+      }
+      while (j < sc.robots.size() && sc.robots[j].id != id_of) ++j;
+      if (j == sc.robots.size()) return "lockstep: robot " + std::to_string(id_of) + " is not in the scenario";
+      sent[static_cast<std::uint16_t>(id_of)] = static_cast<std::uint64_t>(n);
+      exact.push_back(PhaseRadio::Position{static_cast<std::uint16_t>(id_of), px, py, sc.robots[j].comm});
+    }
+    const std::uint64_t give_up = monotonic_us() + 30000000u;
+    while (!phases.release_counts(sent, exact)) {
+      if (monotonic_us() > give_up) return "lockstep: frames of step " + std::to_string(step) + " phase " + std::to_string(k) +
+                                           " still missing after 30 s (lost on the network?)";
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    return "";
+  };
   log << format_node_header(me, method_name(method), opt.steps, opt.rounds) << std::flush;
   std::uint64_t delivered = 0;
   for (int step = 1; step <= opt.steps; ++step) {
     NodeStep rec;
     rec.step = step;
-    wait_until(sched.period_start(step));
+    if (!flags.lockstep) wait_until(sched.period_start(step));
     rec.before = tr.pos[self];
     std::vector<bool> known(sc.targets.size(), false);
     const std::string e = begin_robot_period(tr, self, step, static_cast<std::uint16_t>(step), planner, known);
@@ -166,17 +217,17 @@ int main(int argc, char** argv) {
       if (st != eta::Status::Ok) std::cerr << "eta_node " << me << ": step " << step << " " << what << ": " << eta::to_string(st) << "\n";
     };
     phase("share", planner.share());
-    if (monotonic_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
+    if (!flags.lockstep && monotonic_us() > sched.boundary(step, 0)) ++rec.deadline_misses;
     const std::uint32_t solves0 = planner.telemetry().solves, failed0 = solves_without_answer(planner.telemetry());
     for (int k = 0; k <= opt.rounds; ++k) {
-      wait_until(sched.boundary(step, k));
-      phases.release(sched.boundary(step, k));
+      const std::string le = close_phase(step, k);
+      if (!le.empty()) return fail(le, 1);
       (void)planner.receive();
       const std::uint64_t t0 = monotonic_us();
       phase(k == 0 ? "plan" : "update", k == 0 ? planner.plan() : planner.update());
       rec.plan_us += static_cast<double>(monotonic_us() - t0);
       if (k < opt.rounds) phase("exchange", planner.exchange());
-      if (monotonic_us() > sched.due(step, k)) ++rec.deadline_misses;
+      if (!flags.lockstep && monotonic_us() > sched.due(step, k)) ++rec.deadline_misses;
     }
     rec.unsolved = static_cast<int>(solves_without_answer(planner.telemetry()) - failed0);
     rec.last_status = planner.telemetry().solves != solves0 ? eta::milp::to_string(planner.info().status) : "-";

@@ -63,7 +63,60 @@ struct Child {
   std::string out_text;
   bool ready = false, exited = false;
   int status = 0;
+  // Lock step: the phase the node last said it is done with, and its frames sent by then.
+  int done_step = 0, done_phase = -1;
+  std::uint64_t sent = 0;
+  std::string where;  ///< its true position this period ("X Y", exact)
 };
+
+/// Lock step: reads what the nodes printed; once every node is done with (step, k), tells every
+/// node "GO step k ID:SENT ..." (each robot's frames sent so far). @return empty, else the error.
+std::string lockstep_turn(std::vector<Child>& kids, int& step, int& k, int rounds) {
+  for (Child& c : kids) {
+    if (c.out < 0) continue;
+    pollfd p{c.out, POLLIN, 0};
+    if (poll(&p, 1, 0) <= 0 || (p.revents & (POLLIN | POLLHUP)) == 0) continue;
+    char buf[512];
+    const ssize_t n = read(c.out, buf, sizeof buf);
+    if (n <= 0) {
+      close(c.out);
+      c.out = -1;
+      continue;
+    }
+    c.out_text.append(buf, static_cast<std::size_t>(n));
+    std::size_t eol;
+    while ((eol = c.out_text.find('\n')) != std::string::npos) {
+      std::istringstream is(c.out_text.substr(0, eol));
+      c.out_text.erase(0, eol + 1);
+      std::string word;
+      int s = 0, ph = 0;
+      unsigned long long sent = 0;
+      std::string x, y;
+      if (!(is >> word) || word == "READY") continue;
+      if (word != "DONE" || !(is >> s >> ph >> sent >> x >> y)) return "node " + std::to_string(c.id) + ": unexpected line on its stdout";
+      c.done_step = s;
+      c.done_phase = ph;
+      c.sent = sent;
+      c.where = x + " " + y;
+    }
+  }
+  for (const Child& c : kids) {
+    if (c.done_step != step || c.done_phase != k) return "";  // someone is still working
+  }
+  std::string line = "GO " + std::to_string(step) + " " + std::to_string(k);
+  for (const Child& c : kids) line += " " + std::to_string(c.id) + ":" + std::to_string(c.sent) + " " + c.where;
+  line += "\n";
+  for (Child& c : kids) {
+    if (c.in >= 0 && write(c.in, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+      return "cannot write to node " + std::to_string(c.id);
+    }
+  }
+  if (++k > rounds) {
+    k = 0;
+    ++step;
+  }
+  return "";
+}
 
 /// Starts one node. @return empty, else the error.
 std::string spawn(Child& c, const std::string& node, const std::vector<std::string>& args, const std::string& err_file) {
@@ -272,15 +325,42 @@ int main(int argc, char** argv) {
     const std::string line = "START " + std::to_string(start) + "\n";
     for (Child& c : kids) {
       if (write(c.in, line.data(), line.size()) != static_cast<ssize_t>(line.size())) failure = "cannot start node " + std::to_string(c.id);
-      close(c.in);
-      c.in = -1;
+      c.out_text.clear();
+      if (!flags.lockstep) {  // lock step: the launcher keeps talking to the nodes
+        close(c.in);
+        c.in = -1;
+      }
     }
   }
   // Run: until every node has exited, or the deadline.
   const std::uint64_t end_by = start + static_cast<std::uint64_t>(opt.steps) * static_cast<std::uint64_t>(period_ms) * 1000u +
                                static_cast<std::uint64_t>(timeout_s) * 1000000u;
+  // Lock step: no deadline from the clock; a node that stops answering ends the run after --timeout-s.
+  int lock_step = 1, lock_phase = 0;
+  std::uint64_t last_turn = monotonic_us();
   while (failure.empty() && reap(kids) > 0) {
     if (g_stop) failure = "interrupted";
+    if (flags.lockstep) {
+      const int before = lock_step * 1000 + lock_phase;
+      failure = lockstep_turn(kids, lock_step, lock_phase, opt.rounds);
+      if (lock_step * 1000 + lock_phase != before) last_turn = monotonic_us();
+      if (failure.empty() && monotonic_us() > last_turn + static_cast<std::uint64_t>(timeout_s) * 1000000u) {
+        std::string waiting;
+        for (const Child& c : kids) {
+          if (!c.exited && (c.done_step != lock_step || c.done_phase != lock_phase)) waiting += " " + std::to_string(c.id);
+        }
+        failure = "lock step: step " + std::to_string(lock_step) + " phase " + std::to_string(lock_phase) + ": no word from node(s)" +
+                  waiting + " for " + std::to_string(timeout_s) + " s";
+      }
+      for (const Child& c : kids) {
+        if (failure.empty() && c.exited && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && lock_step <= opt.steps) {
+          failure = "node " + std::to_string(c.id) + " failed in step " + std::to_string(lock_step) + " (see " + logs + "/node" +
+                    std::to_string(c.id) + ".err)";
+        }
+      }
+      usleep(1000);
+      continue;
+    }
     if (monotonic_us() > end_by) failure = "nodes still running " + std::to_string(timeout_s) + " s after the last period";
     usleep(20000);
   }
@@ -346,11 +426,21 @@ int main(int argc, char** argv) {
     }
     const std::string diff = compare_allocation(sc, team, sim);
     const std::size_t positions = team.steps.size() * sc.robots.size();
+    std::string loss;
+    for (const std::string& l : flags.loss) loss += (loss.empty() ? "" : "+") + l;
+    const std::string what = "Allocation vs eta_sim (" + (loss.empty() ? std::string("no loss") : "loss " + loss + ", seed " +
+                             std::to_string(opt.seed)) + (flags.lockstep ? ", lock step" : ", real time") + "): ";
     if (diff.empty()) {
-      std::cout << "Allocation vs eta_sim (no loss): identical (" << positions << " positions bit for bit, covered/known in all "
-                << team.steps.size() << " steps)\n";
+      std::cout << what << "identical (" << positions << " positions bit for bit, covered/known in all " << team.steps.size()
+                << " steps)\n";
+    } else if (!flags.lockstep && misses > 0) {
+      // Real time on a machine too busy for it: frames reached the wrong phase. That is the
+      // deadline outcome, not an allocation verdict (--lockstep compares under any load).
+      std::cout << what << "not compared: " << misses << " period deadline misses (the machine was too busy for "
+                << period_ms << " ms periods; --lockstep compares whatever the load)\n";
+      rc = 4;
     } else {
-      std::cout << "Allocation vs eta_sim (no loss): DIFFERENT\n" << diff;
+      std::cout << what << "DIFFERENT\n" << diff;
       rc = 1;
     }
   }

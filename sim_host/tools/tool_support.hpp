@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "eta/sim/simulator.hpp"
+#include "eta/sim/team.hpp"
 
 namespace eta::sim::tools {
 
@@ -41,6 +42,9 @@ struct TeamFlags {
   SimOptions opt;  ///< steps, rounds, eta_nodes
   long period_ms = 1000, udp_base = 47400, dds_domain = 0;
   bool range_gate = true;
+  bool lockstep = false;              ///< phases released by the launcher, not the clock
+  std::vector<std::string> loss;      ///< --loss specs (parsed into opt.loss)
+  std::string auth_key;               ///< --auth-key HEX ("" with --auth: the key derived from the seed)
 
   /// The same flags as arguments (what eta_team passes to each node).
   std::vector<std::string> args() const {
@@ -49,6 +53,17 @@ struct TeamFlags {
                                   "--profile", profile, "--period-ms", std::to_string(period_ms), "--udp-base",
                                   std::to_string(udp_base), "--dds-domain", std::to_string(dds_domain)};
     if (!range_gate) a.push_back("--no-range-gate");
+    if (lockstep) a.push_back("--lockstep");
+    for (const std::string& l : loss) {
+      a.push_back("--loss");
+      a.push_back(l);
+    }
+    a.push_back("--seed");
+    a.push_back(std::to_string(opt.seed));
+    if (opt.authenticate) {
+      a.push_back(auth_key.empty() ? "--auth" : "--auth-key");
+      if (!auth_key.empty()) a.push_back(auth_key);
+    }
     return a;
   }
 };
@@ -64,7 +79,14 @@ inline constexpr const char* kTeamFlagsUsage =
     "  --period-ms P           real-time period [ms] (default: 1000)\n"
     "  --udp-base PORT         UDP: the robot at scenario index j uses 127.0.0.1:PORT+j (default: 47400)\n"
     "  --dds-domain D          DDS: domain id (default: 0)\n"
-    "  --no-range-gate         nodes hear every team member, not only those within radio range\n";
+    "  --no-range-gate         nodes hear every team member, not only those within radio range\n"
+    "  --lockstep              phases are released by eta_team when every node is done with the last one\n"
+    "                          (over the nodes' stdin/stdout, never the radio): the same frames in every\n"
+    "                          phase whatever the machine's load; without it, real time (--period-ms)\n"
+    "  --loss MODEL            the simulator's link models on the received frames (bernoulli, burst, dup,\n"
+    "                          corrupt; repeatable), as eta_sim --loss with the same --seed\n"
+    "  --seed S                seed of the link models and of the derived team key (default: 1)\n"
+    "  --auth, --auth-key HEX  authenticate every frame, as eta_sim\n";
 
 /// If argv[i] is a team flag, consumes it and its value (advancing i).
 /// @return 1 taken, 0 not a team flag, -1 a bad or missing value (error says which).
@@ -83,6 +105,28 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
   long n = 0;
   if (a == "--no-range-gate") {
     f.range_gate = false;
+  } else if (a == "--lockstep") {
+    f.lockstep = true;
+  } else if (a == "--loss") {
+    if (!value()) return bad("--loss needs a model");
+    const std::string e = parse_loss(v, f.opt.loss);
+    if (!e.empty()) return bad(e);
+    const std::string unsupported = link_models_supported(f.opt.loss);
+    if (!unsupported.empty()) return bad("--loss " + v + ": " + unsupported);
+    f.loss.push_back(v);
+  } else if (a == "--seed") {
+    if (!value() || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return bad("--seed needs a non-negative integer");
+    f.opt.seed = static_cast<std::uint64_t>(n);
+    if (f.opt.authenticate && f.auth_key.empty()) f.opt.key = simulation_key(f.opt.seed);
+  } else if (a == "--auth") {
+    f.opt.authenticate = true;
+    if (f.auth_key.empty()) f.opt.key = simulation_key(f.opt.seed);
+  } else if (a == "--auth-key") {
+    if (!value()) return bad("--auth-key needs 32 hex digits (128 bits)");
+    const std::string e = parse_auth_key(v, f.opt.key);
+    if (!e.empty()) return bad(e);
+    f.opt.authenticate = true;
+    f.auth_key = v;
   } else if (a == "--scenario") {
     if (!value()) return bad("--scenario needs a value");
     f.scenario = v;

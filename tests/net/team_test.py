@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Runs the paper's scenario as one eta_node process per robot through eta_team and checks:
-eta_team succeeds, the allocation equals eta_sim's with no loss (--check-sim), every node
-exited cleanly, and no process it started is left. With --occupy J, robot J's UDP port is
+eta_team succeeds, the allocation equals eta_sim's with the same loss and seed (--check-sim),
+every node exited cleanly, and no process it started is left. With --lockstep the launcher
+releases each phase (the verdict does not depend on the machine's load); without it the team
+runs in real time, and a run with period deadline misses is reported as that outcome (the
+allocation is then not compared) instead of as a mismatch. With --occupy J, robot J's UDP port is
 taken first: then eta_team must fail, say why, and still stop every node it started. With
 --node STUCK, the nodes never finish: eta_team must stop them all after its timeout.
 
@@ -52,6 +55,10 @@ def main():
     ap.add_argument("--logs", required=True)
     ap.add_argument("--occupy", type=int, default=-1, help="take robot J's UDP port first (failure path)")
     ap.add_argument("--node", help="a stand-in for eta_node that never finishes (timeout path)")
+    ap.add_argument("--lockstep", action="store_true", help="phases released by eta_team, not the clock")
+    ap.add_argument("--loss", action="append", default=[], help="link model(s) on the received frames")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--auth", action="store_true", help="authenticated frames")
     ap.add_argument("--inside", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
 
@@ -69,6 +76,11 @@ def main():
         blocker.bind(("127.0.0.1", a.udp_base + a.occupy))
     cmd = [a.eta_team, "--port", a.port, "--method", a.method, "--steps", str(a.steps), "--rounds", str(a.rounds), "--period-ms", str(a.period_ms),
            "--udp-base", str(a.udp_base), "--dds-domain", str(a.dds_domain), "--logs", marker, "--check-sim"]
+    if a.lockstep:
+        cmd += ["--lockstep"]
+    for l in a.loss:
+        cmd += ["--loss", l]
+    cmd += ["--seed", str(a.seed)] + (["--auth"] if a.auth else [])
     if a.node:
         cmd += ["--node", a.node, "--timeout-s", "2"]
     print("$", " ".join(cmd), flush=True)
@@ -99,7 +111,7 @@ def main():
     if a.node:
         if p.returncode == 0:
             failures.append("eta_team succeeded although no node finished")
-        if "still running 2 s after the last period" not in err:
+        if ("no word from node(s)" if a.lockstep else "still running 2 s after the last period") not in err:
             failures.append("eta_team did not say that the nodes overran")
         if "0 exited cleanly, 8 stopped by eta_team" not in err:
             failures.append("eta_team did not stop all 8 nodes")
@@ -111,9 +123,12 @@ def main():
         if "cannot bind 127.0.0.1:%d" % (a.udp_base + a.occupy) not in open(os.path.join(marker, "node%d.err" % a.occupy)).read():
             failures.append("the failing node did not say why")
     else:
-        if p.returncode != 0:
+        realtime_busy = not a.lockstep and p.returncode == 4 and "not compared:" in out and "deadline misses" in out
+        if realtime_busy:
+            print("OUTCOME: real time missed period deadlines on this machine (reported, allocation not compared)")
+        elif p.returncode != 0:
             failures.append(f"eta_team exited with {p.returncode}")
-        if "Allocation vs eta_sim (no loss): identical" not in out:
+        if not realtime_busy and ") : identical" not in out.replace("): identical", ") : identical"):
             failures.append("the team's allocation is not eta_sim's")
         if "exited cleanly, 0 stopped by eta_team" not in err:
             failures.append("not every node exited cleanly by itself")

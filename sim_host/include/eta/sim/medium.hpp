@@ -60,6 +60,19 @@ struct LinkStats {
 /// Counter-based hash -> uniform [0, 1).
 double uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c, std::uint64_t d);
 
+/// What the link models do to frame n of sender s on its way to receiver r, both in range
+/// (the simulator's medium, and PhaseRadio on real sockets: one rule): `lost_before` is the
+/// partition's verdict, `distance2` the squared distance over the squared range (for
+/// distance:P), `burst_bad` the link's Gilbert-Elliott state (moved along by this frame).
+struct LinkFate {
+  bool lost = false;
+  long corrupt_bit = -1;  ///< the bit flipped (-1: none)
+  bool delayed = false;   ///< one phase late
+  bool twice = false;     ///< duplicated
+};
+LinkFate link_fate(const LossModel& m, std::uint64_t seed, std::uint16_t s, std::uint16_t r, std::uint64_t n,
+                   std::size_t len, bool lost_before, double distance2, bool& burst_bad);
+
 class Medium {
  public:
   Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box,

@@ -4,6 +4,7 @@
 // own robot, and the launcher scores the team from the nodes' logs with the simulator's code.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,13 @@ struct Schedule {
 /// a frame is handed over only if its sender's State frame of this period puts it within
 /// min(own comm, sender's comm) of this robot (positions as the State frame carries them,
 /// 1/128 m); frames of senders without a State this period are held back too.
+/// With link models (set_links), the frames in range then meet the simulator's models exactly as
+/// in its medium (link_fate: same hash, same seed, frame n = the sender's n-th frame, counted on
+/// arrival): a lossy team over real sockets. Models that need true positions (distance,
+/// partition) or the medium's phase clock (delay) are refused (link_models_supported).
+/// Two ways to close a phase: release(boundary_us) in real time (the frames that arrived before
+/// it), or release_counts(sent) in lock step (each sender's first sent[s] frames so far, as the
+/// launcher counted them): the same frames whatever the machine's load.
 class PhaseRadio {
  public:
   struct Stats {
@@ -53,11 +61,21 @@ class PhaseRadio {
     std::uint64_t no_state = 0;      ///< range gate: sender's position unknown this period
     std::uint64_t port_errors = 0;   ///< negative returns of the port's recv
     std::uint64_t overflow = 0;      ///< frames dropped because kMaxHeld were already waiting
+    std::uint64_t lost = 0, corrupted = 0, duplicated = 0;  ///< by the link models
+    std::uint64_t sent = 0;          ///< frames the planner sent
     std::size_t max_sent = 0;        ///< longest frame sent [bytes]
   };
+  /// Per sender id: frames (lock step: the counts a phase releases).
+  using Counts = std::map<std::uint16_t, std::uint64_t>;
   /// Frames that may wait for a boundary: a flood beyond that is dropped and counted.
   static constexpr std::size_t kMaxHeld = 4096;
   PhaseRadio(port::Radio inner, bool range_gate) : inner_(inner), gate_(range_gate) {}
+  /// The link models of a lossy run, for frames to robot `self` (the seed as eta_sim's --seed).
+  void set_links(const LossModel& m, std::uint64_t seed, std::uint16_t self) {
+    links_ = m;
+    seed_ = seed;
+    self_ = self;
+  }
   PhaseRadio(const PhaseRadio&) = delete;
   PhaseRadio& operator=(const PhaseRadio&) = delete;
   /// Own state for this period's range gate (round = the planner's round).
@@ -67,6 +85,16 @@ class PhaseRadio {
   /// Phase boundary at boundary_us (port clock): the frames received before it become the
   /// planner's (sorted, gated); later ones stay held for the next boundary.
   void release(std::uint64_t boundary_us);
+  /// A robot's position and range for the range gate.
+  struct Position {
+    std::uint16_t id;
+    double x, y, comm;
+  };
+  /// Lock step: the phase's frames are each sender's first sent[s] (cumulative) frames; false
+  /// while some have not arrived yet (poll and try again). `exact`: every robot's true position
+  /// this period (the launcher relays them, as the simulator's medium knows them), for the range
+  /// gate in place of the States' 1/128 m positions: the gate then decides as the medium does.
+  bool release_counts(const Counts& sent, const std::vector<Position>& exact);
   /// The radio to give the planner: send goes to the port; recv serves released frames.
   port::Radio radio() { return port::Radio{&ops(), this}; }
   const Stats& stats() const { return stats_; }
@@ -75,22 +103,29 @@ class PhaseRadio {
   struct Held {
     std::uint16_t sender;
     std::uint64_t rx_us;
+    std::uint64_t n;  ///< the sender's frame number (its frames counted on arrival)
     std::vector<std::uint8_t> bytes;
   };
-  struct Position {
-    std::uint16_t id;
-    double x, y, comm;
-  };
+  void hand_over(std::vector<Held>& now);
   static const port::RadioOps& ops();
   port::Radio inner_;
   bool gate_;
   std::uint16_t round_ = 0;
   double x_ = 0, y_ = 0, comm_ = 0;
   std::vector<Position> positions_;  ///< senders' States of this period
+  std::vector<Position> exact_;      ///< lock step: true positions (empty: the States')
   std::vector<Held> held_, ready_;
+  Counts arrived_;                   ///< frames per sender so far
+  LossModel links_;
+  std::uint64_t seed_ = 0;
+  std::uint16_t self_ = 0;
+  std::map<std::uint16_t, bool> burst_bad_;  ///< per sender: the link's Gilbert-Elliott state
   std::size_t next_ = 0;
   Stats stats_;
 };
+
+/// Empty when PhaseRadio can apply m exactly as the simulator does, else which model it cannot.
+std::string link_models_supported(const LossModel& m);
 
 /// One robot-period of a node, as its log records it (positions exact: hexadecimal floats).
 struct NodeStep {
