@@ -197,6 +197,68 @@ TEST_SUITE("sim") {
     CHECK(drain(r).size() == PhaseRadio::kMaxHeld);
   }
 
+  TEST_CASE("phase radio, lock step: each sender's counted frames and no more, gated by the true positions") {
+    FakePort port;
+    PhaseRadio r(port.radio(), true);
+    r.set_links(eta::sim::LossModel{}, 1, 0);
+    r.begin_period(2, 0, 0, 3);
+    // Sender 1's State says 2.9 m (in range), its true position is 3.1 m (out of range).
+    port.queue.push_back({1, state_frame(1, 1, 2, 2.9f, 0, 5)});
+    port.queue.push_back({2, state_frame(2, 1, 2, 1.0f, 0, 5)});
+    port.queue.push_back({2, obs_frame(2, 2, 2, 1)});
+    port.queue.push_back({2, obs_frame(2, 3, 2, 1)});  // the next phase's: not counted yet
+    const std::vector<PhaseRadio::Position> exact = {{1, 3.1, 0, 5}, {2, 1.0, 0, 5}};
+    PhaseRadio::Counts sent{{1, 1}, {2, 2}};
+    CHECK(r.release_counts(PhaseRadio::Counts{{1, 1}, {2, 5}}, exact) == false);  // sender 2's frames not all here
+    REQUIRE(r.release_counts(sent, exact));
+    const std::vector<std::pair<int, int>> want = {{2, 1}, {2, 2}};
+    CHECK(drain(r) == want);
+    CHECK(r.stats().out_of_range == 1);
+    sent[2] = 3;
+    REQUIRE(r.release_counts(sent, exact));
+    const std::vector<std::pair<int, int>> next = {{2, 3}};
+    CHECK(drain(r) == next);
+  }
+
+  TEST_CASE("phase radio: the link models drop, corrupt and repeat the frames the simulator's medium does") {
+    eta::sim::LossModel m;
+    m.bernoulli = 0.3;
+    m.dup = 0.2;
+    m.corrupt = 0.1;
+    FakePort port;
+    PhaseRadio r(port.radio(), false);
+    r.set_links(m, 7, 4);
+    r.begin_period(1, 0, 0, 3);
+    std::size_t want = 0, lost = 0, dup = 0, corrupt = 0;
+    for (std::uint16_t n = 0; n < 200; ++n) {
+      const auto f = obs_frame(9, n, 1, 1);
+      port.queue.push_back({9, f});
+      bool bad = false;
+      const eta::sim::LinkFate fate = eta::sim::link_fate(m, 7, 9, 4, n, f.size(), false, 0, bad);
+      if (fate.lost) {
+        ++lost;
+        continue;
+      }
+      want += fate.twice ? 2 : 1;
+      dup += fate.twice ? 1 : 0;
+      corrupt += fate.corrupt_bit >= 0 ? 1 : 0;
+    }
+    r.release(100);
+    CHECK(r.stats().lost == lost);
+    CHECK(r.stats().duplicated == dup);
+    CHECK(r.stats().corrupted == corrupt);
+    CHECK(lost > 40);  // about 30% of 200
+    CHECK(lost < 80);
+    std::size_t got = 0;
+    std::uint8_t buf[256];
+    const eta::port::Radio rr = r.radio();
+    while (rr.ops->recv(rr.ctx, buf, sizeof buf, nullptr) > 0) ++got;
+    CHECK(got == want);
+    CHECK(eta::sim::link_models_supported(m).empty());
+    m.delay = 0.1;
+    CHECK_FALSE(eta::sim::link_models_supported(m).empty());
+  }
+
   TEST_CASE("node logs: exact round trip, and malformed logs refused with the line") {
     NodeLog log;
     log.id = 7;
