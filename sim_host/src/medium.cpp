@@ -304,7 +304,7 @@ void Medium::inject(std::vector<Pending>& due) {
       });
     }
     for (auto& f : frames) {
-      const std::uint16_t sender = f.size() >= 4 ? static_cast<std::uint16_t>(f[2] | (f[3] << 8)) : 0;
+      const auto sender = static_cast<std::uint16_t>(f.size() >= 4 ? (f[2] | (f[3] << 8)) : 0);
       front.push_back(Pending{phase_, sender, 0, to, std::move(f)});
       ++injected_total_;
     }
