@@ -27,18 +27,20 @@ def can_unshare():
 
 
 def leftovers(marker):
-    """Processes whose command line mentions marker (the run's unique log folder)."""
+    """Processes with an argument that is marker (the run's own log folder) or a path inside it.
+    Whole arguments, not substrings: tests run side by side, and one's folder name may begin
+    with another's (udp, udp_loss, udp_loss_auth)."""
     found = []
     for pid in os.listdir("/proc"):
         if not pid.isdigit() or int(pid) == os.getpid():
             continue
         try:
             with open(f"/proc/{pid}/cmdline", "rb") as f:
-                cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+                args = [x.decode(errors="replace") for x in f.read().split(b"\0") if x]
         except OSError:
             continue
-        if marker in cmd and "team_test.py" not in cmd:
-            found.append(f"{pid}: {cmd}")
+        if any(x == marker or x.startswith(marker + "/") for x in args) and not any("team_test.py" in x for x in args):
+            found.append(f"{pid}: {' '.join(args)}")
     return found
 
 
