@@ -129,8 +129,7 @@ std::string parse_attack(const std::string& spec, Attack& a) {
 Medium::Medium(std::size_t robots, std::uint64_t seed, const LossModel& loss, const model::Rect<double>& box,
                const Attack& attack)
     : seed_(seed), loss_(loss), box_(box), slots_(robots), ids_(robots), pos_(robots), comm_(robots), counter_(robots),
-      muted_(robots, false), inbox_(robots), inbox_head_(robots), attack_(attack), inject_end_(robots, 0),
-      barrier_read_(robots, false) {
+      muted_(robots, false), inbox_(robots), inbox_head_(robots), attack_(attack), inject_end_(robots, 0) {
   for (std::size_t i = 0; i < robots; ++i) slots_[i] = Slot{this, i};
 }
 
@@ -234,8 +233,8 @@ void Medium::advance() {
   }
 }
 
-std::vector<std::uint8_t> Medium::forged(std::size_t to, std::uint64_t k) const {
-  auto u = [&](std::uint64_t what) { return uniform(seed_, kAttack, phase_, to * 16 + k, what); };
+std::vector<std::uint8_t> Medium::forged(std::size_t to) const {
+  auto u = [&](std::uint64_t what) { return uniform(seed_, kAttack, phase_, to * 16, what); };
   auto pick = [&](std::uint64_t what, std::size_t n) {
     return std::min(n - 1, static_cast<std::size_t>(u(what) * static_cast<double>(n)));
   };
@@ -260,7 +259,7 @@ void Medium::inject(std::vector<Pending>& due) {
   for (std::size_t to = 0; to < ids_.size(); ++to) {
     std::vector<std::vector<std::uint8_t>> frames;
     if (attack_.kind == Attack::Forge && uniform(seed_, kAttack, phase_, to, 1) < attack_.p) {
-      frames.push_back(forged(to, 0));
+      frames.push_back(forged(to));
     } else if (attack_.kind == Attack::Replay && uniform(seed_, kAttack, phase_, to, 2) < attack_.p) {
       std::vector<std::size_t> old;  // frames of an earlier period
       for (std::size_t c = 0; c < captured_.size(); ++c) {
@@ -277,21 +276,16 @@ void Medium::inject(std::vector<Pending>& due) {
         }
       }
     } else if (attack_.kind == Attack::Spoof && ids_[to] != attack_.spoof_id) {
-      // Well-formed frames as spoof_id; an authenticated team sees a tag of zeros (no key).
-      const wire::AuthKey* none = nullptr;
+      // Well-formed frames as spoof_id; to an authenticated team, tagged under the outsider's own
+      // key (it has not the team's).
+      const wire::AuthKey outsider{};
       std::uint8_t buf[wire::kMaxFrameBytes];
       const wire::Pt corner{static_cast<float>(box_.lo.x) + 0.5f, static_cast<float>(box_.lo.y) + 0.5f};
       auto frame = [&](wire::MsgType t, auto&& fill) {
-        wire::FrameWriter w(buf, kMtu, none);
+        wire::FrameWriter w(buf, kMtu, attack_.authenticated ? &outsider : nullptr);
         w.begin(wire::Header{wire::kVersion, t, attack_.spoof_id, spoof_seq_++, round});
         fill(w);
-        std::vector<std::uint8_t> f(buf, buf + w.finish());
-        if (attack_.authenticated) {  // relabelled as authenticated, a zero tag before the CRC
-          f[0] = wire::kVersionAuth;
-          f.insert(f.end() - wire::kCrcBytes, wire::kTagBytes, 0);
-          seal(f);
-        }
-        frames.push_back(f);
+        frames.emplace_back(buf, buf + w.finish());
       };
       frame(wire::MsgType::State, [&](wire::FrameWriter& w) { (void)w.put_state(wire::StateMsg{corner, 1, 1, 50}); });
       frame(wire::MsgType::Directive, [&](wire::FrameWriter& w) {
@@ -324,7 +318,6 @@ void Medium::inject(std::vector<Pending>& due) {
     while (b < due.size() && due[b].to == to) all.push_back(std::move(due[b++]));
     const bool read_all = inbox_head_[to] >= inbox_[to].size();
     inject_end_[to] = read_all && n > 0 ? inbox_[to].size() + n : 0;
-    barrier_read_[to] = false;
   }
   due = std::move(all);
 }
@@ -332,8 +325,8 @@ void Medium::inject(std::vector<Pending>& due) {
 std::int32_t Medium::recv(std::size_t at, std::uint8_t* buf, std::size_t cap, port::RxMeta* meta) {
   auto& box = inbox_[at];
   std::size_t& head = inbox_head_[at];
-  if (inject_end_[at] > 0 && head == inject_end_[at] && !barrier_read_[at]) {
-    barrier_read_[at] = true;  // the attacker's frames are read: "no more" once
+  if (inject_end_[at] > 0 && head == inject_end_[at]) {
+    inject_end_[at] = 0;  // the attacker's frames are read: "no more" once
     return 0;
   }
   if (head >= box.size()) {

@@ -18,6 +18,7 @@
 //                its round rewritten to the current one and its CRC fixed
 //   spoof:ID     an outsider sending as robot ID, every phase to every robot: a State at the box's
 //                corner, a Directive sending the receiver there, an Assignment claiming every target
+//                (to an authenticating team, tagged under the outsider's own key)
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -115,7 +116,7 @@ class Medium {
   std::int32_t send(std::size_t from, std::uint16_t dest, const std::uint8_t* frame, std::size_t len);
   std::int32_t recv(std::size_t at, std::uint8_t* buf, std::size_t cap, port::RxMeta* meta);
   void inject(std::vector<Pending>& due);
-  std::vector<std::uint8_t> forged(std::size_t to, std::uint64_t k) const;
+  std::vector<std::uint8_t> forged(std::size_t to) const;
 
   std::uint64_t seed_;
   LossModel loss_;
@@ -135,7 +136,6 @@ class Medium {
   std::map<std::pair<std::uint16_t, std::uint16_t>, bool> burst_bad_;
   Attack attack_;
   std::vector<std::size_t> inject_end_;      ///< per inbox: index after its attacker frames (0: none waiting)
-  std::vector<bool> barrier_read_;           ///< the "no more" after them was returned
   std::vector<std::pair<int, std::vector<std::uint8_t>>> captured_;  ///< (step, frame) for replay:P
   std::uint64_t injected_total_ = 0;
   std::uint16_t spoof_seq_ = 0x4000;
