@@ -7,7 +7,7 @@ set(ETA_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/eta)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/include/ ${PROJECT_SOURCE_DIR}/port/include/
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-set(ETA_INSTALLED_TARGETS eta_core eta_port_api eta_port_null)
+set(ETA_INSTALLED_TARGETS eta_core eta_port_api eta_port_null eta_port_serial)
 if(TARGET eta_port_posix_udp)
   list(APPEND ETA_INSTALLED_TARGETS eta_port_posix_udp)
 endif()

@@ -6,6 +6,11 @@
 #   ETA_MCU_EXTRA_CXXFLAGS (optional) C++-only compile flags
 #   ETA_MCU_LINK_FLAGS (optional) the link's own flags, where the compile flags (which the link
 #                   command repeats) must not appear twice; ETA_MCU_FLAGS otherwise
+#   ETA_MCU_INSTR_PER_TICK (Arm) instructions per SysTick tick, as a fraction over
+#                   ETA_MCU_INSTR_PER_TICK_DEN (optional, default 1)
+if(NOT DEFINED ETA_MCU_INSTR_PER_TICK_DEN)
+  set(ETA_MCU_INSTR_PER_TICK_DEN 1)
+endif()
 set(CMAKE_SYSTEM_NAME Generic)
 set(CMAKE_C_COMPILER ${ETA_MCU_PREFIX}gcc)
 set(CMAKE_CXX_COMPILER ${ETA_MCU_PREFIX}g++)

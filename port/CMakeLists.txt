@@ -11,6 +11,13 @@ target_link_libraries(eta_port_null PUBLIC eta::port_api)
 eta_embedded_profile(eta_port_null)
 set_target_properties(eta_port_null PROPERTIES EXPORT_NAME port_null)
 
+# A radio port over a byte stream (a UART): COBS packets with a CRC (eta/port/serial_link.hpp).
+add_library(eta_port_serial STATIC serial/serial_link.cpp)
+add_library(eta::port_serial ALIAS eta_port_serial)
+target_link_libraries(eta_port_serial PUBLIC eta::port_api)
+eta_embedded_profile(eta_port_serial)
+set_target_properties(eta_port_serial PROPERTIES EXPORT_NAME port_serial)
+
 if(CMAKE_CROSSCOMPILING AND ETA_MCU_BOARD AND PROJECT_IS_TOP_LEVEL)
   add_subdirectory(${ETA_MCU_BOARD})  # the board: eta_mcu_semihosted_executable, eta_mcu_production_executable
   add_subdirectory(mcu_images)

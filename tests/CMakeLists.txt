@@ -17,10 +17,17 @@ set(ETA_UNIT_TESTS
   lib/wire/test_auth.cpp
   lib/planner/test_planner.cpp
   port/test_null_port.cpp
+  port/test_serial_port.cpp
 )
 
+# A board with little RAM (ETA_MCU_SMALL_RAM: the stm32f405's 128 KiB) runs its images and the
+# firmware-in-the-loop team only; the doctest suite and the digest run on the same core with the
+# same code flags in the cortex-m4f preset.
+if(ETA_MCU_SMALL_RAM)
+  add_library(eta_tests INTERFACE)  # nothing to build; the image checks below still run
+else()
 add_executable(eta_tests ${ETA_UNIT_TESTS})
-target_link_libraries(eta_tests PRIVATE eta::core eta::eigen eta::port_null)
+target_link_libraries(eta_tests PRIVATE eta::core eta::eigen eta::port_null eta::port_serial)
 target_compile_definitions(eta_tests PRIVATE ETA_TEST_PROFILE=1)
 eta_strict_warnings(eta_tests)
 
@@ -40,7 +47,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   eta_strict_warnings(eta_digest)
   doctest_discover_tests(eta_tests TEST_PREFIX "eta." PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
-else()
+elseif(NOT ETA_MCU_SMALL_RAM)
   if(ETA_MCU STREQUAL "rv32")
     # No C++ library to link on this target: doctest_lite, doctest's API subset, header-only.
     target_include_directories(eta_tests SYSTEM PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_lite)
@@ -69,6 +76,10 @@ else()
   target_link_libraries(eta_mcu_digest PRIVATE eta::core)
   target_compile_options(eta_mcu_digest PRIVATE -Wno-psabi)
   eta_mcu_semihosted_executable(eta_mcu_digest)
+endif()
+endif()  # ETA_MCU_SMALL_RAM
+
+if(CMAKE_CROSSCOMPILING)
 
   # The link-time heap proof: the production image links (it is part of `all`), and an image
   # that calls malloc does not.

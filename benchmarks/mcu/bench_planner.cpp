@@ -65,7 +65,7 @@ eta::planner::Planner<eta::planner::DefaultConfig> g_planner;
 std::uint64_t g_plan[kCallCount];
 std::uint64_t g_period[kCallCount];
 
-using eta::bench::kInstrPerTick;
+using eta::bench::instructions;
 using eta::bench::ticks;
 std::uint32_t bits(float f) {
   std::uint32_t u;
@@ -125,8 +125,8 @@ int main() {
     (void)g_planner.receive();
     (void)g_planner.update();
     const std::uint64_t t2 = ticks();
-    g_plan[c] = (t2 - t1) * kInstrPerTick;
-    g_period[c] = (t2 - t0) * kInstrPerTick;
+    g_plan[c] = instructions(t2 - t1);
+    g_period[c] = instructions(t2 - t0);
     const auto p = g_planner.next_position();
     const bool match = bits(p.x) == bits(call.out_x) && bits(p.y) == bits(call.out_y);
     mismatches += match ? 0 : 1;

@@ -19,7 +19,7 @@ eta::milp::Problem<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz
 eta::milp::Workspace<float, eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes> g_workspace;
 std::uint64_t g_instr[kInstances];
 
-using eta::bench::kInstrPerTick;
+using eta::bench::instructions;
 using eta::bench::ticks;
 }  // namespace
 
@@ -34,7 +34,7 @@ std::uint64_t calibrate() {
 #else
   __asm volatile("1: addi %0, %0, -1\n bnez %0, 1b" : "+r"(count));
 #endif
-  return (ticks() - t0) * kInstrPerTick;
+  return instructions(ticks() - t0);
 }
 
 /// Frame authentication: instructions to build and tag a State frame, to parse and verify it, and
@@ -51,7 +51,7 @@ void bench_auth() {
     (void)w.put_state(st);
     return w.finish();
   };
-  auto mean = [](std::uint64_t t0, std::uint64_t t1) { return static_cast<unsigned long>((t1 - t0) * kInstrPerTick / 100); };
+  auto mean = [](std::uint64_t t0, std::uint64_t t1) { return static_cast<unsigned long>(instructions(t1 - t0) / 100); };
   std::uint64_t t0 = ticks();
   for (int r = 0; r < 100; ++r) sink = sink + build(nullptr);
   std::uint64_t t1 = ticks();
@@ -89,7 +89,7 @@ int main() {
     const std::uint64_t t0 = ticks();
     const eta::milp::Result<float> r = eta::milp::solve(p, g_workspace.view(), settings);
     const std::uint64_t t1 = ticks();
-    g_instr[n++] = (t1 - t0) * kInstrPerTick;
+    g_instr[n++] = instructions(t1 - t0);
     std::printf("%d %s %lu %lu %lu\n", seed, eta::milp::to_string(r.status), static_cast<unsigned long>(r.nodes),
                 static_cast<unsigned long>(r.iterations), static_cast<unsigned long>(g_instr[n - 1]));
   }

@@ -1,8 +1,9 @@
 // The benchmarks' clock: instructions retired on the emulated MCU (QEMU -icount shift=0: virtual
 // time advances 1 ns per instruction, deterministically), nanoseconds on the host.
-//   Arm (mps2): SysTick on the processor clock, one tick per ETA_MCU_INSTR_PER_TICK instructions
-//     (1 GHz of virtual instructions / the board's SysTick clock: 40 at 25 MHz on mps2-an386,
-//     20 at 50 MHz on mps2-an500); the image defines SysTick_Handler with ETA_INSTRUCTION_CLOCK_ISR.
+//   Arm: SysTick on the processor clock, ETA_MCU_INSTR_PER_TICK / ETA_MCU_INSTR_PER_TICK_DEN
+//     instructions per tick (1 GHz of virtual instructions / the board's SysTick clock: 40 at
+//     25 MHz on mps2-an386 and an500, 125/21 at 168 MHz on the stm32f405); the image defines
+//     SysTick_Handler with ETA_INSTRUCTION_CLOCK_ISR.
 //   RISC-V: the minstret counter (QEMU derives it from icount), one tick per instruction.
 // Include once per image: it defines the clock's state.
 #pragma once
@@ -14,7 +15,11 @@ namespace eta::bench {
 #ifndef ETA_MCU_INSTR_PER_TICK
 #error "ETA_MCU_INSTR_PER_TICK: the board's instructions per SysTick tick (set by the board's CMake)"
 #endif
-constexpr std::uint32_t kInstrPerTick = ETA_MCU_INSTR_PER_TICK;
+#ifndef ETA_MCU_INSTR_PER_TICK_DEN
+#define ETA_MCU_INSTR_PER_TICK_DEN 1
+#endif
+/// Instructions in n ticks of the clock (rounded down: within one tick).
+constexpr std::uint64_t instructions(std::uint64_t n) { return n * ETA_MCU_INSTR_PER_TICK / ETA_MCU_INSTR_PER_TICK_DEN; }
 constexpr const char* kClockUnit = "instructions";
 inline volatile std::uint32_t g_systick_wraps = 0;
 inline volatile std::uint32_t& systick_reg(std::uintptr_t a) { return *reinterpret_cast<volatile std::uint32_t*>(a); }
@@ -25,7 +30,7 @@ inline void clock_start() {
   while (systick_reg(0xE000E018) == 0) {  // the first reload (from the cleared value) raises no interrupt
   }
 }
-/// Ticks since clock_start(); multiply by kInstrPerTick for instructions.
+/// Ticks since clock_start(); instructions() converts them.
 inline std::uint64_t ticks() {
   for (;;) {
     const std::uint32_t w = g_systick_wraps;
@@ -36,7 +41,7 @@ inline std::uint64_t ticks() {
 #define ETA_INSTRUCTION_CLOCK_ISR \
   extern "C" void SysTick_Handler() { eta::bench::g_systick_wraps = eta::bench::g_systick_wraps + 1; }
 #elif defined(__riscv)
-constexpr std::uint32_t kInstrPerTick = 1;
+constexpr std::uint64_t instructions(std::uint64_t n) { return n; }
 constexpr const char* kClockUnit = "instructions";
 inline void clock_start() {}
 inline std::uint64_t ticks() {
@@ -52,7 +57,7 @@ inline std::uint64_t ticks() {
 }  // namespace eta::bench
 #include <ctime>
 namespace eta::bench {
-constexpr std::uint32_t kInstrPerTick = 1;
+constexpr std::uint64_t instructions(std::uint64_t n) { return n; }
 constexpr const char* kClockUnit = "ns";
 inline void clock_start() {}
 inline std::uint64_t ticks() {

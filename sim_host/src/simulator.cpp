@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <type_traits>
 
 #include "eta/model/cgo.hpp"
 #include "eta/model/explored.hpp"
@@ -305,13 +306,17 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
 
 /// One ETA run: every robot's planner on the simulated medium, period by period (start(), then
 /// per step: begin_step(), share, plan, the exchange rounds, move_and_score(); finish()).
-template <typename Memory>
+/// Robot: planner::PlannerCore in this process (sharing one Memory), or RemoteRobot (made by
+/// `remote`; Memory then goes unused).
+template <typename Memory, typename Robot = planner::PlannerCore>
 class EtaRun {
+  static constexpr bool kLocal = std::is_same_v<Robot, planner::PlannerCore>;
+
  public:
-  EtaRun(const Scenario& s, Method m, const SimOptions& o, MethodResult& out)
-      : s_(s), method_(m), o_(o), out_(out), tr_(s), n_(s.robots.size()), mem_(std::make_unique<Memory>()),
+  EtaRun(const Scenario& s, Method m, const SimOptions& o, MethodResult& out, const RemoteFactory* remote = nullptr)
+      : s_(s), method_(m), o_(o), out_(out), tr_(s), n_(s.robots.size()), mem_(kLocal ? std::make_unique<Memory>() : nullptr),
         medium_(n_, o.seed, o.loss, s.box, attack_of(o)), ps_(planner_settings(s, m, o)), name_(method_name(m)),
-        down_(n_, false) {}
+        down_(n_, false), remote_(remote) {}
 
   std::string run() {
     std::string e = start();
@@ -332,9 +337,12 @@ class EtaRun {
  private:
   /// The planners (one memory, used one call at a time), and the recording tap.
   std::string start() {
-    const planner::PlannerMemory view = mem_->view();
     for (std::size_t i = 0; i < n_; ++i) {
-      robots_.push_back(std::make_unique<planner::PlannerCore>(view));
+      if constexpr (kLocal) {
+        robots_.push_back(std::make_unique<planner::PlannerCore>(mem_->view()));
+      } else {
+        robots_.push_back((*remote_)(i));
+      }
       if (robots_.back()->init(medium_.radio(i), ps_) != Status::Ok) return "planner init failed";
     }
     recording_ = !o_.record_file.empty();
@@ -474,9 +482,11 @@ class EtaRun {
       if (down_[i]) continue;
       receive(i);
       timed(i, 0, "plan", [&] { return robots_[i]->plan(); });
-      const std::string e = export_problem(
-          o_.export_dir, "step" + std::to_string(rec_.step) + "_" + name_ + "_robot" + std::to_string(s_.robots[i].id), mem_->problem.view());
-      if (!e.empty()) return e;
+      if constexpr (kLocal) {
+        const std::string e = export_problem(
+            o_.export_dir, "step" + std::to_string(rec_.step) + "_" + name_ + "_robot" + std::to_string(s_.robots[i].id), mem_->problem.view());
+        if (!e.empty()) return e;
+      }
     }
     return "";
   }
@@ -576,7 +586,7 @@ class EtaRun {
   Truth tr_;
   const std::size_t n_;
   std::unique_ptr<Memory> mem_;
-  std::vector<std::unique_ptr<planner::PlannerCore>> robots_;
+  std::vector<std::unique_ptr<Robot>> robots_;
   Medium medium_;
   const planner::PlannerSettings ps_;
   const std::string name_;
@@ -586,6 +596,7 @@ class EtaRun {
   StepRecord rec_;           ///< the step being run
   std::vector<bool> known_;  ///< targets some robot senses this step
   std::vector<double> spent_;  ///< each robot's planning time this step [us]
+  const RemoteFactory* remote_;
 };
 
 template <typename Memory>
@@ -695,6 +706,22 @@ std::string run_method(const Scenario& s, Method m, const SimOptions& o, MethodR
   if (o.steps < 1 || o.rounds < 1 || o.rounds > 255) return "steps and rounds must be >= 1 (rounds <= 255)";
   if (m == Method::Cgo) return run_cgo(s, o, out);
   return run_eta<RobotMemory>(s, m, o, out);
+}
+
+std::string run_method_remote(const Scenario& s, Method m, const SimOptions& o, const RemoteFactory& make,
+                              MethodResult& out) {
+  out = MethodResult{};
+  out.method = m;
+  const std::string cap = check_capacity(s);
+  if (!cap.empty()) return cap;
+  if (m == Method::Cgo) return "CGO is centralized: it has no robot planners to run remotely";
+  if (o.steps < 1 || o.rounds < 1 || o.rounds > 255) return "steps and rounds must be >= 1 (rounds <= 255)";
+  if (!o.export_dir.empty() || !o.record_file.empty()) return "--export-milp and --record need the planners in this process";
+  try {
+    return EtaRun<RobotMemory, RemoteRobot>(s, m, o, out, &make).run();
+  } catch (const RemoteFault& f) {
+    return f.what();
+  }
 }
 
 }  // namespace eta::sim

@@ -1,5 +1,7 @@
 #include "eta/sim/truth.hpp"
 
+#include "eta/sim/simulator.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -228,7 +230,8 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   return ps;
 }
 
-std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t round, planner::PlannerCore& p,
+template <typename Planner>
+std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t round, Planner& p,
                                std::vector<bool>& known, const ObservationHook& hook) {
   const Scenario& s = tr.s;
   const auto& r = s.robots[i];
@@ -264,5 +267,10 @@ std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t
   }
   return "";
 }
+
+template std::string begin_robot_period<planner::PlannerCore>(Truth&, std::size_t, int, std::uint16_t, planner::PlannerCore&,
+                                                               std::vector<bool>&, const ObservationHook&);
+template std::string begin_robot_period<RemoteRobot>(Truth&, std::size_t, int, std::uint16_t, RemoteRobot&, std::vector<bool>&,
+                                                     const ObservationHook&);
 
 }  // namespace eta::sim

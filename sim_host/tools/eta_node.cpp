@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
   const SimOptions& opt = flags.opt;
   const long udp_base = flags.udp_base, dds_domain = flags.dds_domain, period_ms = flags.period_ms;
   if (id < 0) return fail("--id is required (see --help)");
+  if (flags.port == "m4") return fail("--port m4 runs firmware images, not nodes: use eta_team --port m4");
   const Method method = flags.method_id;
   Scenario sc;
   const std::string err = load_scenario_arg(flags.scenario, sc);

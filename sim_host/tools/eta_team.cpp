@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <csignal>
@@ -18,7 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "eta/sim/fil.hpp"
 #include "eta/sim/report.hpp"
+#include "eta/sim/simulator.hpp"
 #include "eta/sim/team.hpp"
 #include "tool_support.hpp"
 
@@ -37,7 +40,15 @@ const char* kUsage =
     "  --dds-config FILE       DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the\n"
     "                          loopback-only port/cyclonedds/loopback.xml of this source tree)\n"
     "  --node PATH             the eta_node binary (default: next to eta_team)\n"
-    "  --timeout-s T           stop everything after T s past the last period (default: 30)\n";
+    "  --timeout-s T           stop everything after T s past the last period (default: 30; --port m4:\n"
+    "                          the wall-clock bound on one image's answer, default 120)\n"
+    "  Firmware in the loop (--port m4): each robot is the eta_fil_robot image in its own\n"
+    "  qemu-system-arm -M netduinoplus2 -icount shift=0, on a serial line to eta_team, which is the\n"
+    "  radio medium (eta_sim's: range, --loss, --seed) and the world, in lock step.\n"
+    "  --m4-build DIR          the stm32f405 preset's build tree (its bin/eta_fil_robot)\n"
+    "  --fil-inject K:ID@STEP  make robot ID misbehave from period STEP: hardfault, hang, garbage\n"
+    "  --fil-watchdog-minstr N an image's budget per phase [million instructions] (default: 1000)\n"
+    "  --qemu PATH             qemu-system-arm (default: from PATH)\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -202,13 +213,149 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+/// What to produce besides the tables.
+struct Outputs {
+  bool check_sim = false;
+  std::string json_file, svg_dir;
+};
+
+/// Prints the team's result as eta_sim's tables (title first, `extra` after them), compares it
+/// with eta_sim's in-process run under --check-sim (`mode`: how the phases were released;
+/// `misses`: real-time deadline misses, which make a difference "not compared"), writes the
+/// JSON and SVGs. @return the exit code (0, 1 different or failed, 3 violations, 4 not compared).
+int report_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& flags, const eta::sim::MethodResult& team,
+                const std::string& title, const std::string& extra, const std::string& mode, int misses, const Outputs& outs) {
+  using namespace eta::sim;
+  const SimOptions& opt = flags.opt;
+  const Method method = flags.method_id;
+  RunReport report;
+  report.scenario = &sc;
+  report.options = opt;
+  report.loss_spec = flags.port;
+  report.trace_hash = team.trace_hash;
+  report.methods.push_back(team);
+  std::cout << title << "\n";
+  print_tables(report, std::cout);
+  (void)print_warnings(report, "eta_team", std::cerr);
+  std::cout << extra;
+  int rc = 0;
+  if (outs.check_sim) {
+    MethodResult sim;
+    const std::string se = run_method(sc, method, opt, sim);
+    if (!se.empty()) {
+      std::cerr << "eta_team: eta_sim: " << se << "\n";
+      return 1;
+    }
+    const std::string diff = compare_allocation(sc, team, sim);
+    const std::size_t positions = team.steps.size() * sc.robots.size();
+    std::string loss;
+    for (const std::string& l : flags.loss) loss += (loss.empty() ? "" : "+") + l;
+    const std::string what = "Allocation vs eta_sim (" + (loss.empty() ? std::string("no loss") : "loss " + loss + ", seed " +
+                             std::to_string(opt.seed)) + ", " + mode + "): ";
+    if (diff.empty()) {
+      std::cout << what << "identical (" << positions << " positions bit for bit, covered/known in all " << team.steps.size()
+                << " steps)\n";
+    } else if (misses > 0) {
+      // Real time on a machine too busy for it: frames reached the wrong phase. That is the
+      // deadline outcome, not an allocation verdict (--lockstep compares under any load).
+      std::cout << what << "not compared: " << misses << " period deadline misses (the machine was too busy for "
+                << flags.period_ms << " ms periods; --lockstep compares whatever the load)\n";
+      rc = 4;
+    } else {
+      std::cout << what << "DIFFERENT\n" << diff;
+      rc = 1;
+    }
+  }
+  if (!outs.json_file.empty()) {
+    std::ofstream f(outs.json_file);
+    if (!f) {
+      std::cerr << "eta_team: cannot write " << outs.json_file << "\n";
+      return 1;
+    }
+    write_json(report, f);
+  }
+  if (!outs.svg_dir.empty()) {
+    const std::string we = !tools::make_dir(outs.svg_dir) ? "cannot create directory " + outs.svg_dir : write_svgs(report, outs.svg_dir);
+    if (!we.empty()) {
+      std::cerr << "eta_team: " << we << "\n";
+      return 1;
+    }
+  }
+  if (team.violations != 0) rc = 3;
+  return rc;
+}
+
+/// Median and max of v (0, 0 when empty).
+std::pair<std::uint64_t, std::uint64_t> median_max(std::vector<std::uint64_t> v) {
+  if (v.empty()) return {0, 0};
+  std::sort(v.begin(), v.end());
+  return {v[(v.size() - 1) / 2], v.back()};
+}
+
+/// --port m4: the firmware-in-the-loop team (eta/sim/fil.hpp). @return the exit code.
+int run_m4_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& flags, eta::sim::FilOptions fil, const Outputs& outs) {
+  using namespace eta::sim;
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  fil.stop = &g_stop;
+  MethodResult team;
+  FilReport rep;
+  const std::string e = run_fil(sc, flags.method_id, flags.opt, fil, team, rep);
+  std::cerr << "eta_team: " << rep.qemu_started << " QEMU processes started, " << rep.qemu_left << " left running; logs in "
+            << fil.log_dir << "\n";
+  if (!e.empty()) {
+    std::cerr << "eta_team: " << e << "\n";
+    return 1;
+  }
+  std::ostringstream title, extra;
+  title << "eta_team: " << rep.robots.size() << " firmware images (" << fil.image << ", qemu " << fil.machine
+        << " -icount shift=0) on an emulated serial radio, " << flags.opt.steps << " periods, " << flags.opt.rounds
+        << " round(s), lock step\n";
+  extra << "\nOnboard (instructions under -icount shift=0; stack: painted, high-water mark)\n";
+  extra << "robot  plan/update calls  instr/call median  instr/call max  instr/period median  instr/period max  stack used/of [B]\n";
+  std::vector<std::uint64_t> all_calls, all_periods;
+  std::uint32_t stack_max = 0;
+  for (const FilRobotReport& r : rep.robots) {
+    const auto c = median_max(r.call_instructions), p = median_max(r.period_instructions);
+    all_calls.insert(all_calls.end(), r.call_instructions.begin(), r.call_instructions.end());
+    all_periods.insert(all_periods.end(), r.period_instructions.begin(), r.period_instructions.end());
+    stack_max = std::max(stack_max, r.stack_used);
+    char line[200];
+    std::snprintf(line, sizeof line, "%5u  %17zu  %17llu  %14llu  %19llu  %16llu  %u/%u\n", r.id, r.call_instructions.size(),
+                  static_cast<unsigned long long>(c.first), static_cast<unsigned long long>(c.second),
+                  static_cast<unsigned long long>(p.first), static_cast<unsigned long long>(p.second), r.stack_used, r.stack_bytes);
+    extra << line;
+  }
+  const auto c = median_max(all_calls), p = median_max(all_periods);
+  extra << "team: instructions per planning call median " << c.first << ", max " << c.second << "; per period median " << p.first
+        << ", max " << p.second << "; stack high-water max " << stack_max << " B\n";
+  if (!rep.robots.empty()) {
+    const FilRobotReport& r = rep.robots.front();
+    extra << "image: text " << r.text << " B, data " << r.data << " B, bss " << r.bss << " B (flash 1,048,576, SRAM 131,072: "
+          << (r.data + r.bss + r.stack_bytes) << " B used with the " << r.stack_bytes << " B stack region); sizeof(Planner) "
+          << r.planner_bytes << " B\n";
+  }
+  std::uint32_t malformed = 0, dropped = 0;
+  for (const FilRobotReport& r : rep.robots) {
+    malformed += r.link.malformed();
+    dropped += r.link.frames_dropped + r.link.tx_full;
+  }
+  extra << "serial lines: malformed packets at the images " << malformed << ", frames dropped or refused by full queues " << dropped
+        << "; wall time " << static_cast<long long>(rep.wall_s * 1000) << " ms\n";
+  return report_team(sc, flags, team, title.str(), extra.str(), "firmware in the loop, lock step", 0, outs);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace eta::sim;
-  std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir;
-  long timeout_s = 30;
+  std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir, m4_build;
+  long timeout_s = -1, watchdog = 1000;
   bool check_sim = false;
+  FilOptions fil;
   tools::TeamFlags flags;
   const std::string parsed = tools::parse_args(argc, argv, flags, kUsage, [&](const std::string& a, auto value) -> std::string {
     std::string v;
@@ -226,6 +373,18 @@ int main(int argc, char** argv) {
       if (!value(node)) return "--node needs a path";
     } else if (a == "--timeout-s") {
       if (!value(v) || !tools::to_long(v, 1, 86400, timeout_s)) return "--timeout-s needs an integer in [1, 86400]";
+    } else if (a == "--m4-build") {
+      if (!value(m4_build)) return "--m4-build needs a directory";
+    } else if (a == "--fil-inject") {
+      FilOptions::Inject in;
+      if (!value(v)) return "--fil-inject needs KIND:ID@STEP";
+      const std::string e = parse_fil_inject(v, in);
+      if (!e.empty()) return e;
+      fil.inject.push_back(in);
+    } else if (a == "--fil-watchdog-minstr") {
+      if (!value(v) || !tools::to_long(v, 1, 4000000, watchdog)) return "--fil-watchdog-minstr needs an integer in [1, 4000000]";
+    } else if (a == "--qemu") {
+      if (!value(fil.qemu)) return "--qemu needs a path";
     } else {
       return "unknown option '" + a + "'";
     }
@@ -248,6 +407,18 @@ int main(int argc, char** argv) {
     std::cerr << "eta_team: cannot create directory " << logs << "\n";
     return 2;
   }
+  Outputs outs{check_sim, json_file, svg_dir};
+  if (port == "m4") {
+    if (m4_build.empty()) return usage_error("--port m4 needs --m4-build DIR (the stm32f405 preset's build tree)");
+    if (flags.lockstep || flags.period_ms != 1000) std::cerr << "eta_team: --port m4 is always lock step (--lockstep, --period-ms ignored)\n";
+    fil.image = m4_build + "/bin/eta_fil_robot";
+    fil.log_dir = logs;
+    fil.timeout_s = timeout_s > 0 ? static_cast<double>(timeout_s) : 120.0;
+    fil.watchdog_minstr = static_cast<std::uint32_t>(watchdog);
+    return run_m4_team(sc, flags, fil, outs);
+  }
+  if (!fil.inject.empty() || !m4_build.empty()) return usage_error("--m4-build and --fil-inject need --port m4");
+  if (timeout_s < 0) timeout_s = 30;
   if (node.empty()) node = self_dir() + "/eta_node";
   if (access(node.c_str(), X_OK) != 0) {
     std::cerr << "eta_team: no eta_node at " << node << " (use --node)\n";
@@ -397,68 +568,17 @@ int main(int argc, char** argv) {
     port_errors += node_logs[j].port_errors;
     overflow += node_logs[j].overflow;
   }
-  RunReport report;
-  report.scenario = &sc;
-  report.options = opt;
-  report.loss_spec = port;
   MethodResult team;
   const std::string e = assemble_team(sc, method, opt, node_logs, team);
   if (!e.empty()) {
     std::cerr << "eta_team: " << e << "\n";
     return 1;
   }
-  report.trace_hash = team.trace_hash;
-  report.methods.push_back(team);
-  std::cout << "eta_team: " << kids.size() << " processes over " << port << ", " << opt.steps << " periods of " << period_ms
-            << " ms, " << opt.rounds << " round(s)\n\n";
-  print_tables(report, std::cout);
-  (void)print_warnings(report, "eta_team", std::cerr);
-  std::cout << "Network: frames out of radio range (range gate) " << gated << ", senders without a State " << no_state
-            << ", port errors " << port_errors << ", frames dropped by full phase buffers " << overflow
-            << "; period deadline misses " << misses << "\n";
-  int rc = 0;
-  if (check_sim) {
-    MethodResult sim;
-    const std::string se = run_method(sc, method, opt, sim);
-    if (!se.empty()) {
-      std::cerr << "eta_team: eta_sim: " << se << "\n";
-      return 1;
-    }
-    const std::string diff = compare_allocation(sc, team, sim);
-    const std::size_t positions = team.steps.size() * sc.robots.size();
-    std::string loss;
-    for (const std::string& l : flags.loss) loss += (loss.empty() ? "" : "+") + l;
-    const std::string what = "Allocation vs eta_sim (" + (loss.empty() ? std::string("no loss") : "loss " + loss + ", seed " +
-                             std::to_string(opt.seed)) + (flags.lockstep ? ", lock step" : ", real time") + "): ";
-    if (diff.empty()) {
-      std::cout << what << "identical (" << positions << " positions bit for bit, covered/known in all " << team.steps.size()
-                << " steps)\n";
-    } else if (!flags.lockstep && misses > 0) {
-      // Real time on a machine too busy for it: frames reached the wrong phase. That is the
-      // deadline outcome, not an allocation verdict (--lockstep compares under any load).
-      std::cout << what << "not compared: " << misses << " period deadline misses (the machine was too busy for "
-                << period_ms << " ms periods; --lockstep compares whatever the load)\n";
-      rc = 4;
-    } else {
-      std::cout << what << "DIFFERENT\n" << diff;
-      rc = 1;
-    }
-  }
-  if (!json_file.empty()) {
-    std::ofstream f(json_file);
-    if (!f) {
-      std::cerr << "eta_team: cannot write " << json_file << "\n";
-      return 1;
-    }
-    write_json(report, f);
-  }
-  if (!svg_dir.empty()) {
-    const std::string we = !tools::make_dir(svg_dir) ? "cannot create directory " + svg_dir : write_svgs(report, svg_dir);
-    if (!we.empty()) {
-      std::cerr << "eta_team: " << we << "\n";
-      return 1;
-    }
-  }
-  if (team.violations != 0) rc = 3;
-  return rc;
+  std::ostringstream title, network;
+  title << "eta_team: " << kids.size() << " processes over " << port << ", " << opt.steps << " periods of " << period_ms
+        << " ms, " << opt.rounds << " round(s)\n";
+  network << "Network: frames out of radio range (range gate) " << gated << ", senders without a State " << no_state
+          << ", port errors " << port_errors << ", frames dropped by full phase buffers " << overflow
+          << "; period deadline misses " << misses << "\n";
+  return report_team(sc, flags, team, title.str(), network.str(), flags.lockstep ? "lock step" : "real time", misses, outs);
 }

@@ -70,7 +70,8 @@ struct TeamFlags {
 
 inline constexpr const char* kTeamFlagsUsage =
     "  --scenario paper|FILE   the team's scenario (default: paper); every node reads the same one\n"
-    "  --port udp|dds          the network port (default: udp)\n"
+    "  --port udp|dds|m4       the network port (default: udp); m4: every robot a Cortex-M4 firmware image\n"
+    "                          in QEMU on an emulated serial radio (eta_team --m4-build)\n"
     "  --method M              int|dir|intdir|intdirtgt (default: intdirtgt)\n"
     "  --steps N               periods (default: 5)\n"
     "  --rounds R              exchange rounds per period (default: 1)\n"
@@ -111,8 +112,6 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
     if (!value()) return bad("--loss needs a model");
     const std::string e = parse_loss(v, f.opt.loss);
     if (!e.empty()) return bad(e);
-    const std::string unsupported = link_models_supported(f.opt.loss);
-    if (!unsupported.empty()) return bad("--loss " + v + ": " + unsupported);
     f.loss.push_back(v);
   } else if (a == "--seed") {
     if (!value() || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return bad("--seed needs a non-negative integer");
@@ -136,7 +135,7 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
     }
     f.method = v;
   } else if (a == "--port") {
-    if (!value() || (v != "udp" && v != "dds")) return bad("--port needs udp or dds");
+    if (!value() || (v != "udp" && v != "dds" && v != "m4")) return bad("--port needs udp, dds or m4");
     f.port = v;
   } else if (a == "--profile") {
     if (!value() || v != "mcu") return bad("--profile needs mcu (the host profile is gone)");
@@ -186,6 +185,10 @@ std::string parse_args(int argc, char** argv, TeamFlags& f, const char* usage, O
     error = other(a, value);
     if (!error.empty()) return error;
   }
+  // Real sockets apply the link models on arrival (PhaseRadio); the M4 team runs on the
+  // simulator's own medium, which has them all.
+  const std::string unsupported = f.port == "m4" ? "" : link_models_supported(f.opt.loss);
+  if (!unsupported.empty()) return "--loss: " + unsupported;
   return "";
 }
 

@@ -91,10 +91,14 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
 /// 3 explored (rectangles).
 using ObservationHook = std::function<void(int kind, int id, int required, double x0, double y0, double x1, double y1)>;
 
+class RemoteRobot;  // simulator.hpp
+
 /// Robot i's start of step: senses obstacles, begin_period(round) at its true position, the
 /// initial explored area at step 1, the targets and obstacles it senses now. Sets known[k] for
-/// each target it senses. @return empty, else why the planner refused.
-std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t round, planner::PlannerCore& p,
+/// each target it senses. Planner: planner::PlannerCore or RemoteRobot. @return empty, else why
+/// the planner refused.
+template <typename Planner>
+std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t round, Planner& p,
                                std::vector<bool>& known, const ObservationHook& hook = nullptr);
 
 }  // namespace eta::sim

@@ -1,8 +1,11 @@
-/* Minimal start-up for Cortex-M4F on QEMU's mps2-an386 (code RAM at 0x0, data RAM at
- * 0x20000000): vector table, .data copy, FPU enable, then either newlib's _start (semihosted
- * test images, which also clears .bss and runs constructors) or, for the production image, .bss
- * cleared, the static constructors (.preinit_array, .init_array: a static Planner wires its views
- * there), then main. ETA_EXIT_SEMIHOSTING (a check build only) reports main's result to QEMU. */
+/* Minimal start-up of the Arm Cortex-M boards (mps2-an386/an500, stm32f405): vector table,
+ * .data copy, FPU enable, then either newlib's _start (semihosted test images, which also
+ * clears .bss and runs constructors) or, for the production image, .bss cleared, the static
+ * constructors (.preinit_array, .init_array: a static Planner wires its views there), then main.
+ * ETA_EXIT_SEMIHOSTING (a check build only) reports main's result to QEMU.
+ * The board sets ETA_BOARD_IRQS (external interrupt vectors after the 16 of the core) and may
+ * set ETA_BOARD_USART1_IRQ (the vector of USART1_IRQHandler). An image overrides any of the
+ * weak handlers below by defining it. */
 #include <stdint.h>
 
 extern uint32_t __etext, __data_start__, __data_end__, __bss_start__, __bss_end__, __StackTop;
@@ -15,8 +18,15 @@ void _start(void) __attribute__((noreturn));
 
 void Reset_Handler(void) __attribute__((noreturn));
 void Default_Handler(void) __attribute__((noreturn));
-/* An image may define its own SysTick handler (the M4 benchmark counts timer wraps with it). */
+/* External interrupts the board leaves unnamed have no handler (0): none is ever enabled.
+ * An image may define its own handlers (the benchmarks count SysTick wraps; the robot firmware
+ * reports a hard fault on its serial line, reads its UART in USART1_IRQHandler). */
+void HardFault_Handler(void) __attribute__((weak, alias("Default_Handler")));
 void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
+void USART1_IRQHandler(void) __attribute__((weak, alias("Default_Handler")));
+#ifndef ETA_BOARD_IRQS
+#define ETA_BOARD_IRQS 0
+#endif
 
 void Default_Handler(void) {
   for (;;) {
@@ -51,7 +61,11 @@ void Reset_Handler(void) {
 }
 
 typedef void (*Vector)(void);
-__attribute__((section(".isr_vector"), used)) const Vector g_vectors[16] = {
-    (Vector)(uintptr_t)&__StackTop, Reset_Handler, Default_Handler, Default_Handler,
+__attribute__((section(".isr_vector"), used)) const Vector g_vectors[16 + ETA_BOARD_IRQS] = {
+    (Vector)(uintptr_t)&__StackTop, Reset_Handler, Default_Handler, HardFault_Handler,
     Default_Handler, Default_Handler, Default_Handler, 0, 0, 0, 0, Default_Handler,
-    Default_Handler, 0, Default_Handler, SysTick_Handler};
+    Default_Handler, 0, Default_Handler, SysTick_Handler,
+#ifdef ETA_BOARD_USART1_IRQ
+    [16 + ETA_BOARD_USART1_IRQ] = USART1_IRQHandler,
+#endif
+};
