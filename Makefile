@@ -21,13 +21,25 @@ test-host-debug: deps
 	cmake --build --preset host-debug -j $(JOBS)
 	ctest --preset host-debug
 
-# The MCU targets: doctest suite, heap proofs, stack bound and planner replay under QEMU.
-MCU_PRESETS = cortex-m4f cortex-m7 cortex-m7-double rv32imac
+# The MCU targets: doctest suite, heap proofs, stack bound and planner replay under QEMU; the
+# stm32f405 board: its images and the firmware-in-the-loop team (eta.fil.*, with the host's eta_team).
+MCU_PRESETS = cortex-m4f cortex-m7 cortex-m7-double rv32imac stm32f405
 $(addprefix test-,$(MCU_PRESETS)): test-%: deps
 	cmake --preset $*
 	cmake --build --preset $* -j $(JOBS)
 	ctest --preset $*
 test-m4: test-cortex-m4f
+test-stm32f405: host-team
+.PHONY: host-team team-m4
+host-team: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS) --target eta_team
+
+# The paper's team of 8 Cortex-M4 firmware images (QEMU netduinoplus2, lock step) against eta_sim.
+team-m4: host-team
+	cmake --preset stm32f405 >/dev/null
+	cmake --build --preset stm32f405 -j $(JOBS)
+	build/host-release/bin/eta_team --port m4 --m4-build build/stm32f405 --logs build/stm32f405/team_logs --check-sim
 test-mcu: $(addprefix test-,$(MCU_PRESETS))
 
 # Same inputs, same bits: the determinism digest on the host and on every MCU target (the

@@ -128,6 +128,27 @@ if(CMAKE_CROSSCOMPILING)
               -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_m4 -DTOOLCHAIN=${CMAKE_TOOLCHAIN_FILE} -DSIZE=${ETA_MCU_SIZE}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_package.cmake)
   endif()
+  # Firmware in the loop (the stm32f405 board): the paper team of eta_fil_robot images, one QEMU
+  # netduinoplus2 each, on the simulator's medium through eta_team --port m4 of the host build
+  # (ETA_HOST_TOOLS_DIR, build/host-release/bin by the preset: `make test` builds it first).
+  if(ETA_MCU STREQUAL "stm32f405")
+    set(ETA_HOST_TOOLS_DIR "${CMAKE_SOURCE_DIR}/build/host-release/bin" CACHE PATH "the host build's tools (eta_team)")
+    set(fil ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_fil.py ${ETA_HOST_TOOLS_DIR}/eta_team ${CMAKE_BINARY_DIR})
+    add_test(NAME eta.fil.paper_intdirtgt_matches_sim COMMAND ${fil} match)
+    add_test(NAME eta.fil.paper_bernoulli30_matches_sim COMMAND ${fil} match --loss bernoulli:0.3 --seed 1)
+    add_test(NAME eta.fil.paper_rounds2_matches_sim COMMAND ${fil} match --rounds 2)
+    add_test(NAME eta.fil.paper_method_int_matches_sim COMMAND ${fil} match --method int)
+    add_test(NAME eta.fil.hard_fault_is_named COMMAND ${fil} fault "robot 3: hard fault in step 2 .* at pc 0x" --fil-inject hardfault:3@2)
+    add_test(NAME eta.fil.hang_is_named_by_the_watchdog
+      COMMAND ${fil} fault "robot 5: watchdog in step 3 .*200 million instructions" --fil-inject hang:5@3 --fil-watchdog-minstr 200)
+    add_test(NAME eta.fil.garbage_is_named COMMAND ${fil} fault "robot 2 sent garbage on its serial line" --fil-inject garbage:2@1)
+    add_test(NAME eta.fil.silent_image_is_named_by_the_timeout
+      COMMAND ${fil} fault "robot 6: no answer to step 1 share within 5 s" --fil-inject hang:6@1 --fil-watchdog-minstr 4000000 --timeout-s 5)
+    add_test(NAME eta.fil.sigterm_stops_every_image COMMAND ${fil} sigterm --steps 50)
+    set_tests_properties(eta.fil.paper_intdirtgt_matches_sim eta.fil.paper_bernoulli30_matches_sim eta.fil.paper_rounds2_matches_sim
+      eta.fil.paper_method_int_matches_sim eta.fil.hard_fault_is_named eta.fil.hang_is_named_by_the_watchdog eta.fil.garbage_is_named
+      eta.fil.silent_image_is_named_by_the_timeout eta.fil.sigterm_stops_every_image PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS")
+  endif()
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_mcu_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)
   target_link_libraries(eta_mcu_heap_negative PRIVATE eta::core)

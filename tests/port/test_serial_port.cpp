@@ -20,6 +20,11 @@ struct Pipe {
   std::size_t take = sizeof bytes;
   std::size_t flip_at = ~std::size_t{0};  ///< the byte written at this index has a bit flipped
   std::size_t written = 0;
+  void clear() {
+    head = count = written = 0;
+    take = sizeof bytes;
+    flip_at = ~std::size_t{0};
+  }
 };
 std::size_t pipe_write(void* ctx, const std::uint8_t* b, std::size_t len) {
   auto* p = static_cast<Pipe*>(ctx);
@@ -93,9 +98,14 @@ SerialLink g_d1({&end_write, &end_read, &g_dev[1]}, SerialLink::Role::Device);
 SerialLink g_h0({&end_write, &end_read, &g_host[0]}, SerialLink::Role::Host);
 SerialLink g_h1({&end_write, &end_read, &g_host[1]}, SerialLink::Role::Host);
 
+SerialLink* const g_links[] = {&g_d0, &g_d1, &g_h0, &g_h1};
+
 void reset_all() {
-  for (Line& l : g_lines) l = Line{};
-  for (SerialLink* s : {&g_d0, &g_d1, &g_h0, &g_h1}) s->reset();
+  for (Line& l : g_lines) {
+    l.up.clear();
+    l.down.clear();
+  }
+  for (SerialLink* s : g_links) s->reset();
 }
 
 std::uint32_t next_random(std::uint32_t& x) {
@@ -111,7 +121,8 @@ TEST_SUITE("port") {
   TEST_CASE("COBS: every encoding is zero-free and decodes to the input; malformed input is refused") {
     static std::uint8_t in[700], enc[720], out[700];
     std::uint32_t x = 12345;
-    for (std::size_t len : {0u, 1u, 2u, 253u, 254u, 255u, 256u, 508u, 509u, 600u}) {
+    const std::size_t lengths[] = {0, 1, 2, 253, 254, 255, 256, 508, 509, 600};
+    for (std::size_t len : lengths) {
       for (int pattern = 0; pattern < 4; ++pattern) {
         for (std::size_t k = 0; k < len; ++k) {
           const std::uint32_t r = next_random(x);
