@@ -138,6 +138,8 @@ if(CMAKE_CROSSCOMPILING)
     add_test(NAME eta.fil.paper_bernoulli30_matches_sim COMMAND ${fil} match --loss bernoulli:0.3 --seed 1)
     add_test(NAME eta.fil.paper_rounds2_matches_sim COMMAND ${fil} match --rounds 2)
     add_test(NAME eta.fil.paper_method_int_matches_sim COMMAND ${fil} match --method int)
+    add_test(NAME eta.fil.paper_auth_burst_dup_delay_matches_sim
+      COMMAND ${fil} match --auth --loss burst:0.1,0.5 --loss dup:0.1 --loss delay:0.2 --seed 1)
     add_test(NAME eta.fil.hard_fault_is_named COMMAND ${fil} fault "robot 3: hard fault in step 2 .* at pc 0x" --fil-inject hardfault:3@2)
     add_test(NAME eta.fil.hang_is_named_by_the_watchdog
       COMMAND ${fil} fault "robot 5: watchdog in step 3 .*200 million instructions" --fil-inject hang:5@3 --fil-watchdog-minstr 200)
@@ -146,7 +148,7 @@ if(CMAKE_CROSSCOMPILING)
       COMMAND ${fil} fault "robot 6: no answer to step 1 share within 5 s" --fil-inject hang:6@1 --fil-watchdog-minstr 4000000 --timeout-s 5)
     add_test(NAME eta.fil.sigterm_stops_every_image COMMAND ${fil} sigterm --steps 50)
     set_tests_properties(eta.fil.paper_intdirtgt_matches_sim eta.fil.paper_bernoulli30_matches_sim eta.fil.paper_rounds2_matches_sim
-      eta.fil.paper_method_int_matches_sim eta.fil.hard_fault_is_named eta.fil.hang_is_named_by_the_watchdog eta.fil.garbage_is_named
+      eta.fil.paper_method_int_matches_sim eta.fil.paper_auth_burst_dup_delay_matches_sim eta.fil.hard_fault_is_named eta.fil.hang_is_named_by_the_watchdog eta.fil.garbage_is_named
       eta.fil.silent_image_is_named_by_the_timeout eta.fil.sigterm_stops_every_image PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS")
   endif()
   # The heap proof must be able to fail: this image calls malloc and must not link.

@@ -118,7 +118,7 @@ std::uint32_t next_random(std::uint32_t& x) {
 }  // namespace
 
 TEST_SUITE("port") {
-  TEST_CASE("COBS: every encoding is zero-free and decodes to the input; malformed input is refused") {
+  TEST_CASE("COBS: every encoding is zero-free and decodes to the input, malformed input is refused") {
     static std::uint8_t in[700], enc[720], out[700];
     std::uint32_t x = 12345;
     const std::size_t lengths[] = {0, 1, 2, 253, 254, 255, 256, 508, 509, 600};
@@ -170,7 +170,7 @@ TEST_SUITE("port") {
     CHECK(g_h0.stats().malformed() == 0);
   }
 
-  TEST_CASE("serial port: a flipped bit loses one packet, never delivers it; an overlong run is skipped to the next delimiter") {
+  TEST_CASE("serial port: a flipped bit loses one packet, never delivers it, and an overlong run is skipped to the next delimiter") {
     reset_all();
     static std::uint8_t frame[eta::kMtu];
     for (std::size_t k = 0; k < sizeof frame; ++k) frame[k] = static_cast<std::uint8_t>(k * 7);
@@ -202,7 +202,7 @@ TEST_SUITE("port") {
     CHECK(g_d0.stats().bad_frame == 2);
   }
 
-  TEST_CASE("serial port: a transmitter that takes nothing fills the ring, then Full; the queue drains when it takes again") {
+  TEST_CASE("serial port: a transmitter that takes nothing fills the ring, then Full, and the queue drains when it takes again") {
     reset_all();
     g_lines[0].up.take = 0;
     const std::uint8_t frame[eta::kMtu] = {9};
@@ -230,7 +230,7 @@ TEST_SUITE("port") {
     CHECK(arrived == sent);
   }
 
-  TEST_CASE("sitl: messages decode to what was encoded; a body one byte short or long is refused") {
+  TEST_CASE("sitl: messages decode to what was encoded, and a body one byte short or long is refused") {
     reset_all();
     namespace sitl = eta::port::sitl;
     static sitl::Done d;
