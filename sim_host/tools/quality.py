@@ -9,7 +9,12 @@ sensing square has covered (eta_sim's ground-truth raster) as a share of the box
 CGO: per period), solves by status. Coverage is also given as a fraction of CGO's, with CGO's
 fraction of proven group solves.
 
-usage: quality.py ETA_SIM OUTDIR [--seeds N] [--periods N] [--rounds-max R]
+CGO is the baseline: its group solves get --cgo-nodes (default 3000); the tables say how many it
+proved, on how many the covered-target term T is proven (the bound's T level equals the
+incumbent's: with lexicographic weights no solution covers more targets), and its remaining gaps.
+Each method's team objective (exact evaluator, summed over periods) is also given as a fraction of CGO's.
+
+usage: quality.py ETA_SIM OUTDIR [--seeds N] [--periods N] [--rounds-max R] [--cgo-nodes N]
 writes OUTDIR/quality.json, OUTDIR/quality.md (the README's tables) and OUTDIR/quality.svg"""
 import argparse
 import json
@@ -23,9 +28,9 @@ METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt"]
 LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt"}
 
 
-def run(sim, scenario, method, periods, rounds, out):
+def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300):
     cmd = [sim, "--scenario", scenario, "--method", method, "--steps", str(periods), "--rounds", str(rounds),
-           "--json", out, "--quiet"]
+           "--cgo-nodes", str(cgo_nodes), "--json", out, "--quiet"]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("quality: %s failed (%d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()[-400:]))
@@ -42,24 +47,29 @@ def main():
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--rounds-max", type=int, default=5)
+    ap.add_argument("--cgo-nodes", type=int, default=3000)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     tmp = os.path.join(a.out, "run.json")
     t0 = time.monotonic()
-    totals = {m: dict(covered=0, known=0, connected=0, apart=0, outside=0, area=0.0, box=0.0, final=[], conflicts=0, violations=0,
-                      warnings=0, status={}, times=[]) for m in METHODS}
+    totals = {m: dict(covered=0, known=0, connected=0, apart=0, outside=0, objective=0, area=0.0, box=0.0, final=[], conflicts=0,
+                      violations=0, warnings=0, status={}, times=[]) for m in METHODS}
+    cgo_gaps = []        # relative gap of every CGO group solve with an incumbent, not proven
+    cgo_t_proven = 0     # ... whose covered-target level is proven
+    cgo_no_incumbent = 0
     per_scenario = []
     for seed in range(1, a.seeds + 1):
         sc = "random:%d" % seed
         row = {"scenario": sc}
         for m in METHODS:
-            r, warnings, box = run(a.sim, sc, m, a.periods, 1, tmp)
+            r, warnings, box = run(a.sim, sc, m, a.periods, 1, tmp, a.cgo_nodes)
             t = totals[m]
             t["covered"] += sum(r["covered"])
             t["known"] += sum(r["known"])
             t["connected"] += sum(r["connected"])
             t["apart"] += sum(r["apart"])
             t["outside"] += sum(r["outside"])
+            t["objective"] += sum(r["objective"])
             t["area"] += sum(r["explored_area"])
             t["box"] += box * a.periods
             t["final"].append(r["explored_area"][-1] / box)
@@ -68,6 +78,17 @@ def main():
             t["warnings"] += warnings
             for g in r["solves"]:
                 t["status"][g["status"]] = t["status"].get(g["status"], 0) + 1
+                if m == "cgo":
+                    if g["gap"] is None:
+                        cgo_no_incumbent += 1
+                        continue
+                    hi, lo = max(g["objective"], g["bound"]), min(g["objective"], g["bound"])
+                    if g["status"] != "optimal":
+                        cgo_gaps.append(g["gap"] / max(1.0, abs(g["objective"])))
+                    # Lexicographic: objective = alpha T + (lower terms < alpha). T is proven when no
+                    # solution within the bound can reach the next T level.
+                    if g["status"] == "optimal" or (g["alpha"] > 0 and int(hi // g["alpha"]) == int(lo // g["alpha"])):
+                        cgo_t_proven += 1
             t["times"].append(r["plan_time_us_median"])
             row[m] = sum(r["covered"])
         per_scenario.append(row)
@@ -91,7 +112,9 @@ def main():
         better = sum(1 for x in within if x[r] > x[r - 1])
         worse = sum(1 for x in within if x[r] < x[r - 1])
         cycles = sum(1 for x in within if r >= 2 and x[r] == x[r - 2] and x[r] != x[r - 1])
-        conv.append({"round": r, "better": better, "equal": len(within) - better - worse, "worse": worse, "two_cycles": cycles})
+        mean = statistics.mean(x[r] for x in within) if within else 0
+        conv.append({"round": r, "better": better, "equal": len(within) - better - worse, "worse": worse, "two_cycles": cycles,
+                     "mean_objective": mean})
         print("quality: rounds %d done (%.0f s)" % (rr, time.monotonic() - t0), file=sys.stderr)
     result = {"seeds": a.seeds, "periods": a.periods, "seconds": round(time.monotonic() - t0, 1), "methods": {}, "rounds": rounds,
               "convergence": conv, "periods_measured": len(within),
@@ -104,32 +127,44 @@ def main():
         result["methods"][m] = {k: v for k, v in t.items() if k != "times"}
         result["methods"][m]["plan_time_us_median"] = statistics.median(t["times"]) if t["times"] else 0
         result["methods"][m]["covered_vs_cgo"] = t["covered"] / cgo["covered"] if cgo["covered"] else None
+        result["methods"][m]["objective_vs_cgo"] = t["objective"] / cgo["objective"] if cgo["objective"] else None
+    cgo_gaps.sort()
+    result["cgo"] = {"nodes": a.cgo_nodes, "solves": cgo_solves, "proven": cgo_proven, "t_proven": cgo_t_proven,
+                     "no_incumbent": cgo_no_incumbent,
+                     "gap_median": cgo_gaps[len(cgo_gaps) // 2] if cgo_gaps else None, "gap_max": cgo_gaps[-1] if cgo_gaps else None}
     with open(os.path.join(a.out, "quality.json"), "w") as fh:
         json.dump(result, fh, indent=1)
     # Tables.
-    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
-             % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | team objective of CGO's | known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+             % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in METHODS:
         t = result["methods"][m]
         st = t["status"]
-        lines.append("| %s | %d | %s | %d | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
-            LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-", t["known"],
+        lines.append("| %s | %d | %s | %s | %d | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
+            LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-",
+            "%.3f" % t["objective_vs_cgo"] if t["objective_vs_cgo"] is not None else "-", t["known"],
             t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
             100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
             ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
             st.get("optimal", 0), sum(st.values()), st.get("invalid_input", 0)))
     lines.append("")
-    lines.append("CGO proved %d of its %d group solves optimal (the rest end at the 300-node limit with an incumbent)." % (cgo_proven, cgo_solves))
+    c = result["cgo"]
+    lines.append("CGO (%d nodes per group solve) proved %d of its %d group solves optimal; on %d of them (%.1f%%) the covered-target "
+                 "term is proven (no solution covers more targets); %d ended without an incumbent; relative gap of the unproven ones: median %s, max %s."
+                 % (c["nodes"], c["proven"], c["solves"], c["t_proven"], 100.0 * c["t_proven"] / max(1, c["solves"]), c["no_incumbent"],
+                    "%.2g" % c["gap_median"] if c["gap_median"] is not None else "-",
+                    "%.2g" % c["gap_max"] if c["gap_max"] is not None else "-"))
     lines.append("")
     lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) |")
     lines.append("|---|---|---|---|")
     for r in rounds:
         lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
     lines.append("")
-    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before |" % (len(within), a.rounds_max))
-    lines.append("|---|---|---|---|---|")
+    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) |"
+                 % (len(within), a.rounds_max, statistics.mean(x[0] for x in within) if within else 0))
+    lines.append("|---|---|---|---|---|---|")
     for c in conv:
-        lines.append("| %d | %d | %d | %d | %d |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"]))
+        lines.append("| %d | %d | %d | %d | %d | %.0f |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"], c["mean_objective"]))
     with open(os.path.join(a.out, "quality.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -215,7 +215,8 @@ TEST_SUITE("port") {
       ++sent;
     }
     CHECK(last == eta::port::error_code(eta::Status::Full));
-    CHECK(sent > 10);
+    // At least as many packets as the ring holds at their longest encoding (a frame packet: 5 bytes around the frame).
+    CHECK(sent >= static_cast<int>(SerialLink::kTxBytes / (eta::port::cobs_max_encoded(eta::kMtu + 5) + 1)));
     CHECK(g_d0.stats().tx_full == 1);
     CHECK_FALSE(g_d0.tx_idle());
     g_lines[0].up.take = 7;  // a slow UART: a few bytes per poll
