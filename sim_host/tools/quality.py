@@ -9,7 +9,7 @@ sensing square has covered (eta_sim's ground-truth raster) as a share of the box
 CGO: per period), solves by status. Coverage is also given as a fraction of CGO's, with CGO's
 fraction of proven group solves.
 
-CGO is the baseline: its group solves get --cgo-nodes (default 3000); the tables say how many it
+CGO is the baseline: its group solves get --cgo-nodes (default 300, as eta_sim); the tables say how many it
 proved, on how many the covered-target term T is proven (the bound's T level equals the
 incumbent's: with lexicographic weights no solution covers more targets), and its remaining gaps.
 Each method's team objective (exact evaluator, summed over periods) is also given as a fraction of CGO's.
@@ -47,7 +47,7 @@ def main():
     ap.add_argument("--seeds", type=int, default=20)
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--rounds-max", type=int, default=5)
-    ap.add_argument("--cgo-nodes", type=int, default=3000)
+    ap.add_argument("--cgo-nodes", type=int, default=300)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     tmp = os.path.join(a.out, "run.json")
@@ -135,14 +135,15 @@ def main():
     with open(os.path.join(a.out, "quality.json"), "w") as fh:
         json.dump(result, fh, indent=1)
     # Tables.
-    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | team objective of CGO's | known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
-             % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | team objective of CGO's | known | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+             % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in METHODS:
         t = result["methods"][m]
         st = t["status"]
-        lines.append("| %s | %d | %s | %s | %d | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
+        lines.append("| %s | %d | %s | %s | %d | %.1f%% | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
             LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-",
             "%.3f" % t["objective_vs_cgo"] if t["objective_vs_cgo"] is not None else "-", t["known"],
+            100.0 * t["covered"] / t["known"] if t["known"] else 0,
             t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
             100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
             ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
