@@ -165,6 +165,7 @@ void write_json(const RunReport& r, std::ostream& os) {
     os << "\"apart\": " << list([](const StepRecord& s) { return s.apart; }) << ", ";
     os << "\"outside\": " << list([](const StepRecord& s) { return s.outside; }) << ", ";
     os << "\"explored_area\": " << list([](const StepRecord& s) { return s.explored_area; }) << ", ";
+    os << "\"cgo_objective\": " << list([](const StepRecord& s) { return s.cgo_objective; }) << ", ";
     os << "\"round_objective\": " << list([](const StepRecord& s) {
       std::string v = "[";
       for (std::size_t q = 0; q < s.round_objective.size(); ++q) v += (q ? ", " : "") + std::to_string(s.round_objective[q]);

@@ -86,6 +86,120 @@ std::string check_capacity(const Scenario& s) {
   return "";
 }
 
+/// CGO's plan for `step` from the ground truth now (obstacles sensed): one MILP per
+/// communication group over the group's united knowledge. Each group solve goes to out.solves
+/// (and rec.plan_us, rec.unsolved, out.warnings); plan gets every robot's end position (a group
+/// without an answer stays where it is). @return empty, else an export error.
+std::string cgo_plan(const Scenario& s, const Truth& tr, int step, const SimOptions& o, CgoMemory& mem, std::vector<Point2d>& plan,
+                     StepRecord& rec, MethodResult& out, std::size_t& groups) {
+  const std::size_t n = s.robots.size();
+    model::World<T> w;
+  w.box = to_scalar(s.box);
+  w.tau = static_cast<T>(s.tau);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& r = s.robots[i];
+    (void)w.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
+                                             static_cast<T>(r.comm)});
+  }
+  std::uint8_t group[kMaxRobots];
+  groups = model::communication_groups(model::view(w), group);
+  plan = tr.pos;
+  for (std::uint8_t g = 0; g < groups; ++g) {
+    // The group's united knowledge.
+    model::World<T> gw;
+    gw.box = w.box;
+    gw.tau = w.tau;
+    std::vector<std::size_t> members;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (group[i] == g) {
+        members.push_back(i);
+        (void)gw.robots.push_back(w.robots[i]);
+      }
+    }
+    for (std::size_t k = 0; k < s.targets.size(); ++k) {
+      bool seen = false;
+      for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
+      if (seen) (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
+    }
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      bool kn = false;
+      for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
+      if (kn) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
+    }
+    // The group's explored union, then the cgo_explored rectangles closest to its centroid.
+    model::World<T> all;
+    Point2d centre{0, 0};
+    for (std::size_t i : members) {
+      centre.x += tr.pos[i].x / static_cast<double>(members.size());
+      centre.y += tr.pos[i].y / static_cast<double>(members.size());
+      for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_scalar(r));
+    }
+    std::vector<std::pair<double, std::size_t>> by_distance;
+    for (std::size_t q = 0; q < all.explored.size(); ++q) {
+      const TR& r = all.explored[q];
+      by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
+    }
+    std::stable_sort(by_distance.begin(), by_distance.end());
+    for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
+      (void)gw.explored.push_back(all.explored[by_distance[q].second]);
+    }
+    milp::Settings<T> st;
+    st.max_nodes = o.cgo_nodes;
+    st.max_iterations = 5000000;
+    st.improve_incumbent = true;  // as in the planner (dives stay off: with the position search
+                                  // they cost CGO 3x the time for the same answers)
+    auto pv = o.cgo_rows > 0 && o.cgo_rows < kCgoRows
+                  ? mem.problem.view(static_cast<milp::Index>(o.cgo_rows), static_cast<milp::Index>(kCgoCols), kCgoNnz)
+                  : mem.problem.view();
+    TP at[kMaxRobots];
+    const double t0 = now_us();
+    auto sv = mem.start.view();
+    sv.search_evaluations = kCgoSearchEvaluations;
+    const auto res = model::solve_group(model::view(gw), pv, mem.workspace.view(), st, mem.paths, at, &sv,
+                                        static_cast<std::uint8_t>(o.cgo_hops));
+    const double t1 = now_us();
+    const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_cgo_group" + std::to_string(g), pv);
+    if (!e.empty()) return e;
+    GroupSolve gs;
+    gs.step = step;
+    gs.group = g;
+    gs.robots = static_cast<int>(members.size());
+    gs.status = res.status;
+    gs.objective = static_cast<double>(res.objective);
+    gs.bound = static_cast<double>(res.bound);
+    gs.gap = static_cast<double>(res.gap);
+    gs.alpha = res.weights.alpha;
+    gs.nodes = res.nodes;
+    gs.pivots = res.pivots;
+    gs.time_us = t1 - t0;
+    gs.rows = res.stats.rows;
+    gs.cols = res.stats.cols;
+    gs.binaries = res.stats.binaries;
+    gs.binaries_naive = res.stats.binaries_naive;
+    for (std::size_t i : members) gs.robot_ids.push_back(s.robots[i].id);
+    out.solves.push_back(gs);
+    rec.plan_us.push_back(t1 - t0);
+    if (!milp::has_solution(res.status)) {
+      ++rec.unsolved;
+      const milp::ProblemSize need =
+          model::formulation_size(members.size(), gw.targets.size(), gw.obstacles.size(), gw.explored.size(),
+                                  static_cast<std::size_t>(o.cgo_hops));
+      out.warnings.push_back("CGO step " + std::to_string(step) + " group " + std::to_string(g) + " (" +
+                             std::to_string(members.size()) + " robots): " + milp::to_string(res.status) +
+                             (res.status == milp::MilpStatus::CapacityExceeded
+                                  ? " (its MILP may need " + std::to_string(need.rows) + " rows, " + std::to_string(need.cols) +
+                                        " columns, " + std::to_string(need.nnz) + " nonzeros; CGO holds " +
+                                        std::to_string(pv.max_rows()) + ", " + std::to_string(pv.max_cols()) + ", " +
+                                        std::to_string(pv.max_nnz()) + ")"
+                                  : "") +
+                             ": its robots stay where they are");
+      continue;  // plan keeps them exactly where they are (not via the scalar type)
+    }
+    for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_double(at[q]);
+  }
+  return "";
+}
+
 std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
   Truth tr(s);
   auto mem = std::make_unique<CgoMemory>();
@@ -101,110 +215,10 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       for (std::size_t i = 0; i < n; ++i) known[k] = known[k] || tr.senses(i, s.targets[k], step);
       rec.known += known[k] ? 1 : 0;
     }
-    model::World<T> w;
-    w.box = to_scalar(s.box);
-    w.tau = static_cast<T>(s.tau);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& r = s.robots[i];
-      (void)w.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
-                                               static_cast<T>(r.comm)});
-    }
-    std::uint8_t group[kMaxRobots];
-    const std::size_t groups = model::communication_groups(model::view(w), group);
-    std::vector<Point2d> plan = tr.pos;
-    for (std::uint8_t g = 0; g < groups; ++g) {
-      // The group's united knowledge.
-      model::World<T> gw;
-      gw.box = w.box;
-      gw.tau = w.tau;
-      std::vector<std::size_t> members;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (group[i] == g) {
-          members.push_back(i);
-          (void)gw.robots.push_back(w.robots[i]);
-        }
-      }
-      for (std::size_t k = 0; k < s.targets.size(); ++k) {
-        bool seen = false;
-        for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
-        if (seen) (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
-      }
-      for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-        bool kn = false;
-        for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
-        if (kn) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
-      }
-      // The group's explored union, then the cgo_explored rectangles closest to its centroid.
-      model::World<T> all;
-      Point2d centre{0, 0};
-      for (std::size_t i : members) {
-        centre.x += tr.pos[i].x / static_cast<double>(members.size());
-        centre.y += tr.pos[i].y / static_cast<double>(members.size());
-        for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_scalar(r));
-      }
-      std::vector<std::pair<double, std::size_t>> by_distance;
-      for (std::size_t q = 0; q < all.explored.size(); ++q) {
-        const TR& r = all.explored[q];
-        by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
-      }
-      std::stable_sort(by_distance.begin(), by_distance.end());
-      for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
-        (void)gw.explored.push_back(all.explored[by_distance[q].second]);
-      }
-      milp::Settings<T> st;
-      st.max_nodes = o.cgo_nodes;
-      st.max_iterations = 5000000;
-      st.improve_incumbent = true;  // as in the planner (dives stay off: with the position search
-                                    // they cost CGO 3x the time for the same answers)
-      auto pv = o.cgo_rows > 0 && o.cgo_rows < kCgoRows
-                    ? mem->problem.view(static_cast<milp::Index>(o.cgo_rows), static_cast<milp::Index>(kCgoCols), kCgoNnz)
-                    : mem->problem.view();
-      TP at[kMaxRobots];
-      const double t0 = now_us();
-      auto sv = mem->start.view();
-      sv.search_evaluations = kCgoSearchEvaluations;
-      const auto res = model::solve_group(model::view(gw), pv, mem->workspace.view(), st, mem->paths, at, &sv,
-                                          static_cast<std::uint8_t>(o.cgo_hops));
-      const double t1 = now_us();
-      const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_cgo_group" + std::to_string(g), pv);
-      if (!e.empty()) return e;
-      GroupSolve gs;
-      gs.step = step;
-      gs.group = g;
-      gs.robots = static_cast<int>(members.size());
-      gs.status = res.status;
-      gs.objective = static_cast<double>(res.objective);
-      gs.bound = static_cast<double>(res.bound);
-      gs.gap = static_cast<double>(res.gap);
-      gs.alpha = res.weights.alpha;
-      gs.nodes = res.nodes;
-      gs.pivots = res.pivots;
-      gs.time_us = t1 - t0;
-      gs.rows = res.stats.rows;
-      gs.cols = res.stats.cols;
-      gs.binaries = res.stats.binaries;
-      gs.binaries_naive = res.stats.binaries_naive;
-      for (std::size_t i : members) gs.robot_ids.push_back(s.robots[i].id);
-      out.solves.push_back(gs);
-      rec.plan_us.push_back(t1 - t0);
-      if (!milp::has_solution(res.status)) {
-        ++rec.unsolved;
-        const milp::ProblemSize need =
-            model::formulation_size(members.size(), gw.targets.size(), gw.obstacles.size(), gw.explored.size(),
-                                    static_cast<std::size_t>(o.cgo_hops));
-        out.warnings.push_back("CGO step " + std::to_string(step) + " group " + std::to_string(g) + " (" +
-                               std::to_string(members.size()) + " robots): " + milp::to_string(res.status) +
-                               (res.status == milp::MilpStatus::CapacityExceeded
-                                    ? " (its MILP may need " + std::to_string(need.rows) + " rows, " + std::to_string(need.cols) +
-                                          " columns, " + std::to_string(need.nnz) + " nonzeros; CGO holds " +
-                                          std::to_string(pv.max_rows()) + ", " + std::to_string(pv.max_cols()) + ", " +
-                                          std::to_string(pv.max_nnz()) + ")"
-                                    : "") +
-                               ": its robots stay where they are");
-        continue;  // plan keeps them exactly where they are (not via the scalar type)
-      }
-      for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_double(at[q]);
-    }
+    std::vector<Point2d> plan;
+    std::size_t groups = 0;
+    const std::string e = cgo_plan(s, tr, step, o, *mem, plan, rec, out, groups);
+    if (!e.empty()) return e;
     double period_us = 0;
     for (double t : rec.plan_us) period_us += t;
     out.plan_us.push_back(period_us);
@@ -411,6 +425,23 @@ class EtaRun {
     }
     for (std::size_t k = 0; k < s_.targets.size(); ++k) rec_.known += known_[k] ? 1 : 0;
     spent_.assign(n_, 0.0);
+    return o_.cgo_reference ? cgo_reference() : "";
+  }
+
+  /// SimOptions::cgo_reference: CGO on this period's world (its solves and warnings kept apart).
+  std::string cgo_reference() {
+    if (!cgo_mem_) cgo_mem_ = std::make_unique<CgoMemory>();
+    std::vector<Point2d> plan;
+    StepRecord scratch;
+    MethodResult aside;
+    std::size_t groups = 0;
+    SimOptions quiet = o_;
+    quiet.export_dir.clear();  // the reference's MILPs are not the run's
+    const std::string e = cgo_plan(s_, tr_, rec_.step, quiet, *cgo_mem_, plan, scratch, aside, groups);
+    if (!e.empty()) return e;
+    std::int64_t objective = 0;
+    int connected = 0;
+    if (team_objective(tr_, rec_.step, known_, plan, &objective, &connected)) rec_.cgo_objective = objective;
     return "";
   }
 
@@ -597,6 +628,7 @@ class EtaRun {
   std::vector<bool> known_;  ///< targets some robot senses this step
   std::vector<double> spent_;  ///< each robot's planning time this step [us]
   const RemoteFactory* remote_;
+  std::unique_ptr<CgoMemory> cgo_mem_;  ///< cgo_reference only
 };
 
 template <typename Memory>

@@ -13,6 +13,8 @@ CGO is the baseline: its group solves get --cgo-nodes (default 300, as eta_sim);
 proved, on how many the covered-target term T is proven (the bound's T level equals the
 incumbent's: with lexicographic weights no solution covers more targets), and its remaining gaps.
 Each method's team objective (exact evaluator, summed over periods) is also given as a fraction of CGO's.
+Within a period (the most rounds, --cgo-reference): the team objective of the plans after plan() and
+after each round, against CGO's plan for the same world.
 
 usage: quality.py ETA_SIM OUTDIR [--seeds N] [--periods N] [--rounds-max R] [--cgo-nodes N]
 writes OUTDIR/quality.json, OUTDIR/quality.md (the README's tables) and OUTDIR/quality.svg"""
@@ -28,9 +30,9 @@ METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt"]
 LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt"}
 
 
-def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300):
+def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False):
     cmd = [sim, "--scenario", scenario, "--method", method, "--steps", str(periods), "--rounds", str(rounds),
-           "--cgo-nodes", str(cgo_nodes), "--json", out, "--quiet"]
+           "--cgo-nodes", str(cgo_nodes), "--json", out, "--quiet"] + (["--cgo-reference"] if reference else [])
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("quality: %s failed (%d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()[-400:]))
@@ -95,15 +97,19 @@ def main():
         print("quality: %s done (%.0f s)" % (sc, time.monotonic() - t0), file=sys.stderr)
     rounds = []
     within = []  # with the most rounds: the team objective of the plans after plan() and each round, per step
+    reference = []  # ... and of CGO's plan for the same world
     for rr in range(1, a.rounds_max + 1):
         cov = obj = known = 0
         for seed in range(1, a.seeds + 1):
-            r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp)
+            r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp, a.cgo_nodes, rr == a.rounds_max)
             cov += sum(r["covered"])
             known += sum(r["known"])
             obj += sum(r["objective"])
             if rr == a.rounds_max:
-                within += [x for x in r["round_objective"] if len(x) == rr + 1]
+                for x, c in zip(r["round_objective"], r["cgo_objective"]):
+                    if len(x) == rr + 1 and c > 0:
+                        within.append(x)
+                        reference.append(c)
         rounds.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
     # Convergence within a period: after round r, better / equal / worse than after round r-1;
     # two-cycles (the objective after r equals the one after r-2 and differs from r-1).
@@ -113,8 +119,10 @@ def main():
         worse = sum(1 for x in within if x[r] < x[r - 1])
         cycles = sum(1 for x in within if r >= 2 and x[r] == x[r - 2] and x[r] != x[r - 1])
         mean = statistics.mean(x[r] for x in within) if within else 0
+        of_cgo = sum(x[r] for x in within) / sum(reference) if reference else 0
+        below = sum(1 for x, c in zip(within, reference) if x[r] < 0.95 * c)
         conv.append({"round": r, "better": better, "equal": len(within) - better - worse, "worse": worse, "two_cycles": cycles,
-                     "mean_objective": mean})
+                     "mean_objective": mean, "of_cgo": of_cgo, "below_95_of_cgo": below})
         print("quality: rounds %d done (%.0f s)" % (rr, time.monotonic() - t0), file=sys.stderr)
     result = {"seeds": a.seeds, "periods": a.periods, "seconds": round(time.monotonic() - t0, 1), "methods": {}, "rounds": rounds,
               "convergence": conv, "periods_measured": len(within),
@@ -161,11 +169,14 @@ def main():
     for r in rounds:
         lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
     lines.append("")
-    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) |"
-                 % (len(within), a.rounds_max, statistics.mean(x[0] for x in within) if within else 0))
-    lines.append("|---|---|---|---|---|---|")
+    plan_of_cgo = sum(x[0] for x in within) / sum(reference) if reference else 0
+    plan_below = sum(1 for x, c in zip(within, reference) if x[0] < 0.95 * c)
+    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) | of CGO's on the same world (after plan(): %.3f) | periods below 95%% of CGO's (after plan(): %d) |"
+                 % (len(within), a.rounds_max, statistics.mean(x[0] for x in within) if within else 0, plan_of_cgo, plan_below))
+    lines.append("|---|---|---|---|---|---|---|---|")
     for c in conv:
-        lines.append("| %d | %d | %d | %d | %d | %.0f |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"], c["mean_objective"]))
+        lines.append("| %d | %d | %d | %d | %d | %.0f | %.3f | %d |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"],
+                                                             c["mean_objective"], c["of_cgo"], c["below_95_of_cgo"]))
     with open(os.path.join(a.out, "quality.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

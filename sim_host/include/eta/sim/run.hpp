@@ -46,6 +46,10 @@ struct SimOptions {
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
+  /// ETA runs: also solve CGO on every period's world (the team's state at its start) and record
+  /// the team objective of its plan (StepRecord::cgo_objective): the centralized reference the
+  /// exchange rounds are measured against. Does not change the ETA run.
+  bool cgo_reference = false;
   /// Rows of CGO's MILP memory a group solve may use (0: all; it holds any group of ETA_MAX_ROBOTS
   /// robots with C over 2 links): a smaller central computer, whose overflow is reported.
   std::uint32_t cgo_rows = 0;
@@ -72,6 +76,9 @@ struct StepRecord {
   /// plan() (index 0) and after each exchange round r (index r): does the exchange converge?
   /// Empty when the team is larger than one model world.
   std::vector<std::int64_t> round_objective;
+  /// ETA with SimOptions::cgo_reference: the team objective of CGO's plan for the same world
+  /// (-1: not computed).
+  std::int64_t cgo_objective = -1;
   int violations = 0;
   int conflicts = 0;             ///< claims beyond a target's requirement
   int blocked = 0;               ///< planned moves cut short by an obstacle the robot did not know
