@@ -188,6 +188,12 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_sim.py
               $<TARGET_FILE:eta_sim> $<TARGET_FILE:eta_milp> "${ETA_CBC_EXE}")
     set_tests_properties(eta.sim.paper_end_to_end PROPERTIES TIMEOUT 1800)
+    # Exchange rounds converge within a period: on 40 generated scenarios x 20 periods, no round
+    # makes the team objective worse on average (tests/tools/check_rounds.py, about 15 s).
+    add_test(NAME eta.sim.rounds_never_worsen_the_team_objective_on_average
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rounds.py $<TARGET_FILE:eta_sim> 40)
+    set_tests_properties(eta.sim.rounds_never_worsen_the_team_objective_on_average PROPERTIES TIMEOUT 600
+      PASS_REGULAR_EXPRESSION "PASS")
     # Every local MILP of the paper run against CBC in the same process: the planner's answer
     # has CBC's T on every one and CBC's optimum on at least 75% (82.5% measured; the goal is 90%).
     if(ETA_HAVE_CBC)

@@ -156,7 +156,10 @@ Status PlannerCore::update() noexcept {
   info_.resolved_alone = false;
   // From the second exchange round on, robots change their plans by turns (round r: those with
   // id + r even): neighbours that answer each other's intentions at the same time swap back and
-  // forth (measured: 2-cycles in 36-38 of 400 periods by round 4); one round is unchanged.
+  // forth (measured: 2-cycles in 36-38 of 400 periods by round 4); one round is unchanged. And a
+  // plan given up in this period is not taken again (abandoned_): the neighbours' directives are
+  // those of plan() time, and going back to one after the exchange moved on made a later round
+  // worse than the one before (round 5 on average, 40 generated scenarios).
   if (updates_ < 255) ++updates_;
   if (updates_ >= 2 && ((self_.id + updates_) & 1u) != 0) {
     info_.chosen_from = self_.id;
@@ -201,6 +204,12 @@ Status PlannerCore::update() noexcept {
     }
     return true;
   };
+  auto abandoned = [&](const Point<T>& at) {
+    for (std::size_t q = 0; q < abandoned_count_; ++q) {
+      if (dist2(at, abandoned_[q]) < T(1e-6)) return true;
+    }
+    return false;
+  };
   Point<T> best = plan_;
   std::uint16_t best_from = self_.id;
   std::int64_t best_score = mode == Mode::Directives
@@ -212,7 +221,7 @@ Status PlannerCore::update() noexcept {
     const wire::ScoreTag& s = p->directive_score;
     const std::int64_t v = mode == Mode::Directives ? weigh(w, s.covered, s.connected, s.apart, s.outside)
                                                     : score(p->directive, claims);
-    if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) &&
+    if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) && !abandoned(p->directive) &&
         reachable_for_me(p->directive, world)) {
       best = p->directive;
       best_from = p->id;
@@ -231,13 +240,14 @@ Status PlannerCore::update() noexcept {
     st = solve_local(true, true);
     const Point<T> alone = sol_[0];
     const std::int64_t v = score(alone, true);
-    if (milp::has_solution(st) && v >= best_score && keeps_claims(alone) && reachable_for_me(alone, world)) {
+    if (milp::has_solution(st) && v >= best_score && keeps_claims(alone) && !abandoned(alone) && reachable_for_me(alone, world)) {
       best = alone;  // ties: the re-solve knows the claims
       best_from = self_.id;
       best_score = v;
       info_.resolved_alone = true;
     }
   }
+  if (dist2(best, plan_) >= T(1e-6) && abandoned_count_ < kMaxAbandoned) abandoned_[abandoned_count_++] = plan_;
   plan_ = best;
   info_.chosen_from = best_from;
   compute_claims(world);

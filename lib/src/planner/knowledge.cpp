@@ -70,6 +70,7 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   directive_count_ = 0;
   my_claim_count_ = 0;
   updates_ = 0;
+  abandoned_count_ = 0;
   info_ = PlanInfo{};
   // The square inscribed in the sensing disc at the current position is explored.
   const T h = self.sensing * T(0.70710678);

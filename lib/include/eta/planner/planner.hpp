@@ -223,6 +223,11 @@ class PlannerCore {
   std::uint8_t my_claims_[kMaxTargets] = {};
   std::uint8_t my_claim_count_ = 0;
   std::uint8_t updates_ = 0;  ///< update() calls this period (its exchange round)
+  /// Plans this robot held earlier this period and gave up in update(): not taken again (a
+  /// neighbour's directive from plan() time would lead it back to a plan the exchange left).
+  static constexpr std::size_t kMaxAbandoned = 8;
+  Point<Scalar> abandoned_[kMaxAbandoned] = {};
+  std::uint8_t abandoned_count_ = 0;
   std::uint8_t tx_[kMtu] = {};
   std::uint8_t rx_[wire::kMaxFrameBytes] = {};  ///< any frame up to the largest MTU the format allows
 };
