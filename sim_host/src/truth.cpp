@@ -227,6 +227,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   ps.neighbours = static_cast<std::uint8_t>(s.k);
   ps.authenticate = o.authenticate;
   ps.key = o.key;
+  if (o.local_explored >= 0) ps.local_explored = static_cast<std::uint8_t>(o.local_explored);
   return ps;
 }
 

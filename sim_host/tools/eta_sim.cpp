@@ -29,6 +29,7 @@ const char* kUsage =
     "                          tables and JSON count its frames injected and accepted\n"
     "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
+    "  --local-explored N      ETA methods: explored rectangles in each local MILP (default: the planner's, 2)\n"
     "  --cgo-reference         ETA methods: also solve CGO on every period's world and record the team\n"
     "                          objective of its plan (JSON cgo_objective), the reference for the rounds\n"
     "  --cgo-rows N            rows of MILP memory CGO may use (default: all, enough for any group of\n"
@@ -91,6 +92,9 @@ int main(int argc, char** argv) {
     } else if (a == "--eta-nodes" || a == "--cgo-nodes") {
       if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
       (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
+    } else if (a == "--local-explored") {
+      if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--local-explored needs an integer in [0, 255]");
+      opt.local_explored = static_cast<int>(n);
     } else if (a == "--cgo-reference") {
       opt.cgo_reference = true;
     } else if (a == "--cgo-rows") {
