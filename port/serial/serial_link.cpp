@@ -54,24 +54,30 @@ void SerialLink::reset() noexcept {
   rx_head_ = rx_count_ = 0;
 }
 
-Status SerialLink::send_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len) noexcept {
-  if (len > kMaxBody) return Status::NoBufs;
+std::size_t SerialLink::encode_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len, std::uint8_t* out) noexcept {
+  if (len > kMaxBody) return 0;
   std::uint8_t raw[kMaxPacket];
   raw[0] = type;
   if (len > 0) std::memcpy(raw + 1, body, len);
   put_u16(raw + 1 + len, wire::crc16(raw, 1 + len));
+  const std::size_t n = cobs_encode(raw, len + 3, out, kMaxEncoded - 1);
+  out[n] = 0;
+  return n + 1;
+}
+
+Status SerialLink::send_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len) noexcept {
   std::uint8_t enc[kMaxEncoded];
-  const std::size_t n = cobs_encode(raw, len + 3, enc, sizeof enc - 1);
-  enc[n] = 0;
-  if (n + 1 > kTxBytes - tx_count_) {
+  const std::size_t n = encode_packet(type, body, len, enc);
+  if (n == 0) return Status::NoBufs;
+  if (n > kTxBytes - tx_count_) {
     flush_tx();  // make room if the stream takes bytes now
-    if (n + 1 > kTxBytes - tx_count_) {
+    if (n > kTxBytes - tx_count_) {
       ++stats_.tx_full;
       return Status::Full;
     }
   }
-  for (std::size_t k = 0; k <= n; ++k) tx_[(tx_head_ + tx_count_ + k) % kTxBytes] = enc[k];
-  tx_count_ += n + 1;
+  for (std::size_t k = 0; k < n; ++k) tx_[(tx_head_ + tx_count_ + k) % kTxBytes] = enc[k];
+  tx_count_ += n;
   ++stats_.packets_out;
   flush_tx();
   return Status::Ok;

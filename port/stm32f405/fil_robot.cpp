@@ -56,18 +56,11 @@ volatile std::uint64_t g_budget_ticks = 0;
   f.step = g_period;
   f.phase = g_phase;
   std::uint8_t body[64];
-  sitl::Writer w(body, sizeof body);
-  sitl::fields(w, f);
-  std::uint8_t raw[1 + sizeof body + 2];
-  raw[0] = sitl::kFault;
-  std::memcpy(raw + 1, body, w.size());
-  eta::port::put_u16(raw + 1 + w.size(), eta::wire::crc16(raw, 1 + w.size()));
-  std::uint8_t enc[eta::port::cobs_max_encoded(sizeof raw) + 1];
-  const std::size_t n = eta::port::cobs_encode(raw, w.size() + 3, enc, sizeof enc - 1);
-  enc[n] = 0;
+  std::uint8_t enc[SerialLink::kMaxEncoded];
+  const std::size_t n = SerialLink::encode_packet(sitl::kFault, body, sitl::encode(f, body, sizeof body), enc);
   const std::uint8_t delimiter = 0;
   board::usart1_write_blocking(&delimiter, 1);  // ends whatever partial packet was on the line
-  board::usart1_write_blocking(enc, n + 1);
+  board::usart1_write_blocking(enc, n);
   exit_qemu(3);
 }
 

@@ -228,9 +228,7 @@ class Line {
   template <typename M>
   void send(sitl::Type t, const M& m, const std::string& during) {
     std::uint8_t body[SerialLink::kMaxBody];
-    sitl::Writer w(body, sizeof body);
-    sitl::fields(w, const_cast<M&>(m));
-    transmit(t, body, w.size(), during);
+    transmit(t, body, sitl::encode(m, body, sizeof body), during);
   }
   void transmit(std::uint8_t type, const std::uint8_t* body, std::size_t len, const std::string& during) {
     SerialLink& l = *im_.link;
@@ -315,7 +313,6 @@ class FilRobot final : public RemoteRobot {
   FilRobot(Team& team, std::size_t index, int rounds) : team_(team), im_(team.image(index)), line_(team, im_), rounds_(rounds) {}
 
   Status init(port::Radio medium, const planner::PlannerSettings& s) override {
-    medium_ = medium;
     im_.medium = medium;
     sitl::Hello h;
     h.id = im_.id;
@@ -379,7 +376,7 @@ class FilRobot final : public RemoteRobot {
     std::uint32_t n = 0;
     for (;;) {
       port::RxMeta meta{};
-      const std::int32_t len = medium_.ops->recv(medium_.ctx, frame, sizeof frame, &meta);
+      const std::int32_t len = im_.medium.ops->recv(im_.medium.ctx, frame, sizeof frame, &meta);
       if (len == 0) break;
       if (len < 0 || static_cast<std::size_t>(len) > kMtu) continue;  // the medium keeps frames within the MTU
       port::put_u16(body, meta.sender);
@@ -417,7 +414,7 @@ class FilRobot final : public RemoteRobot {
   void go(std::uint8_t phase) {
     sitl::Go g;
     g.phase = phase;
-    g.clock_us = medium_.ops->now_us(medium_.ctx);
+    g.clock_us = im_.medium.ops->now_us(im_.medium.ctx);
     line_.send(sitl::kGo, g, what(phase));
     line_.wait(sitl::kDone, done_, what(phase));
     if (done_.phase != phase) line_.garbage("a Done of phase " + std::to_string(done_.phase) + " for " + what(phase));
@@ -429,7 +426,6 @@ class FilRobot final : public RemoteRobot {
   Image& im_;
   Line line_;
   const int rounds_;
-  port::Radio medium_{nullptr, nullptr};
   sitl::Done done_;
   int step_ = 0;
   std::uint8_t phase_ = 0;

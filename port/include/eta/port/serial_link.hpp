@@ -80,6 +80,9 @@ class SerialLink {
   void reset() noexcept;
   /// Queues one packet. @return Ok, NoBufs (len > kMaxBody), Full (no room in the transmit ring).
   Status send_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len) noexcept;
+  /// One packet as it goes on the line (COBS, the delimiter included) into out[kMaxEncoded], for
+  /// a writer that bypasses the ring (a fault handler). @return its length, 0 when len > kMaxBody.
+  static std::size_t encode_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len, std::uint8_t* out) noexcept;
   /// Moves bytes: the transmit ring to the stream, the stream through the decoder.
   /// @return true when a control packet waits (control()).
   bool poll() noexcept;

@@ -231,15 +231,20 @@ template <typename IO> void fields(IO& io, Fault& m) {
   io(m.kind); io(m.pc); io(m.lr); io(m.cfsr); io(m.hfsr); io(m.bfar); io(m.step); io(m.phase);
 }
 
+/// Encodes m into body[cap]. @return its length, 0 when it does not fit.
+template <typename M>
+std::size_t encode(const M& m, std::uint8_t* body, std::size_t cap) noexcept {
+  Writer w(body, cap);
+  fields(w, const_cast<M&>(m));  // the Writer only reads
+  return w.ok() ? w.size() : 0;
+}
 /// Encodes m as a packet of type `type` on the link. @return the link's status (NoBufs: m does
-/// not fit a packet, which the static checks below rule out for the fixed-size messages).
+/// not fit a packet).
 template <typename M>
 Status send(SerialLink& link, Type type, const M& m) noexcept {
   std::uint8_t body[SerialLink::kMaxBody];
-  Writer w(body, sizeof body);
-  fields(w, const_cast<M&>(m));  // the Writer only reads
-  if (!w.ok()) return Status::NoBufs;
-  return link.send_packet(type, body, w.size());
+  const std::size_t n = encode(m, body, sizeof body);
+  return n == 0 ? Status::NoBufs : link.send_packet(type, body, n);
 }
 /// Decodes a packet body into m. @return false when the body is not exactly one M.
 template <typename M>
