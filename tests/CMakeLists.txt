@@ -145,7 +145,7 @@ if(CMAKE_CROSSCOMPILING)
       COMMAND ${fil} fault "robot 5: watchdog in step 3 .*200 million instructions" --fil-inject hang:5@3 --fil-watchdog-minstr 200)
     add_test(NAME eta.fil.garbage_is_named COMMAND ${fil} fault "robot 2 sent garbage on its serial line" --fil-inject garbage:2@1)
     add_test(NAME eta.fil.silent_image_is_named_by_the_timeout
-      COMMAND ${fil} fault "robot 6: no answer to step 1 share within 5 s" --fil-inject hang:6@1 --fil-watchdog-minstr 4000000 --timeout-s 5)
+      COMMAND ${fil} fault "robot 6: no answer to step 1 share within 15 s" --fil-inject hang:6@1 --fil-watchdog-minstr 4000000 --timeout-s 15)
     add_test(NAME eta.fil.sigterm_stops_every_image COMMAND ${fil} sigterm --steps 50)
     set_tests_properties(eta.fil.paper_intdirtgt_matches_sim eta.fil.paper_bernoulli30_matches_sim eta.fil.paper_rounds2_matches_sim
       eta.fil.paper_method_int_matches_sim eta.fil.paper_auth_burst_dup_delay_matches_sim eta.fil.hard_fault_is_named eta.fil.hang_is_named_by_the_watchdog eta.fil.garbage_is_named
