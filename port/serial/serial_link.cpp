@@ -65,6 +65,15 @@ std::size_t SerialLink::encode_packet(std::uint8_t type, const std::uint8_t* bod
   return n + 1;
 }
 
+std::size_t SerialLink::frame_in_body(const RxMeta& meta, const std::uint8_t* frame, std::size_t len, std::uint8_t* out) noexcept {
+  if (len > kMtu) return 0;
+  put_u16(out, meta.sender);
+  put_u16(out + 2, static_cast<std::uint16_t>(meta.rssi_dbm));
+  put_u64(out + 4, meta.rx_time_us);
+  if (len > 0) std::memcpy(out + kFrameInHeader, frame, len);
+  return kFrameInHeader + len;
+}
+
 Status SerialLink::send_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len) noexcept {
   std::uint8_t enc[kMaxEncoded];
   const std::size_t n = encode_packet(type, body, len, enc);
@@ -108,8 +117,7 @@ void SerialLink::end_of_packet() noexcept {
   }
   ++stats_.packets_in;
   if (role_ == Role::Device && raw[0] == kFrame) {
-    const std::size_t frame = len - 3 - kFrameInHeader;
-    if (len < 3 + kFrameInHeader || frame > kMtu) {
+    if (len < 3 + kFrameInHeader || len - 3 - kFrameInHeader > kMtu) {
       ++stats_.bad_frame;
       return;
     }
@@ -117,6 +125,7 @@ void SerialLink::end_of_packet() noexcept {
       ++stats_.frames_dropped;
       return;
     }
+    const std::size_t frame = len - 3 - kFrameInHeader;
     RxFrame& f = rx_[(rx_head_ + rx_count_) % kRxFrames];
     const std::uint8_t* b = raw + 1;
     f.meta = RxMeta{get_u16(b), static_cast<std::int16_t>(get_u16(b + 2)), get_u64(b + 4)};

@@ -378,12 +378,9 @@ class FilRobot final : public RemoteRobot {
       port::RxMeta meta{};
       const std::int32_t len = im_.medium.ops->recv(im_.medium.ctx, frame, sizeof frame, &meta);
       if (len == 0) break;
-      if (len < 0 || static_cast<std::size_t>(len) > kMtu) continue;  // the medium keeps frames within the MTU
-      port::put_u16(body, meta.sender);
-      port::put_u16(body + 2, static_cast<std::uint16_t>(meta.rssi_dbm));
-      port::put_u64(body + 4, meta.rx_time_us);
-      std::memcpy(body + SerialLink::kFrameInHeader, frame, static_cast<std::size_t>(len));
-      line_.transmit(SerialLink::kFrame, body, SerialLink::kFrameInHeader + static_cast<std::size_t>(len), "a frame");
+      const std::size_t size = len < 0 ? 0 : SerialLink::frame_in_body(meta, frame, static_cast<std::size_t>(len), body);
+      if (size == 0) continue;  // the medium keeps frames within the MTU
+      line_.transmit(SerialLink::kFrame, body, size, "a frame");
       ++n;
     }
     return n;

@@ -75,12 +75,10 @@ struct Hub {
           const std::uint16_t dest = eta::port::get_u16(p.body);
           if (dest == eta::port::kBroadcastId || dest == id[1 - i]) {
             std::uint8_t body[SerialLink::kMaxBody];
-            const std::size_t frame = p.len - SerialLink::kFrameOutHeader;
-            eta::port::put_u16(body, id[i]);
-            eta::port::put_u16(body + 2, static_cast<std::uint16_t>(-40));
-            eta::port::put_u64(body + 4, ++clock);
-            std::memcpy(body + SerialLink::kFrameInHeader, p.body + SerialLink::kFrameOutHeader, frame);
-            CHECK(host[1 - i]->send_packet(SerialLink::kFrame, body, SerialLink::kFrameInHeader + frame) == eta::Status::Ok);
+            const eta::port::RxMeta meta{id[i], -40, ++clock};
+            const std::size_t n =
+                SerialLink::frame_in_body(meta, p.body + SerialLink::kFrameOutHeader, p.len - SerialLink::kFrameOutHeader, body);
+            CHECK(host[1 - i]->send_packet(SerialLink::kFrame, body, n) == eta::Status::Ok);
           }
         }
         host[i]->pop_control();

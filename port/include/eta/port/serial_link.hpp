@@ -9,7 +9,8 @@
 // Two roles. Device (a robot): frames the peer sends become the radio's received frames
 // (body: sender, rssi, rx time, frame) and the radio's send() makes frame packets (body: dest,
 // frame). Host (the medium at the other end of every robot's line): every packet, frames too,
-// is handed out by control(); frame bodies are built and read with the helpers below.
+// is handed out by control(); it builds a frame for a device with frame_in_body() and reads a
+// device's frame as [dest (u16)][frame].
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -83,6 +84,9 @@ class SerialLink {
   /// One packet as it goes on the line (COBS, the delimiter included) into out[kMaxEncoded], for
   /// a writer that bypasses the ring (a fault handler). @return its length, 0 when len > kMaxBody.
   static std::size_t encode_packet(std::uint8_t type, const std::uint8_t* body, std::size_t len, std::uint8_t* out) noexcept;
+  /// Host: the body of a frame packet to a device (what its radio's recv() reports as RxMeta)
+  /// into out[kFrameInHeader + kMtu]. @return its length, 0 when len > kMtu.
+  static std::size_t frame_in_body(const RxMeta& meta, const std::uint8_t* frame, std::size_t len, std::uint8_t* out) noexcept;
   /// Moves bytes: the transmit ring to the stream, the stream through the decoder.
   /// @return true when a control packet waits (control()).
   bool poll() noexcept;
