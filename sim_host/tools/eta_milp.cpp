@@ -1,9 +1,10 @@
 // eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
-//   eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--float] [--write-mps OUT]
-//            [--write-lp OUT]
+//   eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--reliability N]
+//            [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]
+//            [--write-mps OUT] [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
 //         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
-//         improvement_lps <n> improvements <n>
+//         improvement_lps <n> improvements <n> strong_lps <n> strong_closed <n>
 // Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.
 #include <chrono>
 #include <cstdio>
@@ -24,15 +25,16 @@ eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::
 
 int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--float]\n"
+            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--reliability N]\n"
+            << "                         [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]\n"
                "                         [--write-mps OUT] [--write-lp OUT]\n";
   return 2;
 }
 
-bool parse_count(const char* s, std::uint32_t* out) {
+bool parse_count(const char* s, std::uint32_t* out, bool zero_ok = false) {
   char* end = nullptr;
   const unsigned long long v = std::strtoull(s, &end, 10);
-  if (end == s || *end != '\0' || v == 0 || v > 0xFFFFFFFFull) return false;
+  if (end == s || *s == '-' || *end != '\0' || (v == 0 && !zero_ok) || v > 0xFFFFFFFFull) return false;
   *out = static_cast<std::uint32_t>(v);
   return true;
 }
@@ -40,10 +42,11 @@ bool parse_count(const char* s, std::uint32_t* out) {
 template <typename T>
 void report(const eta::milp::Result<T>& r, long long us) {
   std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld factorizations %u forced %u "
-              "factor_peak %u dives %u dive_lps %u dive_incumbents %u improvement_lps %u improvements %u\n",
+              "factor_peak %u dives %u dive_lps %u dive_incumbents %u improvement_lps %u improvements %u "
+              "strong_lps %u strong_closed %u\n",
               eta::milp::to_string(r.status), static_cast<double>(r.objective), static_cast<double>(r.best_bound),
               r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max, r.dives,
-              r.dive_lps, r.dive_incumbents, r.improvement_lps, r.improvements);
+              r.dive_lps, r.dive_incumbents, r.improvement_lps, r.improvements, r.strong_lps, r.strong_closed);
 }
 }  // namespace
 
@@ -62,6 +65,18 @@ int main(int argc, char** argv) {
       if (v == nullptr || !parse_count(v, &settings.dive_period)) return usage("--dive-period needs a positive count");
     } else if (a == "--improve") {
       settings.improve_incumbent = true;
+    } else if (a == "--reliability" || a == "--strong-candidates" || a == "--strong-lookahead" ||
+               a == "--strong-pivots") {
+      const char* v = value();
+      std::uint32_t n = 0;
+      const std::uint32_t max = a == "--strong-pivots" ? 0xFFFFu : (a == "--strong-candidates" ? 32u : 0xFFu);
+      if (v == nullptr || !parse_count(v, &n, true) || n > max) {
+        return usage(a + " needs a count up to " + std::to_string(max));
+      }
+      if (a == "--reliability") settings.reliability = static_cast<std::uint8_t>(n);
+      if (a == "--strong-candidates") settings.strong_candidates = static_cast<std::uint8_t>(n);
+      if (a == "--strong-lookahead") settings.strong_lookahead = static_cast<std::uint8_t>(n);
+      if (a == "--strong-pivots") settings.strong_pivots = static_cast<std::uint16_t>(n);
     } else if (a == "--float") {
       use_float = true;
     } else if (a == "--write-mps") {
@@ -113,6 +128,10 @@ int main(int argc, char** argv) {
     sf.max_nodes = settings.max_nodes;
     sf.dive_period = settings.dive_period;
     sf.improve_incumbent = settings.improve_incumbent;
+    sf.reliability = settings.reliability;
+    sf.strong_candidates = settings.strong_candidates;
+    sf.strong_lookahead = settings.strong_lookahead;
+    sf.strong_pivots = settings.strong_pivots;
     const auto t0 = std::chrono::steady_clock::now();
     const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
     const auto t1 = std::chrono::steady_clock::now();

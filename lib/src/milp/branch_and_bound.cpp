@@ -1,7 +1,7 @@
 // Branch and bound over LpEngine: fixed node pool, iterative loop, best-bound selection with
-// depth-first plunging, pseudocost branching (most-fractional until pseudocosts exist),
-// warm-started dual simplex at every node, reduced-cost tightening from the incumbent, and a
-// rounding heuristic.
+// depth-first plunging, reliability branching (strong branching on the columns whose
+// pseudocosts are not yet reliable, pseudocosts after), warm-started dual simplex at every node,
+// reduced-cost tightening from the incumbent, rounding, diving and improvement heuristics.
 #include "eta/milp/solver.hpp"
 #include "eta/detail/numeric.hpp"
 #include "lp_engine.hpp"
@@ -41,6 +41,30 @@ using detail::LpStatus;
 enum class DiveRule : std::uint8_t { Coefficient, Guided, Fractional };
 /// Pivots added to the tree's when sharing them with the dives (small problems' roots take few).
 constexpr std::uint64_t kDiveBasePivots = 50;
+/// Upper bound of Settings::strong_candidates (the candidate list lives on the stack).
+constexpr std::size_t kMaxStrongCandidates = 32;
+/// Smallest gain a product score counts (a side that does not move the bound still scores).
+constexpr double kMinGain = 1e-6;
+
+/// A branching decision at a node: the column, its LP value, and its children's bounds
+/// (the node's LP bound unless strong branching measured them) and which of them are open.
+template <typename T>
+struct Branch {
+  Index var = kNoIndex;
+  T value = T(0);
+  T score = T(-1);
+  T bound[2] = {T(0), T(0)};  ///< down, up
+  bool open[2] = {true, true};
+  bool measured = false;      ///< bounds from strong branching (the children skip the pseudocost update)
+};
+
+/// A column strong branching may score: its LP value and its estimated score.
+template <typename T>
+struct Candidate {
+  Index var;
+  T value;
+  T estimate;
+};
 
 
 /// Feasibility of x (ncols values) for p, with tolerance tol scaled by each bound's magnitude.
@@ -134,7 +158,13 @@ class BranchAndBound {
   void release(std::int32_t i) noexcept;
   void apply_bounds(std::int32_t i) noexcept;
   LpStatus solve_node_lp() noexcept;
-  Index choose_branch(T* frac_out) const noexcept;
+  /// Scans the node's LP point: the best column by pseudocost among those reliable (all of
+  /// them when reliability is off) into best, the others, best estimate first, into cand.
+  /// @return the number of fractional integer columns (0: the LP point is integral).
+  std::uint32_t scan_branching(T z, Branch<T>* best, Candidate<T>* cand, std::uint32_t* ncand) const noexcept;
+  /// Strong branching over cand (see Settings::reliability); may replace best.
+  void strong_branch(T z, const Candidate<T>* cand, std::uint32_t ncand, Branch<T>* best) noexcept;
+  bool lp_point_integral() const noexcept;
   std::int32_t select_open() noexcept;
   T best_open_bound() const noexcept;
   bool out_of_time() const noexcept {
@@ -197,6 +227,7 @@ class BranchAndBound {
   std::uint32_t used_ = 0;  ///< pool slots ever handed out (scans stop here)
   std::uint64_t start_us_ = 0;
   std::uint32_t heuristic_pivots_ = 0;  ///< pivots spent in dives and incumbent improvement
+  std::uint32_t strong_pivots_ = 0;     ///< pivots spent in strong-branching trials
   std::uint32_t improved_at_ = 0;       ///< incumbent_updates when improve() last ran
 };
 
@@ -471,7 +502,8 @@ LpStatus BranchAndBound<T>::solve_node_lp() noexcept {
 }
 
 template <typename T>
-Index BranchAndBound<T>::choose_branch(T* frac_out) const noexcept {
+std::uint32_t BranchAndBound<T>::scan_branching(T z, Branch<T>* best, Candidate<T>* cand,
+                                                std::uint32_t* ncand) const noexcept {
   // Mean pseudocost per direction, for columns never branched on yet.
   T mean[2] = {T(0), T(0)};
   std::uint32_t known[2] = {0, 0};
@@ -487,32 +519,138 @@ Index BranchAndBound<T>::choose_branch(T* frac_out) const noexcept {
   for (std::uint32_t dir = 0; dir < 2; ++dir) {
     if (known[dir] > 0) mean[dir] /= static_cast<T>(known[dir]);
   }
-  Index best = kNoIndex;
-  T best_score = T(-1);
+  const std::uint32_t max_cand = s_.strong_candidates < kMaxStrongCandidates ? s_.strong_candidates
+                                                                             : kMaxStrongCandidates;
+  *ncand = 0;
+  std::uint32_t fractional = 0;
   for (Index j = 0; j < n_; ++j) {
     if (!p_.is_integer(j)) continue;
     const T v = w_.x[j];
     const T f = v - floor_of(v);
     if (f <= s_.int_tol || f >= T(1) - s_.int_tol) continue;
+    ++fractional;
+    const std::uint8_t cd = w_.pc_count[2u * j];
+    const std::uint8_t cu = w_.pc_count[2u * j + 1];
     T score;
     if (use_pc) {
-      const std::uint8_t cd = w_.pc_count[2u * j];
-      const std::uint8_t cu = w_.pc_count[2u * j + 1];
       const T pd = cd > 0 ? w_.pc_sum[2u * j] / static_cast<T>(cd) : mean[0];
       const T pu = cu > 0 ? w_.pc_sum[2u * j + 1] / static_cast<T>(cu) : mean[1];
-      const T down = max_of(pd * f, T(1e-6));
-      const T up = max_of(pu * (T(1) - f), T(1e-6));
-      score = down * up;
+      score = max_of(pd * f, T(kMinGain)) * max_of(pu * (T(1) - f), T(kMinGain));
     } else {
       score = f < T(0.5) ? f : T(1) - f;
     }
-    if (score > best_score) {
-      best_score = score;
-      best = j;
-      *frac_out = f;
+    const bool reliable = s_.reliability == 0 || max_cand == 0 ||
+                          (cd >= s_.reliability && cu >= s_.reliability);
+    if (reliable) {
+      if (score > best->score) {
+        best->var = j;
+        best->value = v;
+        best->score = score;
+      }
+      continue;
+    }
+    // Unreliable: kept in the list if among the max_cand best estimates (insertion, stable).
+    std::uint32_t at = *ncand;
+    while (at > 0 && cand[at - 1].estimate < score) --at;
+    if (at >= max_cand) continue;
+    const std::uint32_t last = *ncand < max_cand ? *ncand : max_cand - 1;
+    for (std::uint32_t k = last; k > at; --k) cand[k] = cand[k - 1];
+    cand[at] = Candidate<T>{j, v, score};
+    if (*ncand < max_cand) ++*ncand;
+  }
+  best->bound[0] = best->bound[1] = z;
+  return fractional;
+}
+
+template <typename T>
+bool BranchAndBound<T>::lp_point_integral() const noexcept {
+  for (Index j = 0; j < n_; ++j) {
+    if (!p_.is_integer(j)) continue;
+    const T f = w_.x[j] - floor_of(w_.x[j]);
+    if (f > s_.int_tol && f < T(1) - s_.int_tol) return false;
+  }
+  return true;
+}
+
+template <typename T>
+void BranchAndBound<T>::strong_branch(T z, const Candidate<T>* cand, std::uint32_t ncand,
+                                      Branch<T>* best) noexcept {
+  const std::uint32_t tree_nodes = res_.nodes > 0 ? res_.nodes : 1u;
+  const std::uint32_t mean_pivots = (res_.iterations - heuristic_pivots_ - strong_pivots_) / tree_nodes;
+  const std::uint32_t cap = s_.strong_pivots != 0 ? s_.strong_pivots : max_of(std::uint32_t{10}, 2u * mean_pivots);
+  std::uint32_t since_best = 0;
+  for (std::uint32_t k = 0; k < ncand; ++k) {
+    const Index j = cand[k].var;
+    const T v = cand[k].value;
+    const T f = v - floor_of(v);
+    T bound[2] = {z, z};
+    bool open[2] = {true, true};
+    bool exact[2] = {false, false};
+    for (std::uint32_t dir = 0; dir < 2; ++dir) {
+      const T old_lb = w_.lb[j], old_ub = w_.ub[j];
+      if (dir == 0) {
+        w_.ub[j] = floor_of(v);
+      } else {
+        w_.lb[j] = floor_of(v) + T(1);
+      }
+      lp_.sync_nonbasic();
+      const std::uint32_t before = res_.iterations;
+      const LpStatus st = lp_.solve_dual(cutoff(), cap);
+      strong_pivots_ += res_.iterations - before;
+      ++res_.strong_lps;
+      if (st == LpStatus::Optimal || st == LpStatus::PivotCap) {
+        bound[dir] = max_of(lp_.objective(), z);
+        exact[dir] = st == LpStatus::Optimal;
+        if (exact[dir] && !prunable(bound[dir]) && lp_point_integral()) (void)try_incumbent(w_.x);
+        open[dir] = !prunable(bound[dir]);
+      } else if (st == LpStatus::Infeasible || st == LpStatus::Cutoff) {
+        open[dir] = false;
+      }
+      w_.lb[j] = old_lb;
+      w_.ub[j] = old_ub;
+      if (st != LpStatus::Optimal && st != LpStatus::PivotCap && st != LpStatus::Infeasible &&
+          st != LpStatus::Cutoff) {
+        return;  // iteration limit or numerical trouble: the pseudocosts decide
+      }
+    }
+    // The trials are pseudocost observations (a capped one: a lower bound of the gain).
+    for (std::uint32_t dir = 0; dir < 2; ++dir) {
+      if (!open[dir]) continue;
+      const std::uint32_t slot = 2u * j + dir;
+      const T dist = dir == 0 ? f : T(1) - f;
+      if (w_.pc_count[slot] < 0xFF) {
+        w_.pc_sum[slot] += (bound[dir] - z) / dist;
+        ++w_.pc_count[slot];
+      }
+    }
+    (void)exact;
+    if (!open[0] || !open[1]) {
+      // A closed side: branch here at once (one child, or none when both closed).
+      res_.strong_closed += (open[0] ? 0u : 1u) + (open[1] ? 0u : 1u);
+      *best = Branch<T>{};
+      best->var = j;
+      best->value = v;
+      best->bound[0] = bound[0];
+      best->bound[1] = bound[1];
+      best->open[0] = open[0];
+      best->open[1] = open[1];
+      best->measured = true;
+      return;
+    }
+    const T score = max_of(bound[0] - z, T(kMinGain)) * max_of(bound[1] - z, T(kMinGain));
+    if (score > best->score) {
+      *best = Branch<T>{};
+      best->var = j;
+      best->value = v;
+      best->score = score;
+      best->bound[0] = bound[0];
+      best->bound[1] = bound[1];
+      best->measured = true;
+      since_best = 0;
+    } else if (++since_best >= s_.strong_lookahead) {
+      return;
     }
   }
-  return best;
 }
 
 template <typename T>
@@ -624,54 +762,80 @@ std::int32_t BranchAndBound<T>::process_node(std::int32_t current, LpStatus st) 
     release(current);
     return -1;
   }
-  T frac = T(0);
-  const Index j = choose_branch(&frac);
-  if (j == kNoIndex) {
+  Branch<T> br;
+  Candidate<T> cand[kMaxStrongCandidates];
+  std::uint32_t ncand = 0;
+  if (scan_branching(z, &br, cand, &ncand) == 0) {
     if (!try_incumbent(w_.x)) lost_nodes_ = true;  // integral LP point that fails the check
     release(current);
     return -1;
   }
+  if (br.var == kNoIndex) {  // nothing reliable: the best estimate until strong branching says
+    br.var = cand[0].var;
+    br.value = cand[0].value;
+  }
+  // Heuristics on the node's LP point (they may move the LP and the working bounds).
   if (s_.use_rounding_heuristic) try_incumbent(w_.x);
   if (s_.heuristic != nullptr && (res_.nodes == 1 || res_.nodes % max_of(s_.heuristic_period, std::uint32_t{1}) == 0)) {
     const T* h = s_.heuristic(s_.heuristic_ctx, w_.x);
     if (h != nullptr) (void)try_incumbent(h);
   }
-  const std::int32_t down = alloc_node();
-  const std::int32_t up = down >= 0 ? alloc_node() : -1;
-  if (up < 0) {
-    if (down >= 0) release(down);
-    return -2;
-  }
-  const T v = w_.x[j];
-  Node<T>& nref = w_.nodes[current];
-  nref.state = NodeState::Branched;
-  nref.live_children = 2;
-  --open_;
-  const auto depth = static_cast<std::uint16_t>(nref.depth + 1u);
-  Node<T>& dn = w_.nodes[down];
-  dn.parent = current;
-  dn.var = j;
-  dn.up = 0;
-  dn.value = floor_of(v);
-  dn.frac = frac;
-  dn.bound = z;
-  dn.depth = depth;
-  Node<T>& un = w_.nodes[up];
-  un.parent = current;
-  un.var = j;
-  un.up = 1;
-  un.value = floor_of(v) + T(1);
-  un.frac = T(1) - frac;
-  un.bound = z;
-  un.depth = depth;
+  bool moved = false;
   if (s_.dive_period != 0 && (res_.nodes == 1 || res_.nodes % s_.dive_period == 0)) {
     // By turns; guided needs an incumbent.
     DiveRule rule = static_cast<DiveRule>(res_.dives % 3u);
     if (rule == DiveRule::Guided && !has_incumbent_) rule = DiveRule::Fractional;
     dive(rule);
+    moved = true;
   }
-  if (s_.improve_incumbent && has_incumbent_ && res_.incumbent_updates != improved_at_) improve();
-  return frac >= T(0.5) ? up : down;  // plunge towards the nearer integer
+  if (s_.improve_incumbent && has_incumbent_ && res_.incumbent_updates != improved_at_) {
+    improve();
+    moved = true;
+  }
+  if (prunable(z)) {  // an incumbent found above closes the node
+    if (user_gap_prune(z)) gap_pruned_ = true;
+    release(current);
+    return -1;
+  }
+  if (ncand > 0) {
+    if (moved) apply_bounds(current);
+    strong_branch(z, cand, ncand, &br);
+  }
+  const int children = (br.open[0] ? 1 : 0) + (br.open[1] ? 1 : 0);
+  if (children == 0) {
+    release(current);
+    return -1;
+  }
+  std::int32_t child[2] = {-1, -1};
+  for (std::uint32_t dir = 0; dir < 2; ++dir) {
+    if (!br.open[dir]) continue;
+    child[dir] = alloc_node();
+    if (child[dir] < 0) {
+      if (dir == 1 && child[0] >= 0) release(child[0]);
+      return -2;
+    }
+  }
+  const T v = br.value;
+  const T frac = v - floor_of(v);
+  Node<T>& nref = w_.nodes[current];
+  nref.state = NodeState::Branched;
+  nref.live_children = static_cast<std::uint16_t>(children);
+  --open_;
+  const auto depth = static_cast<std::uint16_t>(nref.depth + 1u);
+  for (std::uint32_t dir = 0; dir < 2; ++dir) {
+    if (child[dir] < 0) continue;
+    Node<T>& c = w_.nodes[child[dir]];
+    c.parent = current;
+    c.var = br.var;
+    c.up = static_cast<std::uint8_t>(dir);
+    c.value = dir == 0 ? floor_of(v) : floor_of(v) + T(1);
+    c.frac = br.measured ? T(0) : (dir == 0 ? frac : T(1) - frac);  // 0: no pseudocost update
+    c.bound = br.bound[dir];
+    c.depth = depth;
+  }
+  if (child[0] < 0) return child[1];
+  if (child[1] < 0) return child[0];
+  return frac >= T(0.5) ? child[1] : child[0];  // plunge towards the nearer integer
 }
 
 template <typename T>

@@ -424,7 +424,7 @@ bool LpEngine<T>::make_dual_feasible() noexcept {
 }
 
 template <typename T>
-LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
+LpStatus LpEngine<T>::solve_dual(T cutoff, std::uint32_t max_pivots) noexcept {
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
   std::uint32_t lp_iters = 0;
@@ -468,6 +468,7 @@ LpStatus LpEngine<T>::solve_dual(T cutoff) noexcept {
     }
     retried_refactor = false;
     if (objective() > cutoff) return LpStatus::Cutoff;
+    if (lp_iters > max_pivots) return LpStatus::PivotCap;
 
     const std::uint32_t leaving = w_.head[r];
     const bool below = infeasibility(leaving) > T(0);

@@ -22,6 +22,8 @@ enum class LpStatus : std::uint8_t {
   Numerical,
   Cutoff,      ///< dual simplex: the objective passed the cutoff (the node can be pruned)
   NeedPrimal,  ///< dual simplex: the basis is not dual feasible and cannot be made so by flips
+  PivotCap,    ///< dual simplex: the call's own pivot cap was reached (objective() is still a
+               ///< valid lower bound: the basis stays dual feasible)
 };
 
 template <typename T>
@@ -39,8 +41,9 @@ class LpEngine {
 
   /// Primal simplex (composite phase 1 + phase 2) from the current basis.
   LpStatus solve_primal() noexcept;
-  /// Dual simplex from the current basis; stops early (Cutoff) once the objective exceeds cutoff.
-  LpStatus solve_dual(T cutoff) noexcept;
+  /// Dual simplex from the current basis; stops early (Cutoff) once the objective exceeds cutoff,
+  /// or (PivotCap) after max_pivots pivots of this call.
+  LpStatus solve_dual(T cutoff, std::uint32_t max_pivots = 0xFFFFFFFFu) noexcept;
 
   /// c'x over the columns (internal minimising costs).
   T objective() const noexcept;

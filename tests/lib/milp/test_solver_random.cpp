@@ -1,4 +1,5 @@
-// Random small pure-integer programs checked against brute-force enumeration, float and double.
+// Random small pure-integer programs checked against brute-force enumeration, float and double,
+// with pseudocost branching and with reliability (strong) branching.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -97,35 +98,55 @@ void build(const Instance& in) {
 
 TEST_SUITE("milp") {
   TEST_CASE_TEMPLATE("random integer programs agree with brute force", T, float, double) {
-    eta::test::SplitMix64 rng{sizeof(T) * 1000003u};
-    int feasible = 0, infeasible = 0;
-    std::uint64_t heap_during_solves = 0;
-    for (int trial = 0; trial < 300; ++trial) {
-      const Instance in = random_instance(rng);
-      long best = 0;
-      const bool has = enumerate(in, &best);
-      build<T>(in);
-      const auto h0 = eta::test::heap_calls();
-      const auto r = MilpFixture<T>::solve();
-      heap_during_solves += eta::test::heap_calls() - h0;
-      CAPTURE(trial);
-      if (!has) {
-        ++infeasible;
-        CHECK(r.status == MilpStatus::Infeasible);
-        continue;
+    // Branching rules: pseudocosts; reliability branching (full trial LPs); reliability
+    // branching with one-pivot trials (capped bounds) over every candidate.
+    eta::milp::Settings<T> rules[3];
+    rules[1].reliability = 4;
+    rules[2].reliability = 255;
+    rules[2].strong_candidates = 32;
+    rules[2].strong_lookahead = 32;
+    rules[2].strong_pivots = 1;
+    for (int rule = 0; rule < 3; ++rule) {
+      CAPTURE(rule);
+      eta::test::SplitMix64 rng{sizeof(T) * 1000003u};
+      int feasible = 0, infeasible = 0;
+      std::uint32_t strong_lps = 0, strong_closed = 0;
+      std::uint64_t heap_during_solves = 0;
+      for (int trial = 0; trial < 300; ++trial) {
+        const Instance in = random_instance(rng);
+        long best = 0;
+        const bool has = enumerate(in, &best);
+        build<T>(in);
+        const auto h0 = eta::test::heap_calls();
+        const auto r = MilpFixture<T>::solve(rules[rule]);
+        heap_during_solves += eta::test::heap_calls() - h0;
+        strong_lps += r.strong_lps;
+        strong_closed += r.strong_closed;
+        CAPTURE(trial);
+        if (!has) {
+          ++infeasible;
+          CHECK(r.status == MilpStatus::Infeasible);
+          continue;
+        }
+        ++feasible;
+        REQUIRE(r.status == MilpStatus::Optimal);
+        CHECK(static_cast<double>(r.objective) == doctest::Approx(static_cast<double>(best)).epsilon(1e-6));
+        for (int j = 0; j < in.n; ++j) {
+          const double v = static_cast<double>(r.x[j]);
+          CHECK(v == std::round(v));
+          CHECK(v >= in.lb[j]);
+          CHECK(v <= in.ub[j]);
+        }
       }
-      ++feasible;
-      REQUIRE(r.status == MilpStatus::Optimal);
-      CHECK(static_cast<double>(r.objective) == doctest::Approx(static_cast<double>(best)).epsilon(1e-6));
-      for (int j = 0; j < in.n; ++j) {
-        const double v = static_cast<double>(r.x[j]);
-        CHECK(v == std::round(v));
-        CHECK(v >= in.lb[j]);
-        CHECK(v <= in.ub[j]);
+      CHECK(heap_during_solves == 0);
+      CHECK(feasible > 100);
+      CHECK(infeasible > 10);
+      if (rule == 0) {
+        CHECK(strong_lps == 0);
+      } else {  // the trials ran, and some closed a child
+        CHECK(strong_lps > 100);
+        CHECK(strong_closed > 10);
       }
     }
-    CHECK(heap_during_solves == 0);
-    CHECK(feasible > 100);
-    CHECK(infeasible > 10);
   }
 }

@@ -79,6 +79,18 @@ struct Settings {
   /// Pivots the dives and the incumbent improvement may take together, in percent of the B&B
   /// pivots so far (the root's included, plus 50); they stop when the share is spent.
   std::uint32_t heuristic_pivot_percent = 100;
+  /// Reliability branching: a fractional column whose pseudocost has fewer than `reliability`
+  /// observations in either direction is scored by strong branching (both children's LPs,
+  /// dual simplex warm-started, at most strong_pivots pivots each: 0 picks twice the mean
+  /// pivots of a node LP, at least 10), at most strong_candidates columns per node, in order of
+  /// their estimated score, until strong_lookahead in a row do not beat the best. Their bounds
+  /// become the children's, a closed side (infeasible or past the cut-off) leaves one child,
+  /// and an integral trial LP is offered as an incumbent. reliability 0: pseudocost branching
+  /// only (most-fractional until pseudocosts exist).
+  std::uint8_t reliability = 0;
+  std::uint8_t strong_candidates = 8;
+  std::uint8_t strong_lookahead = 4;
+  std::uint16_t strong_pivots = 0;
   ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
   void* clock_ctx = nullptr;               ///< passed to clock
   std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
@@ -106,6 +118,8 @@ struct Result {
   std::uint32_t dive_incumbents = 0; ///< incumbents the dives found
   std::uint32_t improvement_lps = 0;  ///< LPs of the incumbent improvement (not counted in nodes)
   std::uint32_t improvements = 0;     ///< incumbents it found
+  std::uint32_t strong_lps = 0;       ///< strong-branching trial LPs (not counted in nodes)
+  std::uint32_t strong_closed = 0;    ///< of those, children found infeasible or cut off
   const T* x = nullptr;        ///< incumbent, ncols values, in the workspace (valid until reuse)
   bool has_incumbent() const noexcept { return x != nullptr; }
 };

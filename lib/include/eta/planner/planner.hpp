@@ -51,6 +51,8 @@ struct PlannerSettings {
   std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
   std::uint32_t heuristic_pivot_percent = 10;  ///< milp::Settings::heuristic_pivot_percent of the local solves
   bool improve_incumbent = true;               ///< milp::Settings::improve_incumbent of the local solves
+  std::uint8_t reliability = 0;  ///< milp::Settings::reliability of the local solves (0: pseudocost
+                                 ///< branching; strong branching measured in the README)
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
   std::uint8_t local_explored = 2;  ///< at most this many explored rectangles (closest first): E is
                                     ///< the lowest priority, and each costs up to 5 binaries per robot
