@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
                a == "--strong-pivots") {
       const char* v = value();
       std::uint32_t n = 0;
-      const std::uint32_t max = a == "--strong-pivots" ? 0xFFFFu : (a == "--strong-candidates" ? 32u : 0xFFu);
+      const std::uint32_t max = a == "--strong-pivots" ? 0xFFFFu : (a == "--strong-candidates" ? 16u : 0xFFu);
       if (v == nullptr || !parse_count(v, &n, true) || n > max) {
         return usage(a + " needs a count up to " + std::to_string(max));
       }

@@ -42,7 +42,7 @@ enum class DiveRule : std::uint8_t { Coefficient, Guided, Fractional };
 /// Pivots added to the tree's when sharing them with the dives (small problems' roots take few).
 constexpr std::uint64_t kDiveBasePivots = 50;
 /// Upper bound of Settings::strong_candidates (the candidate list lives on the stack).
-constexpr std::size_t kMaxStrongCandidates = 32;
+constexpr std::size_t kMaxStrongCandidates = 16;
 /// Smallest gain a product score counts (a side that does not move the bound still scores).
 constexpr double kMinGain = 1e-6;
 

@@ -103,7 +103,7 @@ TEST_SUITE("milp") {
     eta::milp::Settings<T> rules[3];
     rules[1].reliability = 4;
     rules[2].reliability = 255;
-    rules[2].strong_candidates = 32;
+    rules[2].strong_candidates = 16;
     rules[2].strong_lookahead = 32;
     rules[2].strong_pivots = 1;
     for (int rule = 0; rule < 3; ++rule) {

@@ -83,7 +83,7 @@ struct Settings {
   /// observations in either direction is scored by strong branching (both children's LPs,
   /// dual simplex warm-started, at most strong_pivots pivots each: 0 picks twice the mean
   /// pivots of a node LP, at least 10), at most strong_candidates columns per node, in order of
-  /// their estimated score, until strong_lookahead in a row do not beat the best. Their bounds
+  /// their estimated score (at most 16), until strong_lookahead in a row do not beat the best. Their bounds
   /// become the children's, a closed side (infeasible or past the cut-off) leaves one child,
   /// and an integral trial LP is offered as an incumbent. reliability 0: pseudocost branching
   /// only (most-fractional until pseudocosts exist).
