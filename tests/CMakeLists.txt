@@ -198,7 +198,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     # has CBC's T on every one and CBC's optimum on at least 75% (82.5% measured; the goal is 90%).
     if(ETA_HAVE_CBC)
       add_test(NAME eta.sim.local_milps_vs_cbc
-        COMMAND eta_local_vs_cbc --scenario paper --steps 5 --cbc-seconds 60 --min-optimal-percent 75)
+        COMMAND eta_local_vs_cbc --scenario paper --steps 5 --cbc-seconds 60 --min-optimal-percent 75
+                --generic-node-limit 100000)
       set_tests_properties(eta.sim.local_milps_vs_cbc PROPERTIES TIMEOUT 1200)
     endif()
   endif()
@@ -225,7 +226,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(eta.sim.soak_16_robots_1000_periods_auth_loss_restarts_forgery PROPERTIES TIMEOUT 900)
   endif()
   eta_cli_test(eta_milp_afiro_line 0 stdout
-    "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0 strong_lps 0 strong_closed 0\n$"
+    "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0 cuts 0 probing_fixed 0 propagation_pruned 0 pump_lps 0 pump_incumbents 0 strong_lps 0 strong_closed 0\n$"
     ${data}/netlib/afiro.mps)
   eta_cli_test(eta_milp_node_limit 0 stdout "^status node_limit_(feasible|no_incumbent) .* nodes 5 "
     ${data}/miplib3/markshare1.mps --node-limit 5)

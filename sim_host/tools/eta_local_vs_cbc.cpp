@@ -1,12 +1,16 @@
 // eta_local_vs_cbc: the planner's answers to its own local MILPs against CBC's optimum, in one
 // process. Runs a scenario with ETA w/Int.Dir.Tgt (Planner<DefaultConfig> capacity, float),
 // exports the local MILP of every plan() solve, reads each back, and solves it with CBC (in
-// process, preprocessing off) and with eta's generic solver (double, no planner heuristic,
-// CBC's time as its time limit).
+// process, preprocessing off) and with eta's generic solver (double, no planner heuristic, node
+// propagation and propagating dives every 10 nodes, CBC's time as its time limit).
 //   eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]
+//                    [--generic-node-limit N]
+// --generic-node-limit: the generic solver has no time limit but this node limit (a verdict
+// independent of the machine's load), and must prove CBC's optimum on every MILP CBC proved.
 // Prints one line per MILP and a summary. Exit codes: 0 the planner has CBC's T (targets
-// covered) on every MILP CBC solved and CBC's optimum on at least P percent of those CBC proved;
-// 1 otherwise; 2 bad usage, a failed run, or CBC missing.
+// covered) on every MILP CBC solved and CBC's optimum on at least P percent of those CBC proved
+// (and, with --generic-node-limit, the generic solver proved each of those); 1 otherwise; 2 bad
+// usage, a failed run, or CBC missing.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,7 +39,8 @@ std::uint64_t clock_us(void*) {
 
 int usage(const std::string& why) {
   std::cerr << "eta_local_vs_cbc: " << why << "\n"
-            << "usage: eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]\n";
+            << "usage: eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]\n"
+               "                        [--generic-node-limit N]\n";
   return 2;
 }
 }  // namespace
@@ -45,6 +50,7 @@ int main(int argc, char** argv) {
   int steps = 5;
   double cbc_seconds = 60;
   double min_percent = 0;
+  long generic_nodes = 0;  // 0: CBC's time as the generic solver's limit
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -62,6 +68,9 @@ int main(int argc, char** argv) {
     } else if (a == "--min-optimal-percent") {
       min_percent = std::strtod(v, &end);
       if (*end != '\0' || !(min_percent >= 0 && min_percent <= 100)) return usage("--min-optimal-percent needs 0..100");
+    } else if (a == "--generic-node-limit") {
+      generic_nodes = std::strtol(v, &end, 10);
+      if (*end != '\0' || generic_nodes < 1 || generic_nodes > 100000000) return usage("--generic-node-limit needs a positive count");
     } else {
       return usage("unknown option '" + a + "'");
     }
@@ -87,7 +96,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T loss generic_status generic_s\n");
-  int solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0;
+  int solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0, generic_same = 0;
   double cbc_total = 0, generic_total = 0;
   std::vector<double> losses;
   std::size_t exported = 0;
@@ -104,9 +113,16 @@ int main(int argc, char** argv) {
       return 2;
     }
     const eta::sim::CbcOutcome c = eta::sim::solve_with_cbc(p, cbc_seconds);
-    eta::milp::Settings<double> s;
-    s.clock = &clock_us;
-    s.time_limit_us = static_cast<std::uint64_t>(std::max(c.seconds, 1e-3) * 1e6);
+    eta::milp::Settings<double> s;  // the generic configuration (eta_milp --propagate --dive-period 10)
+    s.node_propagation = true;
+    s.dive_period = 10;
+    if (generic_nodes > 0) {
+      s.max_nodes = static_cast<std::uint32_t>(generic_nodes);
+      s.max_iterations = 0xFFFFFFFFu;
+    } else {
+      s.clock = &clock_us;
+      s.time_limit_us = static_cast<std::uint64_t>(std::max(c.seconds, 1e-3) * 1e6);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = eta::milp::solve(p, g_workspace.view(), s);
     const double generic_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -124,6 +140,10 @@ int main(int argc, char** argv) {
         loss = (c.objective - g.objective) / std::max(1.0, std::fabs(c.objective));
         losses.push_back(loss);
         optimal += std::fabs(c.objective - g.objective) <= 1e-6 * std::max(1.0, std::fabs(c.objective)) ? 1 : 0;
+        if (r.status == eta::milp::MilpStatus::Optimal &&
+            std::fabs(r.objective - c.objective) <= 1e-6 * std::max(1.0, std::fabs(c.objective))) {
+          ++generic_same;
+        }
         if (r.status == eta::milp::MilpStatus::Optimal) {
           ++generic_proven;
           generic_total += generic_s;
@@ -143,8 +163,14 @@ int main(int argc, char** argv) {
   std::printf("planner has CBC's T: %d of %d\n", same_t, solved);
   std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", optimal, proven, pct,
               losses.empty() ? 0.0 : losses[losses.size() / 2], losses.empty() ? 0.0 : losses.back());
-  std::printf("generic eta solver proves %d of %d within CBC's time on each (eta %.2f s, CBC %.2f s on those)\n",
-              generic_proven, proven, generic_total, cbc_total);
-  const bool ok = same_t == solved && solved > 0 && pct >= min_percent;
+  if (generic_nodes > 0) {
+    std::printf("generic eta solver proves %d of %d within %ld nodes, %d at CBC's optimum (eta %.2f s, CBC %.2f s on those)\n",
+                generic_proven, proven, generic_nodes, generic_same, generic_total, cbc_total);
+  } else {
+    std::printf("generic eta solver proves %d of %d within CBC's time on each (eta %.2f s, CBC %.2f s on those)\n",
+                generic_proven, proven, generic_total, cbc_total);
+  }
+  const bool ok = same_t == solved && solved > 0 && pct >= min_percent &&
+                  (generic_nodes == 0 || generic_same == proven);
   return ok ? 0 : 1;
 }

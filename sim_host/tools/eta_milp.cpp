@@ -1,10 +1,11 @@
 // eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
-//   eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--reliability N]
+//   eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--probing N] [--propagate] [--pump N] [--reliability N]
 //            [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]
 //            [--write-mps OUT] [--write-lp OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
 //         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
-//         improvement_lps <n> improvements <n> strong_lps <n> strong_closed <n>
+//         improvement_lps <n> improvements <n> cuts <n> probing_fixed <n> propagation_pruned <n> pump_lps <n>
+//         pump_incumbents <n> strong_lps <n> strong_closed <n>
 // Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.
 #include <chrono>
 #include <cstdio>
@@ -25,7 +26,7 @@ eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::
 
 int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--reliability N]\n"
+            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--probing N] [--propagate] [--pump N] [--reliability N]\n"
             << "                         [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]\n"
                "                         [--write-mps OUT] [--write-lp OUT]\n";
   return 2;
@@ -43,10 +44,10 @@ template <typename T>
 void report(const eta::milp::Result<T>& r, long long us) {
   std::printf("status %s objective %.10g bound %.10g nodes %u pivots %u time_us %lld factorizations %u forced %u "
               "factor_peak %u dives %u dive_lps %u dive_incumbents %u improvement_lps %u improvements %u "
-              "strong_lps %u strong_closed %u\n",
+              "cuts %u probing_fixed %u propagation_pruned %u pump_lps %u pump_incumbents %u strong_lps %u strong_closed %u\n",
               eta::milp::to_string(r.status), static_cast<double>(r.objective), static_cast<double>(r.best_bound),
               r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max, r.dives,
-              r.dive_lps, r.dive_incumbents, r.improvement_lps, r.improvements, r.strong_lps, r.strong_closed);
+              r.dive_lps, r.dive_incumbents, r.improvement_lps, r.improvements, r.cuts, r.probing_fixed, r.propagation_pruned, r.pump_lps, r.pump_incumbents, r.strong_lps, r.strong_closed);
 }
 }  // namespace
 
@@ -65,6 +66,14 @@ int main(int argc, char** argv) {
       if (v == nullptr || !parse_count(v, &settings.dive_period)) return usage("--dive-period needs a positive count");
     } else if (a == "--improve") {
       settings.improve_incumbent = true;
+    } else if (a == "--probing") {
+      const char* v = value();
+      if (v == nullptr || !parse_count(v, &settings.probing_rounds, true)) return usage("--probing needs a count of rounds");
+    } else if (a == "--propagate") {
+      settings.node_propagation = true;
+    } else if (a == "--pump") {
+      const char* v = value();
+      if (v == nullptr || !parse_count(v, &settings.pump_rounds, true)) return usage("--pump needs a count of rounds");
     } else if (a == "--reliability" || a == "--strong-candidates" || a == "--strong-lookahead" ||
                a == "--strong-pivots") {
       const char* v = value();
@@ -128,6 +137,9 @@ int main(int argc, char** argv) {
     sf.max_nodes = settings.max_nodes;
     sf.dive_period = settings.dive_period;
     sf.improve_incumbent = settings.improve_incumbent;
+    sf.pump_rounds = settings.pump_rounds;
+    sf.probing_rounds = settings.probing_rounds;
+    sf.node_propagation = settings.node_propagation;
     sf.reliability = settings.reliability;
     sf.strong_candidates = settings.strong_candidates;
     sf.strong_lookahead = settings.strong_lookahead;

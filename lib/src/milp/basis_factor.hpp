@@ -32,6 +32,11 @@ class BasisFactor {
 
   /// Copies A by columns into the workspace. @pre p.nnz() <= w.max_nnz (solve() checks).
   void load_columns() noexcept;
+  /// The problem gained rows (appended cuts): the row count and the column copy of A follow.
+  void rows_added() noexcept {
+    m_ = p_.rows();
+    load_columns();
+  }
 
   /// Factorizes the basis head[0..m). `tol`: smallest pivot accepted (absolute, after
   /// scaling by the column's largest entry). On Singular or Full no solve may be used.

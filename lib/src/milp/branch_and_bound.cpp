@@ -104,7 +104,7 @@ template <typename T>
 class BranchAndBound {
  public:
   BranchAndBound(const ProblemView<T>& p, const WorkspaceView<T>& ws, const Settings<T>& s) noexcept
-      : p_(p), w_(ws), s_(s), n_(p.cols()), m_(p.rows()),
+      : p_(p), w_(ws), s_(s), n_(p.cols()), m_(p.rows()), base_rows_(p.rows()),
         lp_(p, ws, s, &res_) {}
 
   Result<T> run() noexcept;
@@ -142,6 +142,29 @@ class BranchAndBound {
   Index choose_dive(DiveRule rule, bool* up, bool* all_roundable) const noexcept;
   void dive(DiveRule rule) noexcept;
   void improve() noexcept;
+  void pump() noexcept;
+  /// Bound propagation over every row from the column bounds in w_.lb/ub (a few passes).
+  /// @return false when some row cannot be satisfied within them.
+  bool propagate() noexcept;
+  /// propagate() from the node's bounds, keeping only the integer columns' results.
+  bool propagate_node() noexcept {
+    for (Index j = 0; j < n_; ++j) {
+      w_.lb_save[j] = w_.lb[j];
+      w_.ub_save[j] = w_.ub[j];
+    }
+    const bool ok = propagate();
+    for (Index j = 0; j < n_; ++j) {
+      if (p_.is_integer(j)) continue;
+      w_.lb[j] = w_.lb_save[j];
+      w_.ub[j] = w_.ub_save[j];
+    }
+    return ok;
+  }
+  /// Probing and implication rows at the root (Settings::probing_rounds); re-solves the root
+  /// LP after a round that changed anything. @return the root LP's status.
+  LpStatus probe() noexcept;
+  /// Appends the implication row sign_y * y + sign_x * x <= rhs unless it is there already.
+  bool add_implication(Index y, T sign_y, Index x, T sign_x, T rhs, Index round_first_row) noexcept;
   LpStatus heuristic_lp() noexcept {
     lp_.sync_nonbasic();
     const std::uint32_t before = res_.iterations;
@@ -150,7 +173,7 @@ class BranchAndBound {
     return st;
   }
   bool heuristic_budget_left() const noexcept {
-    const std::uint64_t tree = res_.iterations - heuristic_pivots_;
+    const std::uint64_t tree = res_.iterations - heuristic_pivots_ - pump_pivots_;
     return std::uint64_t{heuristic_pivots_} * 100u < (tree + kDiveBasePivots) * s_.heuristic_pivot_percent;
   }
   void tighten_from_root() noexcept;
@@ -159,11 +182,14 @@ class BranchAndBound {
   void apply_bounds(std::int32_t i) noexcept;
   LpStatus solve_node_lp() noexcept;
   /// Scans the node's LP point: the best column by pseudocost among those reliable (all of
-  /// them when reliability is off) into best, the others, best estimate first, into cand.
-  /// @return the number of fractional integer columns (0: the LP point is integral).
+  /// them when reliability is off) into best (without one: the best estimate of the others,
+  /// score -1); the others, best estimate first, into cand when it is given (else only
+  /// counted, in *ncand). @return the number of fractional integer columns (0: integral).
   std::uint32_t scan_branching(T z, Branch<T>* best, Candidate<T>* cand, std::uint32_t* ncand) const noexcept;
-  /// Strong branching over cand (see Settings::reliability); may replace best.
-  void strong_branch(T z, const Candidate<T>* cand, std::uint32_t ncand, Branch<T>* best) noexcept;
+  /// Strong branching (see Settings::reliability) over the unreliable columns of the current LP
+  /// point; may replace best. Not inlined: its candidate list is off the stack while the
+  /// heuristics run.
+  [[gnu::noinline]] void strong_branch(T z, Branch<T>* best) noexcept;
   bool lp_point_integral() const noexcept;
   std::int32_t select_open() noexcept;
   T best_open_bound() const noexcept;
@@ -213,6 +239,7 @@ class BranchAndBound {
   const Settings<T>& s_;
   Index n_;
   Index m_;
+  Index base_rows_;  ///< the caller's rows (the probing rows after them are removed at the end)
   Result<T> res_{};
   LpEngine<T> lp_;
   bool has_incumbent_ = false;
@@ -228,6 +255,7 @@ class BranchAndBound {
   std::uint64_t start_us_ = 0;
   std::uint32_t heuristic_pivots_ = 0;  ///< pivots spent in dives and incumbent improvement
   std::uint32_t strong_pivots_ = 0;     ///< pivots spent in strong-branching trials
+  std::uint32_t pump_pivots_ = 0;       ///< pivots spent in the feasibility pump
   std::uint32_t improved_at_ = 0;       ///< incumbent_updates when improve() last ran
 };
 
@@ -361,7 +389,10 @@ void BranchAndBound<T>::dive(DiveRule rule) noexcept {
     const T v = w_.x[j];
     const T old_lb = w_.lb[j], old_ub = w_.ub[j];
     bool ok = false;
-    for (int attempt = 0; attempt < 2 && !ok; ++attempt) {
+    // With node propagation the fixing is propagated too (which the backtrack could not undo:
+    // then no backtrack).
+    const int attempts = s_.node_propagation ? 1 : 2;
+    for (int attempt = 0; attempt < attempts && !ok; ++attempt) {
       w_.lb[j] = old_lb;
       w_.ub[j] = old_ub;
       if (up) {
@@ -369,7 +400,7 @@ void BranchAndBound<T>::dive(DiveRule rule) noexcept {
       } else {
         w_.ub[j] = floor_of(v);
       }
-      const LpStatus st = heuristic_lp();
+      const LpStatus st = s_.node_propagation && !propagate_node() ? LpStatus::Infeasible : heuristic_lp();
       ++res_.dive_lps;
       if (st == LpStatus::Optimal && !prunable(lp_.objective())) {
         ok = true;
@@ -414,6 +445,332 @@ void BranchAndBound<T>::improve() noexcept {
     if (st == LpStatus::IterationLimit || st == LpStatus::Numerical || st == LpStatus::NeedPrimal) break;
     if (res_.incumbent_updates != found) ++res_.improvements;
   }
+}
+
+/// Feasibility pump (Settings::pump_rounds) from the root's LP optimum; leaves the root LP
+/// re-solved with the true costs.
+template <typename T>
+void BranchAndBound<T>::pump() noexcept {
+  constexpr std::uint32_t kFlips = 10;  // columns flipped when a rounding repeats
+  // Without an incumbent its storage is free: it holds the current rounding (an incumbent
+  // found overwrites it, and the pump stops).
+  T* rounded = w_.incumbent;
+  std::uint32_t integers = 0;
+  T cnorm = T(0);
+  for (Index j = 0; j < n_; ++j) {
+    rounded[j] = p_.is_integer(j) ? floor_of(w_.x[j] + T(0.5)) : w_.x[j];
+    integers += p_.is_integer(j) ? 1u : 0u;
+    cnorm += w_.c[j] * w_.c[j];
+  }
+  // The objective's weight in the blend: sqrt(integers) / ||c|| scales it to the distance's.
+  T scale = T(0);
+  if (cnorm > T(0)) {
+    T r = T(1);  // sqrt(integers / cnorm) by Newton's iteration (no libm in the solver)
+    const T q = static_cast<T>(integers) / cnorm;
+    for (int k = 0; k < 30; ++k) r = T(0.5) * (r + q / r);
+    scale = r;
+  }
+  const std::uint32_t found_before = res_.incumbent_updates;
+  constexpr std::uint32_t kHistory = 8;  // roundings remembered for cycle detection
+  std::uint32_t history[kHistory] = {};
+  std::uint32_t noise = 2463534242u;
+  T alpha = T(1);
+  // Internal costs: the pump's blend (distance of the integer columns at a bound to the
+  // rounding, plus the scaled objective), or the true ones (to judge a point).
+  const auto set_true_costs = [&]() {
+    for (Index j = 0; j < n_; ++j) w_.c[j] = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
+    lp_.costs_changed();
+  };
+  const auto set_pump_costs = [&](T weight) {
+    for (Index j = 0; j < n_; ++j) {
+      const T cj = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
+      T dist = T(0);
+      if (p_.is_integer(j)) {
+        if (rounded[j] <= w_.root_lb[j]) {
+          dist = T(1);
+        } else if (rounded[j] >= w_.root_ub[j]) {
+          dist = T(-1);
+        }
+      }
+      w_.c[j] = (T(1) - weight) * dist + weight * scale * cj;
+    }
+    lp_.costs_changed();
+  };
+  // The LP point, rounded, as an incumbent (judged with the true costs). @return found.
+  const auto try_point = [&]() {
+    set_true_costs();
+    if (try_incumbent(w_.x)) return true;
+    set_pump_costs(alpha);
+    return false;
+  };
+  for (std::uint32_t round = 0; round < s_.pump_rounds && !has_incumbent_; ++round) {
+    alpha *= T(0.9);
+    set_pump_costs(alpha);
+    const std::uint32_t before = res_.iterations;
+    const LpStatus st = lp_.solve_primal();
+    pump_pivots_ += res_.iterations - before;
+    ++res_.pump_lps;
+    if (st != LpStatus::Optimal) break;
+    if (try_point()) break;  // the LP point rounded is feasible
+    // The new rounding; the columns farthest from it, for a flip if it repeats.
+    bool same = true;
+    Index far[kFlips];
+    T far_d[kFlips];
+    std::uint32_t nfar = 0;
+    for (Index j = 0; j < n_; ++j) {
+      if (!p_.is_integer(j)) {
+        rounded[j] = w_.x[j];
+        continue;
+      }
+      const T r = floor_of(w_.x[j] + T(0.5));
+      same = same && r == rounded[j];
+      rounded[j] = r;
+      const T d = abs_of(w_.x[j] - r);
+      if (d <= T(0.01)) continue;
+      std::uint32_t at = nfar;
+      while (at > 0 && far_d[at - 1] < d) --at;
+      if (at >= kFlips) continue;
+      const std::uint32_t last = nfar < kFlips ? nfar : kFlips - 1;
+      for (std::uint32_t k = last; k > at; --k) {
+        far[k] = far[k - 1];
+        far_d[k] = far_d[k - 1];
+      }
+      far[at] = j;
+      far_d[at] = d;
+      if (nfar < kFlips) ++nfar;
+    }
+    // The rounding with the continuous columns re-solved (an LP point rounded rarely satisfies
+    // big-M rows exactly): integer columns fixed, the dual simplex from the pump's basis.
+    for (Index j = 0; j < n_; ++j) {
+      if (p_.is_integer(j)) w_.lb[j] = w_.ub[j] = rounded[j];
+    }
+    const std::uint32_t fix_before = res_.iterations;
+    lp_.sync_nonbasic();
+    const LpStatus fixed = lp_.solve_dual(infinity<T>());
+    pump_pivots_ += res_.iterations - fix_before;
+    ++res_.pump_lps;
+    for (Index j = 0; j < n_; ++j) {
+      w_.lb[j] = w_.root_lb[j];
+      w_.ub[j] = w_.root_ub[j];
+    }
+    if (fixed == LpStatus::Optimal && try_point()) break;
+    if (fixed == LpStatus::IterationLimit) break;
+    // A rounding seen in the last rounds: a cycle. The last one repeated: flip the columns
+    // farthest from it; an older one: perturb every integer column (deterministic noise).
+    std::uint32_t h = 2166136261u;
+    for (Index j = 0; j < n_; ++j) {
+      if (!p_.is_integer(j)) continue;
+      h = (h ^ static_cast<std::uint32_t>(static_cast<std::int32_t>(rounded[j]))) * 16777619u;
+      h = (h ^ j) * 16777619u;
+    }
+    bool seen = false;
+    for (std::uint32_t k = 0; k < kHistory; ++k) seen = seen || history[k] == h;
+    history[round % kHistory] = h;
+    if (same) {
+      for (std::uint32_t k = 0; k < nfar; ++k) {
+        const Index j = far[k];
+        const T v = w_.x[j];
+        rounded[j] = rounded[j] > v ? rounded[j] - T(1) : rounded[j] + T(1);
+        if (rounded[j] < w_.root_lb[j]) rounded[j] = w_.root_lb[j];
+        if (rounded[j] > w_.root_ub[j]) rounded[j] = w_.root_ub[j];
+      }
+    } else if (seen) {
+      for (Index j = 0; j < n_; ++j) {
+        if (!p_.is_integer(j)) continue;
+        noise ^= noise << 13;
+        noise ^= noise >> 17;
+        noise ^= noise << 5;
+        const T rho = static_cast<T>(noise % 1000u) / T(1000) - T(0.3);  // in [-0.3, 0.7)
+        const T v = w_.x[j];
+        if (abs_of(v - rounded[j]) + (rho > T(0) ? rho : T(0)) > T(0.5)) {
+          rounded[j] = rounded[j] > v ? rounded[j] - T(1) : rounded[j] + T(1);
+          if (rounded[j] < w_.root_lb[j]) rounded[j] = w_.root_lb[j];
+          if (rounded[j] > w_.root_ub[j]) rounded[j] = w_.root_ub[j];
+        }
+      }
+    }
+  }
+  res_.pump_incumbents += res_.incumbent_updates - found_before;
+  set_true_costs();
+  const std::uint32_t before = res_.iterations;
+  (void)lp_.solve_primal();
+  pump_pivots_ += res_.iterations - before;
+}
+
+template <typename T>
+bool BranchAndBound<T>::propagate() noexcept {
+  constexpr int kPasses = 4;
+  const T tol = T(10) * s_.primal_tol;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    bool changed = false;
+    for (Index i = 0; i < p_.rows(); ++i) {
+      const T lo = p_.row_lo(i), hi = p_.row_hi(i);
+      T minact = T(0), maxact = T(0);
+      std::uint32_t mininf = 0, maxinf = 0;
+      for (std::uint32_t e = p_.row_begin(i); e < p_.row_end(i); ++e) {
+        const Index j = p_.entry_col(e);
+        const T a = p_.entry_value(e);
+        const T low = a > T(0) ? w_.lb[j] : w_.ub[j];
+        const T high = a > T(0) ? w_.ub[j] : w_.lb[j];
+        if (finite(low)) { minact += a * low; } else { ++mininf; }
+        if (finite(high)) { maxact += a * high; } else { ++maxinf; }
+      }
+      if (mininf == 0 && minact > hi + tol * max_of(T(1), abs_of(hi))) return false;
+      if (maxinf == 0 && maxact < lo - tol * max_of(T(1), abs_of(lo))) return false;
+      if (mininf > 1 && maxinf > 1) continue;
+      for (std::uint32_t e = p_.row_begin(i); e < p_.row_end(i); ++e) {
+        const Index j = p_.entry_col(e);
+        const T a = p_.entry_value(e);
+        const bool integer = p_.is_integer(j);
+        // a x_j <= hi - (the rest's least activity); a x_j >= lo - (the rest's largest).
+        for (int side = 0; side < 2; ++side) {
+          const T rhs = side == 0 ? hi : lo;
+          const std::uint32_t inf = side == 0 ? mininf : maxinf;
+          if (!finite(rhs) || inf > 1) continue;
+          const T own = side == 0 ? (a > T(0) ? w_.lb[j] : w_.ub[j]) : (a > T(0) ? w_.ub[j] : w_.lb[j]);
+          const bool own_inf = !finite(own);
+          if (inf == 1 && !own_inf) continue;  // the infinite contribution is another column's
+          const T rest = (side == 0 ? minact : maxact) - (own_inf ? T(0) : a * own);
+          T b = (rhs - rest) / a;
+          // Rounding slack for the integer columns: the activity's own rounding error.
+          const T slack = max_of(s_.int_tol, tol * max_of(T(1), max_of(abs_of(rhs), abs_of(rest))) / abs_of(a));
+          const bool upper = (side == 0) == (a > T(0));  // the bound this side gives x_j
+          if (upper) {
+            if (integer) b = floor_of(b + slack);
+            if (b < w_.ub[j] - T(1e-6) * max_of(T(1), abs_of(b))) {
+              w_.ub[j] = b;
+              changed = true;
+            }
+          } else {
+            if (integer) b = -floor_of(-b + slack);
+            if (b > w_.lb[j] + T(1e-6) * max_of(T(1), abs_of(b))) {
+              w_.lb[j] = b;
+              changed = true;
+            }
+          }
+          if (w_.lb[j] > w_.ub[j] + tol * max_of(T(1), abs_of(w_.ub[j]))) return false;
+        }
+      }
+    }
+    if (!changed) break;
+  }
+  return true;
+}
+
+template <typename T>
+bool BranchAndBound<T>::add_implication(Index y, T sign_y, Index x, T sign_x, T rhs,
+                                        Index round_first_row) noexcept {
+  for (Index i = round_first_row; i < p_.rows(); ++i) {  // found from both ends: once
+    const std::uint32_t e = p_.row_begin(i);
+    if (p_.row_end(i) != e + 2 || p_.row_hi(i) != rhs) continue;
+    const Index c0 = p_.entry_col(e), c1 = p_.entry_col(e + 1);
+    const T v0 = p_.entry_value(e), v1 = p_.entry_value(e + 1);
+    if ((c0 == y && v0 == sign_y && c1 == x && v1 == sign_x) || (c0 == x && v0 == sign_x && c1 == y && v1 == sign_y)) {
+      return false;
+    }
+  }
+  const Index max_rows = p_.max_rows() < w_.max_rows ? p_.max_rows() : w_.max_rows;
+  const std::uint32_t max_nnz = p_.max_nnz() < w_.max_nnz ? p_.max_nnz() : w_.max_nnz;
+  if (p_.rows() >= max_rows || p_.nnz() + 2u > max_nnz || n_ + std::uint32_t{p_.rows()} + 1u >= kNoIndex) {
+    return false;
+  }
+  ProblemView<T> rows = p_;  // the same storage: the row goes into the caller's problem
+  const Entry<T> entries[2] = {Entry<T>{y, sign_y}, Entry<T>{x, sign_x}};
+  (void)rows.add_row(Span<const Entry<T>>(entries, 2), -infinity<T>(), rhs);
+  ++res_.cuts;
+  return true;
+}
+
+template <typename T>
+LpStatus BranchAndBound<T>::probe() noexcept {
+  const T cut_tol = T(1e-3);
+  const auto binary = [&](Index j) { return p_.is_integer(j) && w_.root_lb[j] == T(0) && w_.root_ub[j] == T(1); };
+  const auto reset_bounds = [&]() {
+    for (Index j = 0; j < n_; ++j) {
+      w_.lb[j] = w_.root_lb[j];
+      w_.ub[j] = w_.root_ub[j];
+    }
+  };
+  LpStatus st = LpStatus::Optimal;
+  for (std::uint32_t round = 0; round < s_.probing_rounds; ++round) {
+    const Index first = p_.rows();
+    const std::uint32_t cuts_before = res_.cuts, fixed_before = res_.probing_fixed;
+    for (Index z = 0; z < n_; ++z) {
+      if (!binary(z)) continue;
+      // Side 0 into lb_save/ub_save, side 1 stays in lb/ub.
+      reset_bounds();
+      w_.ub[z] = T(0);
+      const bool ok0 = propagate();
+      for (Index j = 0; j < n_; ++j) {
+        w_.lb_save[j] = w_.lb[j];
+        w_.ub_save[j] = w_.ub[j];
+      }
+      reset_bounds();
+      w_.lb[z] = T(1);
+      const bool ok1 = propagate();
+      if (!ok0 && !ok1) {
+        reset_bounds();
+        return LpStatus::Infeasible;
+      }
+      if (!ok0 || !ok1) {
+        w_.root_lb[z] = w_.root_ub[z] = ok0 ? T(0) : T(1);
+        ++res_.probing_fixed;
+        continue;
+      }
+      for (Index k = 0; k < n_; ++k) {  // integer bounds both sides imply
+        if (k == z || !p_.is_integer(k)) continue;
+        const T lo = w_.lb_save[k] < w_.lb[k] ? w_.lb_save[k] : w_.lb[k];
+        const T hi = w_.ub_save[k] > w_.ub[k] ? w_.ub_save[k] : w_.ub[k];
+        if (lo > w_.root_lb[k]) {
+          w_.root_lb[k] = lo;
+          ++res_.probing_fixed;
+        }
+        if (hi < w_.root_ub[k]) {
+          w_.root_ub[k] = hi;
+          ++res_.probing_fixed;
+        }
+      }
+      const T xz = w_.x[z];
+      for (Index y = 0; y < n_; ++y) {
+        if (y == z || !binary(y)) continue;
+        const T xy = w_.x[y];
+        for (int v = 0; v < 2; ++v) {
+          const T lo = v == 0 ? w_.lb_save[y] : w_.lb[y];
+          const T hi = v == 0 ? w_.ub_save[y] : w_.ub[y];
+          if (lo != hi) continue;
+          const bool one = lo == T(1);
+          // z = v implies y = (one): as a row, and its violation at the LP point.
+          if (v == 1 && !one) {
+            if (xy + xz - T(1) > cut_tol) (void)add_implication(y, T(1), z, T(1), T(1), first);
+          } else if (v == 1 && one) {
+            if (xz - xy > cut_tol) (void)add_implication(y, T(-1), z, T(1), T(0), first);
+          } else if (v == 0 && !one) {
+            if (xy - xz > cut_tol) (void)add_implication(y, T(1), z, T(-1), T(0), first);
+          } else {
+            if (T(1) - xy - xz > cut_tol) (void)add_implication(y, T(-1), z, T(-1), T(-1), first);
+          }
+        }
+      }
+    }
+    reset_bounds();
+    if (res_.cuts == cuts_before && res_.probing_fixed == fixed_before) break;
+    for (Index i = m_; i < p_.rows(); ++i) {
+      w_.lb[n_ + i] = p_.row_lo(i);
+      w_.ub[n_ + i] = p_.row_hi(i);
+    }
+    if (p_.rows() != m_) {
+      lp_.rows_added();
+      m_ = p_.rows();
+    }
+    lp_.sync_nonbasic();
+    st = lp_.solve_dual(infinity<T>());
+    if (st == LpStatus::NeedPrimal || st == LpStatus::Numerical) {
+      lp_.set_slack_basis();
+      st = lp_.solve_primal();
+    }
+    if (st != LpStatus::Optimal) return st;
+  }
+  return st;
 }
 
 template <typename T>
@@ -523,6 +880,8 @@ std::uint32_t BranchAndBound<T>::scan_branching(T z, Branch<T>* best, Candidate<
                                                                              : kMaxStrongCandidates;
   *ncand = 0;
   std::uint32_t fractional = 0;
+  Index fallback = kNoIndex;
+  T fallback_value = T(0), fallback_score = T(-1);
   for (Index j = 0; j < n_; ++j) {
     if (!p_.is_integer(j)) continue;
     const T v = w_.x[j];
@@ -549,6 +908,15 @@ std::uint32_t BranchAndBound<T>::scan_branching(T z, Branch<T>* best, Candidate<
       }
       continue;
     }
+    if (score > fallback_score) {
+      fallback = j;
+      fallback_value = v;
+      fallback_score = score;
+    }
+    if (cand == nullptr) {
+      if (*ncand < max_cand) ++*ncand;
+      continue;
+    }
     // Unreliable: kept in the list if among the max_cand best estimates (insertion, stable).
     std::uint32_t at = *ncand;
     while (at > 0 && cand[at - 1].estimate < score) --at;
@@ -557,6 +925,10 @@ std::uint32_t BranchAndBound<T>::scan_branching(T z, Branch<T>* best, Candidate<
     for (std::uint32_t k = last; k > at; --k) cand[k] = cand[k - 1];
     cand[at] = Candidate<T>{j, v, score};
     if (*ncand < max_cand) ++*ncand;
+  }
+  if (best->var == kNoIndex && fallback != kNoIndex) {
+    best->var = fallback;
+    best->value = fallback_value;
   }
   best->bound[0] = best->bound[1] = z;
   return fractional;
@@ -573,10 +945,13 @@ bool BranchAndBound<T>::lp_point_integral() const noexcept {
 }
 
 template <typename T>
-void BranchAndBound<T>::strong_branch(T z, const Candidate<T>* cand, std::uint32_t ncand,
-                                      Branch<T>* best) noexcept {
+void BranchAndBound<T>::strong_branch(T z, Branch<T>* best) noexcept {
+  Candidate<T> cand[kMaxStrongCandidates];
+  std::uint32_t ncand = 0;
+  Branch<T> unused;
+  (void)scan_branching(z, &unused, cand, &ncand);
   const std::uint32_t tree_nodes = res_.nodes > 0 ? res_.nodes : 1u;
-  const std::uint32_t mean_pivots = (res_.iterations - heuristic_pivots_ - strong_pivots_) / tree_nodes;
+  const std::uint32_t mean_pivots = (res_.iterations - heuristic_pivots_ - pump_pivots_ - strong_pivots_) / tree_nodes;
   const std::uint32_t cap = s_.strong_pivots != 0 ? s_.strong_pivots : max_of(std::uint32_t{10}, 2u * mean_pivots);
   std::uint32_t since_best = 0;
   for (std::uint32_t k = 0; k < ncand; ++k) {
@@ -697,6 +1072,8 @@ Result<T> BranchAndBound<T>::finish(MilpStatus st, T bound) noexcept {
   }
   res_.best_bound = external(bound);
   res_.gap = has_incumbent_ ? abs_of(res_.objective - res_.best_bound) : infinity<T>();
+  ProblemView<T> rows = p_;
+  rows.truncate_rows(base_rows_);  // the probing rows leave the caller's problem as it was
   return res_;
 }
 
@@ -762,17 +1139,12 @@ std::int32_t BranchAndBound<T>::process_node(std::int32_t current, LpStatus st) 
     release(current);
     return -1;
   }
-  Branch<T> br;
-  Candidate<T> cand[kMaxStrongCandidates];
-  std::uint32_t ncand = 0;
-  if (scan_branching(z, &br, cand, &ncand) == 0) {
+  Branch<T> br;  // nothing reliable: the best estimate until strong branching says
+  std::uint32_t unreliable = 0;
+  if (scan_branching(z, &br, nullptr, &unreliable) == 0) {
     if (!try_incumbent(w_.x)) lost_nodes_ = true;  // integral LP point that fails the check
     release(current);
     return -1;
-  }
-  if (br.var == kNoIndex) {  // nothing reliable: the best estimate until strong branching says
-    br.var = cand[0].var;
-    br.value = cand[0].value;
   }
   // Heuristics on the node's LP point (they may move the LP and the working bounds).
   if (s_.use_rounding_heuristic) try_incumbent(w_.x);
@@ -781,6 +1153,10 @@ std::int32_t BranchAndBound<T>::process_node(std::int32_t current, LpStatus st) 
     if (h != nullptr) (void)try_incumbent(h);
   }
   bool moved = false;
+  if (s_.pump_rounds != 0 && res_.nodes == 1 && !has_incumbent_) {
+    pump();
+    moved = true;
+  }
   if (s_.dive_period != 0 && (res_.nodes == 1 || res_.nodes % s_.dive_period == 0)) {
     // By turns; guided needs an incumbent.
     DiveRule rule = static_cast<DiveRule>(res_.dives % 3u);
@@ -797,9 +1173,14 @@ std::int32_t BranchAndBound<T>::process_node(std::int32_t current, LpStatus st) 
     release(current);
     return -1;
   }
-  if (ncand > 0) {
-    if (moved) apply_bounds(current);
-    strong_branch(z, cand, ncand, &br);
+  if (unreliable > 0) {
+    bool have_point = true;
+    if (moved) {  // the heuristics moved the LP: the node's point again (warm start)
+      apply_bounds(current);
+      lp_.sync_nonbasic();
+      have_point = lp_.solve_dual(infinity<T>()) == LpStatus::Optimal;
+    }
+    if (have_point) strong_branch(z, &br);
   }
   const int children = (br.open[0] ? 1 : 0) + (br.open[1] ? 1 : 0);
   if (children == 0) {
@@ -864,6 +1245,15 @@ Result<T> BranchAndBound<T>::run() noexcept {
     case LpStatus::IterationLimit: return finish(stop_status(Limit::Iterations), -infinity<T>());
     default: return finish(MilpStatus::Numerical, -infinity<T>());
   }
+  if (s_.probing_rounds != 0) {
+    st = probe();
+    switch (st) {
+      case LpStatus::Optimal: break;
+      case LpStatus::Infeasible: return finish(MilpStatus::Infeasible, infinity<T>());
+      case LpStatus::IterationLimit: return finish(stop_status(Limit::Iterations), -infinity<T>());
+      default: return finish(MilpStatus::Numerical, -infinity<T>());
+    }
+  }
   root_z_ = lp_.objective();
   root_solved_ = true;
   for (Index j = 0; j < n_; ++j) w_.root_d[j] = w_.var_state[j] == detail::kBasic ? T(0) : w_.d[j];
@@ -880,7 +1270,12 @@ Result<T> BranchAndBound<T>::run() noexcept {
         Limit why = Limit::Nodes;
         if (limit_before_node(&why)) return finish(stop_status(why), best_open_bound());
         apply_bounds(current);
-        st = solve_node_lp();
+        if (s_.node_propagation && !propagate_node()) {
+          st = LpStatus::Infeasible;
+          ++res_.propagation_pruned;
+        } else {
+          st = solve_node_lp();
+        }
         ++res_.nodes;
       }
       if (st == LpStatus::IterationLimit) return finish(stop_status(Limit::Iterations), best_open_bound());

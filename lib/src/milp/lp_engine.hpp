@@ -45,6 +45,22 @@ class LpEngine {
   /// or (PivotCap) after max_pivots pivots of this call.
   LpStatus solve_dual(T cutoff, std::uint32_t max_pivots = 0xFFFFFFFFu) noexcept;
 
+  /// The problem gained rows (cuts; their logicals' bounds already in lb/ub): their logicals
+  /// enter the basis (which stays nonsingular and dual feasible), to be re-factorized.
+  void rows_added() noexcept {
+    const Index old_m = m_;
+    m_ = p_.rows();
+    factor_.rows_added();
+    for (Index i = old_m; i < m_; ++i) {
+      w_.head[i] = static_cast<Index>(n_ + i);
+      w_.var_state[n_ + i] = kBasic;
+    }
+    stale_ = true;
+    duals_fresh_ = false;
+  }
+  /// The caller changed the costs (w_.c): the reduced costs kept for a warm start are stale.
+  void costs_changed() noexcept { duals_fresh_ = false; }
+
   /// c'x over the columns (internal minimising costs).
   T objective() const noexcept;
 

@@ -144,6 +144,7 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       s.heuristic_pivot_percent = settings_.heuristic_pivot_percent;
       s.improve_incumbent = settings_.improve_incumbent;
       s.reliability = settings_.reliability;
+      s.node_propagation = settings_.node_propagation;
       const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
       count_solve(r);
       info_.objective = r.objective;

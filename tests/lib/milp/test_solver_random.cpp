@@ -99,18 +99,25 @@ void build(const Instance& in) {
 TEST_SUITE("milp") {
   TEST_CASE_TEMPLATE("random integer programs agree with brute force", T, float, double) {
     // Branching rules: pseudocosts; reliability branching (full trial LPs); reliability
-    // branching with one-pivot trials (capped bounds) over every candidate.
-    eta::milp::Settings<T> rules[3];
+    // branching with one-pivot trials (capped bounds) over every candidate; pseudocosts after a
+    // feasibility pump at the root; node propagation with propagating dives; root probing.
+    eta::milp::Settings<T> rules[6];
     rules[1].reliability = 4;
     rules[2].reliability = 255;
     rules[2].strong_candidates = 16;
     rules[2].strong_lookahead = 32;
     rules[2].strong_pivots = 1;
-    for (int rule = 0; rule < 3; ++rule) {
+    rules[3].pump_rounds = 20;
+    rules[3].use_rounding_heuristic = false;  // the pump rounds and checks every LP point itself
+    rules[4].node_propagation = true;
+    rules[4].dive_period = 3;
+    rules[5].probing_rounds = 3;
+    for (int rule = 0; rule < 6; ++rule) {
       CAPTURE(rule);
       eta::test::SplitMix64 rng{sizeof(T) * 1000003u};
       int feasible = 0, infeasible = 0;
-      std::uint32_t strong_lps = 0, strong_closed = 0;
+      std::uint32_t strong_lps = 0, strong_closed = 0, pump_lps = 0, pump_incumbents = 0;
+      std::uint32_t pruned = 0, dive_lps = 0, cuts_or_fixed = 0;
       std::uint64_t heap_during_solves = 0;
       for (int trial = 0; trial < 300; ++trial) {
         const Instance in = random_instance(rng);
@@ -118,10 +125,19 @@ TEST_SUITE("milp") {
         const bool has = enumerate(in, &best);
         build<T>(in);
         const auto h0 = eta::test::heap_calls();
+        const auto rows = MilpFixture<T>::problem().view().rows();
+        const auto nnz = MilpFixture<T>::problem().view().nnz();
         const auto r = MilpFixture<T>::solve(rules[rule]);
+        CHECK(MilpFixture<T>::problem().view().rows() == rows);  // probing's rows removed again
+        CHECK(MilpFixture<T>::problem().view().nnz() == nnz);
+        pruned += r.propagation_pruned;
+        dive_lps += r.dive_lps;
+        cuts_or_fixed += r.cuts + r.probing_fixed;
         heap_during_solves += eta::test::heap_calls() - h0;
         strong_lps += r.strong_lps;
         strong_closed += r.strong_closed;
+        pump_lps += r.pump_lps;
+        pump_incumbents += r.pump_incumbents;
         CAPTURE(trial);
         if (!has) {
           ++infeasible;
@@ -141,9 +157,19 @@ TEST_SUITE("milp") {
       CHECK(heap_during_solves == 0);
       CHECK(feasible > 100);
       CHECK(infeasible > 10);
-      if (rule == 0) {
+      if (rule == 4) {  // propagation pruned nodes before their LP; the dives ran
+        CHECK(pruned > 10);
+        CHECK(dive_lps > 100);
+      } else if (rule == 5) {  // probing fixed columns, tightened bounds or added rows
+        CHECK(cuts_or_fixed > 10);
+      } else if (rule == 3) {  // the pump ran where the root had no incumbent, and found some
         CHECK(strong_lps == 0);
-      } else {  // the trials ran, and some closed a child
+        CHECK(pump_lps > 50);
+        CHECK(pump_incumbents > 10);
+      } else if (rule == 0) {
+        CHECK(strong_lps == 0);
+        CHECK(pump_lps == 0);
+      } else if (rule < 3) {  // the trials ran, and some closed a child
         CHECK(strong_lps > 100);
         CHECK(strong_closed > 10);
       }

@@ -140,6 +140,13 @@ class ProblemView {
     return i;
   }
 
+  /// Removes the rows from `rows` on (e.g. the cuts a solve appended); rows >= rows() is a no-op.
+  void truncate_rows(Index rows) noexcept {
+    if (rows >= h_->rows) return;
+    h_->rows = rows;
+    h_->nnz = row_start_[rows];
+  }
+
   void set_sense(Sense s) noexcept { h_->sense = s; }
   void set_objective_offset(T offset) noexcept { h_->objective_offset = offset; }
   /// Changes column j's objective coefficient / bounds. @retval OutOfRange, InvalidArgument.

@@ -76,6 +76,25 @@ struct Settings {
   /// on MIPLIB 3 it changed the tree's path for the worse (gt2 no longer proven in 100,000
   /// nodes); the planner turns it on (its local MILPs gain from it).
   bool improve_incumbent = false;
+  /// Probing at the root (0: off): each binary column fixed at 0 and at 1 in turn, the bounds
+  /// propagated over the rows; a side that cannot be satisfied fixes the column, integer bounds
+  /// implied by both sides tighten, and each implication between two binaries (x = a implies
+  /// y = b) that the root LP point violates becomes a row (y + x <= 1, y >= x, ...) while the
+  /// problem's and the workspace's capacities allow; then the root LP is re-solved, up to
+  /// probing_rounds times. The rows are valid for every integer-feasible point and are removed
+  /// from the caller's problem again before solve() returns.
+  std::uint32_t probing_rounds = 0;
+  /// Before each node LP (the root's excepted), the node's bounds propagated over the rows (a
+  /// few passes): a row that cannot be satisfied prunes the node, and the integer columns'
+  /// implied bounds go to its LP (the continuous columns' stay: the LP finds them exactly).
+  bool node_propagation = false;
+  /// Feasibility pump at the root while there is no incumbent (0: off): up to pump_rounds LPs
+  /// (primal simplex from the root basis) that minimise the L1 distance of the integer columns at
+  /// a bound to the rounding of the previous LP point, blended with the objective (weight 0.9^k
+  /// in round k); each LP point is rounded and checked, a repeated rounding flips the columns
+  /// farthest from it. Then the root LP is re-solved with the true costs (its basis stays for
+  /// the tree). Its pivots count with the dives' (heuristic_pivot_percent does not bound it).
+  std::uint32_t pump_rounds = 0;
   /// Pivots the dives and the incumbent improvement may take together, in percent of the B&B
   /// pivots so far (the root's included, plus 50); they stop when the share is spent.
   std::uint32_t heuristic_pivot_percent = 100;
@@ -118,6 +137,11 @@ struct Result {
   std::uint32_t dive_incumbents = 0; ///< incumbents the dives found
   std::uint32_t improvement_lps = 0;  ///< LPs of the incumbent improvement (not counted in nodes)
   std::uint32_t improvements = 0;     ///< incumbents it found
+  std::uint32_t cuts = 0;             ///< implication rows probing added at the root
+  std::uint32_t probing_fixed = 0;    ///< binaries fixed and integer bounds tightened by probing
+  std::uint32_t propagation_pruned = 0;  ///< nodes node_propagation found infeasible before their LP
+  std::uint32_t pump_lps = 0;         ///< feasibility-pump LPs (not counted in nodes)
+  std::uint32_t pump_incumbents = 0;  ///< incumbents the pump found
   std::uint32_t strong_lps = 0;       ///< strong-branching trial LPs (not counted in nodes)
   std::uint32_t strong_closed = 0;    ///< of those, children found infeasible or cut off
   const T* x = nullptr;        ///< incumbent, ncols values, in the workspace (valid until reuse)

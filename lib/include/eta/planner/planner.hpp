@@ -51,6 +51,7 @@ struct PlannerSettings {
   std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
   std::uint32_t heuristic_pivot_percent = 10;  ///< milp::Settings::heuristic_pivot_percent of the local solves
   bool improve_incumbent = true;               ///< milp::Settings::improve_incumbent of the local solves
+  bool node_propagation = false;  ///< milp::Settings::node_propagation of the local solves (on: 23 of 40 optimal, README)
   std::uint8_t reliability = 0;  ///< milp::Settings::reliability of the local solves (0: pseudocost
                                  ///< branching; strong branching measured in the README)
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
