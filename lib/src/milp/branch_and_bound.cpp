@@ -140,12 +140,14 @@ class BranchAndBound {
   bool try_simple_rounding() noexcept;
   void count_locks(Index j, std::uint32_t* down, std::uint32_t* up) const noexcept;
   Index choose_dive(DiveRule rule, bool* up, bool* all_roundable) const noexcept;
-  void dive(DiveRule rule) noexcept;
-  void improve() noexcept;
-  void pump() noexcept;
+  [[gnu::noinline]] void dive(DiveRule rule) noexcept;
+  [[gnu::noinline]] void improve() noexcept;
+  [[gnu::noinline]] void pump() noexcept;
+  // The heuristics, probing and propagation are not inlined: their locals stay off the solver's
+  // frame while the caller's heuristic (called from process_node) runs.
   /// Bound propagation over every row from the column bounds in w_.lb/ub (a few passes).
   /// @return false when some row cannot be satisfied within them.
-  bool propagate() noexcept;
+  [[gnu::noinline]] bool propagate() noexcept;
   /// propagate() from the node's bounds, keeping only the integer columns' results.
   bool propagate_node() noexcept {
     for (Index j = 0; j < n_; ++j) {
@@ -162,7 +164,7 @@ class BranchAndBound {
   }
   /// Probing and implication rows at the root (Settings::probing_rounds); re-solves the root
   /// LP after a round that changed anything. @return the root LP's status.
-  LpStatus probe() noexcept;
+  [[gnu::noinline]] LpStatus probe() noexcept;
   /// Appends the implication row sign_y * y + sign_x * x <= rhs unless it is there already.
   bool add_implication(Index y, T sign_y, Index x, T sign_x, T rhs, Index round_first_row) noexcept;
   LpStatus heuristic_lp() noexcept {
