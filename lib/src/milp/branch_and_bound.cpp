@@ -1,7 +1,7 @@
 // Branch and bound over LpEngine: fixed node pool, iterative loop, best-bound selection with
-// depth-first plunging, reliability branching (strong branching on the columns whose
-// pseudocosts are not yet reliable, pseudocosts after), warm-started dual simplex at every node,
-// reduced-cost tightening from the incumbent, rounding, diving and improvement heuristics.
+// depth-first plunging, pseudocost branching (opt-in: reliability branching), warm-started dual
+// simplex at every node, reduced-cost tightening from the incumbent, a rounding heuristic and,
+// opt-in, node propagation, root probing, diving, a feasibility pump and incumbent improvement.
 #include "eta/milp/solver.hpp"
 #include "eta/detail/numeric.hpp"
 #include "lp_engine.hpp"
@@ -114,6 +114,8 @@ class BranchAndBound {
   T external(T z) const noexcept {
     return (p_.sense() == Sense::Maximize ? -z : z) + p_.objective_offset();
   }
+  /// Column j's cost in the internal (minimising) problem.
+  T internal_cost(Index j) const noexcept { return p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j); }
   T internal_objective(const T* x) const noexcept {
     T z = T(0);
     for (Index j = 0; j < n_; ++j) z += w_.c[j] * x[j];
@@ -181,6 +183,7 @@ class BranchAndBound {
   void tighten_from_root() noexcept;
   std::int32_t alloc_node() noexcept;
   void release(std::int32_t i) noexcept;
+  /// Working column bounds of node i (the root's for i = -1): root bounds plus its path's changes.
   void apply_bounds(std::int32_t i) noexcept;
   LpStatus solve_node_lp() noexcept;
   /// Scans the node's LP point: the best column by pseudocost among those reliable (all of
@@ -480,12 +483,11 @@ void BranchAndBound<T>::pump() noexcept {
   // Internal costs: the pump's blend (distance of the integer columns at a bound to the
   // rounding, plus the scaled objective), or the true ones (to judge a point).
   const auto set_true_costs = [&]() {
-    for (Index j = 0; j < n_; ++j) w_.c[j] = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
+    for (Index j = 0; j < n_; ++j) w_.c[j] = internal_cost(j);
     lp_.costs_changed();
   };
   const auto set_pump_costs = [&](T weight) {
     for (Index j = 0; j < n_; ++j) {
-      const T cj = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
       T dist = T(0);
       if (p_.is_integer(j)) {
         if (rounded[j] <= w_.root_lb[j]) {
@@ -494,9 +496,15 @@ void BranchAndBound<T>::pump() noexcept {
           dist = T(-1);
         }
       }
-      w_.c[j] = (T(1) - weight) * dist + weight * scale * cj;
+      w_.c[j] = (T(1) - weight) * dist + weight * scale * internal_cost(j);
     }
     lp_.costs_changed();
+  };
+  // Column j's rounding moved by one away from the rounding, towards v, within its bounds.
+  const auto flip = [&](Index j, T v) {
+    rounded[j] = rounded[j] > v ? rounded[j] - T(1) : rounded[j] + T(1);
+    if (rounded[j] < w_.root_lb[j]) rounded[j] = w_.root_lb[j];
+    if (rounded[j] > w_.root_ub[j]) rounded[j] = w_.root_ub[j];
   };
   // The LP point, rounded, as an incumbent (judged with the true costs). @return found.
   const auto try_point = [&]() {
@@ -551,10 +559,7 @@ void BranchAndBound<T>::pump() noexcept {
     const LpStatus fixed = lp_.solve_dual(infinity<T>());
     pump_pivots_ += res_.iterations - fix_before;
     ++res_.pump_lps;
-    for (Index j = 0; j < n_; ++j) {
-      w_.lb[j] = w_.root_lb[j];
-      w_.ub[j] = w_.root_ub[j];
-    }
+    apply_bounds(-1);  // the root's
     if (fixed == LpStatus::Optimal && try_point()) break;
     if (fixed == LpStatus::IterationLimit) break;
     // A rounding seen in the last rounds: a cycle. The last one repeated: flip the columns
@@ -569,13 +574,7 @@ void BranchAndBound<T>::pump() noexcept {
     for (std::uint32_t k = 0; k < kHistory; ++k) seen = seen || history[k] == h;
     history[round % kHistory] = h;
     if (same) {
-      for (std::uint32_t k = 0; k < nfar; ++k) {
-        const Index j = far[k];
-        const T v = w_.x[j];
-        rounded[j] = rounded[j] > v ? rounded[j] - T(1) : rounded[j] + T(1);
-        if (rounded[j] < w_.root_lb[j]) rounded[j] = w_.root_lb[j];
-        if (rounded[j] > w_.root_ub[j]) rounded[j] = w_.root_ub[j];
-      }
+      for (std::uint32_t k = 0; k < nfar; ++k) flip(far[k], w_.x[far[k]]);
     } else if (seen) {
       for (Index j = 0; j < n_; ++j) {
         if (!p_.is_integer(j)) continue;
@@ -584,11 +583,7 @@ void BranchAndBound<T>::pump() noexcept {
         noise ^= noise << 5;
         const T rho = static_cast<T>(noise % 1000u) / T(1000) - T(0.3);  // in [-0.3, 0.7)
         const T v = w_.x[j];
-        if (abs_of(v - rounded[j]) + (rho > T(0) ? rho : T(0)) > T(0.5)) {
-          rounded[j] = rounded[j] > v ? rounded[j] - T(1) : rounded[j] + T(1);
-          if (rounded[j] < w_.root_lb[j]) rounded[j] = w_.root_lb[j];
-          if (rounded[j] > w_.root_ub[j]) rounded[j] = w_.root_ub[j];
-        }
+        if (abs_of(v - rounded[j]) + (rho > T(0) ? rho : T(0)) > T(0.5)) flip(j, v);
       }
     }
   }
@@ -687,12 +682,7 @@ template <typename T>
 LpStatus BranchAndBound<T>::probe() noexcept {
   const T cut_tol = T(1e-3);
   const auto binary = [&](Index j) { return p_.is_integer(j) && w_.root_lb[j] == T(0) && w_.root_ub[j] == T(1); };
-  const auto reset_bounds = [&]() {
-    for (Index j = 0; j < n_; ++j) {
-      w_.lb[j] = w_.root_lb[j];
-      w_.ub[j] = w_.root_ub[j];
-    }
-  };
+  const auto reset_bounds = [&]() { apply_bounds(-1); };  // the root's
   LpStatus st = LpStatus::Optimal;
   for (std::uint32_t round = 0; round < s_.probing_rounds; ++round) {
     const Index first = p_.rows();
@@ -962,7 +952,6 @@ void BranchAndBound<T>::strong_branch(T z, Branch<T>* best) noexcept {
     const T f = v - floor_of(v);
     T bound[2] = {z, z};
     bool open[2] = {true, true};
-    bool exact[2] = {false, false};
     for (std::uint32_t dir = 0; dir < 2; ++dir) {
       const T old_lb = w_.lb[j], old_ub = w_.ub[j];
       if (dir == 0) {
@@ -977,8 +966,7 @@ void BranchAndBound<T>::strong_branch(T z, Branch<T>* best) noexcept {
       ++res_.strong_lps;
       if (st == LpStatus::Optimal || st == LpStatus::PivotCap) {
         bound[dir] = max_of(lp_.objective(), z);
-        exact[dir] = st == LpStatus::Optimal;
-        if (exact[dir] && !prunable(bound[dir]) && lp_point_integral()) (void)try_incumbent(w_.x);
+        if (st == LpStatus::Optimal && !prunable(bound[dir]) && lp_point_integral()) (void)try_incumbent(w_.x);
         open[dir] = !prunable(bound[dir]);
       } else if (st == LpStatus::Infeasible || st == LpStatus::Cutoff) {
         open[dir] = false;
@@ -1000,29 +988,23 @@ void BranchAndBound<T>::strong_branch(T z, Branch<T>* best) noexcept {
         ++w_.pc_count[slot];
       }
     }
-    (void)exact;
+    Branch<T> measured;
+    measured.var = j;
+    measured.value = v;
+    measured.measured = true;
+    for (std::uint32_t dir = 0; dir < 2; ++dir) {
+      measured.bound[dir] = bound[dir];
+      measured.open[dir] = open[dir];
+    }
     if (!open[0] || !open[1]) {
       // A closed side: branch here at once (one child, or none when both closed).
       res_.strong_closed += (open[0] ? 0u : 1u) + (open[1] ? 0u : 1u);
-      *best = Branch<T>{};
-      best->var = j;
-      best->value = v;
-      best->bound[0] = bound[0];
-      best->bound[1] = bound[1];
-      best->open[0] = open[0];
-      best->open[1] = open[1];
-      best->measured = true;
+      *best = measured;
       return;
     }
-    const T score = max_of(bound[0] - z, T(kMinGain)) * max_of(bound[1] - z, T(kMinGain));
-    if (score > best->score) {
-      *best = Branch<T>{};
-      best->var = j;
-      best->value = v;
-      best->score = score;
-      best->bound[0] = bound[0];
-      best->bound[1] = bound[1];
-      best->measured = true;
+    measured.score = max_of(bound[0] - z, T(kMinGain)) * max_of(bound[1] - z, T(kMinGain));
+    if (measured.score > best->score) {
+      *best = measured;
       since_best = 0;
     } else if (++since_best >= s_.strong_lookahead) {
       return;
@@ -1092,7 +1074,7 @@ bool BranchAndBound<T>::init_search() noexcept {
     if (lb > ub) return false;
     w_.root_lb[j] = w_.lb[j] = lb;
     w_.root_ub[j] = w_.ub[j] = ub;
-    w_.c[j] = p_.sense() == Sense::Maximize ? -p_.cost(j) : p_.cost(j);
+    w_.c[j] = internal_cost(j);
     const T cj = w_.c[j];
     if (cj != T(0) && (!p_.is_integer(j) || floor_of(cj) != cj)) integral_objective_ = false;
     w_.pc_sum[2u * j] = w_.pc_sum[2u * j + 1] = T(0);
@@ -1179,6 +1161,7 @@ std::int32_t BranchAndBound<T>::process_node(std::int32_t current, LpStatus st) 
     bool have_point = true;
     if (moved) {  // the heuristics moved the LP: the node's point again (warm start)
       apply_bounds(current);
+      if (s_.node_propagation) (void)propagate_node();  // as its LP was solved (same result)
       lp_.sync_nonbasic();
       have_point = lp_.solve_dual(infinity<T>()) == LpStatus::Optimal;
     }
