@@ -40,7 +40,8 @@ std::uint64_t clock_us(void*) {
 int usage(const std::string& why) {
   std::cerr << "eta_local_vs_cbc: " << why << "\n"
             << "usage: eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]\n"
-               "                        [--generic-node-limit N]\n";
+               "                        [--generic-node-limit N] [--eta-nodes N] [--local-explored N]\n"
+               "                        [--explored-view closest|reach] [--explored-margin P] [--local-explorers N]\n";
   return 2;
 }
 }  // namespace
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
   double cbc_seconds = 60;
   double min_percent = 0;
   long generic_nodes = 0;  // 0: CBC's time as the generic solver's limit
+  eta::sim::SimOptions opt;  // the planner's run (its defaults unless an option says otherwise)
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -68,6 +70,18 @@ int main(int argc, char** argv) {
     } else if (a == "--min-optimal-percent") {
       min_percent = std::strtod(v, &end);
       if (*end != '\0' || !(min_percent >= 0 && min_percent <= 100)) return usage("--min-optimal-percent needs 0..100");
+    } else if (a == "--explored-view") {
+      if (std::string(v) != "closest" && std::string(v) != "reach") return usage("--explored-view needs closest or reach");
+      opt.explored_view = std::string(v) == "reach" ? 1 : 0;
+    } else if (a == "--eta-nodes" || a == "--local-explored" || a == "--explored-margin" || a == "--local-explorers") {
+      const long n = std::strtol(v, &end, 10);
+      if (*end != '\0' || n < 0 || n > (a == "--eta-nodes" ? 100000 : 255)) return usage(a + " needs a count in range");
+      int& field = a == "--local-explored" ? opt.local_explored : a == "--explored-margin" ? opt.explored_margin : opt.local_explorers;
+      if (a == "--eta-nodes") {
+        opt.eta_nodes = static_cast<std::uint32_t>(n > 0 ? n : 1);
+      } else {
+        field = static_cast<int>(n);
+      }
     } else if (a == "--generic-node-limit") {
       generic_nodes = std::strtol(v, &end, 10);
       if (*end != '\0' || generic_nodes < 1 || generic_nodes > 100000000) return usage("--generic-node-limit needs a positive count");
@@ -85,7 +99,6 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("eta_local_vs_cbc_" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  eta::sim::SimOptions opt;
   opt.steps = steps;
   opt.export_dir = dir.string();
   eta::sim::MethodResult res;

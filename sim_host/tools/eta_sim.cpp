@@ -30,6 +30,12 @@ const char* kUsage =
     "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
     "  --local-explored N      ETA methods: explored rectangles in each local MILP (default: the planner's, 2)\n"
+    "  --explored-view V       ETA methods: closest (the stored rectangles closest to self; the default)\n"
+    "                          or reach (the largest explored rectangles within self's reach, from the grid)\n"
+    "  --explored-margin P     ETA methods: the local MILP's explored rectangles grown by P% of self's\n"
+    "                          sensing-square half-width (default: the planner's, 0)\n"
+    "  --local-explorers N     ETA methods: whose E counts in the local MILP (0: every local robot,\n"
+    "                          1: self; default: the planner's, 0)\n"
     "  --cgo-reference         ETA methods: also solve CGO on every period's world and record the team\n"
     "                          objective of its plan (JSON cgo_objective), the reference for the rounds\n"
     "  --cgo-rows N            rows of MILP memory CGO may use (default: all, enough for any group of\n"
@@ -92,6 +98,21 @@ int main(int argc, char** argv) {
     } else if (a == "--eta-nodes" || a == "--cgo-nodes") {
       if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
       (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
+    } else if (a == "--explored-view") {
+      if (!value(v)) return usage_error("--explored-view needs closest or reach");
+      if (std::string(v) == "closest") {
+        opt.explored_view = 0;
+      } else if (std::string(v) == "reach") {
+        opt.explored_view = 1;
+      } else {
+        return usage_error("--explored-view needs closest or reach");
+      }
+    } else if (a == "--explored-margin") {
+      if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--explored-margin needs an integer in [0, 255]");
+      opt.explored_margin = static_cast<int>(n);
+    } else if (a == "--local-explorers") {
+      if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--local-explorers needs an integer in [0, 255]");
+      opt.local_explorers = static_cast<int>(n);
     } else if (a == "--local-explored") {
       if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--local-explored needs an integer in [0, 255]");
       opt.local_explored = static_cast<int>(n);

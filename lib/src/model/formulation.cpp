@@ -329,7 +329,7 @@ void Build<T>::add_apart() noexcept {
 /// 5. E: outside each explored rectangle.
 template <typename T>
 void Build<T>::add_explored() noexcept {
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < w.explorer_count(); ++i) {
     for (const Rect<T>& e : w.explored) {
       naive += 5;
       const Encoded enc = encode_outside(p, pt[i], e, false);

@@ -188,7 +188,7 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
     }
   }
   // E: outside each explored rectangle.
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < w.explorer_count() && i < n; ++i) {
     for (std::size_t r = 0; r < w.explored.size(); ++r) {
       const T d = rel.depth[i * rel.max_explored + r];
       if (d <= T(0)) {
@@ -293,7 +293,8 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
           if (!attempt(i, r.clip(c))) return best;
         }
       }
-      for (const Rect<T>& e : w.explored) {
+      for (std::size_t ri = 0; ri < w.explored.size() && i < w.explorer_count(); ++ri) {
+        const Rect<T>& e = w.explored[ri];
         if (!(outside_depth(at[i], e, false) > T(0))) continue;
         const Rect<T> g = outside_region(e, false);
         const Point<T> q[4] = {{g.lo.x - kPast<T>, at[i].y}, {g.hi.x + kPast<T>, at[i].y},

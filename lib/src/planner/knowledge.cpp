@@ -20,7 +20,7 @@ const char* to_string(Mode m) noexcept {
 
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
-      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.max_nodes < 1 || settings.neighbours < 1 ||
+      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount || settings.max_nodes < 1 || settings.neighbours < 1 ||
       settings.neighbours > kMaxNeighbours) {
     return Status::InvalidArgument;
   }
@@ -33,6 +33,7 @@ Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noe
   targets_.clear();
   obstacles_.clear();
   explored_.clear();
+  explored_grid_ = model::ExploredGrid<T, kExploredGrid>{};
   for (Peer& p : peers_) p = Peer{};
   nbr_count_ = 0;
   seq_ = 0;
@@ -76,7 +77,16 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   const T h = self.sensing * T(0.70710678);
   my_square_ = Rect<T>{{detail::max_of(box.lo.x, self.pos.x - h), detail::max_of(box.lo.y, self.pos.y - h)},
                        {detail::min_of(box.hi.x, self.pos.x + h), detail::min_of(box.hi.y, self.pos.y + h)}};
-  if (valid_rect(my_square_)) (void)model::add_explored(explored_.view(), my_square_);
+  // The explored grid is laid over the box of the first period (a new box starts it afresh).
+  const Rect<T>& laid = explored_grid_.box();
+  if (!explored_grid_.laid() || laid.lo.x != box.lo.x || laid.lo.y != box.lo.y || laid.hi.x != box.hi.x ||
+      laid.hi.y != box.hi.y) {
+    model::grid_reset(explored_grid_.view(), box);
+  }
+  if (valid_rect(my_square_)) {
+    (void)model::add_explored(explored_.view(), my_square_);  // own square: a drop is not counted
+    (void)model::grid_mark(explored_grid_.view(), my_square_);
+  }
   return Status::Ok;
 }
 
@@ -135,12 +145,17 @@ Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
 
 Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
   if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
-  const model::ExploreResult e = model::add_explored(explored_.view(), r);
-  if (e == model::ExploreResult::Dropped) {
+  (void)model::grid_mark(explored_grid_.view(), r);
+  if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) {
     ++tel_.knowledge_full;
     return Status::Full;
   }
   return Status::Ok;
+}
+
+void PlannerCore::remember_explored(const Rect<T>& r) noexcept {
+  (void)model::grid_mark(explored_grid_.view(), r);  // Invalid (a bad rectangle) marks nothing
+  if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) ++tel_.knowledge_full;
 }
 
 }  // namespace eta::planner

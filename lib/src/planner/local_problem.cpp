@@ -74,17 +74,31 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
     }
     if (o.lo.x < o.hi.x && o.lo.y < o.hi.y) (void)out.obstacles.push_back(o);
   }
-  // Explored rectangles closest to self first.
-  bool taken[kMaxExplored] = {};
-  while (out.explored.size() < explored) {
-    std::size_t best = kMaxExplored;
-    for (std::size_t i = 0; i < explored_.size(); ++i) {
-      if (!taken[i] && (best == kMaxExplored || dist2(self_.pos, explored_[i]) < dist2(self_.pos, explored_[best]))) best = i;
+  // Explored rectangles (ExploredView), grown by the margin.
+  Rect<T> pieces[kMaxExplored];
+  std::size_t got = 0;
+  if (settings_.explored_view == ExploredView::Reach) {
+    const T reach = self_.speed * tau_;
+    const Rect<T> window{{self_.pos.x - reach, self_.pos.y - reach}, {self_.pos.x + reach, self_.pos.y + reach}};
+    got = model::grid_extract(explored_grid_.view(), window, explored, pieces);
+  } else {  // the stored rectangles closest to self first
+    bool taken[kMaxExplored] = {};
+    while (got < explored) {
+      std::size_t best = kMaxExplored;
+      for (std::size_t i = 0; i < explored_.size(); ++i) {
+        if (!taken[i] && (best == kMaxExplored || dist2(self_.pos, explored_[i]) < dist2(self_.pos, explored_[best]))) best = i;
+      }
+      if (best == kMaxExplored) break;
+      taken[best] = true;
+      pieces[got++] = explored_[best];
     }
-    if (best == kMaxExplored) break;
-    taken[best] = true;
-    (void)out.explored.push_back(explored_[best]);
   }
+  const T grow = self_.sensing * T(0.70710678) * static_cast<T>(settings_.explored_margin_percent) / T(100);
+  for (std::size_t q = 0; q < got; ++q) {
+    const Rect<T>& e = pieces[q];
+    (void)out.explored.push_back(Rect<T>{{e.lo.x - grow, e.lo.y - grow}, {e.hi.x + grow, e.hi.y + grow}});
+  }
+  out.explorers = settings_.local_explorers;
 }
 
 void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {

@@ -80,7 +80,8 @@ std::int64_t conservative_score(const World& w, const Point<double>* at, const e
       const double linf = std::fmax(std::fabs(at[i].x - at[j].x), std::fabs(at[i].y - at[j].y));
       apart += linf >= w.robots[i].sensing + w.robots[j].sensing;
     }
-    for (const auto& e : w.explored) outside += !e.interior_contains(at[i]);
+    const std::size_t explorers = w.explorers == 0 || w.explorers > n ? n : w.explorers;
+    for (const auto& e : w.explored) outside += i < explorers && !e.interior_contains(at[i]);
   }
   return wt.alpha * covered + wt.beta * connected + wt.gamma * apart + wt.delta * outside;
 }
@@ -111,7 +112,8 @@ TEST_SUITE("model") {
     long presolve_saved = 0;
     for (int trial = 0; trial < 40; ++trial) {
       const int robots = trial % 2 == 0 ? 2 : 3;
-      const World w = random_world(rng, robots);
+      World w = random_world(rng, robots);
+      w.explorers = trial % 4 == 1 ? 1 : 0;  // E of robot 0 only (the planner's local problem)
       const auto wv = eta::model::view(w);
       auto p = g_problem.view();
       eta::model::Formulation f;

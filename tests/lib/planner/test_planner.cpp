@@ -213,6 +213,47 @@ TEST_SUITE("planner") {
     }
   }
 
+  TEST_CASE("exploration (ExploredView::Reach, margin 100, self): a lone robot keeps every square it explored and ends each period on new ground") {
+    Team team;
+    team.robots[0] = Robot{0, {1, 1}, 2, 1, 4};  // reach 2 m a period, sensing square 1.41 m wide
+    team.n = 1;
+    eta::planner::PlannerSettings s;
+    s.explored_view = eta::planner::ExploredView::Reach;
+    s.explored_margin_percent = 100;
+    s.local_explorers = 1;
+    start(team, Mode::IntentionsDirectivesTargets, s);
+    const auto& grid = g_planners[0].explored_grid();
+    std::size_t before = 0;
+    const T h = team.robots[0].sensing * T(0.70710678);
+    for (std::uint16_t period = 1; period <= 16; ++period) {
+      sense_and_share(team, period);
+      const std::size_t now = grid.explored_cells();
+      CAPTURE(period);
+      CHECK(now > before);  // the square it stands on is new ground: nothing was forgotten, nothing revisited
+      before = now;
+      plan_and_exchange(team);
+      check_reachable(team);
+      // Its next sensing square overlaps none of the explored rectangles of its local MILP
+      // (they were grown by h: margin 100%), unless it cannot leave them.
+      const Pt next = g_planners[0].next_position();
+      const Rc square{{next.x - h, next.y - h}, {next.x + h, next.y + h}};
+      std::size_t fresh = 0, total = 0;
+      const Rc& box = grid.box();
+      const T cell = (box.hi.x - box.lo.x) / static_cast<T>(eta::kExploredGrid);
+      for (std::size_t y = 0; y < eta::kExploredGrid; ++y) {
+        for (std::size_t x = 0; x < eta::kExploredGrid; ++x) {
+          const Pt c{box.lo.x + (static_cast<T>(x) + T(0.5)) * cell, box.lo.y + (static_cast<T>(y) + T(0.5)) * cell};
+          if (!square.contains(c)) continue;
+          ++total;
+          fresh += grid.explored_at(c) ? 0u : 1u;
+        }
+      }
+      MESSAGE("period " << period << ": explored cells " << now << ", next square new " << fresh << " of " << total);
+      CHECK(fresh * 4 >= total * 3);  // at least 3/4 of its next square is ground nobody explored
+      team.robots[0].pos = next;
+    }
+  }
+
   TEST_CASE("frames that are corrupt, stale, duplicated or from an unknown version are dropped and counted") {
     const Team team = two_robots_one_target();
     start(team, Mode::IntentionsDirectivesTargets);
@@ -423,6 +464,9 @@ TEST_SUITE("planner") {
     s.rounds = 0;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.rounds = 1;
+    s.explored_view = eta::planner::ExploredView::kCount;
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.explored_view = eta::planner::ExploredView::Reach;
     CHECK(g_planners[0].init(eta::port::Radio{nullptr, nullptr}, s) == eta::Status::InvalidArgument);
     static eta::planner::Planner<eta::planner::DefaultConfig> fresh;
     CHECK(fresh.plan() == eta::Status::InvalidArgument);  // not initialised

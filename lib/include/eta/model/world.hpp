@@ -78,6 +78,7 @@ struct World {
   FixedVector<Target<T>, kMaxTargets> targets;
   FixedVector<Rect<T>, kMaxObstacles> obstacles;
   FixedVector<Rect<T>, kMaxExplored> explored;
+  std::uint8_t explorers = 0;  ///< E counts robots [0, explorers) only (0: every robot)
 };
 
 /// A capacity-erased, read-only view of a world, which the algorithms take.
@@ -89,11 +90,16 @@ struct WorldView {
   Span<const Target<T>> targets;
   Span<const Rect<T>> obstacles;
   Span<const Rect<T>> explored;
+  std::uint8_t explorers = 0;  ///< as World::explorers
+  /// The robots whose E counts: [0, explorer_count()).
+  std::size_t explorer_count() const noexcept {
+    return explorers == 0 || explorers > robots.size() ? robots.size() : std::size_t{explorers};
+  }
 };
 
 template <typename T, std::size_t Robots>
 WorldView<T> view(const World<T, Robots>& w) noexcept {
-  return WorldView<T>{w.box, w.tau, w.robots.span(), w.targets.span(), w.obstacles.span(), w.explored.span()};
+  return WorldView<T>{w.box, w.tau, w.robots.span(), w.targets.span(), w.obstacles.span(), w.explored.span(), w.explorers};
 }
 
 /// Checks a state; the first problem found decides the status (order as in WorldStatus).

@@ -19,6 +19,7 @@
 
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
+#include "eta/model/explored.hpp"
 #include "eta/model/formulation.hpp"
 #include "eta/port/radio.hpp"
 #include "eta/wire/codec.hpp"
@@ -36,6 +37,19 @@ enum class Mode : std::uint8_t {
   kCount
 };
 const char* to_string(Mode m) noexcept;
+
+/// Which explored rectangles the local MILP sees (PlannerSettings::local_explored of them).
+enum class ExploredView : std::uint8_t {
+  /// The stored rectangles closest to self (the 16-rectangle store of model/explored.hpp: once
+  /// full, new squares no larger than the smallest stored one are dropped).
+  Closest = 0,
+  /// The largest rectangles of explored ground within self's reach this period, from the
+  /// explored grid (never full), largest first. With explored_margin_percent 100 and
+  /// local_explorers 1: more area explored and more targets known and covered (README), but the
+  /// planner reaches the local optimum less often on the paper run, so it is not the default.
+  Reach,
+  kCount
+};
 
 struct PlannerSettings {
   Mode mode = Mode::IntentionsDirectivesTargets;
@@ -55,8 +69,16 @@ struct PlannerSettings {
   std::uint8_t reliability = 0;  ///< milp::Settings::reliability of the local solves (0: pseudocost
                                  ///< branching; strong branching measured in the README)
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
-  std::uint8_t local_explored = 2;  ///< at most this many explored rectangles (closest first): E is
-                                    ///< the lowest priority, and each costs up to 5 binaries per robot
+  std::uint8_t local_explored = 2;  ///< at most this many explored rectangles in the MILP (see
+                                    ///< explored_view); E is the lowest priority, and each costs up
+                                    ///< to 5 binaries per robot
+  ExploredView explored_view = ExploredView::Closest;
+  /// The MILP's rectangles are grown by this percentage of self's sensing-square half-width: at
+  /// 100 a robot is outside one only when the square it will mark there does not overlap it; at 0
+  /// a robot just on the boundary is outside (and the least-travel optimum stops there).
+  std::uint8_t explored_margin_percent = 0;
+  /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
+  std::uint8_t local_explorers = 0;
   model::Weights weights{};              ///< all zero: lexicographic
   std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
                               ///< (0: any path). Neighbours all link to self, so 2 sees the star.
@@ -160,7 +182,11 @@ class PlannerCore {
   const PlannerSettings& settings() const noexcept { return settings_; }
   Span<const KnownTarget> targets() const noexcept { return targets_.span(); }
   Span<const Rect<Scalar>> obstacles() const noexcept { return obstacles_.span(); }
+  /// Explored rectangles kept (at most kMaxExplored; ExploredView::Closest reads them).
   Span<const Rect<Scalar>> explored() const noexcept { return explored_.span(); }
+  /// Explored ground as a grid of kExploredGrid x kExploredGrid cells over the box (never full;
+  /// ExploredView::Reach reads it).
+  const model::ExploredGrid<Scalar, kExploredGrid>& explored_grid() const noexcept { return explored_grid_; }
   /// The neighbours of this period (after receive()): ids, closest first.
   Span<const std::uint16_t> neighbours() const noexcept { return Span<const std::uint16_t>(nbr_ids_, nbr_count_); }
   /// Targets the current plan covers (ids), as claimed in Assignment frames.
@@ -207,6 +233,8 @@ class PlannerCore {
   FixedVector<KnownTarget, kMaxTargets> targets_;
   FixedVector<Rect<Scalar>, kMaxObstacles> obstacles_;
   FixedVector<Rect<Scalar>, kMaxExplored> explored_;
+  model::ExploredGrid<Scalar, kExploredGrid> explored_grid_;  ///< laid over the box of the first period
+  void remember_explored(const Rect<Scalar>& r) noexcept;  ///< into both; a drop counts as knowledge_full
   // This period's own sensing, shared by share().
   FixedVector<model::Target<Scalar>, kMaxTargets> seen_targets_;
   FixedVector<Rect<Scalar>, kMaxObstacles> seen_obstacles_;

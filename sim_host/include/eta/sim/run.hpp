@@ -45,6 +45,9 @@ struct SimOptions {
   std::uint32_t eta_nodes = planner::PlannerSettings{}.max_nodes;  ///< node limit of each ETA local solve
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   int local_explored = -1;         ///< ETA: PlannerSettings::local_explored (-1: the planner's default)
+  int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
+  int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
+  int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   /// ETA runs: also solve CGO on every period's world (the team's state at its start) and record
