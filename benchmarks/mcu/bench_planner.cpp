@@ -61,7 +61,9 @@ std::uint64_t replay_now(void*) { return 0; }
 eta::port::RadioCaps replay_caps(void*) { return eta::port::RadioCaps{0, 1}; }
 constexpr eta::port::RadioOps kReplayOps{nullptr, &replay_send, &replay_recv, &replay_now, &replay_caps};
 
-eta::planner::Planner<eta::planner::DefaultConfig> g_planner;
+// DefaultConfig, with the explored grid a recording made with ExploredView::Reach needs.
+using BenchConfig = eta::planner::Config<eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes, kGrid>;
+eta::planner::Planner<BenchConfig> g_planner;
 std::uint64_t g_plan[kCallCount];
 std::uint64_t g_period[kCallCount];
 
@@ -88,6 +90,9 @@ int main() {
   settings.mode = static_cast<eta::planner::Mode>(kMode);
   settings.rounds = static_cast<std::uint8_t>(kRounds);
   settings.max_nodes = kNodes;
+  settings.explored_view = static_cast<eta::planner::ExploredView>(kExploredView);
+  settings.explored_margin_percent = static_cast<std::uint8_t>(kExploredMargin);
+  settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
   const eta::model::Rect<T> box{{kBox[0], kBox[1]}, {kBox[2], kBox[3]}};
   std::printf("robot step instructions_plan_update instructions_period match\n");
   unsigned mismatches = 0;

@@ -5,6 +5,10 @@ constexpr float kTau = 0x1p+2f;
 constexpr int kMode = 3;
 constexpr int kRounds = 1;
 constexpr unsigned kNodes = 20;
+constexpr int kExploredView = 0;
+constexpr int kExploredMargin = 0;
+constexpr int kLocalExplorers = 0;
+constexpr unsigned kGrid = 0;
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},
   {1, 0x1.333334p+0f, 0x1.ccccccp+0f, 0x1p+2f},

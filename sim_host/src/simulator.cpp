@@ -277,6 +277,10 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
   f << "constexpr float kBox[4] = {" << hf(s.box.lo.x) << ", " << hf(s.box.lo.y) << ", " << hf(s.box.hi.x) << ", " << hf(s.box.hi.y) << "};\n";
   f << "constexpr float kTau = " << hf(s.tau) << ";\nconstexpr int kMode = " << static_cast<int>(m) - 1 << ";\nconstexpr int kRounds = "
     << o.rounds << ";\nconstexpr unsigned kNodes = " << o.eta_nodes << ";\n";
+  const planner::PlannerSettings ps = planner_settings(s, m, o);
+  f << "constexpr int kExploredView = " << static_cast<int>(ps.explored_view) << ";\nconstexpr int kExploredMargin = "
+    << static_cast<int>(ps.explored_margin_percent) << ";\nconstexpr int kLocalExplorers = " << static_cast<int>(ps.local_explorers)
+    << ";\nconstexpr unsigned kGrid = " << (ps.explored_view == planner::ExploredView::Reach ? kSimGrid : 0) << ";\n";
   f << "constexpr RecRobot kRobots[] = {\n";
   for (const auto& r : s.robots) f << "  {" << r.id << ", " << hf(r.speed) << ", " << hf(r.sensing) << ", " << hf(r.comm) << "},\n";
   f << "};\n";
@@ -353,7 +357,10 @@ class EtaRun {
   std::string start() {
     for (std::size_t i = 0; i < n_; ++i) {
       if constexpr (kLocal) {
-        robots_.push_back(std::make_unique<planner::PlannerCore>(mem_->view()));
+        planner::PlannerMemory m = mem_->view();
+        grids_.push_back(std::make_unique<model::ExploredGrid<Scalar, kSimGrid>>());
+        m.grid = grids_.back()->view();  // a robot's explored grid is its own (knowledge, not scratch)
+        robots_.push_back(std::make_unique<planner::PlannerCore>(m));
       } else {
         robots_.push_back((*remote_)(i));
       }
@@ -617,6 +624,7 @@ class EtaRun {
   Truth tr_;
   const std::size_t n_;
   std::unique_ptr<Memory> mem_;
+  std::vector<std::unique_ptr<model::ExploredGrid<Scalar, kSimGrid>>> grids_;  ///< one per robot (ExploredView::Reach)
   std::vector<std::unique_ptr<Robot>> robots_;
   Medium medium_;
   const planner::PlannerSettings ps_;

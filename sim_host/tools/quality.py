@@ -30,9 +30,9 @@ METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt"]
 LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt"}
 
 
-def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False):
+def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
     cmd = [sim, "--scenario", scenario, "--method", method, "--steps", str(periods), "--rounds", str(rounds),
-           "--cgo-nodes", str(cgo_nodes), "--json", out, "--quiet"] + (["--cgo-reference"] if reference else [])
+           "--cgo-nodes", str(cgo_nodes), "--json", out, "--quiet"] + (["--cgo-reference"] if reference else []) + list(extra)
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("quality: %s failed (%d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()[-400:]))

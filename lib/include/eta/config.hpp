@@ -20,9 +20,6 @@
 #ifndef ETA_MAX_EXPLORED          // explored rectangles kept in memory
 #define ETA_MAX_EXPLORED 16
 #endif
-#ifndef ETA_EXPLORED_GRID         // a robot's explored memory: cells per side of its grid over the box
-#define ETA_EXPLORED_GRID 64
-#endif
 // The local MILP of self + 4 neighbours, 4 targets, 2 explored rectangles and every known
 // obstacle: the paper's scenario needs up to 434 rows, 210 columns, 1,382 nonzeros; generated
 // scenarios of the same density up to about 500 / 230 / 1,600 (README, planner section).
@@ -68,7 +65,6 @@ inline constexpr std::size_t kMaxLocalRobots = kMaxNeighbours + 1;
 inline constexpr std::size_t kMaxTargets = ETA_MAX_TARGETS;
 inline constexpr std::size_t kMaxObstacles = ETA_MAX_OBSTACLES;
 inline constexpr std::size_t kMaxExplored = ETA_MAX_EXPLORED;
-inline constexpr std::size_t kExploredGrid = ETA_EXPLORED_GRID;
 inline constexpr std::size_t kMilpMaxRows = ETA_MILP_MAX_ROWS;
 inline constexpr std::size_t kMilpMaxCols = ETA_MILP_MAX_COLS;
 inline constexpr std::size_t kMilpMaxNnz = ETA_MILP_MAX_NNZ;
@@ -82,7 +78,6 @@ static_assert(kMaxRobots >= 2 && kMaxRobots <= 255, "robot ids are 8-bit on the 
 static_assert(kMaxNeighbours >= 1 && kMaxNeighbours < kMaxRobots, "k must be below the robot count");
 static_assert(kMaxTargets >= 1 && kMaxTargets <= 255, "target ids are 8-bit on the wire");
 static_assert(kMaxObstacles <= 255 && kMaxExplored >= 1 && kMaxExplored <= 255, "8-bit counts");
-static_assert(kExploredGrid >= 1 && kExploredGrid <= 255, "grid cells are indexed by 8 bits per axis");
 static_assert(kMilpMaxRows >= 1 && kMilpMaxRows <= 32767, "MILP row indices are 16-bit");
 // The solver's own limits (milp::Workspace): an index of 0xFFFF means "none".
 static_assert(kMilpMaxCols >= 1 && kMilpMaxCols + kMilpMaxRows < 65535, "MILP column and row indices are 16-bit");

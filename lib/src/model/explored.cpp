@@ -69,7 +69,7 @@ template ExploreResult add_explored(VectorView<Rect<double>>, const Rect<double>
 namespace {
 template <typename T>
 bool laid(const GridView<T>& g) noexcept {
-  return g.n > 0 && g.box->lo.x < g.box->hi.x && g.box->lo.y < g.box->hi.y;
+  return g.n > 0 && g.box != nullptr && g.bits != nullptr && g.box->lo.x < g.box->hi.x && g.box->lo.y < g.box->hi.y;
 }
 /// Cells [first, last) of an axis of n cells from lo, each cw wide, whose centre lies in [a, b].
 template <typename T>
@@ -100,6 +100,7 @@ struct CellRect {
 
 template <typename T>
 void grid_reset(GridView<T> g, const Rect<T>& box) noexcept {
+  if (g.n == 0 || g.box == nullptr || g.bits == nullptr) return;  // no grid
   for (std::size_t k = 0; k < (g.n * g.n + 7) / 8; ++k) g.bits[k] = 0;
   const bool ok = finite(box.lo.x) && finite(box.lo.y) && finite(box.hi.x) && finite(box.hi.y) && box.lo.x < box.hi.x &&
                   box.lo.y < box.hi.y;

@@ -188,7 +188,8 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
     }
   }
   // E: outside each explored rectangle.
-  for (std::size_t i = 0; i < w.explorer_count() && i < n; ++i) {
+  const std::size_t explorers = min_of(w.explorer_count(), n);
+  for (std::size_t i = 0; i < explorers; ++i) {
     for (std::size_t r = 0; r < w.explored.size(); ++r) {
       const T d = rel.depth[i * rel.max_explored + r];
       if (d <= T(0)) {
@@ -236,6 +237,7 @@ template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
+  const std::size_t explorers = w.explorer_count();
   PositionScore<T> best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
   if (best.weighted == kUnscored) return best;
   std::uint32_t evaluations = 1;
@@ -293,7 +295,7 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
           if (!attempt(i, r.clip(c))) return best;
         }
       }
-      for (std::size_t ri = 0; ri < w.explored.size() && i < w.explorer_count(); ++ri) {
+      for (std::size_t ri = 0; i < explorers && ri < w.explored.size(); ++ri) {
         const Rect<T>& e = w.explored[ri];
         if (!(outside_depth(at[i], e, false) > T(0))) continue;
         const Rect<T> g = outside_region(e, false);

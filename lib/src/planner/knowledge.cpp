@@ -25,6 +25,7 @@ Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noe
     return Status::InvalidArgument;
   }
   if (settings.authenticate && !kWireAuth) return Status::NotSupported;
+  if (settings.explored_view == ExploredView::Reach && mem_.grid.n == 0) return Status::NotSupported;
   if (settings.authenticate && kMtu < wire::kMinMtuAuth) return Status::InvalidArgument;
   radio_ = radio;
   settings_ = settings;
@@ -33,7 +34,7 @@ Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noe
   targets_.clear();
   obstacles_.clear();
   explored_.clear();
-  explored_grid_ = model::ExploredGrid<T, kExploredGrid>{};
+  model::grid_reset(mem_.grid, Rect<T>{});
   for (Peer& p : peers_) p = Peer{};
   nbr_count_ = 0;
   seq_ = 0;
@@ -78,14 +79,13 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   my_square_ = Rect<T>{{detail::max_of(box.lo.x, self.pos.x - h), detail::max_of(box.lo.y, self.pos.y - h)},
                        {detail::min_of(box.hi.x, self.pos.x + h), detail::min_of(box.hi.y, self.pos.y + h)}};
   // The explored grid is laid over the box of the first period (a new box starts it afresh).
-  const Rect<T>& laid = explored_grid_.box();
-  if (!explored_grid_.laid() || laid.lo.x != box.lo.x || laid.lo.y != box.lo.y || laid.hi.x != box.hi.x ||
-      laid.hi.y != box.hi.y) {
-    model::grid_reset(explored_grid_.view(), box);
+  const Rect<T> laid = mem_.grid.n > 0 ? *mem_.grid.box : box;
+  if (mem_.grid.n > 0 && (laid.lo.x != box.lo.x || laid.lo.y != box.lo.y || laid.hi.x != box.hi.x || laid.hi.y != box.hi.y)) {
+    model::grid_reset(mem_.grid, box);
   }
   if (valid_rect(my_square_)) {
     (void)model::add_explored(explored_.view(), my_square_);  // own square: a drop is not counted
-    (void)model::grid_mark(explored_grid_.view(), my_square_);
+    (void)model::grid_mark(mem_.grid, my_square_);
   }
   return Status::Ok;
 }
@@ -145,7 +145,7 @@ Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
 
 Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
   if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
-  (void)model::grid_mark(explored_grid_.view(), r);
+  (void)model::grid_mark(mem_.grid, r);
   if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) {
     ++tel_.knowledge_full;
     return Status::Full;
@@ -154,7 +154,7 @@ Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
 }
 
 void PlannerCore::remember_explored(const Rect<T>& r) noexcept {
-  (void)model::grid_mark(explored_grid_.view(), r);  // Invalid (a bad rectangle) marks nothing
+  (void)model::grid_mark(mem_.grid, r);  // Invalid (a bad rectangle) marks nothing
   if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) ++tel_.knowledge_full;
 }
 

@@ -80,7 +80,7 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
   if (settings_.explored_view == ExploredView::Reach) {
     const T reach = self_.speed * tau_;
     const Rect<T> window{{self_.pos.x - reach, self_.pos.y - reach}, {self_.pos.x + reach, self_.pos.y + reach}};
-    got = model::grid_extract(explored_grid_.view(), window, explored, pieces);
+    got = model::grid_extract(mem_.grid, window, explored, pieces);
   } else {  // the stored rectangles closest to self first
     bool taken[kMaxExplored] = {};
     while (got < explored) {

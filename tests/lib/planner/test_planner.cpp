@@ -17,7 +17,7 @@ using Target = eta::model::Target<T>;
 namespace {
 
 // Large enough for the hand-made situations below (2-3 robots, a few targets).
-using TestConfig = eta::planner::Config<160, 192, 2048, 400>;
+using TestConfig = eta::planner::Config<160, 192, 2048, 400, 64>;  // with a 64 x 64 explored grid
 eta::planner::Planner<TestConfig> g_planners[3];
 eta::test::TestBus<3> g_bus;
 eta::model::PathWorkspace<T> g_paths;
@@ -222,12 +222,13 @@ TEST_SUITE("planner") {
     s.explored_margin_percent = 100;
     s.local_explorers = 1;
     start(team, Mode::IntentionsDirectivesTargets, s);
-    const auto& grid = g_planners[0].explored_grid();
+    const eta::model::GridView<T> grid = g_planners[0].explored_grid();
+    REQUIRE(grid.n == 64);
     std::size_t before = 0;
     const T h = team.robots[0].sensing * T(0.70710678);
     for (std::uint16_t period = 1; period <= 16; ++period) {
       sense_and_share(team, period);
-      const std::size_t now = grid.explored_cells();
+      const std::size_t now = eta::model::grid_explored_cells(grid);
       CAPTURE(period);
       CHECK(now > before);  // the square it stands on is new ground: nothing was forgotten, nothing revisited
       before = now;
@@ -238,14 +239,14 @@ TEST_SUITE("planner") {
       const Pt next = g_planners[0].next_position();
       const Rc square{{next.x - h, next.y - h}, {next.x + h, next.y + h}};
       std::size_t fresh = 0, total = 0;
-      const Rc& box = grid.box();
-      const T cell = (box.hi.x - box.lo.x) / static_cast<T>(eta::kExploredGrid);
-      for (std::size_t y = 0; y < eta::kExploredGrid; ++y) {
-        for (std::size_t x = 0; x < eta::kExploredGrid; ++x) {
+      const Rc& box = *grid.box;
+      const T cell = (box.hi.x - box.lo.x) / static_cast<T>(grid.n);
+      for (std::size_t y = 0; y < grid.n; ++y) {
+        for (std::size_t x = 0; x < grid.n; ++x) {
           const Pt c{box.lo.x + (static_cast<T>(x) + T(0.5)) * cell, box.lo.y + (static_cast<T>(y) + T(0.5)) * cell};
           if (!square.contains(c)) continue;
           ++total;
-          fresh += grid.explored_at(c) ? 0u : 1u;
+          fresh += eta::model::grid_explored_at(grid, c) ? 0u : 1u;
         }
       }
       MESSAGE("period " << period << ": explored cells " << now << ", next square new " << fresh << " of " << total);
@@ -468,6 +469,12 @@ TEST_SUITE("planner") {
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.explored_view = eta::planner::ExploredView::Reach;
     CHECK(g_planners[0].init(eta::port::Radio{nullptr, nullptr}, s) == eta::Status::InvalidArgument);
+    {
+      static eta::planner::Planner<eta::planner::DefaultConfig> no_grid;  // DefaultConfig: no explored grid
+      CHECK(no_grid.init(g_bus.radio(0), s) == eta::Status::NotSupported);
+      CHECK(no_grid.explored_grid().n == 0);
+    }
+    s.explored_view = eta::planner::ExploredView::Closest;
     static eta::planner::Planner<eta::planner::DefaultConfig> fresh;
     CHECK(fresh.plan() == eta::Status::InvalidArgument);  // not initialised
     CHECK(fresh.init(g_bus.radio(0), s) == eta::Status::Ok);

@@ -34,7 +34,8 @@ extern template ExploreResult add_explored(VectorView<Rect<float>>, const Rect<f
 extern template ExploreResult add_explored(VectorView<Rect<double>>, const Rect<double>&) noexcept;
 
 /// A grid of cells, capacity-erased: `n` cells per side over `box`, one bit per cell (row-major,
-/// bit (y * n + x)); an invalid box (the default) means no grid yet.
+/// bit (y * n + x)); an invalid box (the default) means no grid yet, n 0 (or null pointers) no
+/// grid at all.
 template <typename T>
 struct GridView {
   Rect<T>* box;
@@ -70,23 +71,24 @@ ETA_GRID_EXTERN(float)
 ETA_GRID_EXTERN(double)
 #undef ETA_GRID_EXTERN
 
-/// Explored ground as N x N cells over the box (N * N / 8 bytes).
+/// Explored ground as N x N cells over the box (N * N / 8 bytes); N = 0: no grid (view().n == 0,
+/// every call on it a no-op: Invalid, 0 cells, nothing extracted).
 template <typename T, std::size_t N>
 class ExploredGrid {
-  static_assert(N >= 1 && N <= 255, "cells are indexed by 8 bits per axis");
+  static_assert(N <= 255, "cells are indexed by 8 bits per axis");
 
  public:
   GridView<T> view() noexcept { return GridView<T>{&box_, bits_, N}; }
   const Rect<T>& box() const noexcept { return box_; }
-  bool laid() const noexcept { return box_.lo.x < box_.hi.x && box_.lo.y < box_.hi.y; }
+  bool laid() const noexcept { return N > 0 && box_.lo.x < box_.hi.x && box_.lo.y < box_.hi.y; }
   std::size_t explored_cells() const noexcept { return grid_explored_cells(const_cast<ExploredGrid*>(this)->view()); }
   bool explored_at(const Point<T>& p) const noexcept { return grid_explored_at(const_cast<ExploredGrid*>(this)->view(), p); }
   /// The area of one cell [m^2].
-  T cell_area() const noexcept { return box_.area() / static_cast<T>(N * N); }
+  T cell_area() const noexcept { return N > 0 ? box_.area() / static_cast<T>(N * N) : T(0); }
 
  private:
   Rect<T> box_{};
-  std::uint8_t bits_[(N * N + 7) / 8] = {};
+  std::uint8_t bits_[N > 0 ? (N * N + 7) / 8 : 1] = {};
 };
 
 }  // namespace eta::model

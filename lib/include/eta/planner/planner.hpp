@@ -44,7 +44,7 @@ enum class ExploredView : std::uint8_t {
   /// full, new squares no larger than the smallest stored one are dropped).
   Closest = 0,
   /// The largest rectangles of explored ground within self's reach this period, from the
-  /// explored grid (never full), largest first. With explored_margin_percent 100 and
+  /// explored grid (never full; Config's Grid > 0, else init() says NotSupported), largest first. With explored_margin_percent 100 and
   /// local_explorers 1: more area explored and more targets known and covered (README), but the
   /// planner reaches the local optimum less often on the paper run, so it is not the default.
   Reach,
@@ -155,6 +155,7 @@ struct PlannerMemory {
   milp::WorkspaceView<Scalar> workspace;
   model::PathWorkspace<Scalar>* paths;
   model::StartView<Scalar> start;  ///< the solver's start incumbent and heuristic
+  model::GridView<Scalar> grid{nullptr, nullptr, 0};  ///< the explored grid (n 0: none; ExploredView::Reach needs one)
 };
 
 class PlannerCore {
@@ -184,9 +185,9 @@ class PlannerCore {
   Span<const Rect<Scalar>> obstacles() const noexcept { return obstacles_.span(); }
   /// Explored rectangles kept (at most kMaxExplored; ExploredView::Closest reads them).
   Span<const Rect<Scalar>> explored() const noexcept { return explored_.span(); }
-  /// Explored ground as a grid of kExploredGrid x kExploredGrid cells over the box (never full;
-  /// ExploredView::Reach reads it).
-  const model::ExploredGrid<Scalar, kExploredGrid>& explored_grid() const noexcept { return explored_grid_; }
+  /// Explored ground as the grid of the planner's memory (never full; ExploredView::Reach reads
+  /// it; n 0 without one). Read-only: for grid_explored_cells(), grid_explored_at().
+  model::GridView<Scalar> explored_grid() const noexcept { return mem_.grid; }
   /// The neighbours of this period (after receive()): ids, closest first.
   Span<const std::uint16_t> neighbours() const noexcept { return Span<const std::uint16_t>(nbr_ids_, nbr_count_); }
   /// Targets the current plan covers (ids), as claimed in Assignment frames.
@@ -233,7 +234,6 @@ class PlannerCore {
   FixedVector<KnownTarget, kMaxTargets> targets_;
   FixedVector<Rect<Scalar>, kMaxObstacles> obstacles_;
   FixedVector<Rect<Scalar>, kMaxExplored> explored_;
-  model::ExploredGrid<Scalar, kExploredGrid> explored_grid_;  ///< laid over the box of the first period
   void remember_explored(const Rect<Scalar>& r) noexcept;  ///< into both; a drop counts as knowledge_full
   // This period's own sensing, shared by share().
   FixedVector<model::Target<Scalar>, kMaxTargets> seen_targets_;
@@ -263,11 +263,13 @@ class PlannerCore {
   std::uint8_t rx_[wire::kMaxFrameBytes] = {};  ///< any frame up to the largest MTU the format allows
 };
 
-template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes>
+/// Grid: cells per side of the explored grid (0: none, ExploredView::Reach unsupported;
+/// 64: 512 B, cells of box / 64).
+template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes, std::size_t Grid = 0>
 struct Config {
-  static constexpr std::size_t kRows = Rows, kCols = Cols, kNnz = Nnz, kNodes = Nodes;
+  static constexpr std::size_t kRows = Rows, kCols = Cols, kNnz = Nnz, kNodes = Nodes, kGrid = Grid;
 };
-/// The MCU default: the capacities of config.hpp.
+/// The MCU default: the capacities of config.hpp, no explored grid.
 using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 
 namespace internal {
@@ -281,6 +283,7 @@ struct PlannerStorage {  ///< a base, so that it is constructed before PlannerCo
     model::PathWorkspace<Scalar> paths;
     model::StartWorkspace<Scalar, Cfg::kCols, Cfg::kNnz, kMaxLocalRobots> start;
   } scratch{};
+  model::ExploredGrid<Scalar, Cfg::kGrid> grid;
 };
 }  // namespace internal
 
@@ -296,7 +299,7 @@ class Planner : private internal::PlannerStorage<Cfg>, public PlannerCore {
   /// views at start-up (ctest eta.m4.static_planner_is_bss keeps the image's .data small).
   Planner() noexcept
       : Storage(), PlannerCore(PlannerMemory{this->problem.view(), this->workspace.view(), &this->scratch.paths,
-                                 this->scratch.start.view()}) {}
+                                 this->scratch.start.view(), this->grid.view()}) {}
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;
 };

@@ -29,7 +29,10 @@ struct LocalMemory {
     return planner::PlannerMemory{problem.view(), workspace.view(), &paths, start.view()};
   }
 };
-/// What Planner<DefaultConfig> has on the MCU: every simulated robot plans in that capacity.
+/// Cells per side of each simulated robot's explored grid (ExploredView::Reach; DefaultConfig has none).
+inline constexpr std::size_t kSimGrid = 64;
+/// What Planner<DefaultConfig> has on the MCU: every simulated robot plans in that capacity
+/// (plus its own kSimGrid explored grid, which the default ExploredView does not read).
 using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 
 /// The planner's solves so far that gave no answer (milp::has_solution false), from its telemetry.

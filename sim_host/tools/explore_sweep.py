@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Exploration settings compared (a benchmark: it reports, it never fails on a number): target
+assignment (`eta_sim --method intdirtgt`) on SEEDS generated scenarios x PERIODS periods for each
+configuration of the local MILP's explored rectangles, summed over scenarios and periods.
+
+Columns: targets covered and known, pairs connected (C) and apart (A), area explored (the
+simulator's ground-truth raster: mean over the periods and at the end, as a share of the box),
+the median planning time per robot and period (host; a wall-clock number, so compare on one
+machine), local solves proven optimal, shrinks.
+
+usage: explore_sweep.py ETA_SIM [--seeds N] [--periods N] [--jobs J]
+prints a markdown table; each configuration's eta_sim options are in its first column."""
+import argparse
+import concurrent.futures
+import os
+import statistics
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from quality import run  # noqa: E402  (one runner of eta_sim for both benchmarks)
+
+CONFIGS = [
+    ("closest (the default)", []),
+    ("closest, margin 100", ["--explored-margin", "100"]),
+    ("closest, margin 100, self only", ["--explored-margin", "100", "--local-explorers", "1"]),
+    ("reach", ["--explored-view", "reach"]),
+    ("reach, margin 100", ["--explored-view", "reach", "--explored-margin", "100"]),
+    ("reach, self only", ["--explored-view", "reach", "--local-explorers", "1"]),
+    ("reach, margin 50, self only", ["--explored-view", "reach", "--explored-margin", "50", "--local-explorers", "1"]),
+    ("reach, margin 100, self only", ["--explored-view", "reach", "--explored-margin", "100", "--local-explorers", "1"]),
+    ("reach, margin 100, self only, 3 rectangles",
+     ["--explored-view", "reach", "--explored-margin", "100", "--local-explorers", "1", "--local-explored", "3"]),
+]
+
+
+def one(sim, seed, periods, extra, tmpdir):
+    out = os.path.join(tmpdir, "s%d_%d.json" % (seed, abs(hash(tuple(extra))) % 100000))
+    r, _, box = run(sim, "random:%d" % seed, "intdirtgt", periods, 1, out, extra=extra)
+    return r, box
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("sim")
+    ap.add_argument("--seeds", type=int, default=100)
+    ap.add_argument("--periods", type=int, default=20)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a = ap.parse_args()
+    print("| explored rectangles of the local MILP (eta_sim options) | covered | known | connected (C) | apart (A) "
+          "| explored: mean / at the end | plan time median (host) | local solves optimal | shrinks |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    with tempfile.TemporaryDirectory() as tmpdir, concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
+        for name, extra in CONFIGS:
+            runs = list(pool.map(lambda s: one(a.sim, s, a.periods, extra, tmpdir), range(1, a.seeds + 1)))
+            cov = sum(sum(r["covered"]) for r, _ in runs)
+            known = sum(sum(r["known"]) for r, _ in runs)
+            conn = sum(sum(r["connected"]) for r, _ in runs)
+            apart = sum(sum(r["apart"]) for r, _ in runs)
+            area = sum(sum(r["explored_area"]) for r, _ in runs) / sum(b * a.periods for _, b in runs)
+            final = statistics.mean(r["explored_area"][-1] / b for r, b in runs)
+            time_us = statistics.median(r["plan_time_us_median"] for r, _ in runs)
+            solves = [g for r, _ in runs for g in r["solves"]]
+            optimal = sum(1 for g in solves if g["status"] == "optimal")
+            shrinks = sum(r["shrinks"] for r, _ in runs)
+            opts = " ".join(extra) if extra else "(none)"
+            print("| %s (`%s`) | %d | %d | %d | %d | %.1f%% / %.1f%% | %.2f ms | %d / %d | %d |" %
+                  (name, opts, cov, known, conn, apart, 100 * area, 100 * final, time_us / 1000, optimal, len(solves), shrinks))
+            sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
