@@ -26,8 +26,13 @@ import subprocess
 import sys
 import time
 
-METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt"]
-LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt"}
+METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt", "intdirtgt-explore"]
+LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt",
+        "intdirtgt-explore": "ETA w/Int.Dir.Tgt, exploring"}
+# eta_sim's --method and options per row: the exploring row is target assignment with the opt-in
+# explored view (the explored grid's rectangles in reach, grown by the sensing square, E of self).
+RUN = {m: (m, []) for m in METHODS}
+RUN["intdirtgt-explore"] = ("intdirtgt", ["--explored-view", "reach", "--explored-margin", "100", "--local-explorers", "1"])
 
 
 def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
@@ -64,7 +69,7 @@ def main():
         sc = "random:%d" % seed
         row = {"scenario": sc}
         for m in METHODS:
-            r, warnings, box = run(a.sim, sc, m, a.periods, 1, tmp, a.cgo_nodes)
+            r, warnings, box = run(a.sim, sc, RUN[m][0], a.periods, 1, tmp, a.cgo_nodes, extra=RUN[m][1])
             t = totals[m]
             t["covered"] += sum(r["covered"])
             t["known"] += sum(r["known"])
@@ -181,7 +186,7 @@ def main():
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))
     # Plot: covered, known and explored (scaled) per method, as bars.
-    W, H, L, B = 640, 300, 60, 40
+    W, H, L, B = 820, 300, 60, 40
     hi = max(max(result["methods"][m]["known"] for m in METHODS), 1)
     bw = (W - L - 20) / len(METHODS)
     svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="11">' % (W, H),
@@ -196,7 +201,7 @@ def main():
         for value, colour, off in ((t["known"], "#c6dbef", 0), (t["covered"], "#2171b5", bw * 0.25)):
             h = (H - B - 30) * value / hi
             svg.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"/>' % (x + off, H - B - h, bw * 0.5, h, colour))
-        svg.append('<text x="%.1f" y="%d" text-anchor="middle">%s</text>' % (x + bw * 0.5, H - B + 14, LONG[m]))
+        svg.append('<text x="%.1f" y="%d" text-anchor="middle" font-size="10">%s</text>' % (x + bw * 0.5, H - B + 14, LONG[m]))
         svg.append('<text x="%.1f" y="%d" text-anchor="middle">%d / %d</text>' % (x + bw * 0.5, H - B + 28, t["covered"], t["known"]))
     svg.append("</svg>")
     with open(os.path.join(a.out, "quality.svg"), "w") as fh:
