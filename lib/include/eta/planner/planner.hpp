@@ -44,9 +44,10 @@ enum class ExploredView : std::uint8_t {
   /// full, new squares no larger than the smallest stored one are dropped).
   Closest = 0,
   /// The largest rectangles of explored ground within self's reach this period, from the
-  /// explored grid (never full; Config's Grid > 0, else init() says NotSupported), largest first. With explored_margin_percent 100 and
-  /// local_explorers 1: more area explored and more targets known and covered (README), but the
-  /// planner reaches the local optimum less often on the paper run, so it is not the default.
+  /// explored grid (never full; needs Config's Grid > 0, else init() says NotSupported), largest
+  /// first. With explored_margin_percent 100 and local_explorers 1: more area explored and more
+  /// targets known and covered (README), but the planner reaches the local optimum less often on
+  /// the paper run, so it is not the default.
   Reach,
   kCount
 };
