@@ -91,7 +91,7 @@ T cell_edge(T lo, T hi, std::size_t i, std::size_t n) noexcept {
 template <typename T>
 bool bit(const GridView<T>& g, std::size_t x, std::size_t y) noexcept {
   const std::size_t k = y * g.n + x;
-  return ((g.bits[k >> 3] >> (k & 7)) & 1u) != 0;
+  return ((static_cast<unsigned>(g.bits[k >> 3]) >> (k & 7u)) & 1u) != 0;
 }
 struct CellRect {
   std::uint8_t x0, y0, x1, y1;  ///< cells [x0, x1) x [y0, y1)
@@ -133,7 +133,7 @@ ExploreResult grid_mark(GridView<T> g, const Rect<T>& r) noexcept {
 template <typename T>
 std::size_t grid_explored_cells(GridView<T> g) noexcept {
   std::size_t count = 0;
-  for (std::size_t k = 0; k < g.n * g.n; ++k) count += (g.bits[k >> 3] >> (k & 7)) & 1u;
+  for (std::size_t k = 0; k < g.n * g.n; ++k) count += (static_cast<unsigned>(g.bits[k >> 3]) >> (k & 7u)) & 1u;
   return count;
 }
 
