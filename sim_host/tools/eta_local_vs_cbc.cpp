@@ -27,6 +27,7 @@
 #include "eta/sim/host_capacity.hpp"
 #include "eta/sim/milp_io.hpp"
 #include "eta/sim/simulator.hpp"
+#include "tool_support.hpp"
 
 namespace {
 eta::sim::HostProblem g_problem;
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
   double min_percent = 0;
   long generic_nodes = 0;  // 0: CBC's time as the generic solver's limit
   eta::sim::SimOptions opt;  // the planner's run (its defaults unless an option says otherwise)
+  std::string error;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -70,18 +72,12 @@ int main(int argc, char** argv) {
     } else if (a == "--min-optimal-percent") {
       min_percent = std::strtod(v, &end);
       if (*end != '\0' || !(min_percent >= 0 && min_percent <= 100)) return usage("--min-optimal-percent needs 0..100");
-    } else if (a == "--explored-view") {
-      if (std::string(v) != "closest" && std::string(v) != "reach") return usage("--explored-view needs closest or reach");
-      opt.explored_view = std::string(v) == "reach" ? 1 : 0;
-    } else if (a == "--eta-nodes" || a == "--local-explored" || a == "--explored-margin" || a == "--local-explorers") {
+    } else if (eta::sim::tools::explored_flag(a, v, opt, error)) {
+      if (!error.empty()) return usage(error);
+    } else if (a == "--eta-nodes") {
       const long n = std::strtol(v, &end, 10);
-      if (*end != '\0' || n < 0 || n > (a == "--eta-nodes" ? 100000 : 255)) return usage(a + " needs a count in range");
-      int& field = a == "--local-explored" ? opt.local_explored : a == "--explored-margin" ? opt.explored_margin : opt.local_explorers;
-      if (a == "--eta-nodes") {
-        opt.eta_nodes = static_cast<std::uint32_t>(n > 0 ? n : 1);
-      } else {
-        field = static_cast<int>(n);
-      }
+      if (*end != '\0' || n < 1 || n > 100000) return usage("--eta-nodes needs a count in [1, 100000]");
+      opt.eta_nodes = static_cast<std::uint32_t>(n);
     } else if (a == "--generic-node-limit") {
       generic_nodes = std::strtol(v, &end, 10);
       if (*end != '\0' || generic_nodes < 1 || generic_nodes > 100000000) return usage("--generic-node-limit needs a positive count");

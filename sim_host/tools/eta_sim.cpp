@@ -98,24 +98,9 @@ int main(int argc, char** argv) {
     } else if (a == "--eta-nodes" || a == "--cgo-nodes") {
       if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
       (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
-    } else if (a == "--explored-view") {
-      if (!value(v)) return usage_error("--explored-view needs closest or reach");
-      if (std::string(v) == "closest") {
-        opt.explored_view = 0;
-      } else if (std::string(v) == "reach") {
-        opt.explored_view = 1;
-      } else {
-        return usage_error("--explored-view needs closest or reach");
-      }
-    } else if (a == "--explored-margin") {
-      if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--explored-margin needs an integer in [0, 255]");
-      opt.explored_margin = static_cast<int>(n);
-    } else if (a == "--local-explorers") {
-      if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--local-explorers needs an integer in [0, 255]");
-      opt.local_explorers = static_cast<int>(n);
-    } else if (a == "--local-explored") {
-      if (!value(v) || !to_long(v, 0, 255, n)) return usage_error("--local-explored needs an integer in [0, 255]");
-      opt.local_explored = static_cast<int>(n);
+    } else if (a == "--explored-view" || a == "--explored-margin" || a == "--local-explorers" || a == "--local-explored") {
+      std::string error = a + " needs a value";
+      if (!value(v) || (eta::sim::tools::explored_flag(a, v, opt, error), !error.empty())) return usage_error(error);
     } else if (a == "--cgo-reference") {
       opt.cgo_reference = true;
     } else if (a == "--cgo-rows") {

@@ -36,6 +36,34 @@ inline std::uint64_t monotonic_us() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
 }
 
+/// The local MILP's explored-rectangle flags, shared by eta_sim and eta_local_vs_cbc:
+/// --local-explored N, --explored-view closest|reach, --explored-margin P, --local-explorers N.
+/// @return false when `flag` is none of them; else true, with `error` empty when `value` was
+/// stored into opt.
+inline bool explored_flag(const std::string& flag, const std::string& value, SimOptions& opt, std::string& error) {
+  error.clear();
+  if (flag == "--explored-view") {
+    if (value == "closest" || value == "reach") {
+      opt.explored_view = value == "reach" ? 1 : 0;
+    } else {
+      error = "--explored-view needs closest or reach";
+    }
+    return true;
+  }
+  int* field = flag == "--local-explored"    ? &opt.local_explored
+               : flag == "--explored-margin" ? &opt.explored_margin
+               : flag == "--local-explorers" ? &opt.local_explorers
+                                             : nullptr;
+  if (field == nullptr) return false;
+  long n = 0;
+  if (to_long(value, 0, 255, n)) {
+    *field = static_cast<int>(n);
+  } else {
+    error = flag + " needs an integer in [0, 255]";
+  }
+  return true;
+}
+
 struct TeamFlags {
   std::string scenario = "paper", port = "udp", method = "intdirtgt", profile = "mcu";
   Method method_id = Method::IntDirTgt;  ///< `method`, parsed

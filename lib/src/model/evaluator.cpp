@@ -86,7 +86,8 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
   }
   // E: explored rectangles each robot ends outside of (a boundary point is outside, as for
   // obstacles: the MILP's side constraints allow it).
-  for (std::size_t i = 0; i < w.explorer_count(); ++i) {
+  const std::size_t explorers = w.explorer_count() < n ? w.explorer_count() : n;  // never past the positions given
+  for (std::size_t i = 0; i < explorers; ++i) {
     for (const Rect<T>& e : w.explored) {
       if (!e.interior_contains(positions[i])) ++s.outside;
     }

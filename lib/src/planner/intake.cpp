@@ -76,7 +76,7 @@ void PlannerCore::apply(Peer& p, const wire::Message& m) noexcept {
           (void)learn_obstacle(Rect<T>{from_wire(it.a), from_wire(it.b)});
         } else {
           const Rect<T> r{from_wire(it.a), from_wire(it.b)};
-          remember_explored(r);
+          (void)remember_explored(r);
         }
       }
       break;

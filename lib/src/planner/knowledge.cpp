@@ -20,8 +20,8 @@ const char* to_string(Mode m) noexcept {
 
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
-      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount || settings.max_nodes < 1 || settings.neighbours < 1 ||
-      settings.neighbours > kMaxNeighbours) {
+      settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount ||
+      settings.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours) {
     return Status::InvalidArgument;
   }
   if (settings.authenticate && !kWireAuth) return Status::NotSupported;
@@ -79,9 +79,11 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   my_square_ = Rect<T>{{detail::max_of(box.lo.x, self.pos.x - h), detail::max_of(box.lo.y, self.pos.y - h)},
                        {detail::min_of(box.hi.x, self.pos.x + h), detail::min_of(box.hi.y, self.pos.y + h)}};
   // The explored grid is laid over the box of the first period (a new box starts it afresh).
-  const Rect<T> laid = mem_.grid.n > 0 ? *mem_.grid.box : box;
-  if (mem_.grid.n > 0 && (laid.lo.x != box.lo.x || laid.lo.y != box.lo.y || laid.hi.x != box.hi.x || laid.hi.y != box.hi.y)) {
-    model::grid_reset(mem_.grid, box);
+  if (mem_.grid.n > 0) {
+    const Rect<T>& laid = *mem_.grid.box;
+    if (laid.lo.x != box.lo.x || laid.lo.y != box.lo.y || laid.hi.x != box.hi.x || laid.hi.y != box.hi.y) {
+      model::grid_reset(mem_.grid, box);
+    }
   }
   if (valid_rect(my_square_)) {
     (void)model::add_explored(explored_.view(), my_square_);  // own square: a drop is not counted
@@ -145,17 +147,14 @@ Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
 
 Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
   if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
-  (void)model::grid_mark(mem_.grid, r);
-  if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) {
-    ++tel_.knowledge_full;
-    return Status::Full;
-  }
-  return Status::Ok;
+  return remember_explored(r) ? Status::Ok : Status::Full;
 }
 
-void PlannerCore::remember_explored(const Rect<T>& r) noexcept {
-  (void)model::grid_mark(mem_.grid, r);  // Invalid (a bad rectangle) marks nothing
-  if (model::add_explored(explored_.view(), r) == model::ExploreResult::Dropped) ++tel_.knowledge_full;
+bool PlannerCore::remember_explored(const Rect<T>& r) noexcept {
+  (void)model::grid_mark(mem_.grid, r);  // Invalid (a bad rectangle, or no grid) marks nothing
+  if (model::add_explored(explored_.view(), r) != model::ExploreResult::Dropped) return true;
+  ++tel_.knowledge_full;
+  return false;
 }
 
 }  // namespace eta::planner

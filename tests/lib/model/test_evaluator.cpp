@@ -47,5 +47,10 @@ TEST_SUITE("model") {
     CHECK(s2.connected == 3);  // transitive: 0 and 2 talk through 1
     // One more target covered beats every connectivity, spread and exploration gain.
     CHECK(s.weighted > s2.weighted);
+    // E of the first robots only (World::explorers), and never past the positions given.
+    w.explorers = 1;
+    CHECK(eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 3), wt).outside == 1);  // robot 0, on the side
+    w.explorers = 0;
+    CHECK(eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 2), wt).outside == 2);  // robots 0 and 1 placed
   }
 }

@@ -235,7 +235,9 @@ class PlannerCore {
   FixedVector<KnownTarget, kMaxTargets> targets_;
   FixedVector<Rect<Scalar>, kMaxObstacles> obstacles_;
   FixedVector<Rect<Scalar>, kMaxExplored> explored_;
-  void remember_explored(const Rect<Scalar>& r) noexcept;  ///< into both; a drop counts as knowledge_full
+  /// An explored rectangle from outside into the grid and the store. @return false when the
+  /// store dropped it (counted as knowledge_full).
+  bool remember_explored(const Rect<Scalar>& r) noexcept;
   // This period's own sensing, shared by share().
   FixedVector<model::Target<Scalar>, kMaxTargets> seen_targets_;
   FixedVector<Rect<Scalar>, kMaxObstacles> seen_obstacles_;
