@@ -228,6 +228,10 @@ if(NOT CMAKE_CROSSCOMPILING)
   eta_cli_test(eta_milp_afiro_line 0 stdout
     "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0 cuts 0 probing_fixed 0 propagation_pruned 0 pump_lps 0 pump_incumbents 0 strong_lps 0 strong_closed 0\n$"
     ${data}/netlib/afiro.mps)
+  eta_cli_test(eta_milp_solution_written 0 stdout "X01 80\nX02 25\\.5\n"
+    ${data}/netlib/afiro.mps --solution /dev/stdout)
+  eta_cli_test(eta_milp_solution_unwritable 2 stderr "cannot write /nonexistent-dir/solution.txt"
+    ${data}/netlib/afiro.mps --solution /nonexistent-dir/solution.txt)
   eta_cli_test(eta_milp_node_limit 0 stdout "^status node_limit_(feasible|no_incumbent) .* nodes 5 "
     ${data}/miplib3/markshare1.mps --node-limit 5)
   eta_cli_test(eta_milp_bad_number 2 stderr "bad_number\\.mps:6: bad number '2\\.0e'" ${bad}/bad_number.mps)

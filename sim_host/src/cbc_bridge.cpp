@@ -1,7 +1,12 @@
 #include "eta/sim/cbc_bridge.hpp"
 
+#include <cerrno>
+#include <cstdio>
 #include <chrono>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #ifdef ETA_HAVE_CBC
 #include <Cbc_C_Interface.h>
@@ -12,7 +17,9 @@ namespace eta::sim {
 #ifdef ETA_HAVE_CBC
 bool cbc_available() { return true; }
 
-CbcOutcome solve_with_cbc(const eta::milp::ProblemView<double>& p, double time_limit_s) {
+namespace {
+
+CbcOutcome solve_in_process(const eta::milp::ProblemView<double>& p, double time_limit_s) {
   const int n = p.cols(), m = p.rows();
   std::vector<int> start(static_cast<std::size_t>(n) + 1, 0), index(p.nnz());
   std::vector<double> value(p.nnz()), lb(static_cast<std::size_t>(n)), ub(static_cast<std::size_t>(n)),
@@ -58,6 +65,55 @@ CbcOutcome solve_with_cbc(const eta::milp::ProblemView<double>& p, double time_l
   out.infeasible = Cbc_isProvenInfeasible(model) != 0;
   out.objective = Cbc_getObjValue(model) + p.objective_offset();
   Cbc_deleteModel(model);
+  return out;
+}
+
+}  // namespace
+
+// CBC 2.10.8 (Debian) aborts the process on some of these MILPs (CLP's assertion in
+// ClpSimplexDual::dualColumn0, seen on local MILPs of the paper run): each solve runs in a child
+// process, so such a MILP is reported as crashed instead of ending the caller.
+CbcOutcome solve_with_cbc(const eta::milp::ProblemView<double>& p, double time_limit_s) {
+  std::fflush(nullptr);  // the child must not write the parent's buffered output a second time
+  int fd[2];
+  if (::pipe(fd) != 0) return solve_in_process(p, time_limit_s);
+  const pid_t child = ::fork();
+  if (child < 0) {
+    ::close(fd[0]);
+    ::close(fd[1]);
+    return solve_in_process(p, time_limit_s);
+  }
+  if (child == 0) {
+    ::close(fd[0]);
+    const CbcOutcome out = solve_in_process(p, time_limit_s);
+    const auto* bytes = reinterpret_cast<const char*>(&out);
+    std::size_t done = 0;
+    while (done < sizeof out) {
+      const ssize_t k = ::write(fd[1], bytes + done, sizeof out - done);
+      if (k <= 0) break;
+      done += static_cast<std::size_t>(k);
+    }
+    ::_exit(done == sizeof out ? 0 : 1);
+  }
+  ::close(fd[1]);
+  CbcOutcome out;
+  auto* bytes = reinterpret_cast<char*>(&out);
+  std::size_t got = 0;
+  while (got < sizeof out) {
+    const ssize_t k = ::read(fd[0], bytes + got, sizeof out - got);
+    if (k <= 0) break;
+    got += static_cast<std::size_t>(k);
+  }
+  ::close(fd[0]);
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0) {
+    if (errno != EINTR) return CbcOutcome{true, false, false, 0, 0, true};
+  }
+  if (got != sizeof out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    out = CbcOutcome{};
+    out.ran = true;
+    out.crashed = true;
+  }
   return out;
 }
 #else

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T loss generic_status generic_s\n");
+  int crashed = 0;
   int solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0, generic_same = 0;
   double cbc_total = 0, generic_total = 0;
   std::vector<double> losses;
@@ -135,7 +136,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = eta::milp::solve(p, g_workspace.view(), s);
     const double generic_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const bool have_cbc = c.ran && !c.infeasible && std::isfinite(c.objective);
+    crashed += c.crashed ? 1 : 0;
+    const bool have_cbc = c.ran && !c.crashed && !c.infeasible && std::isfinite(c.objective);
     const double alpha = static_cast<double>(std::max<std::int64_t>(g.alpha, 1));
     const long eta_t = static_cast<long>(std::floor(g.objective / alpha + 1e-9));
     const long cbc_t = have_cbc ? static_cast<long>(std::floor(c.objective / alpha + 1e-9)) : -1;
@@ -161,14 +163,14 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective,
-                c.optimal ? "optimal" : (c.infeasible ? "infeasible" : "stopped"), c.seconds, eta_t, cbc_t, loss,
+                c.crashed ? "crashed" : (c.optimal ? "optimal" : (c.infeasible ? "infeasible" : "stopped")), c.seconds, eta_t, cbc_t, loss,
                 eta::milp::to_string(r.status), generic_s);
   }
   fs::remove_all(dir);
   std::sort(losses.begin(), losses.end());
   const double pct = proven > 0 ? 100.0 * optimal / proven : 0.0;
-  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s)\n", exported, solved, proven,
-              cbc_seconds);
+  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s), CBC crashed on %d\n", exported, solved,
+              proven, cbc_seconds, crashed);
   std::printf("planner has CBC's T: %d of %d\n", same_t, solved);
   std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", optimal, proven, pct,
               losses.empty() ? 0.0 : losses[losses.size() / 2], losses.empty() ? 0.0 : losses.back());

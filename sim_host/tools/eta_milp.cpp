@@ -1,7 +1,7 @@
 // eta_milp: solve an MPS file with eta's solver (large host capacity, double; --float: float).
 //   eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--probing N] [--propagate] [--pump N] [--reliability N]
 //            [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]
-//            [--write-mps OUT] [--write-lp OUT]
+//            [--write-mps OUT] [--write-lp OUT] [--solution OUT]
 // prints: status <name> objective <value> bound <value> nodes <n> pivots <n> time_us <t>
 //         factorizations <n> forced <n> factor_peak <entries> dives <n> dive_lps <n> dive_incumbents <n>
 //         improvement_lps <n> improvements <n> cuts <n> probing_fixed <n> propagation_pruned <n> pump_lps <n>
@@ -28,7 +28,8 @@ int usage(const std::string& why) {
   std::cerr << "eta_milp: " << why << "\n"
             << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--probing N] [--propagate] [--pump N] [--reliability N]\n"
             << "                         [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]\n"
-               "                         [--write-mps OUT] [--write-lp OUT]\n";
+               "                         [--write-mps OUT] [--write-lp OUT] [--solution OUT]\n"
+               "  --solution OUT  the incumbent, one 'column value' line per column (nothing without one)\n";
   return 2;
 }
 
@@ -38,6 +39,17 @@ bool parse_count(const char* s, std::uint32_t* out, bool zero_ok = false) {
   if (end == s || *s == '-' || *end != '\0' || (v == 0 && !zero_ok) || v > 0xFFFFFFFFull) return false;
   *out = static_cast<std::uint32_t>(v);
   return true;
+}
+
+/// Writes r's incumbent as "name value" lines (the columns of m, in order). @return false on a write error.
+template <typename T>
+bool write_solution(const eta::milp::Result<T>& r, const eta::sim::HostMilp& m, const std::string& path) {
+  std::ofstream os(path);
+  os.precision(17);
+  if (r.has_incumbent()) {
+    for (std::size_t j = 0; j < m.cols.size(); ++j) os << m.cols[j].name << " " << static_cast<double>(r.x[j]) << "\n";
+  }
+  return static_cast<bool>(os);
 }
 
 template <typename T>
@@ -52,7 +64,7 @@ void report(const eta::milp::Result<T>& r, long long us) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string file, out_mps, out_lp;
+  std::string file, out_mps, out_lp, out_solution;
   eta::milp::Settings<double> settings;
   bool use_float = false;
   for (int i = 1; i < argc; ++i) {
@@ -96,6 +108,10 @@ int main(int argc, char** argv) {
       const char* v = value();
       if (v == nullptr) return usage("--write-lp needs a file");
       out_lp = v;
+    } else if (a == "--solution") {
+      const char* v = value();
+      if (v == nullptr) return usage("--solution needs a file");
+      out_solution = v;
     } else if (!a.empty() && a[0] == '-') {
       return usage("unknown option '" + a + "'");
     } else if (file.empty()) {
@@ -148,11 +164,19 @@ int main(int argc, char** argv) {
     const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
     const auto t1 = std::chrono::steady_clock::now();
     report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
+    if (!out_solution.empty() && !write_solution(r, model, out_solution)) {
+      std::cerr << "eta_milp: cannot write " << out_solution << "\n";
+      return 2;
+    }
     return 0;
   }
   const auto t0 = std::chrono::steady_clock::now();
   const eta::milp::Result<double> r = eta::milp::solve(p, g_workspace.view(), settings);
   const auto t1 = std::chrono::steady_clock::now();
   report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
+  if (!out_solution.empty() && !write_solution(r, model, out_solution)) {
+      std::cerr << "eta_milp: cannot write " << out_solution << "\n";
+      return 2;
+    }
   return 0;
 }

@@ -12,6 +12,7 @@ struct CbcOutcome {
   bool infeasible = false;  ///< proven infeasible
   double objective = 0;     ///< in the problem's sense, offset included
   double seconds = 0;       ///< wall time of Cbc_solve (load excluded)
+  bool crashed = false;     ///< CBC ended its process (an assertion of CLP's, a signal): no answer
 };
 
 bool cbc_available();
