@@ -8,6 +8,7 @@ constexpr unsigned kNodes = 20;
 constexpr int kExploredView = 0;
 constexpr int kExploredMargin = 0;
 constexpr int kLocalExplorers = 0;
+constexpr int kSearchRestarts = 0;
 constexpr unsigned kGrid = 0;
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},

@@ -36,8 +36,9 @@ inline std::uint64_t monotonic_us() {
   return static_cast<std::uint64_t>(ts.tv_sec) * 1000000u + static_cast<std::uint64_t>(ts.tv_nsec) / 1000u;
 }
 
-/// The local MILP's explored-rectangle flags, shared by eta_sim and eta_local_vs_cbc:
-/// --local-explored N, --explored-view closest|reach, --explored-margin P, --local-explorers N.
+/// The local MILP's explored-rectangle and search flags, shared by eta_sim and eta_local_vs_cbc:
+/// --local-explored N, --explored-view closest|reach, --explored-margin P, --local-explorers N,
+/// --search-restarts N.
 /// @return false when `flag` is none of them; else true, with `error` empty when `value` was
 /// stored into opt.
 inline bool explored_flag(const std::string& flag, const std::string& value, SimOptions& opt, std::string& error) {
@@ -53,13 +54,15 @@ inline bool explored_flag(const std::string& flag, const std::string& value, Sim
   int* field = flag == "--local-explored"    ? &opt.local_explored
                : flag == "--explored-margin" ? &opt.explored_margin
                : flag == "--local-explorers" ? &opt.local_explorers
+               : flag == "--search-restarts" ? &opt.search_restarts
                                              : nullptr;
   if (field == nullptr) return false;
+  const long most = field == &opt.search_restarts ? eta::planner::kMaxSearchRestarts : 255;
   long n = 0;
-  if (to_long(value, 0, 255, n)) {
+  if (to_long(value, 0, most, n)) {
     *field = static_cast<int>(n);
   } else {
-    error = flag + " needs an integer in [0, 255]";
+    error = flag + " needs an integer in [0, " + std::to_string(most) + "]";
   }
   return true;
 }

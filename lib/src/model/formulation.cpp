@@ -207,15 +207,27 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
   if (sv->search_evaluations == 0) {
     for (std::size_t i = 0; i < n; ++i) at[i] = Point<T>{lp_x[f.x[i]], lp_x[f.y[i]]};
   } else {
+    const Descent descent = sv->search_restarts > 0 ? Descent::Staged : Descent::Sweep;
     feasible_positions(sv->world, f, *sv->problem, lp_x, span);
-    const PositionScore<T> s = improve_positions(sv->world, f, *sv->problem, span, sv->search_evaluations, sv->relations);
+    PositionScore<T> s = improve_positions(sv->world, f, *sv->problem, span, sv->search_evaluations, sv->relations, descent);
     if (sv->heuristic_calls == 0) {
       Point<T> here[kMaxRobots];
       for (std::size_t i = 0; i < n; ++i) here[i] = sv->world.robots[i].pos;
-      const PositionScore<T> h =
-          improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n), sv->search_evaluations, sv->relations);
+      const PositionScore<T> h = improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n),
+                                                   sv->search_evaluations, sv->relations, descent);
       if (h.weighted > s.weighted || (h.weighted == s.weighted && h.shortfall < s.shortfall)) {
         for (std::size_t i = 0; i < n; ++i) at[i] = here[i];
+        s = h;
+      }
+    }
+    // Restarts only where the node's LP bound leaves room above the positions found.
+    if (sv->search_restarts > 0 && s.weighted != INT64_MIN) {
+      const milp::ProblemView<T>& p = *sv->problem;
+      T bound = p.objective_offset();
+      for (Index j = 0; j < p.cols(); ++j) bound += p.cost(j) * lp_x[j];
+      if (static_cast<T>(s.weighted) + T(0.5) < bound) {
+        s = restart_positions(sv->world, f, p, span, s, sv->search_restarts, sv->search_evaluations,
+                              12345u + sv->heuristic_calls * 7919u, sv->relations);
       }
     }
   }

@@ -235,7 +235,8 @@ void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp:
 
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
-                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel) noexcept {
+                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
+                                   Descent descent) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
   const std::size_t explorers = w.explorer_count();
   PositionScore<T> best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
@@ -272,9 +273,12 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
   };
   auto attempt = [&](std::size_t i, const Point<T>& q) { return attempt2(i, q, n, q); };
   // Passes of every move until a pass improves nothing (or the budget is spent).
+  const bool staged = descent == Descent::Staged;
+  int level[kMaxRobots] = {};  // Staged: each robot's compass step is its budget / 2^level
   bool improved = true;
   while (improved) {
     improved = false;
+    bool level_moved = false;
     const PositionScore<T> before = best;
     for (std::size_t i = 0; i < n; ++i) {
       const Reach<T> r = reach_of(w, f, p, i);
@@ -306,13 +310,25 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
         }
       }
       T step = r.budget;
-      for (int s = 0; s < kSteps; ++s, step *= T(0.5)) {
+      const int first = staged ? level[i] : 0, last = staged ? level[i] + 1 : kSteps;
+      for (int s = 0; s < first; ++s) step *= T(0.5);
+      const PositionScore<T> before_compass = best;
+      for (int s = first; s < last && s < kSteps; ++s, step *= T(0.5)) {
         for (int d = 0; d < 8; ++d) {
           const Point<T> q{at[i].x + step * static_cast<T>(kDirX[d]), at[i].y + step * static_cast<T>(kDirY[d])};
           if (!attempt(i, r.clip(q))) return best;
         }
       }
+      if (staged && level[i] < kSteps && !better(best, before_compass)) {
+        ++level[i];
+        level_moved = true;
+      }
     }
+    if (staged && (better(best, before) || level_moved)) {  // single moves first
+      improved = true;
+      continue;
+    }
+    const PositionScore<T> before_chains = best;
     // Chains: robot i takes an uncovered target and robot j takes over a target i leaves.
     for (std::size_t k = 0; k < w.targets.size(); ++k) {
       const Target<T>& t = w.targets[k];
@@ -334,6 +350,10 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
           }
         }
       }
+    }
+    if (staged && better(best, before_chains)) {
+      improved = true;
+      continue;
     }
     // Pairs: two robots step apart (or together) along an axis at once, where one alone cannot
     // without losing a relation it holds.
@@ -359,15 +379,51 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
   return best;
 }
 
+template <typename T>
+PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
+                                   Span<Point<T>> at, PositionScore<T> score, std::uint32_t restarts,
+                                   std::uint32_t max_evaluations, std::uint32_t seed, const RelationView<T>& rel) noexcept {
+  const std::size_t n = min_of(at.size(), w.robots.size());
+  if (n == 0 || n > kMaxRobots || score.weighted == kUnscored) return score;
+  std::uint32_t state = seed;
+  const auto draw = [&state]() noexcept {  // a 16-bit draw of a 32-bit LCG (Numerical Recipes)
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) & 0xFFFFu;
+  };
+  for (std::uint32_t k = 0; k < restarts; ++k) {
+    Point<T> trial[kMaxRobots];
+    for (std::size_t i = 0; i < n; ++i) trial[i] = at[i];
+    const std::size_t i = (static_cast<std::size_t>(state = state * 1664525u + 1013904223u) >> 8) % n;
+    const Reach<T> r = reach_of(w, f, p, i);
+    const T u = static_cast<T>(draw()) / T(65535), v = static_cast<T>(draw()) / T(65535);
+    const Point<T> q = r.clip(Point<T>{r.x0 + u * (r.x1 - r.x0), r.y0 + v * (r.y1 - r.y0)});
+    if (clear_of_obstacles(w, q)) trial[i] = q;
+    const PositionScore<T> s =
+        improve_positions(w, f, p, Span<Point<T>>(trial, n), max_evaluations, rel, Descent::Staged);
+    if (s.weighted != kUnscored && better(s, score)) {
+      score = s;
+      for (std::size_t j = 0; j < n; ++j) at[j] = trial[j];
+    }
+  }
+  return score;
+}
+
 template PositionScore<float> score_positions(const WorldView<float>&, const Formulation&, Span<const Point<float>>,
                                               const RelationView<float>&) noexcept;
 template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&, Span<const Point<double>>,
                                                const RelationView<double>&) noexcept;
 template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
-                                                Span<Point<float>>, std::uint32_t, const RelationView<float>&) noexcept;
+                                                Span<Point<float>>, std::uint32_t, const RelationView<float>&,
+                                                Descent) noexcept;
 template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
                                                  const milp::ProblemView<double>&, Span<Point<double>>, std::uint32_t,
-                                                 const RelationView<double>&) noexcept;
+                                                 const RelationView<double>&, Descent) noexcept;
+template PositionScore<float> restart_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
+                                                Span<Point<float>>, PositionScore<float>, std::uint32_t, std::uint32_t,
+                                                std::uint32_t, const RelationView<float>&) noexcept;
+template PositionScore<double> restart_positions(const WorldView<double>&, const Formulation&,
+                                                 const milp::ProblemView<double>&, Span<Point<double>>, PositionScore<double>,
+                                                 std::uint32_t, std::uint32_t, std::uint32_t, const RelationView<double>&) noexcept;
 template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                  const float*, Span<Point<float>>) noexcept;
 template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

@@ -21,7 +21,8 @@ const char* to_string(Mode m) noexcept {
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
       settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount ||
-      settings.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours) {
+      settings.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours ||
+      settings.search_restarts > kMaxSearchRestarts) {
     return Status::InvalidArgument;
   }
   if (settings.authenticate && !kWireAuth) return Status::NotSupported;

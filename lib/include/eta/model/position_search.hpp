@@ -56,6 +56,17 @@ struct RelationWorkspace {
   }
 };
 
+/// How improve_positions() spends its scorings.
+enum class Descent : std::uint8_t {
+  /// Every move of every robot in each pass (compass steps b, b/2, ... b/16 in turn), then the
+  /// chains and pairs; within the default budget this is mostly one long pass.
+  Sweep,
+  /// Each robot keeps its compass step and halves it only when no direction at it helps; the
+  /// chain and pair moves run only after a pass of single moves improved nothing. Descents end
+  /// (no move helps) within far fewer scorings, which is what restarts need.
+  Staged,
+};
+
 /// Scores positions `at` (one per robot of w) as formulation f counts them, filling rel.
 /// weighted == INT64_MIN when w does not fit rel.
 template <typename T>
@@ -68,7 +79,19 @@ PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Sp
 /// unchanged when w does not fit rel).
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
-                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel) noexcept;
+                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
+                                   Descent descent = Descent::Sweep) noexcept;
+
+/// Iterated local search from a descent's result: `restarts` times, one robot (drawn by a
+/// deterministic generator seeded with `seed`) jumps to a point of its reach (columns' bounds,
+/// L1 budget; a point inside a known obstacle leaves it where it is), a Staged descent of at
+/// most max_evaluations scorings follows, and the better position set is kept.
+/// @pre at holds a position per robot of w, inside its columns' bounds, scored `score`.
+/// @return the score of `at` on return (never worse than `score`).
+template <typename T>
+PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
+                                   Span<Point<T>> at, PositionScore<T> score, std::uint32_t restarts,
+                                   std::uint32_t max_evaluations, std::uint32_t seed, const RelationView<T>& rel) noexcept;
 
 /// Moves p's LP positions into the robots' feasible sets (columns' bounds, L1 budget, outside
 /// known obstacles; a robot that cannot be placed so stays where it is). @return at.
@@ -82,10 +105,18 @@ extern template PositionScore<double> score_positions(const WorldView<double>&, 
                                                       Span<const Point<double>>, const RelationView<double>&) noexcept;
 extern template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&,
                                                        const milp::ProblemView<float>&, Span<Point<float>>, std::uint32_t,
-                                                       const RelationView<float>&) noexcept;
+                                                       const RelationView<float>&, Descent) noexcept;
 extern template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
                                                         const milp::ProblemView<double>&, Span<Point<double>>,
-                                                        std::uint32_t, const RelationView<double>&) noexcept;
+                                                        std::uint32_t, const RelationView<double>&, Descent) noexcept;
+extern template PositionScore<float> restart_positions(const WorldView<float>&, const Formulation&,
+                                                       const milp::ProblemView<float>&, Span<Point<float>>,
+                                                       PositionScore<float>, std::uint32_t, std::uint32_t, std::uint32_t,
+                                                       const RelationView<float>&) noexcept;
+extern template PositionScore<double> restart_positions(const WorldView<double>&, const Formulation&,
+                                                        const milp::ProblemView<double>&, Span<Point<double>>,
+                                                        PositionScore<double>, std::uint32_t, std::uint32_t, std::uint32_t,
+                                                        const RelationView<double>&) noexcept;
 extern template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                         const float*, Span<Point<float>>) noexcept;
 extern template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

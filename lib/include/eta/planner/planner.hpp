@@ -52,6 +52,9 @@ enum class ExploredView : std::uint8_t {
   kCount
 };
 
+/// The most PlannerSettings::search_restarts.
+inline constexpr std::uint8_t kMaxSearchRestarts = 32;
+
 struct PlannerSettings {
   Mode mode = Mode::IntentionsDirectivesTargets;
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
@@ -63,6 +66,12 @@ struct PlannerSettings {
   /// Scorings the position search (model/position_search.hpp) may spend per heuristic call of a
   /// solve (0: the LP's positions are completed as they are).
   std::uint32_t search_evaluations = 500;
+  /// Restarts of the position search (model::restart_positions) at each heuristic call whose
+  /// positions score below the node's LP bound, each up to search_evaluations scorings, with
+  /// Staged descents (0..kMaxSearchRestarts; 0: one Sweep descent, the default). 8 reaches CBC's
+  /// optimum on 36 of the paper run's 40 local MILPs instead of 33, at up to 3x the
+  /// instructions of the costliest calls (README, "The local optimum").
+  std::uint8_t search_restarts = 0;
   std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
   std::uint32_t heuristic_pivot_percent = 10;  ///< milp::Settings::heuristic_pivot_percent of the local solves
   bool improve_incumbent = true;               ///< milp::Settings::improve_incumbent of the local solves
