@@ -1,14 +1,15 @@
 #!/usr/bin/env python3
-"""Exploration settings compared (a benchmark: it reports, it never fails on a number): target
+"""Planner settings compared (a benchmark: it reports, it never fails on a number): target
 assignment (`eta_sim --method intdirtgt`) on SEEDS generated scenarios x PERIODS periods for each
-configuration of the local MILP's explored rectangles, summed over scenarios and periods.
+configuration, summed over scenarios and periods. `--set explored` (the default): the local
+MILP's explored rectangles; `--set search`: restarts of the position search.
 
 Columns: targets covered and known, pairs connected (C) and apart (A), area explored (the
 simulator's ground-truth raster: mean over the periods and at the end, as a share of the box),
 the median planning time per robot and period (host; a wall-clock number, so compare on one
 machine), local solves proven optimal, shrinks.
 
-usage: explore_sweep.py ETA_SIM [--seeds N] [--periods N] [--jobs J]
+usage: explore_sweep.py ETA_SIM [--set explored|search] [--seeds N] [--periods N] [--jobs J]
 prints a markdown table; each configuration's eta_sim options are in its first column."""
 import argparse
 import concurrent.futures
@@ -20,7 +21,8 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from quality import run  # noqa: E402  (one runner of eta_sim for both benchmarks)
 
-CONFIGS = [
+SETS = {}
+SETS["explored"] = [
     ("closest (the default)", []),
     ("closest, margin 100", ["--explored-margin", "100"]),
     ("closest, margin 100, self only", ["--explored-margin", "100", "--local-explorers", "1"]),
@@ -31,6 +33,11 @@ CONFIGS = [
     ("reach, margin 100, self only", ["--explored-view", "reach", "--explored-margin", "100", "--local-explorers", "1"]),
     ("reach, margin 100, self only, 3 rectangles",
      ["--explored-view", "reach", "--explored-margin", "100", "--local-explorers", "1", "--local-explored", "3"]),
+]
+SETS["search"] = [
+    ("one sweep descent (the default)", []),
+    ("4 restarts", ["--search-restarts", "4"]),
+    ("8 restarts", ["--search-restarts", "8"]),
 ]
 
 
@@ -43,15 +50,17 @@ def one(sim, seed, periods, extra, tmpdir):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("sim")
+    ap.add_argument("--set", choices=sorted(SETS), default="explored")
     ap.add_argument("--seeds", type=int, default=100)
     ap.add_argument("--periods", type=int, default=20)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args()
-    print("| explored rectangles of the local MILP (eta_sim options) | covered | known | connected (C) | apart (A) "
-          "| explored: mean / at the end | plan time median (host) | local solves optimal | shrinks |")
+    print("| %s (eta_sim options) |" % ("explored rectangles of the local MILP" if a.set == "explored" else "position search"), end="")
+    print(" covered | known | connected (C) | apart (A) "
+          "| explored: mean / at the end | plan time median (host) | local solves optimal | shrinks |", sep="")
     print("|---|---|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmpdir, concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        for name, extra in CONFIGS:
+        for name, extra in SETS[a.set]:
             runs = list(pool.map(lambda s: one(a.sim, s, a.periods, extra, tmpdir), range(1, a.seeds + 1)))
             cov = sum(sum(r["covered"]) for r, _ in runs)
             known = sum(sum(r["known"]) for r, _ in runs)

@@ -179,7 +179,7 @@ TEST_SUITE("model") {
   TEST_CASE("position search: scores as the MILP counts, only improves, stays where robots may end") {
     static eta::model::StartWorkspace<double, 160, 2048, 4> start;
     eta::sim::SplitMix64 rng{77};
-    int improved = 0;
+    int improved = 0, restarts_gained = 0;
     for (int trial = 0; trial < 60; ++trial) {
       const int robots = 2 + trial % 3;
       const World w = random_world(rng, robots);
@@ -225,27 +225,50 @@ TEST_SUITE("model") {
       };
       const auto before = eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, n), sv.relations);
       CHECK(milp_objective(at) == static_cast<double>(before.weighted));
-      Point<double> again[4];
-      for (std::size_t i = 0; i < n; ++i) again[i] = at[i];
+      const auto where_robots_may_end = [&](const Point<double>* pos) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto& r = w.robots[i];
+          CHECK(std::fabs(pos[i].x - r.pos.x) + std::fabs(pos[i].y - r.pos.y) <= r.speed * w.tau + 1e-9);
+          CHECK(pos[i].x >= p.col_lb(f.x[i]));
+          CHECK(pos[i].x <= p.col_ub(f.x[i]));
+          CHECK(pos[i].y >= p.col_lb(f.y[i]));
+          CHECK(pos[i].y <= p.col_ub(f.y[i]));
+          for (const auto& o : w.obstacles) CHECK(eta::model::outside_depth(pos[i], o, true) <= 0);
+        }
+      };
+      Point<double> again[4], staged_at[4];
+      for (std::size_t i = 0; i < n; ++i) again[i] = staged_at[i] = at[i];
       const auto after = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, n), 400, sv.relations);
       CHECK(after.weighted >= before.weighted);
       improved += after.weighted > before.weighted ? 1 : 0;
       CHECK(milp_objective(at) == static_cast<double>(after.weighted));
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& r = w.robots[i];
-        CHECK(std::fabs(at[i].x - r.pos.x) + std::fabs(at[i].y - r.pos.y) <= r.speed * w.tau + 1e-9);
-        CHECK(at[i].x >= p.col_lb(f.x[i]));
-        CHECK(at[i].x <= p.col_ub(f.x[i]));
-        CHECK(at[i].y >= p.col_lb(f.y[i]));
-        CHECK(at[i].y <= p.col_ub(f.y[i]));
-        for (const auto& o : w.obstacles) CHECK(eta::model::outside_depth(at[i], o, true) <= 0);
-      }
+      where_robots_may_end(at);
       // Deterministic: the same start gives the same bits.
       const auto twice = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(again, n), 400, sv.relations);
       CHECK(twice.weighted == after.weighted);
       for (std::size_t i = 0; i < n; ++i) CHECK((again[i].x == at[i].x && again[i].y == at[i].y));
+      // The Staged descent and the restarts after it keep the same contract; restarts never
+      // return less than they were given, and repeat bit for bit.
+      const auto staged = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(staged_at, n), 200,
+                                                        sv.relations, eta::model::Descent::Staged);
+      CHECK(staged.weighted >= before.weighted);
+      CHECK(milp_objective(staged_at) == static_cast<double>(staged.weighted));
+      where_robots_may_end(staged_at);
+      Point<double> restarted[4], restarted_again[4];
+      for (std::size_t i = 0; i < n; ++i) restarted[i] = restarted_again[i] = staged_at[i];
+      const auto r1 = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(restarted, n), staged, 3, 150,
+                                                    static_cast<std::uint32_t>(trial), sv.relations);
+      CHECK(r1.weighted >= staged.weighted);
+      restarts_gained += r1.weighted > staged.weighted ? 1 : 0;
+      CHECK(milp_objective(restarted) == static_cast<double>(r1.weighted));
+      where_robots_may_end(restarted);
+      const auto r2 = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(restarted_again, n), staged, 3,
+                                                    150, static_cast<std::uint32_t>(trial), sv.relations);
+      CHECK(r2.weighted == r1.weighted);
+      for (std::size_t i = 0; i < n; ++i) CHECK((restarted_again[i].x == restarted[i].x && restarted_again[i].y == restarted[i].y));
     }
-    MESSAGE("random positions improved by the search: " << improved << " of 60");
+    MESSAGE("random positions improved by the search: " << improved << " of 60; restarts improved the Staged descent's "
+                                                        << restarts_gained << " times");
     CHECK(improved >= 30);
   }
 

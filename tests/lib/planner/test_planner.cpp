@@ -465,6 +465,11 @@ TEST_SUITE("planner") {
     s.rounds = 0;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.rounds = 1;
+    s.search_restarts = static_cast<std::uint8_t>(eta::planner::kMaxSearchRestarts + 1);
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.search_restarts = eta::planner::kMaxSearchRestarts;
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+    s.search_restarts = 0;
     s.explored_view = eta::planner::ExploredView::kCount;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.explored_view = eta::planner::ExploredView::Reach;
