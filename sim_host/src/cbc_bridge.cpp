@@ -106,10 +106,14 @@ CbcOutcome solve_with_cbc(const eta::milp::ProblemView<double>& p, double time_l
   }
   ::close(fd[0]);
   int status = 0;
+  bool waited = true;
   while (::waitpid(child, &status, 0) < 0) {
-    if (errno != EINTR) return CbcOutcome{true, false, false, 0, 0, true};
+    if (errno != EINTR) {
+      waited = false;
+      break;
+    }
   }
-  if (got != sizeof out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  if (!waited || got != sizeof out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     out = CbcOutcome{};
     out.ran = true;
     out.crashed = true;

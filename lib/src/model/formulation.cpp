@@ -226,8 +226,9 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
       T bound = p.objective_offset();
       for (Index j = 0; j < p.cols(); ++j) bound += p.cost(j) * lp_x[j];
       if (static_cast<T>(s.weighted) + T(0.5) < bound) {
-        s = restart_positions(sv->world, f, p, span, s, sv->search_restarts, sv->search_evaluations,
-                              12345u + sv->heuristic_calls * 7919u, sv->relations);
+        // Other kicks at each call of a solve, the same on every run.
+        const std::uint32_t seed = 12345u + sv->heuristic_calls * 7919u;
+        s = restart_positions(sv->world, f, p, span, s, sv->search_restarts, sv->search_evaluations, seed, sv->relations);
       }
     }
   }

@@ -386,16 +386,16 @@ PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, 
   const std::size_t n = min_of(at.size(), w.robots.size());
   if (n == 0 || n > kMaxRobots || score.weighted == kUnscored) return score;
   std::uint32_t state = seed;
-  const auto draw = [&state]() noexcept {  // a 16-bit draw of a 32-bit LCG (Numerical Recipes)
+  const auto draw = [&state]() noexcept {  // the high 24 bits of a 32-bit LCG (Numerical Recipes)
     state = state * 1664525u + 1013904223u;
-    return (state >> 8) & 0xFFFFu;
+    return state >> 8;
   };
   for (std::uint32_t k = 0; k < restarts; ++k) {
     Point<T> trial[kMaxRobots];
     for (std::size_t i = 0; i < n; ++i) trial[i] = at[i];
-    const std::size_t i = (static_cast<std::size_t>(state = state * 1664525u + 1013904223u) >> 8) % n;
+    const std::size_t i = draw() % n;
     const Reach<T> r = reach_of(w, f, p, i);
-    const T u = static_cast<T>(draw()) / T(65535), v = static_cast<T>(draw()) / T(65535);
+    const T u = static_cast<T>(draw() & 0xFFFFu) / T(65535), v = static_cast<T>(draw() & 0xFFFFu) / T(65535);
     const Point<T> q = r.clip(Point<T>{r.x0 + u * (r.x1 - r.x0), r.y0 + v * (r.y1 - r.y0)});
     if (clear_of_obstacles(w, q)) trial[i] = q;
     const PositionScore<T> s =
