@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
     } else if (a == "--min-optimal-percent") {
       min_percent = std::strtod(v, &end);
       if (*end != '\0' || !(min_percent >= 0 && min_percent <= 100)) return usage("--min-optimal-percent needs 0..100");
-    } else if (eta::sim::tools::explored_flag(a, v, opt, error)) {
+    } else if (eta::sim::tools::local_milp_flag(a, v, opt, error)) {
       if (!error.empty()) return usage(error);
     } else if (a == "--eta-nodes") {
       const long n = std::strtol(v, &end, 10);
@@ -163,9 +163,9 @@ int main(int argc, char** argv) {
         }
       }
     }
-    std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective,
-                c.crashed ? "crashed" : (c.optimal ? "optimal" : (c.infeasible ? "infeasible" : "stopped")), c.seconds, eta_t, cbc_t, loss,
-                eta::milp::to_string(r.status), generic_s);
+    const char* cbc_status = c.crashed ? "crashed" : c.optimal ? "optimal" : c.infeasible ? "infeasible" : "stopped";
+    std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective, cbc_status,
+                c.seconds, eta_t, cbc_t, loss, eta::milp::to_string(r.status), generic_s);
   }
   fs::remove_all(dir);
   std::sort(losses.begin(), losses.end());

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
     } else if (a == "--explored-view" || a == "--explored-margin" || a == "--local-explorers" || a == "--local-explored" ||
                a == "--search-restarts") {
       std::string error = a + " needs a value";
-      if (!value(v) || (eta::sim::tools::explored_flag(a, v, opt, error), !error.empty())) return usage_error(error);
+      if (!value(v) || (eta::sim::tools::local_milp_flag(a, v, opt, error), !error.empty())) return usage_error(error);
     } else if (a == "--cgo-reference") {
       opt.cgo_reference = true;
     } else if (a == "--cgo-rows") {

@@ -41,7 +41,7 @@ inline std::uint64_t monotonic_us() {
 /// --search-restarts N.
 /// @return false when `flag` is none of them; else true, with `error` empty when `value` was
 /// stored into opt.
-inline bool explored_flag(const std::string& flag, const std::string& value, SimOptions& opt, std::string& error) {
+inline bool local_milp_flag(const std::string& flag, const std::string& value, SimOptions& opt, std::string& error) {
   error.clear();
   if (flag == "--explored-view") {
     if (value == "closest" || value == "reach") {
