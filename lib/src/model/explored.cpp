@@ -20,14 +20,16 @@ bool union_is_rect(const Rect<T>& a, const Rect<T>& b, Rect<T>* out) noexcept {
   }
   return false;
 }
+/// Finite corners and a positive extent on both axes.
+template <typename T>
+bool proper(const Rect<T>& r) noexcept {
+  return finite(r.lo.x) && finite(r.lo.y) && finite(r.hi.x) && finite(r.hi.y) && r.lo.x < r.hi.x && r.lo.y < r.hi.y;
+}
 }  // namespace
 
 template <typename T>
 ExploreResult add_explored(VectorView<Rect<T>> set, const Rect<T>& r) noexcept {
-  if (!finite(r.lo.x) || !finite(r.lo.y) || !finite(r.hi.x) || !finite(r.hi.y) || !(r.lo.x < r.hi.x) ||
-      !(r.lo.y < r.hi.y)) {
-    return ExploreResult::Invalid;
-  }
+  if (!proper(r)) return ExploreResult::Invalid;
   for (const Rect<T>& s : set) {
     if (s.contains(r)) return ExploreResult::Covered;
   }
@@ -102,17 +104,12 @@ template <typename T>
 void grid_reset(GridView<T> g, const Rect<T>& box) noexcept {
   if (g.n == 0 || g.box == nullptr || g.bits == nullptr) return;  // no grid
   for (std::size_t k = 0; k < (g.n * g.n + 7) / 8; ++k) g.bits[k] = 0;
-  const bool ok = finite(box.lo.x) && finite(box.lo.y) && finite(box.hi.x) && finite(box.hi.y) && box.lo.x < box.hi.x &&
-                  box.lo.y < box.hi.y;
-  *g.box = ok ? box : Rect<T>{};
+  *g.box = proper(box) ? box : Rect<T>{};
 }
 
 template <typename T>
 ExploreResult grid_mark(GridView<T> g, const Rect<T>& r) noexcept {
-  if (!laid(g) || !finite(r.lo.x) || !finite(r.lo.y) || !finite(r.hi.x) || !finite(r.hi.y) || !(r.lo.x < r.hi.x) ||
-      !(r.lo.y < r.hi.y)) {
-    return ExploreResult::Invalid;
-  }
+  if (!laid(g) || !proper(r)) return ExploreResult::Invalid;
   const Rect<T>& b = *g.box;
   const T cw = (b.hi.x - b.lo.x) / static_cast<T>(g.n), ch = (b.hi.y - b.lo.y) / static_cast<T>(g.n);
   std::size_t x0, x1, y0, y1;
