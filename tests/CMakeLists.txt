@@ -195,10 +195,10 @@ if(NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(eta.sim.rounds_never_worsen_the_team_objective_on_average PROPERTIES TIMEOUT 600
       PASS_REGULAR_EXPRESSION "PASS")
     # Every local MILP of the paper run against CBC in the same process: the planner's answer
-    # has CBC's T on every one and CBC's optimum on at least 75% (82.5% measured; the goal is 90%).
+    # has CBC's T on every one and CBC's optimum on at least 90% (36 of 40 measured).
     if(ETA_HAVE_CBC)
       add_test(NAME eta.sim.local_milps_vs_cbc
-        COMMAND eta_local_vs_cbc --scenario paper --steps 5 --cbc-seconds 60 --min-optimal-percent 75
+        COMMAND eta_local_vs_cbc --scenario paper --steps 5 --cbc-seconds 60 --min-optimal-percent 90
                 --generic-node-limit 100000)
       set_tests_properties(eta.sim.local_milps_vs_cbc PROPERTIES TIMEOUT 1200)
     endif()

@@ -94,6 +94,7 @@ int main() {
   settings.explored_margin_percent = static_cast<std::uint8_t>(kExploredMargin);
   settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
   settings.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
+  settings.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
   const eta::model::Rect<T> box{{kBox[0], kBox[1]}, {kBox[2], kBox[3]}};
   std::printf("robot step instructions_plan_update instructions_period match\n");
   unsigned mismatches = 0;

@@ -232,6 +232,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   if (o.explored_margin >= 0) ps.explored_margin_percent = static_cast<std::uint8_t>(o.explored_margin);
   if (o.local_explorers >= 0) ps.local_explorers = static_cast<std::uint8_t>(o.local_explorers);
   if (o.search_restarts >= 0) ps.search_restarts = static_cast<std::uint8_t>(o.search_restarts);
+  if (o.search_restart_calls >= 0) ps.search_restart_calls = static_cast<std::uint8_t>(o.search_restart_calls);
   return ps;
 }
 

@@ -37,7 +37,9 @@ const char* kUsage =
     "  --local-explorers N     ETA methods: whose E counts in the local MILP (0: every local robot,\n"
     "                          1: self; default: the planner's, 0)\n"
     "  --search-restarts N     ETA methods: restarts of the position search where the LP bound leaves\n"
-    "                          room (PlannerSettings::search_restarts, 0..32; default: the planner's, 0)\n"
+    "                          room (PlannerSettings::search_restarts, 0..32; default: the planner's, 8)\n"
+    "  --search-restart-calls N  ETA methods: the first N heuristic calls of a solve may restart\n"
+    "                          (PlannerSettings::search_restart_calls, 255: every call; default: the planner's, 2)\n"
     "  --cgo-reference         ETA methods: also solve CGO on every period's world and record the team\n"
     "                          objective of its plan (JSON cgo_objective), the reference for the rounds\n"
     "  --cgo-rows N            rows of MILP memory CGO may use (default: all, enough for any group of\n"
@@ -101,7 +103,7 @@ int main(int argc, char** argv) {
       if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
       (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
     } else if (a == "--explored-view" || a == "--explored-margin" || a == "--local-explorers" || a == "--local-explored" ||
-               a == "--search-restarts") {
+               a == "--search-restarts" || a == "--search-restart-calls") {
       std::string error = a + " needs a value";
       if (!value(v) || (eta::sim::tools::local_milp_flag(a, v, opt, error), !error.empty())) return usage_error(error);
     } else if (a == "--cgo-reference") {

@@ -38,7 +38,7 @@ inline std::uint64_t monotonic_us() {
 
 /// The local MILP's explored-rectangle and search flags, shared by eta_sim and eta_local_vs_cbc:
 /// --local-explored N, --explored-view closest|reach, --explored-margin P, --local-explorers N,
-/// --search-restarts N.
+/// --search-restarts N, --search-restart-calls N.
 /// @return false when `flag` is none of them; else true, with `error` empty when `value` was
 /// stored into opt.
 inline bool local_milp_flag(const std::string& flag, const std::string& value, SimOptions& opt, std::string& error) {
@@ -55,6 +55,7 @@ inline bool local_milp_flag(const std::string& flag, const std::string& value, S
                : flag == "--explored-margin" ? &opt.explored_margin
                : flag == "--local-explorers" ? &opt.local_explorers
                : flag == "--search-restarts" ? &opt.search_restarts
+               : flag == "--search-restart-calls" ? &opt.search_restart_calls
                                              : nullptr;
   if (field == nullptr) return false;
   const long most = field == &opt.search_restarts ? eta::planner::kMaxSearchRestarts : 255;

@@ -221,7 +221,7 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
       }
     }
     // Restarts only where the node's LP bound leaves room above the positions found.
-    if (sv->search_restarts > 0 && s.weighted != INT64_MIN) {
+    if (sv->search_restarts > 0 && sv->heuristic_calls < sv->restart_calls && s.weighted != INT64_MIN) {
       const milp::ProblemView<T>& p = *sv->problem;
       T bound = p.objective_offset();
       for (Index j = 0; j < p.cols(); ++j) bound += p.cost(j) * lp_x[j];

@@ -145,6 +145,7 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       for (std::size_t i = 0; i < local_.robots.size(); ++i) here[i] = local_.robots[i].pos;
       mem_.start.search_evaluations = settings_.search_evaluations;
       mem_.start.search_restarts = settings_.search_restarts;
+      mem_.start.restart_calls = settings_.search_restart_calls == 255 ? 0xFFFFFFFFu : settings_.search_restart_calls;
       if (model::index_columns(mem_.problem, f, model::view(local_), mem_.start)) {
         if (model::start_solution(mem_.start, Span<const Point<T>>(here, local_.robots.size()), mem_.start.x)) {
           s.initial_solution = mem_.start.x;

@@ -179,7 +179,7 @@ TEST_SUITE("model") {
   TEST_CASE("position search: scores as the MILP counts, only improves, stays where robots may end") {
     static eta::model::StartWorkspace<double, 160, 2048, 4> start;
     eta::sim::SplitMix64 rng{77};
-    int improved = 0, restarts_gained = 0;
+    int improved = 0, restarts_gained = 0, restart_calls_gained = 0;
     for (int trial = 0; trial < 60; ++trial) {
       const int robots = 2 + trial % 3;
       const World w = random_world(rng, robots);
@@ -266,9 +266,49 @@ TEST_SUITE("model") {
                                                     150, static_cast<std::uint32_t>(trial), sv.relations);
       CHECK(r2.weighted == r1.weighted);
       for (std::size_t i = 0; i < n; ++i) CHECK((restarted_again[i].x == restarted[i].x && restarted_again[i].y == restarted[i].y));
+      // The heuristic restarts at the first restart_calls calls of a solve only: a later call
+      // gives what a solve without restarts gives there, an earlier one no less. The LP point:
+      // the random positions, every other column at its upper bound (a bound that leaves room).
+      static double lp[160];  // the StartWorkspace's columns
+      REQUIRE(p.cols() <= 160);
+      for (eta::milp::Index j = 0; j < p.cols(); ++j) lp[j] = p.col_ub(j);
+      for (std::size_t i = 0; i < n; ++i) {
+        lp[f.x[i]] = at[i].x;
+        lp[f.y[i]] = at[i].y;
+      }
+      const auto calls = [&](std::uint32_t restart_calls) {
+        sv.search_evaluations = 150;
+        sv.search_restarts = 3;
+        sv.restart_calls = restart_calls;
+        sv.heuristic_calls = 0;
+        struct Objectives {
+          double at[3];  // of each call's point (-1e300: none)
+          double operator[](std::size_t k) const { return at[k]; }
+        } z{};
+        for (std::size_t call = 0; call < 3; ++call) {
+          const double* x = eta::model::complete_lp_positions<double>(&sv, lp);
+          double v = -1e300;
+          if (x != nullptr) {
+            v = p.objective_offset();
+            for (eta::milp::Index j = 0; j < p.cols(); ++j) v += p.cost(j) * x[j];
+          }
+          z.at[call] = v;
+        }
+        CHECK(sv.heuristic_calls == 3);
+        return z;
+      };
+      const auto none = calls(0), first = calls(1), every = calls(0xFFFFFFFFu);
+      CHECK(first[0] >= none[0]);
+      CHECK(first[1] == none[1]);
+      CHECK(first[2] == none[2]);
+      for (std::size_t call = 0; call < 3; ++call) CHECK(every[call] >= none[call]);
+      restart_calls_gained += every[1] > none[1] ? 1 : 0;
+      sv.search_restarts = 0;
+      sv.restart_calls = 0xFFFFFFFFu;
     }
     MESSAGE("random positions improved by the search: " << improved << " of 60; restarts improved the Staged descent's "
-                                                        << restarts_gained << " times");
+                                                        << restarts_gained << " times; restarts at a later heuristic call "
+                                                        << restart_calls_gained << " times");
     CHECK(improved >= 30);
   }
 

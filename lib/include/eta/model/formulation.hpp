@@ -83,6 +83,8 @@ struct StartView {
   /// Restarts (restart_positions()) per heuristic call whose positions score below the node's
   /// LP bound; > 0 also makes every descent Staged. 0: one Sweep descent (per start).
   std::uint32_t search_restarts = 0;
+  /// Heuristic calls of a solve (counted by heuristic_calls) that may restart: the first ones.
+  std::uint32_t restart_calls = 0xFFFFFFFFu;
   std::uint32_t heuristic_calls = 0;  ///< reset by index_columns()
 };
 /// Robots: the most robots a problem has whose positions the heuristic searches (more: the LP's
@@ -120,8 +122,8 @@ bool start_solution(const StartView<T>& s, Span<const Point<T>> positions, T* x)
 
 /// Settings::heuristic for a formulation (ctx: a StartView): the LP's positions, moved into the
 /// robots' feasible sets and improved by improve_positions() (the first call also searches from
-/// where the robots are), then by restart_positions() where s.search_restarts asks and the LP
-/// bound leaves room, completed by start_solution().
+/// where the robots are), then by restart_positions() where s.search_restarts asks, the call is
+/// one of the first s.restart_calls and the LP bound leaves room, completed by start_solution().
 template <typename T>
 const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept;
 

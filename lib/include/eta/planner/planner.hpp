@@ -66,12 +66,16 @@ struct PlannerSettings {
   /// Scorings the position search (model/position_search.hpp) may spend per heuristic call of a
   /// solve (0: the LP's positions are completed as they are).
   std::uint32_t search_evaluations = 500;
-  /// Restarts of the position search (model::restart_positions) at each heuristic call whose
-  /// positions score below the node's LP bound, each up to search_evaluations scorings, with
-  /// Staged descents (0..kMaxSearchRestarts; 0: one Sweep descent, the default). 8 reaches CBC's
-  /// optimum on 36 of the paper run's 40 local MILPs instead of 33, at up to 3x the
-  /// instructions of the costliest calls (README, "The local optimum").
-  std::uint8_t search_restarts = 0;
+  /// Restarts of the position search (model::restart_positions) at each of the first
+  /// search_restart_calls heuristic calls of a solve whose positions score below the node's LP
+  /// bound, each up to search_evaluations scorings, with Staged descents (0..kMaxSearchRestarts;
+  /// 0: one Sweep descent per call). 8 at the first 2 calls reaches CBC's optimum on 36 of the
+  /// paper run's 40 local MILPs (33 without) at 11.5 M / 64 M instructions per planning call on
+  /// the M4, median / max (README, "The local optimum").
+  std::uint8_t search_restarts = 8;
+  /// How many heuristic calls of a solve (the first ones: the root's, then every
+  /// heuristic_period nodes) may restart; later calls descend once. 255: every call.
+  std::uint8_t search_restart_calls = 2;
   std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
   std::uint32_t heuristic_pivot_percent = 10;  ///< milp::Settings::heuristic_pivot_percent of the local solves
   bool improve_incumbent = true;               ///< milp::Settings::improve_incumbent of the local solves

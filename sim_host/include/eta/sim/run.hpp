@@ -49,6 +49,7 @@ struct SimOptions {
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
+  int search_restart_calls = -1;   ///< ETA: PlannerSettings::search_restart_calls (-1: the planner's default)
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   /// ETA runs: also solve CGO on every period's world (the team's state at its start) and record
