@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The exploring settings explore: on generated scenarios (eta_sim --scenario random:SEED, target
+assignment, 20 periods), the quality benchmark's exploring row (sim_host/tools/quality.py: the
+explored grid's largest rectangles in reach, grown by the sensing square, E of every local robot)
+ends with more of the box explored (mean share, by at least MIN_POINTS percentage points), knows
+more targets and covers more than the default (the closest stored squares), with no violation in
+either. Deterministic: the same binary gives the same verdict on an idle and on a busy machine.
+
+usage: check_explore.py ETA_SIM [SEEDS] [MIN_POINTS]"""
+import os
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "sim_host", "tools"))
+from quality import RUN, run  # noqa: E402  (the quality benchmark's exploring row and runner)
+
+
+def totals(sim, seed, extra, out):
+    m, _, box = run(sim, "random:%d" % seed, "intdirtgt", 20, 1, out, extra=extra)
+    return dict(covered=sum(m["covered"]), known=sum(m["known"]), share=m["explored_area"][-1] / box,
+                violations=m["violations"])
+
+
+def main():
+    sim = sys.argv[1]
+    seeds = int(sys.argv[2]) if len(sys.argv) > 2 else 20
+    min_points = float(sys.argv[3]) if len(sys.argv) > 3 else 5.0
+    rows = {"default": [], "exploring": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "run.json")
+        for seed in range(1, seeds + 1):  # a failing run exits with quality's message (no PASS)
+            rows["default"].append(totals(sim, seed, [], out))
+            rows["exploring"].append(totals(sim, seed, RUN["intdirtgt-explore"][1], out))
+    total = {}
+    for name, rs in rows.items():
+        total[name] = dict(covered=sum(r["covered"] for r in rs), known=sum(r["known"] for r in rs),
+                           share=100.0 * sum(r["share"] for r in rs) / len(rs),
+                           violations=sum(r["violations"] for r in rs))
+        t = total[name]
+        print("%-9s %d scenarios x 20 periods: covered %d known %d explored at the end %.1f%% of the box, violations %d"
+              % (name, len(rs), t["covered"], t["known"], t["share"], t["violations"]))
+    d, e = total["default"], total["exploring"]
+    problems = []
+    if e["share"] < d["share"] + min_points:
+        problems.append("explored %.1f%% is not %.1f points above the default's %.1f%%" % (e["share"], min_points, d["share"]))
+    if e["known"] <= d["known"]:
+        problems.append("knows %d targets, the default %d" % (e["known"], d["known"]))
+    if e["covered"] <= d["covered"]:
+        problems.append("covers %d targets, the default %d" % (e["covered"], d["covered"]))
+    if d["violations"] or e["violations"]:
+        problems.append("violations")
+    print("PASS" if not problems else "FAIL: exploring " + "; ".join(problems))
+    return 0 if not problems else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
