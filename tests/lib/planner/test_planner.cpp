@@ -478,6 +478,21 @@ TEST_SUITE("planner") {
       static eta::planner::Planner<eta::planner::DefaultConfig> no_grid;  // DefaultConfig: no explored grid
       CHECK(no_grid.init(g_bus.radio(0), s) == eta::Status::NotSupported);
       CHECK(no_grid.explored_grid().n == 0);
+      // The exploring preset: the grid's rectangles in reach, grown by the sensing square, E of
+      // every robot; the rest of the base kept; a grid Config accepts it, DefaultConfig not.
+      static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == 0);
+      static_assert(eta::planner::exploring_settings().explored_view == eta::planner::ExploredView::Reach);
+      eta::planner::PlannerSettings base;
+      base.rounds = 3;
+      base.local_explorers = 1;
+      const eta::planner::PlannerSettings e = eta::planner::exploring_settings(base);
+      CHECK(e.explored_view == eta::planner::ExploredView::Reach);
+      CHECK(e.explored_margin_percent == 100);
+      CHECK(e.local_explorers == 0);
+      CHECK(e.rounds == 3);
+      CHECK(e.search_restarts == base.search_restarts);
+      CHECK(no_grid.init(g_bus.radio(0), e) == eta::Status::NotSupported);
+      CHECK(g_planners[0].init(g_bus.radio(0), e) == eta::Status::Ok);
     }
     s.explored_view = eta::planner::ExploredView::Closest;
     static eta::planner::Planner<eta::planner::DefaultConfig> fresh;

@@ -45,9 +45,9 @@ enum class ExploredView : std::uint8_t {
   Closest = 0,
   /// The largest rectangles of explored ground within self's reach this period, from the
   /// explored grid (never full; needs Config's Grid > 0, else init() says NotSupported), largest
-  /// first. With explored_margin_percent 100 and local_explorers 1: more area explored and more
-  /// targets known and covered (README), but the planner reaches the local optimum less often on
-  /// the paper run, so it is not the default.
+  /// first. With explored_margin_percent 100 (exploring_settings(), ExploringConfig): +28% targets
+  /// covered and 58% of the box explored against 47% on the quality benchmark (README), at 5.6x
+  /// the M4 instructions and with the local optimum found less often, so it is not the default.
   Reach,
   kCount
 };
@@ -287,6 +287,21 @@ struct Config {
 };
 /// The MCU default: the capacities of config.hpp, no explored grid.
 using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+/// DefaultConfig with the 64 x 64 explored grid (512 B) that exploring_settings() needs.
+using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
+
+/// `base` with the opt-in that explores most (README, "Why the teams explore little"): the
+/// local MILP's explored rectangles are the largest explored ground within self's reach (the
+/// grid: a Config with Grid > 0 such as ExploringConfig), grown by the sensing square, E of every
+/// local robot. Measured on the quality benchmark: 1,520 targets covered against 1,192 and 58% of
+/// the box explored against 47%; 64.0 M / 82.8 M M4 instructions per planning call (median /
+/// max) against 11.5 M / 64.0 M.
+constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
+  base.explored_view = ExploredView::Reach;
+  base.explored_margin_percent = 100;
+  base.local_explorers = 0;
+  return base;
+}
 
 namespace internal {
 template <typename Cfg>
