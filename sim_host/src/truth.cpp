@@ -227,6 +227,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   ps.neighbours = static_cast<std::uint8_t>(s.k);
   ps.authenticate = o.authenticate;
   ps.key = o.key;
+  if (o.exploring) ps = planner::exploring_settings(ps);
   if (o.local_explored >= 0) ps.local_explored = static_cast<std::uint8_t>(o.local_explored);
   if (o.explored_view >= 0) ps.explored_view = static_cast<planner::ExploredView>(o.explored_view);
   if (o.explored_margin >= 0) ps.explored_margin_percent = static_cast<std::uint8_t>(o.explored_margin);

@@ -42,7 +42,7 @@ int usage(const std::string& why) {
   std::cerr << "eta_local_vs_cbc: " << why << "\n"
             << "usage: eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]\n"
                "                        [--generic-node-limit N] [--eta-nodes N] [--local-explored N]\n"
-               "                        [--explored-view closest|reach] [--explored-margin P] [--local-explorers N]\n"
+               "                        [--preset default|exploring] [--explored-view closest|reach] [--explored-margin P] [--local-explorers N]\n"
                "                        [--search-restarts N] [--search-restart-calls N]\n";
   return 2;
 }

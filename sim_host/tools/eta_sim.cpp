@@ -29,6 +29,9 @@ const char* kUsage =
     "                          tables and JSON count its frames injected and accepted\n"
     "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
+    "  --preset P              ETA methods: default, or exploring (planner::exploring_settings(): the\n"
+    "                          grid's rectangles in reach, grown by the sensing square, E of every local\n"
+    "                          robot; the flags below override it)\n"
     "  --local-explored N      ETA methods: explored rectangles in each local MILP (default: the planner's, 2)\n"
     "  --explored-view V       ETA methods: closest (the stored rectangles closest to self; the default)\n"
     "                          or reach (the largest explored rectangles within self's reach, from the grid)\n"
@@ -102,7 +105,7 @@ int main(int argc, char** argv) {
     } else if (a == "--eta-nodes" || a == "--cgo-nodes") {
       if (!value(v) || !to_long(v, 1, 10000000, n)) return usage_error(a + " needs an integer in [1, 10000000]");
       (a == "--eta-nodes" ? opt.eta_nodes : opt.cgo_nodes) = static_cast<std::uint32_t>(n);
-    } else if (a == "--explored-view" || a == "--explored-margin" || a == "--local-explorers" || a == "--local-explored" ||
+    } else if (a == "--preset" || a == "--explored-view" || a == "--explored-margin" || a == "--local-explorers" || a == "--local-explored" ||
                a == "--search-restarts" || a == "--search-restart-calls") {
       std::string error = a + " needs a value";
       if (!value(v) || (eta::sim::tools::local_milp_flag(a, v, opt, error), !error.empty())) return usage_error(error);

@@ -30,10 +30,10 @@ METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt", "intdirtgt-explore"]
 LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt",
         "intdirtgt-explore": "ETA w/Int.Dir.Tgt, exploring"}
 # eta_sim's --method and options per row: the exploring row is target assignment with the opt-in
-# explored view that explores most (the explored grid's rectangles in reach, grown by the sensing
-# square, E of every local robot: explore_sweep.py).
+# that explores most, planner::exploring_settings() (the explored grid's rectangles in reach, grown
+# by the sensing square, E of every local robot: explore_sweep.py).
 RUN = {m: (m, []) for m in METHODS}
-RUN["intdirtgt-explore"] = ("intdirtgt", ["--explored-view", "reach", "--explored-margin", "100"])
+RUN["intdirtgt-explore"] = ("intdirtgt", ["--preset", "exploring"])
 
 
 def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):

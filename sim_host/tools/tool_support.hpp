@@ -37,12 +37,21 @@ inline std::uint64_t monotonic_us() {
 }
 
 /// The local MILP's explored-rectangle and search flags, shared by eta_sim and eta_local_vs_cbc:
+/// --preset default|exploring (planner::exploring_settings(); the other flags override it),
 /// --local-explored N, --explored-view closest|reach, --explored-margin P, --local-explorers N,
 /// --search-restarts N, --search-restart-calls N.
 /// @return false when `flag` is none of them; else true, with `error` empty when `value` was
 /// stored into opt.
 inline bool local_milp_flag(const std::string& flag, const std::string& value, SimOptions& opt, std::string& error) {
   error.clear();
+  if (flag == "--preset") {
+    if (value == "default" || value == "exploring") {
+      opt.exploring = value == "exploring";
+    } else {
+      error = "--preset needs default or exploring";
+    }
+    return true;
+  }
   if (flag == "--explored-view") {
     if (value == "closest" || value == "reach") {
       opt.explored_view = value == "reach" ? 1 : 0;

@@ -48,6 +48,7 @@ struct SimOptions {
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
+  bool exploring = false;          ///< ETA: planner::exploring_settings() first (the fields here override it)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
   int search_restart_calls = -1;   ///< ETA: PlannerSettings::search_restart_calls (-1: the planner's default)
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
