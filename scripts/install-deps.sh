@@ -5,7 +5,7 @@ set -euo pipefail
 PACKAGES=(cmake make g++ clang libclang-rt-14-dev valgrind python3 libeigen3-dev doctest-dev pkg-config
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf qemu-system-misc
-  coinor-cbc coinor-libcbc-dev cyclonedds-dev cyclonedds-tools iproute2 chromium fonts-dejavu-core)
+  coinor-cbc coinor-libcbc-dev nlohmann-json3-dev libcli11-dev cyclonedds-dev cyclonedds-tools iproute2 chromium fonts-dejavu-core)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

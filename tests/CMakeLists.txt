@@ -16,6 +16,7 @@ set(ETA_UNIT_TESTS
   lib/wire/test_codec.cpp
   lib/wire/test_auth.cpp
   lib/planner/test_planner.cpp
+  lib/planner/test_overflow.cpp
   port/test_null_port.cpp
   port/test_serial_port.cpp
 )
@@ -211,13 +212,14 @@ if(NOT CMAKE_CROSSCOMPILING)
     endif()
   endif()
   # doctest_lite (the rv32imac suite's harness) reports failures, goes on after a CHECK and ends
-  # a test case at a REQUIRE: 6 cases, 2 failing, with the values and captures of the failure.
+  # a test case at a REQUIRE, fails a case at ADD_FAIL_CHECK_AT (the test main's unexpected
+  # eta assert): 7 cases, 3 failing, with the values and captures of the failure.
   add_executable(eta_doctest_lite_selftest support/doctest_lite/selftest.cpp)
   target_include_directories(eta_doctest_lite_selftest PRIVATE support/doctest_lite)
   eta_strict_warnings(eta_doctest_lite_selftest)
   add_test(NAME eta.doctest_lite.reports_failures COMMAND ${CMAKE_COMMAND} -DCMD=$<TARGET_FILE:eta_doctest_lite_selftest>
     -DEXPECT_RC=1 -DEXPECT_STREAM=stdout
-    "-DEXPECT_REGEX=CHECK\\( one == two \\) is NOT correct!\n  values: CHECK\\( 1 == 2 \\)\n  logged: two := 2\n.*REQUIRE_FALSE\\( true \\) is NOT correct!.*test cases: 6 \\| 4 passed \\| 2 failed \\| 0 skipped\n\\[doctest\\] assertions: 13 \\| 11 passed \\| 2 failed"
+    "-DEXPECT_REGEX=CHECK\\( one == two \\) is NOT correct!\n  values: CHECK\\( 1 == 2 \\)\n  logged: two := 2\n.*REQUIRE_FALSE\\( true \\) is NOT correct!.*lib/somewhere.hpp:42: ERROR: unexpected eta assert: container_full\n.*test cases: 7 \\| 4 passed \\| 3 failed \\| 0 skipped\n\\[doctest\\] assertions: 15 \\| 12 passed \\| 3 failed"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_cli.cmake)
   # Frame authentication and the attacker (tests/tools/check_attack.py, eta_sim --json): with
   # --auth the allocation is the plain one; forged, replayed and spoofed frames are all refused

@@ -191,8 +191,8 @@ void write_json(const RunReport& r, std::ostream& os) {
        << ", \"bytes_per_robot_period\": " << fmt(m.bytes_per_robot_period, 3) << ", \"max_frame_bytes\": " << m.max_frame_bytes
        << ", \"trace_hash\": \"" << hex(m.trace_hash) << "\", ";
     os << "\"authenticated\": " << (r.options.authenticate ? "true" : "false") << ", \"attack_injected\": " << m.attack_injected
-       << ", \"attack_accepted\": " << m.attack_accepted << ", \"knowledge_full\": " << m.knowledge_full
-       << ", \"peers_full\": " << m.peers_full << ", \"dropped\": {";
+       << ", \"attack_accepted\": " << m.attack_accepted
+       << ", \"dropped\": {";
     for (std::size_t d = 1; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
       os << (d > 1 ? ", " : "") << '"' << wire::to_string(static_cast<wire::Drop>(d)) << "\": " << m.frames_dropped[d];
     }

@@ -244,7 +244,8 @@ TEST_SUITE("port") {
     d.claims[2] = 200;
     d.telemetry.frames_sent = 99;
     d.telemetry.dropped[3] = 5;
-    d.telemetry.knowledge_full = 8;
+    d.telemetry.overflow.targets_replaced = 8;
+    d.telemetry.overflow.sensing_unshared = 3;
     d.info.status = eta::milp::MilpStatus::NodeLimitFeasible;
     d.info.objective = eta::Scalar(42.5);
     d.info.weights.alpha = -7;
@@ -267,7 +268,8 @@ TEST_SUITE("port") {
     CHECK(e.claims[2] == 200);
     CHECK(e.telemetry.frames_sent == 99);
     CHECK(e.telemetry.dropped[3] == 5);
-    CHECK(e.telemetry.knowledge_full == 8);
+    CHECK(e.telemetry.overflow.targets_replaced == 8);
+    CHECK(e.telemetry.overflow.sensing_unshared == 3);
     CHECK(e.info.status == eta::milp::MilpStatus::NodeLimitFeasible);
     CHECK(e.info.objective == d.info.objective);
     CHECK(e.info.weights.alpha == -7);

@@ -7,7 +7,7 @@
 namespace eta::planner {
 using namespace internal;
 
-Peer* PlannerCore::peer(std::uint16_t id, bool create) noexcept {
+Peer* PlannerCore::peer(std::uint16_t id, bool create, const Point<T>* at) noexcept {
   Peer* free_slot = nullptr;
   Peer* stalest = nullptr;
   for (Peer& p : peers_) {
@@ -19,7 +19,22 @@ Peer* PlannerCore::peer(std::uint16_t id, bool create) noexcept {
   }
   if (!create) return nullptr;
   Peer* slot = free_slot != nullptr ? free_slot : stalest;
+  if (slot == nullptr && at != nullptr) {
+    // Every slot holds a peer heard this round: keep the nearest (the neighbours are the k
+    // closest), never evicting a neighbour already selected this period.
+    T worst = dist2(self_.pos, *at);
+    for (Peer& p : peers_) {
+      bool neighbour = false;
+      for (std::size_t k = 0; k < nbr_count_; ++k) neighbour = neighbour || nbr_idx_[k] == &p - peers_;
+      const T d = dist2(self_.pos, p.state.pos);
+      if (!neighbour && d > worst) {
+        worst = d;
+        slot = &p;
+      }
+    }
+  }
   if (slot == nullptr) return nullptr;
+  if (slot->used) ++tel_.overflow.peers_replaced;
   *slot = Peer{};
   slot->used = true;
   slot->id = id;
@@ -40,8 +55,14 @@ void PlannerCore::handle(const std::uint8_t* buf, std::size_t len) noexcept {
   if ((d = wire::decode(f, m)) != wire::Drop::None) return drop(d);
   if (f.header.round != round_) return drop(wire::Drop::Stale);
   if (m.type == wire::MsgType::Assignment && m.count > kMaxTargets) return drop(wire::Drop::Overflow);
-  Peer* p = peer(f.header.sender, true);  // any valid frame introduces its sender
-  if (p == nullptr) return drop(wire::Drop::Overflow);
+  // Any valid frame introduces its sender; a State or an Intention says where it is.
+  const bool placed = m.type == wire::MsgType::State || m.type == wire::MsgType::Intention;
+  const Point<T> at = placed ? from_wire(m.state.pos) : Point<T>{};
+  Peer* p = peer(f.header.sender, true, placed ? &at : nullptr);
+  if (p == nullptr) {
+    ++tel_.overflow.peers_dropped;
+    return drop(wire::Drop::Overflow);
+  }
   if ((d = p->replay.accept(f.header.seq)) != wire::Drop::None) return drop(d);
   apply(*p, m);
   ++tel_.frames_received;

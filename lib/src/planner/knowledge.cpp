@@ -95,7 +95,14 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
 
 Status PlannerCore::observe_target(const model::Target<T>& t) noexcept {
   if (!started_ || !finite_point(t.pos) || t.required == 0) return Status::InvalidArgument;
-  if (seen_targets_.push_back(t) != Status::Ok) return Status::Full;
+  bool shared = false;
+  for (model::Target<T>& s : seen_targets_) {
+    if (s.id == t.id) {
+      s = t;
+      shared = true;
+    }
+  }
+  if (!shared && seen_targets_.try_push_back(t) != Status::Ok) ++tel_.overflow.sensing_unshared;
   return learn_target(t);
 }
 
@@ -106,27 +113,37 @@ Status PlannerCore::learn_target(const model::Target<T>& t) noexcept {
       return Status::Ok;
     }
   }
-  if (targets_.push_back(KnownTarget{t, round_}) != Status::Ok) {
-    // Full: replace the stalest entry if it is older than this round.
-    KnownTarget* old = nullptr;
-    for (KnownTarget& k : targets_) {
-      if (k.round != round_ && (old == nullptr || wire::seq_newer(old->round, k.round))) old = &k;
-    }
-    if (old == nullptr) {
-      ++tel_.knowledge_full;
-      return Status::Full;
-    }
-    *old = KnownTarget{t, round_};
+  if (targets_.try_push_back(KnownTarget{t, round_}) == Status::Ok) return Status::Ok;
+  // Full: replace the stalest entry older than this round; if every entry is of this round,
+  // keep the nearest to self (the local MILP takes the closest ones).
+  KnownTarget* old = nullptr;
+  for (KnownTarget& k : targets_) {
+    if (k.round != round_ && (old == nullptr || wire::seq_newer(old->round, k.round))) old = &k;
   }
+  if (old == nullptr) {
+    T worst = dist2(self_.pos, t.pos);
+    for (KnownTarget& k : targets_) {
+      const T d = dist2(self_.pos, k.target.pos);
+      if (d > worst) {
+        worst = d;
+        old = &k;
+      }
+    }
+  }
+  if (old == nullptr) {
+    ++tel_.overflow.targets_dropped;
+    return Status::Full;
+  }
+  *old = KnownTarget{t, round_};
+  ++tel_.overflow.targets_replaced;
   return Status::Ok;
 }
 
 Status PlannerCore::observe_obstacle(const Rect<T>& r) noexcept {
   if (!started_ || !valid_rect(r)) return Status::InvalidArgument;
-  for (const Rect<T>& o : seen_obstacles_) {
-    if (near(o, r)) return Status::Ok;
-  }
-  if (seen_obstacles_.push_back(r) != Status::Ok) return Status::Full;
+  bool shared = false;
+  for (const Rect<T>& o : seen_obstacles_) shared = shared || near(o, r);
+  if (!shared && seen_obstacles_.try_push_back(r) != Status::Ok) ++tel_.overflow.sensing_unshared;
   return learn_obstacle(r);
 }
 
@@ -139,10 +156,24 @@ Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
       return Status::Ok;
     }
   }
-  if (obstacles_.push_back(r) != Status::Ok) {
-    ++tel_.knowledge_full;
+  if (obstacles_.try_push_back(r) == Status::Ok) return Status::Ok;
+  // Full: keep the obstacles nearest to self (the ones its moves and reachability checks meet;
+  // an evicted far one is learned again when the robot comes near it).
+  Rect<T>* far = nullptr;
+  T worst = dist2(self_.pos, r);
+  for (Rect<T>& o : obstacles_) {
+    const T d = dist2(self_.pos, o);
+    if (d > worst) {
+      worst = d;
+      far = &o;
+    }
+  }
+  if (far == nullptr) {
+    ++tel_.overflow.obstacles_dropped;
     return Status::Full;
   }
+  *far = r;
+  ++tel_.overflow.obstacles_replaced;
   return Status::Ok;
 }
 
@@ -154,7 +185,7 @@ Status PlannerCore::observe_explored(const Rect<T>& r) noexcept {
 bool PlannerCore::remember_explored(const Rect<T>& r) noexcept {
   (void)model::grid_mark(mem_.grid, r);  // Invalid (a bad rectangle, or no grid) marks nothing
   if (model::add_explored(explored_.view(), r) != model::ExploreResult::Dropped) return true;
-  ++tel_.knowledge_full;
+  ++tel_.overflow.explored_dropped;
   return false;
 }
 

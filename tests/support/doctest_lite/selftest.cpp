@@ -36,6 +36,12 @@ TEST_SUITE("doctest_lite") {
 
   TEST_CASE("nothing ran after the require") { CHECK_FALSE(g_after_require); }
 
+  TEST_CASE("ADD_FAIL_CHECK_AT fails the case at the given place and the case goes on") {
+    CHECK(doctest::is_running_in_test);
+    ADD_FAIL_CHECK_AT("lib/somewhere.hpp", 42, "unexpected eta assert: " << "container_full");
+    g_after_require = false;
+  }
+
   TEST_CASE_TEMPLATE("a template case runs once per type", T, float, double) {
     CHECK(static_cast<T>(0.5) + static_cast<T>(0.25) == doctest::Approx(0.75));
   }

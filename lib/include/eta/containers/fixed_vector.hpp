@@ -26,9 +26,17 @@ class VectorView {
   T* end() const noexcept { return data_ + *size_; }
   Span<T> span() const noexcept { return Span<T>(data_, *size_); }
 
-  /// @retval Status::Full no room (the vector is unchanged; the handler is told).
+  /// Appends where the caller guarantees room (a bound it checked or sized for): a full vector is
+  /// the caller's bug, reported to the assert handler. @retval Status::Full no room (unchanged).
   Status push_back(const T& value) noexcept {
     if (!ETA_ASSERT(*size_ < capacity_, ErrorCode::ContainerFull)) return Status::Full;
+    data_[(*size_)++] = value;
+    return Status::Ok;
+  }
+  /// Appends where running full is an expected outcome (a store the world can fill): no assert.
+  /// @retval Status::Full no room (the vector is unchanged); the caller applies its policy.
+  Status try_push_back(const T& value) noexcept {
+    if (*size_ >= capacity_) return Status::Full;
     data_[(*size_)++] = value;
     return Status::Ok;
   }
@@ -98,6 +106,7 @@ class FixedVector {
   const T* end() const noexcept { return data_ + size_; }
 
   Status push_back(const T& v) noexcept { return view().push_back(v); }
+  Status try_push_back(const T& v) noexcept { return view().try_push_back(v); }
   Status pop_back() noexcept { return view().pop_back(); }
   Status resize(std::size_t n) noexcept { return view().resize(n); }
   Status erase(std::size_t i) noexcept { return view().erase(i); }

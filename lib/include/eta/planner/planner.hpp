@@ -104,6 +104,27 @@ struct PlannerSettings {
   wire::AuthKey key{};  ///< the team's key: provisioned, never sent
 };
 
+/// What the planner's full stores did, per store, since init() (README, "Reliability"). A busy
+/// world fills them; none of this is an error, and nothing halts.
+struct OverflowCounts {
+  std::uint32_t targets_replaced = 0;    ///< a known target evicted for a new one: the stalest (not
+                                         ///< seen this round), else the farthest from self when the new one is nearer
+  std::uint32_t targets_dropped = 0;     ///< a new target not kept: every known one is of this round and nearer
+  std::uint32_t obstacles_replaced = 0;  ///< the farthest known obstacle evicted for a nearer new one
+  std::uint32_t obstacles_dropped = 0;   ///< a new obstacle not kept: every known one is nearer
+  std::uint32_t explored_dropped = 0;    ///< reported explored rectangles the store dropped (model::add_explored;
+                                         ///< the explored grid, where there is one, still marks them)
+  std::uint32_t peers_replaced = 0;      ///< a peer evicted for a new sender: the stalest, else the farthest
+                                         ///< (never a neighbour of this period) when the new one is nearer
+  std::uint32_t peers_dropped = 0;       ///< frames whose sender found no peer slot (also counted as Drop::Overflow)
+  std::uint32_t sensing_unshared = 0;    ///< own observations of a period beyond what share() holds
+                                         ///< (kMaxTargets targets, kMaxObstacles obstacles): learned, not sent
+  std::uint32_t total() const noexcept {
+    return targets_replaced + targets_dropped + obstacles_replaced + obstacles_dropped + explored_dropped +
+           peers_replaced + peers_dropped + sensing_unshared;
+  }
+};
+
 /// Counters since init(); nothing here is reset by a period.
 struct Telemetry {
   std::uint32_t frames_sent = 0;
@@ -120,7 +141,7 @@ struct Telemetry {
   std::uint32_t forced_factorizations = 0;  ///< of those, forced by the solver's stability check
   std::uint32_t factor_peak = 0;            ///< peak factor pool use of any solve [entries]
   std::uint32_t fallbacks = 0;   ///< planned positions refused by the exact reachability check
-  std::uint32_t knowledge_full = 0;  ///< observations that found the knowledge store full
+  OverflowCounts overflow;        ///< what the full stores did (targets, obstacles, explored, peers)
 };
 
 /// What plan() / update() decided, for tests and metrics.
@@ -180,6 +201,9 @@ class PlannerCore {
   /// Starts period `round` at the robot's current state. @retval InvalidArgument: NaN, ranges <= 0,
   /// outside the box, bad tau (the previous state is kept).
   Status begin_period(std::uint16_t round, const model::Robot<Scalar>& self, const Rect<Scalar>& box, Scalar tau) noexcept;
+  /// What the robot's own sensors see now (after begin_period()): learned, and shared by share().
+  /// @retval Full the knowledge store was full and kept the others (OverflowCounts says which
+  /// way); @retval InvalidArgument before begin_period(), NaN, required 0 / an empty rectangle.
   Status observe_target(const model::Target<Scalar>& t) noexcept;
   Status observe_obstacle(const Rect<Scalar>& r) noexcept;
   /// Explored area known otherwise (e.g. the mission's initial explored region); not shared.
@@ -208,9 +232,13 @@ class PlannerCore {
   Span<const std::uint8_t> claims() const noexcept { return Span<const std::uint8_t>(my_claims_, my_claim_count_); }
 
  private:
-  Peer* peer(std::uint16_t id, bool create) noexcept;
-  /// Knowledge from own sensing or a neighbour's report: a target by id (the stalest evicted
-  /// when full), an obstacle merged with a near copy (their union).
+  /// The peer slot of `id`; with `create`, a new one for an unknown id (a free slot, else the
+  /// stalest peer, else, when `at` gives the sender's reported position, the farthest peer that
+  /// is no neighbour of this period and farther than `at`). nullptr: no slot (counted by the caller).
+  Peer* peer(std::uint16_t id, bool create, const Point<Scalar>* at = nullptr) noexcept;
+  /// Knowledge from own sensing or a neighbour's report: a target by id, an obstacle merged with
+  /// a near copy (their union). Full stores follow OverflowCounts' policies: targets keep the
+  /// fresh and the near ones, obstacles the near ones.
   Status learn_target(const model::Target<Scalar>& t) noexcept;
   Status learn_obstacle(const Rect<Scalar>& r) noexcept;
   void select_neighbours(bool with_intentions) noexcept;
@@ -249,7 +277,7 @@ class PlannerCore {
   FixedVector<Rect<Scalar>, kMaxObstacles> obstacles_;
   FixedVector<Rect<Scalar>, kMaxExplored> explored_;
   /// An explored rectangle from outside into the grid and the store. @return false when the
-  /// store dropped it (counted as knowledge_full).
+  /// store dropped it (counted as OverflowCounts::explored_dropped).
   bool remember_explored(const Rect<Scalar>& r) noexcept;
   // This period's own sensing, shared by share().
   FixedVector<model::Target<Scalar>, kMaxTargets> seen_targets_;

@@ -33,7 +33,7 @@ namespace eta::port::sitl {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "fields travel in the byte order of both ends: little-endian");
 
-inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::uint8_t kVersion = 2;  ///< 2: Done carries the planner's OverflowCounts
 
 /// The compile-time configuration both ends must share to plan the same (capacities, MTU, scalar).
 constexpr std::uint32_t config_fingerprint() noexcept {
@@ -215,7 +215,10 @@ template <typename IO> void fields(IO& io, Done& m) {
   io(t.solves);
   for (auto& s : t.status) io(s);
   io(t.nodes_total); io(t.nodes_max); io(t.pivots_total); io(t.pivots_max); io(t.shrinks); io(t.factorizations);
-  io(t.forced_factorizations); io(t.factor_peak); io(t.fallbacks); io(t.knowledge_full);
+  io(t.forced_factorizations); io(t.factor_peak); io(t.fallbacks);
+  planner::OverflowCounts& o = t.overflow;
+  io(o.targets_replaced); io(o.targets_dropped); io(o.obstacles_replaced); io(o.obstacles_dropped);
+  io(o.explored_dropped); io(o.peers_replaced); io(o.peers_dropped); io(o.sensing_unshared);
   planner::PlanInfo& i = m.info;
   io(i.status); io(i.local_robots); io(i.local_targets); io(i.stats.binaries); io(i.stats.binaries_naive);
   io(i.stats.rows); io(i.stats.cols); io(i.weights.alpha); io(i.weights.beta); io(i.weights.gamma); io(i.weights.delta);

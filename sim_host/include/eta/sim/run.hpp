@@ -131,8 +131,12 @@ struct MethodResult {
   std::vector<std::uint64_t> robot_frames_sent, robot_frames_received;  ///< ETA: per robot (scenario order)
   std::uint64_t attack_injected = 0;  ///< ETA: attacker frames put into inboxes
   std::uint64_t attack_accepted = 0;  ///< ETA: of those, frames a planner accepted
-  std::uint64_t knowledge_full = 0;   ///< ETA: items dropped because a knowledge table was full (telemetry)
-  std::uint64_t peers_full = 0;       ///< ETA: frames dropped because the peer table was full (Drop::Overflow)
+  /// ETA: what the planners' full stores did, summed over the robots (planner::OverflowCounts);
+  /// CGO: cgo_targets_left_out / cgo_obstacles_left_out and cgo_groups_split below.
+  planner::OverflowCounts overflow;
+  std::uint64_t cgo_targets_left_out = 0;    ///< CGO: known targets beyond a group MILP's capacity (farthest left out)
+  std::uint64_t cgo_obstacles_left_out = 0;  ///< CGO: known obstacles beyond a group MILP's capacity (farthest left out)
+  std::uint64_t cgo_groups_split = 0;        ///< CGO: groups larger than ETA_MAX_ROBOTS, solved in parts
   std::uint64_t trace_hash = 0;
 };
 
