@@ -1,4 +1,5 @@
 # Host-only code: the simulator and tools. The standard library is allowed here.
+find_package(nlohmann_json 3 REQUIRED)  # Debian nlohmann-json3-dev: the JSON of reports and the viewer
 find_package(PkgConfig)
 if(PkgConfig_FOUND)
   pkg_check_modules(CBC IMPORTED_TARGET cbc)
@@ -8,12 +9,13 @@ endif()
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.scn ETA_PAPER_SCENARIO)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc
      CONTENT "R\"eta_scn(${ETA_PAPER_SCENARIO})eta_scn\"\n" @ONLY)
-add_library(eta_sim_host STATIC src/milp_io.cpp src/cbc_bridge.cpp src/scenario.cpp src/medium.cpp src/truth.cpp src/team.cpp src/simulator.cpp src/report.cpp src/viewer.cpp)
+add_library(eta_sim_host STATIC src/milp_io.cpp src/cbc_bridge.cpp src/scenario.cpp src/medium.cpp src/truth.cpp src/team.cpp src/simulator.cpp src/report.cpp src/viewer.cpp src/run_guard.cpp)
 target_include_directories(eta_sim_host PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.scn)
 add_library(eta::sim_host ALIAS eta_sim_host)
 target_include_directories(eta_sim_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(eta_sim_host PUBLIC eta::core eta::port_api eta::port_serial)
+target_link_libraries(eta_sim_host PRIVATE nlohmann_json::nlohmann_json)
 if(UNIX)
   target_sources(eta_sim_host PRIVATE src/fil.cpp)  # the firmware-in-the-loop team (QEMU processes, Unix sockets)
 endif()

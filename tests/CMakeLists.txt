@@ -38,7 +38,8 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_sources(eta_tests PRIVATE support/alloc_guard.cpp
     sim_host/test_milp_io.cpp sim_host/test_public_instances.cpp sim_host/test_cbc_crosscheck.cpp
     sim_host/test_sim.cpp sim_host/test_bad_inputs.cpp sim_host/test_team.cpp)
-  target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(eta_tests PRIVATE doctest::doctest eta::sim_host nlohmann_json::nlohmann_json)
   target_link_options(eta_tests PRIVATE -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc)
   target_compile_definitions(eta_tests PRIVATE
     ETA_SHARED_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/public" ETA_TOOL_DIR="$<TARGET_FILE_DIR:eta_milp>"

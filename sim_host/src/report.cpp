@@ -7,6 +7,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "eta/wire/codec.hpp"
 
 namespace eta::sim {
@@ -48,6 +50,12 @@ const char* method_long_name(Method m) {
 }
 
 void print_tables(const RunReport& r, std::ostream& os) {
+  for (const auto& m : r.methods) {
+    if (m.partial) {
+      os << "PARTIAL RUN: " << method_long_name(m.method) << " stopped after " << m.steps.size() << " of " << r.options.steps
+         << " steps (" << m.stop_reason << "); the tables hold the finished steps\n\n";
+    }
+  }
   os << "Table II: targets covered / known per step\n";
   os << std::left << std::setw(20) << "method";
   const int steps = r.options.steps;
@@ -138,97 +146,142 @@ std::size_t print_warnings(const RunReport& r, const char* program, std::ostream
   return n;
 }
 
+namespace {
+/// v rounded to `decimals` places (the JSON's figures carry the tables' precision).
+double rounded(double v, int decimals) {
+  const double f = std::pow(10.0, decimals);
+  return std::isfinite(v) ? std::round(v * f) / f : v;
+}
+nlohmann::ordered_json overflow_json(const MethodResult& m) {
+  const planner::OverflowCounts& o = m.overflow;
+  nlohmann::ordered_json j;
+  j["targets_replaced"] = o.targets_replaced;
+  j["targets_dropped"] = o.targets_dropped;
+  j["obstacles_replaced"] = o.obstacles_replaced;
+  j["obstacles_dropped"] = o.obstacles_dropped;
+  j["explored_dropped"] = o.explored_dropped;
+  j["peers_replaced"] = o.peers_replaced;
+  j["peers_dropped"] = o.peers_dropped;
+  j["sensing_unshared"] = o.sensing_unshared;
+  j["cgo_targets_left_out"] = m.cgo_targets_left_out;
+  j["cgo_obstacles_left_out"] = m.cgo_obstacles_left_out;
+  j["cgo_groups_split"] = m.cgo_groups_split;
+  j["total"] = o.total() + m.cgo_targets_left_out + m.cgo_obstacles_left_out + m.cgo_groups_split;
+  return j;
+}
+}  // namespace
+
 void write_json(const RunReport& r, std::ostream& os) {
-  os << "{\n  \"scenario\": \"" << (r.scenario != nullptr ? r.scenario->name : "") << "\",\n";
-  os << "  \"seed\": " << r.options.seed << ",\n  \"steps\": " << r.options.steps << ",\n  \"rounds\": " << r.options.rounds
-     << ",\n  \"loss\": \"" << r.loss_spec << "\",\n";
+  using Json = nlohmann::ordered_json;
+  Json j;
+  j["scenario"] = r.scenario != nullptr ? r.scenario->name : "";
+  j["seed"] = r.options.seed;
+  j["steps"] = r.options.steps;
+  j["rounds"] = r.options.rounds;
+  j["loss"] = r.loss_spec;
   if (r.scenario != nullptr) {
     const auto& b = r.scenario->box;
-    os << "  \"box\": [" << b.lo.x << ", " << b.lo.y << ", " << b.hi.x << ", " << b.hi.y << "],\n";
+    j["box"] = {b.lo.x, b.lo.y, b.hi.x, b.hi.y};
   }
-  os << "  \"trace_hash\": \"" << hex(r.trace_hash) << "\",\n  \"methods\": [\n";
-  for (std::size_t i = 0; i < r.methods.size(); ++i) {
-    const auto& m = r.methods[i];
+  j["trace_hash"] = hex(r.trace_hash);
+  bool partial = false;
+  for (const auto& m : r.methods) partial = partial || m.partial;
+  j["partial"] = partial;
+  Json methods = Json::array();
+  for (const auto& m : r.methods) {
+    Json a;
+    a["name"] = method_name(m.method);
+    a["partial"] = m.partial;
+    if (m.partial) a["stop_reason"] = m.stop_reason;
     auto list = [&](auto f) {
-      std::ostringstream o;
-      o << '[';
-      for (std::size_t k = 0; k < m.steps.size(); ++k) o << (k ? ", " : "") << f(m.steps[k]);
-      o << ']';
-      return o.str();
+      Json l = Json::array();
+      for (const auto& st : m.steps) l.push_back(f(st));
+      return l;
     };
-    os << "    {\"name\": \"" << method_name(m.method) << "\", ";
-    os << "\"covered\": " << list([](const StepRecord& s) { return s.covered; }) << ", ";
-    os << "\"known\": " << list([](const StepRecord& s) { return s.known; }) << ", ";
-    os << "\"objective\": " << list([](const StepRecord& s) { return s.objective; }) << ", ";
-    os << "\"connected\": " << list([](const StepRecord& s) { return s.connected; }) << ", ";
-    os << "\"unsolved\": " << list([](const StepRecord& s) { return s.unsolved; }) << ", ";
-    os << "\"apart\": " << list([](const StepRecord& s) { return s.apart; }) << ", ";
-    os << "\"outside\": " << list([](const StepRecord& s) { return s.outside; }) << ", ";
-    os << "\"explored_area\": " << list([](const StepRecord& s) { return s.explored_area; }) << ", ";
-    os << "\"cgo_objective\": " << list([](const StepRecord& s) { return s.cgo_objective; }) << ", ";
-    os << "\"round_objective\": " << list([](const StepRecord& s) {
-      std::string v = "[";
-      for (std::size_t q = 0; q < s.round_objective.size(); ++q) v += (q ? ", " : "") + std::to_string(s.round_objective[q]);
-      return v + "]";
-    }) << ", ";
+    a["covered"] = list([](const StepRecord& s) { return s.covered; });
+    a["known"] = list([](const StepRecord& s) { return s.known; });
+    a["objective"] = list([](const StepRecord& s) { return s.objective; });
+    a["connected"] = list([](const StepRecord& s) { return s.connected; });
+    a["unsolved"] = list([](const StepRecord& s) { return s.unsolved; });
+    a["apart"] = list([](const StepRecord& s) { return s.apart; });
+    a["outside"] = list([](const StepRecord& s) { return s.outside; });
+    a["explored_area"] = list([](const StepRecord& s) { return rounded(s.explored_area, 6); });
+    a["cgo_objective"] = list([](const StepRecord& s) { return s.cgo_objective; });
+    a["round_objective"] = list([](const StepRecord& s) { return Json(s.round_objective); });
     // Per robot and period (ETA) or per period for the whole team (CGO); and per solve.
     std::vector<double> solve_us;
     for (const auto& g : m.solves) solve_us.push_back(g.time_us);
-    os << "\"plan_time_us_median\": " << fmt(median(m.plan_us), 1) << ", \"plan_time_us_max\": " << fmt(max_of(m.plan_us), 1)
-       << ", \"solve_time_us_median\": " << fmt(median(solve_us), 1) << ", \"solve_time_us_max\": " << fmt(max_of(solve_us), 1) << ", ";
-    os << "\"warnings\": [";
-    for (std::size_t k = 0; k < m.warnings.size(); ++k) {
-      std::string w;
-      for (char c : m.warnings[k]) {
-        if (c == '"' || c == '\\') w += '\\';
-        w += c;
-      }
-      os << (k ? ", " : "") << '"' << w << '"';
-    }
-    os << "], ";
-    os << "\"violations\": " << m.violations << ", \"conflicts\": " << m.conflicts << ", \"blocked\": " << m.blocked << ", ";
-    os << "\"frames_per_robot_period\": " << fmt(m.frames_per_robot_period, 3)
-       << ", \"bytes_per_robot_period\": " << fmt(m.bytes_per_robot_period, 3) << ", \"max_frame_bytes\": " << m.max_frame_bytes
-       << ", \"trace_hash\": \"" << hex(m.trace_hash) << "\", ";
-    os << "\"authenticated\": " << (r.options.authenticate ? "true" : "false") << ", \"attack_injected\": " << m.attack_injected
-       << ", \"attack_accepted\": " << m.attack_accepted
-       << ", \"dropped\": {";
+    a["plan_time_us_median"] = rounded(median(m.plan_us), 1);
+    a["plan_time_us_max"] = rounded(max_of(m.plan_us), 1);
+    a["solve_time_us_median"] = rounded(median(solve_us), 1);
+    a["solve_time_us_max"] = rounded(max_of(solve_us), 1);
+    a["warnings"] = m.warnings;
+    a["violations"] = m.violations;
+    a["conflicts"] = m.conflicts;
+    a["blocked"] = m.blocked;
+    a["frames_per_robot_period"] = rounded(m.frames_per_robot_period, 3);
+    a["bytes_per_robot_period"] = rounded(m.bytes_per_robot_period, 3);
+    a["max_frame_bytes"] = m.max_frame_bytes;
+    a["trace_hash"] = hex(m.trace_hash);
+    a["authenticated"] = r.options.authenticate;
+    a["attack_injected"] = m.attack_injected;
+    a["attack_accepted"] = m.attack_accepted;
+    a["overflow"] = overflow_json(m);
+    Json dropped;
     for (std::size_t d = 1; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
-      os << (d > 1 ? ", " : "") << '"' << wire::to_string(static_cast<wire::Drop>(d)) << "\": " << m.frames_dropped[d];
+      dropped[wire::to_string(static_cast<wire::Drop>(d))] = m.frames_dropped[d];
     }
-    os << "}, ";
-    os << "\"shrinks\": " << m.shrinks << ", \"factorizations\": " << m.factorizations
-       << ", \"forced_factorizations\": " << m.forced_factorizations << ", \"factor_peak\": " << m.factor_peak << ", ";
-    os << "\"solves\": [";
-    for (std::size_t k = 0; k < m.solves.size(); ++k) {
-      const auto& g = m.solves[k];
-      os << (k ? ", " : "") << "{\"step\": " << g.step << ", \"who\": " << g.group << ", \"round\": " << g.round << ", \"robots\": " << g.robots
-         << ", \"status\": \"" << milp::to_string(g.status) << "\", \"nodes\": " << g.nodes << ", \"pivots\": " << g.pivots << ", \"rows\": " << g.rows
-         << ", \"cols\": " << g.cols << ", \"binaries\": " << g.binaries << ", \"binaries_naive\": " << g.binaries_naive
-         << ", \"objective\": " << fmt(g.objective, 1) << ", \"bound\": " << fmt(g.bound, 1)
-         << ", \"gap\": " << (std::isfinite(g.gap) ? fmt(g.gap, 3) : std::string("null")) << ", \"alpha\": " << g.alpha
-         << ", \"time_us\": " << fmt(g.time_us, 1)
-         << "}";
+    a["dropped"] = dropped;
+    a["shrinks"] = m.shrinks;
+    a["factorizations"] = m.factorizations;
+    a["forced_factorizations"] = m.forced_factorizations;
+    a["factor_peak"] = m.factor_peak;
+    Json solves = Json::array();
+    for (const auto& g : m.solves) {
+      Json q;
+      q["step"] = g.step;
+      q["who"] = g.group;
+      q["round"] = g.round;
+      q["robots"] = g.robots;
+      q["status"] = milp::to_string(g.status);
+      q["nodes"] = g.nodes;
+      q["pivots"] = g.pivots;
+      q["rows"] = g.rows;
+      q["cols"] = g.cols;
+      q["binaries"] = g.binaries;
+      q["binaries_naive"] = g.binaries_naive;
+      q["objective"] = rounded(g.objective, 1);
+      q["bound"] = rounded(g.bound, 1);
+      q["gap"] = std::isfinite(g.gap) ? Json(rounded(g.gap, 3)) : Json(nullptr);
+      q["alpha"] = g.alpha;
+      q["time_us"] = rounded(g.time_us, 1);
+      solves.push_back(std::move(q));
     }
-    os << "]}" << (i + 1 < r.methods.size() ? "," : "") << "\n";
+    a["solves"] = std::move(solves);
+    methods.push_back(std::move(a));
   }
-  os << "  ],\n  \"link_stats\": [\n";
-  bool first = true;
+  j["methods"] = std::move(methods);
+  Json links = Json::array();
   for (const auto& m : r.methods) {
     if (m.method == Method::Cgo) continue;
-    os << (first ? "" : ",\n") << "    {\"method\": \"" << method_name(m.method) << "\", \"sent\": " << m.link_total.sent
-       << ", \"delivered\": " << m.link_total.delivered << ", \"lost\": " << m.link_total.lost
-       << ", \"duplicated\": " << m.link_total.duplicated << ", \"corrupted\": " << m.link_total.corrupted
-       << ", \"delayed\": " << m.link_total.delayed << ", \"links\": [";
-    std::size_t k = 0;
+    Json l;
+    l["method"] = method_name(m.method);
+    l["sent"] = m.link_total.sent;
+    l["delivered"] = m.link_total.delivered;
+    l["lost"] = m.link_total.lost;
+    l["duplicated"] = m.link_total.duplicated;
+    l["corrupted"] = m.link_total.corrupted;
+    l["delayed"] = m.link_total.delayed;
+    Json per = Json::array();
     for (const auto& [key, v] : m.links) {
-      os << (k++ ? ", " : "") << "{\"from\": " << key.first << ", \"to\": " << key.second << ", \"sent\": " << v.sent
-         << ", \"delivered\": " << v.delivered << ", \"lost\": " << v.lost << "}";
+      per.push_back(Json{{"from", key.first}, {"to", key.second}, {"sent", v.sent}, {"delivered", v.delivered}, {"lost", v.lost}});
     }
-    os << "]}";
-    first = false;
+    l["links"] = std::move(per);
+    links.push_back(std::move(l));
   }
-  os << "\n  ]\n}\n";
+  j["link_stats"] = std::move(links);
+  // Non-finite numbers are written as null; invalid UTF-8 in a name is replaced, never an error.
+  os << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
 std::string step_svg(const Scenario& s, const MethodResult& m, std::size_t k) {

@@ -36,6 +36,7 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
   std::string line;
   int n = 0;
   bool header = false;
+  std::vector<int> robot_line, target_line, obstacle_line;  // where each was given, for the checks at the end
   auto fail = [&n](const std::string& what) { return "line " + std::to_string(n) + ": " + what; };
   while (std::getline(in, line)) {
     ++n;
@@ -104,6 +105,7 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
       const std::string e = rect(r);
       if (!e.empty()) return fail(key + ": " + e);
       (key == "obstacle" ? s.obstacles : s.explored).push_back(r);
+      if (key == "obstacle") obstacle_line.push_back(n);
     } else if (key == "robot") {
       std::vector<double> v;
       if (!numbers(v) || v.size() != 6) return fail("robot: expected ID X Y SPEED SENSING COMM");
@@ -117,6 +119,7 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
         if (r.id == v[0]) return fail("robot: duplicate id " + std::to_string(r.id));
       }
       s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(v[0]), Point2d{v[1], v[2]}, v[3], v[4], v[5]});
+      robot_line.push_back(n);
     } else if (key == "target") {
       std::string tok[5];
       for (auto& t : tok) {
@@ -151,22 +154,27 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
         if (o.id == t.id) return fail("target: duplicate id " + std::to_string(o.id));
       }
       s.targets.push_back(t);
+      target_line.push_back(n);
     } else {
       return fail("unknown keyword '" + key + "'");
     }
   }
   if (!header) return "line 1: empty scenario (expected 'eta-scenario 1')";
   if (s.robots.empty()) return "no robot";
-  // Everything must lie in the box; robots outside obstacles.
-  for (const auto& r : s.robots) {
-    if (!s.box.contains(r.start)) return "robot " + std::to_string(r.id) + " starts outside the box";
-    for (const auto& o : s.obstacles) {
-      if (o.interior_contains(r.start)) return "robot " + std::to_string(r.id) + " starts inside an obstacle";
+  // Everything must lie in the box (which any line may give); robots outside obstacles.
+  auto at = [](int given, const std::string& what) { return "line " + std::to_string(given) + ": " + what; };
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    if (!s.box.contains(r.start)) return at(robot_line[i], "robot " + std::to_string(r.id) + " starts outside the box");
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      if (s.obstacles[k].interior_contains(r.start)) {
+        return at(robot_line[i], "robot " + std::to_string(r.id) + " starts inside the obstacle of line " + std::to_string(obstacle_line[k]));
+      }
     }
   }
-  for (const auto& t : s.targets) {
-    for (const auto& p : t.path) {
-      if (!s.box.contains(p)) return "target " + std::to_string(t.id) + " has a waypoint outside the box";
+  for (std::size_t i = 0; i < s.targets.size(); ++i) {
+    for (const auto& p : s.targets[i].path) {
+      if (!s.box.contains(p)) return at(target_line[i], "target " + std::to_string(s.targets[i].id) + " has a waypoint outside the box");
     }
   }
   s.name = "file";
@@ -283,9 +291,11 @@ std::string random_scenario(std::uint64_t seed, const RandomScenarioOptions& o, 
   const int required = o.required >= 1 ? o.required : d.integer(1, 2);
   if (robots < 1 || robots > static_cast<int>(kMaxRobots) * 64) return "random: robots must be in [1, " + std::to_string(kMaxRobots * 64) + "]";
   if (!(width >= 6 && width <= 1000 && height >= 6 && height <= 1000)) return "random: width and height must be in [6, 1000] m";
-  if (obstacles > static_cast<int>(kMaxObstacles)) return "random: more obstacles than ETA_MAX_OBSTACLES";
-  if (targets < 0 || targets > static_cast<int>(kMaxTargets)) return "random: targets must be in [0, ETA_MAX_TARGETS]";
+  // More than the planners' stores hold is allowed: that is the world-stress suite's business.
+  if (obstacles < 0 || obstacles > 256) return "random: obstacles must be in [0, 256]";
+  if (targets < 0 || targets > 255) return "random: targets must be in [0, 255]";
   if (required < 1 || required > 8) return "random: required must be in [1, 8]";
+  if (o.explored < 0 || o.explored > 256) return "random: explored must be in [0, 256]";
   Scenario s;
   s.name = "random-" + std::to_string(seed);
   s.box = Rect2d{{0, 0}, {width, height}};
@@ -329,7 +339,16 @@ std::string random_scenario(std::uint64_t seed, const RandomScenarioOptions& o, 
     t.required = static_cast<std::uint8_t>(d.integer(1, required));
     t.speed = d.range(0.1, 0.5);
     t.path = {Point2d{d.range(0, width), d.range(0, height)}, Point2d{d.range(0, width), d.range(0, height)}};
+    if (o.churn) {  // appears in steps 1..20 and leaves 5..30 steps later
+      t.appear = d.integer(1, 20);
+      t.leave = t.appear + d.integer(5, 30);
+    }
     s.targets.push_back(t);
+  }
+  for (int k = 0; k < o.explored; ++k) {  // 1..2 m squares of initially explored ground
+    const double side = d.range(1, 2);
+    const double x = d.range(0, width - side), y = d.range(0, height - side);
+    s.explored.push_back(Rect2d{{x, y}, {x + side, y + side}});
   }
   out = std::move(s);
   return "";
@@ -361,10 +380,15 @@ std::string random_scenario_arg(const std::string& spec, Scenario& out) {
     const bool whole = v == std::floor(v) && v >= 0 && v <= 1e6;
     if (key == "width" || key == "height") {
       (key == "width" ? o.width : o.height) = v;
+    } else if (key == "explored" && whole) {
+      o.explored = static_cast<int>(v);
+    } else if (key == "churn" && (v == 0 || v == 1)) {
+      o.churn = v == 1;
     } else if ((key == "robots" || key == "obstacles" || key == "targets" || key == "required") && whole) {
       (key == "robots" ? o.robots : key == "obstacles" ? o.obstacles : key == "targets" ? o.targets : o.required) = static_cast<int>(v);
     } else {
-      return "random: unknown key or bad value '" + kv + "' (robots, width, height, obstacles, targets, layout, required)";
+      return "random: unknown key or bad value '" + kv +
+             "' (robots, width, height, obstacles, targets, layout, required, explored, churn)";
     }
   }
   return random_scenario(std::stoull(seed), o, out);

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <type_traits>
 
@@ -15,6 +16,7 @@
 #include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
 #include "eta/sim/milp_io.hpp"
+#include "eta/sim/run_guard.hpp"
 #include "eta/sim/truth.hpp"
 
 namespace eta::sim {
@@ -76,9 +78,39 @@ std::string export_problem(const std::string& dir, const std::string& name, cons
   return "";
 }
 
+/// What a step adds to a MethodResult besides its StepRecord, and the asserts before it.
+struct StepMark {
+  std::uint64_t asserts;
+  std::size_t plan_calls, solves, warnings;
+};
+/// At the start of a step (and the injected assert of SimOptions::inject_assert_step).
+StepMark begin_guarded_step(const SimOptions& o, int step, const MethodResult& out) {
+  const StepMark m{assert_count(), out.plan_us.size(), out.solves.size(), out.warnings.size()};
+  if (step == o.inject_assert_step) assert_failed(ErrorCode::IndexOutOfRange, __FILE__, __LINE__);
+  return m;
+}
+/// After a step: true when the run stops here (run_guard.hpp). A step during which an assert
+/// fired is not kept (nor its timings, solves and warnings); one that a signal or the time
+/// limit ends is.
+bool stop_after_step(MethodResult& out, const StepMark& mark) {
+  const StopReason r = stop_requested();
+  if (r == StopReason::None) return false;
+  if (assert_count() != mark.asserts && !out.steps.empty()) {
+    out.steps.pop_back();
+    out.plan_us.resize(mark.plan_calls);
+    out.solves.resize(mark.solves);
+    out.warnings.resize(mark.warnings);
+  }
+  out.partial = true;
+  out.stop_reason = r == StopReason::Assert ? "assert: " + first_assert() : to_string(r);
+  return true;
+}
+
 std::string check_capacity(const Scenario& s) {
-  if (s.obstacles.size() > kMaxObstacles) return "more obstacles than the compile-time capacity (ETA_MAX_OBSTACLES)";
-  if (s.targets.size() > 32) return "more than 32 targets";
+  // More targets, obstacles or robots than a planner's stores or one MILP holds are the world's
+  // business: the planners' stores and CGO's group worlds keep the nearest (and count the rest).
+  if (s.targets.size() > 256) return "more than 256 targets (target ids are 0..255)";
+  if (s.obstacles.size() > 4096) return "more than 4096 obstacles";
   if (s.k > static_cast<int>(kMaxNeighbours)) return "k larger than the compile-time ETA_MAX_NEIGHBOURS";
   for (const auto& t : s.targets) {
     if (t.path.empty()) return "a target without waypoints";
@@ -86,46 +118,117 @@ std::string check_capacity(const Scenario& s) {
   return "";
 }
 
-/// CGO's plan for `step` from the ground truth now (obstacles sensed): one MILP per
-/// communication group over the group's united knowledge. Each group solve goes to out.solves
-/// (and rec.plan_us, rec.unsolved, out.warnings); plan gets every robot's end position (a group
-/// without an answer stays where it is). @return empty, else an export error.
-std::string cgo_plan(const Scenario& s, const Truth& tr, int step, const SimOptions& o, CgoMemory& mem, std::vector<Point2d>& plan,
-                     StepRecord& rec, MethodResult& out, std::size_t& groups) {
+/// The communication groups of the team at its positions (direct link: distance <= min(c_i,
+/// c_j), in the planner's Scalar as model::link_components computes them, for any team size),
+/// numbered in order of their lowest robot; a group larger than one MILP's ETA_MAX_ROBOTS is
+/// cut into parts of at most that many robots, in the order its flood fill reached them (each
+/// part mostly connected). @return each part's robots (scenario indices, ascending); `split`
+/// counts the groups that were cut.
+std::vector<std::vector<std::size_t>> cgo_parts(const Scenario& s, const Truth& tr, std::uint64_t& split) {
   const std::size_t n = s.robots.size();
-    model::World<T> w;
-  w.box = to_scalar(s.box);
-  w.tau = static_cast<T>(s.tau);
+  std::vector<TP> at(n);
+  std::vector<T> comm(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& r = s.robots[i];
-    (void)w.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
-                                             static_cast<T>(r.comm)});
+    at[i] = to_scalar(tr.pos[i]);
+    comm[i] = static_cast<T>(s.robots[i].comm);
   }
-  std::uint8_t group[kMaxRobots];
-  groups = model::communication_groups(model::view(w), group);
-  plan = tr.pos;
-  for (std::uint8_t g = 0; g < groups; ++g) {
-    // The group's united knowledge.
-    model::World<T> gw;
-    gw.box = w.box;
-    gw.tau = w.tau;
-    std::vector<std::size_t> members;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (group[i] == g) {
-        members.push_back(i);
-        (void)gw.robots.push_back(w.robots[i]);
+  std::vector<bool> seen(n, false);
+  std::vector<std::vector<std::size_t>> parts;
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (seen[seed]) continue;
+    std::vector<std::size_t> order, stack{seed};
+    seen[seed] = true;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      order.push_back(i);
+      for (std::size_t j = 0; j < n; ++j) {
+        if (seen[j]) continue;
+        const T c = comm[i] < comm[j] ? comm[i] : comm[j];
+        const T dx = at[i].x - at[j].x, dy = at[i].y - at[j].y;
+        if (dx * dx + dy * dy <= c * c) {
+          seen[j] = true;
+          stack.push_back(j);
+        }
       }
     }
+    if (order.size() > kMaxRobots) ++split;
+    for (std::size_t from = 0; from < order.size(); from += kMaxRobots) {
+      std::vector<std::size_t> part(order.begin() + static_cast<std::ptrdiff_t>(from),
+                                    order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), from + kMaxRobots)));
+      std::sort(part.begin(), part.end());
+      parts.push_back(std::move(part));
+    }
+  }
+  return parts;
+}
+
+/// Of `items` (scenario indices, in scenario order), the `cap` nearest to any of `members` by
+/// `distance(member, item)`, kept in scenario order. @return how many were left out.
+template <typename Dist>
+std::size_t keep_nearest(std::vector<std::size_t>& items, std::size_t cap, const std::vector<std::size_t>& members, Dist distance) {
+  if (items.size() <= cap) return 0;
+  std::vector<std::pair<double, std::size_t>> by;
+  for (std::size_t q = 0; q < items.size(); ++q) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i : members) d = std::min(d, distance(i, items[q]));
+    by.emplace_back(d, q);
+  }
+  std::stable_sort(by.begin(), by.end());
+  std::vector<bool> keep(items.size(), false);
+  for (std::size_t q = 0; q < cap; ++q) keep[by[q].second] = true;
+  std::vector<std::size_t> kept;
+  for (std::size_t q = 0; q < items.size(); ++q) {
+    if (keep[q]) kept.push_back(items[q]);
+  }
+  const std::size_t left = items.size() - kept.size();
+  items = std::move(kept);
+  return left;
+}
+
+/// CGO's plan for `step` from the ground truth now (obstacles sensed): one MILP per
+/// communication group (cgo_parts) over the group's united knowledge: of more known targets or
+/// obstacles than one MILP holds, those nearest to the group's robots (counted in
+/// out.cgo_*_left_out). Each group solve goes to out.solves (and rec.plan_us, rec.unsolved,
+/// out.warnings); plan gets every robot's end position (a group without an answer stays where
+/// it is). @return empty, else an export error.
+std::string cgo_plan(const Scenario& s, const Truth& tr, int step, const SimOptions& o, CgoMemory& mem, std::vector<Point2d>& plan,
+                     StepRecord& rec, MethodResult& out, std::size_t& groups) {
+  const std::vector<std::vector<std::size_t>> parts = cgo_parts(s, tr, out.cgo_groups_split);
+  groups = parts.size();
+  plan = tr.pos;
+  for (std::size_t g = 0; g < groups; ++g) {
+    // The group's united knowledge.
+    const std::vector<std::size_t>& members = parts[g];
+    model::World<T> gw;
+    gw.box = to_scalar(s.box);
+    gw.tau = static_cast<T>(s.tau);
+    for (std::size_t i : members) {
+      const auto& r = s.robots[i];
+      (void)gw.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
+                                                static_cast<T>(r.comm)});
+    }
+    std::vector<std::size_t> targets, obstacles;
     for (std::size_t k = 0; k < s.targets.size(); ++k) {
       bool seen = false;
       for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
-      if (seen) (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
+      if (seen) targets.push_back(k);
     }
     for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
       bool kn = false;
       for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
-      if (kn) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
+      if (kn) obstacles.push_back(k);
     }
+    out.cgo_targets_left_out += keep_nearest(targets, kMaxTargets, members, [&](std::size_t i, std::size_t k) {
+      const Point2d p = s.targets[k].at(step * s.tau, s.tau);
+      return std::hypot(p.x - tr.pos[i].x, p.y - tr.pos[i].y);
+    });
+    out.cgo_obstacles_left_out += keep_nearest(obstacles, kMaxObstacles, members,
+                                               [&](std::size_t i, std::size_t k) { return dist_to_rect(tr.pos[i], s.obstacles[k]); });
+    for (std::size_t k : targets) {
+      (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
+    }
+    for (std::size_t k : obstacles) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
     // The group's explored union, then the cgo_explored rectangles closest to its centroid.
     model::World<T> all;
     Point2d centre{0, 0};
@@ -162,7 +265,7 @@ std::string cgo_plan(const Scenario& s, const Truth& tr, int step, const SimOpti
     if (!e.empty()) return e;
     GroupSolve gs;
     gs.step = step;
-    gs.group = g;
+    gs.group = static_cast<int>(g);
     gs.robots = static_cast<int>(members.size());
     gs.status = res.status;
     gs.objective = static_cast<double>(res.objective);
@@ -204,8 +307,8 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
   Truth tr(s);
   auto mem = std::make_unique<CgoMemory>();
   const std::size_t n = s.robots.size();
-  if (n > kMaxRobots) return "CGO: more robots than ETA_MAX_ROBOTS in one problem";
   for (int step = 1; step <= o.steps; ++step) {
+    const StepMark mark = begin_guarded_step(o, step, out);
     StepRecord rec;
     rec.step = step;
     rec.before = tr.pos;
@@ -237,6 +340,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
                  std::to_string(static_cast<long long>(out.plan_us.back() / 1000)) + " ms");
     }
     out.steps.push_back(std::move(rec));
+    if (stop_after_step(out, mark)) break;
   }
   out.trace_hash = trace_hash(out, 0);
   return "";
@@ -341,6 +445,7 @@ class EtaRun {
   std::string run() {
     std::string e = start();
     for (int step = 1; step <= o_.steps && e.empty(); ++step) {
+      const StepMark mark = begin_guarded_step(o_, step, out_);
       rec_ = StepRecord{};
       rec_.step = step;
       e = begin_step();
@@ -348,10 +453,11 @@ class EtaRun {
       if (e.empty()) e = plan_phase();
       if (e.empty()) exchange_rounds();
       if (e.empty()) move_and_score();
+      if (e.empty() && stop_after_step(out_, mark)) break;
     }
     if (!e.empty()) return e;
     finish();
-    return recording_ ? write_recording(tape_, s_, method_, o_) : "";
+    return recording_ && !out_.partial ? write_recording(tape_, s_, method_, o_) : "";  // no recording of a partial run
   }
 
  private:
@@ -613,7 +719,7 @@ class EtaRun {
   void finish() {
     out_.link_total = medium_.total();
     out_.links = medium_.links();
-    const auto periods = static_cast<double>(n_ * static_cast<std::size_t>(o_.steps));
+    const auto periods = static_cast<double>(n_ * std::max<std::size_t>(1, out_.steps.size()));  // the steps run
     out_.frames_per_robot_period = static_cast<double>(medium_.frames_sent()) / periods;
     out_.bytes_per_robot_period = static_cast<double>(medium_.bytes_sent()) / periods;
     out_.max_frame_bytes = medium_.max_frame();

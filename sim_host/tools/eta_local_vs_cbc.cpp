@@ -26,6 +26,7 @@
 #include "eta/sim/cbc_bridge.hpp"
 #include "eta/sim/host_capacity.hpp"
 #include "eta/sim/milp_io.hpp"
+#include "eta/sim/run_guard.hpp"
 #include "eta/sim/simulator.hpp"
 #include "tool_support.hpp"
 
@@ -49,6 +50,7 @@ int usage(const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  eta::sim::install_run_guard("eta_local_vs_cbc");
   std::string scenario = "paper";
   int steps = 5;
   double cbc_seconds = 60;
@@ -104,6 +106,11 @@ int main(int argc, char** argv) {
     fs::remove_all(dir);
     std::cerr << "eta_local_vs_cbc: " << run << "\n";
     return 2;
+  }
+  if (res.partial) {
+    fs::remove_all(dir);
+    std::cerr << "eta_local_vs_cbc: the run stopped early (" << res.stop_reason << ")\n";
+    return eta::sim::kExitStopped;
   }
   std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T loss generic_status generic_s\n");
   int crashed = 0;

@@ -16,6 +16,7 @@
 
 #include "eta/sim/host_capacity.hpp"
 #include "eta/sim/milp_io.hpp"
+#include "eta/sim/run_guard.hpp"
 
 namespace {
 eta::sim::HostProblem g_problem;
@@ -64,6 +65,7 @@ void report(const eta::milp::Result<T>& r, long long us) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  eta::sim::install_run_guard("eta_milp");
   std::string file, out_mps, out_lp, out_solution;
   eta::milp::Settings<double> settings;
   bool use_float = false;
@@ -168,7 +170,7 @@ int main(int argc, char** argv) {
       std::cerr << "eta_milp: cannot write " << out_solution << "\n";
       return 2;
     }
-    return 0;
+    return eta::sim::assert_count() == 0 ? 0 : eta::sim::kExitStopped;  // an eta assert was reported above
   }
   const auto t0 = std::chrono::steady_clock::now();
   const eta::milp::Result<double> r = eta::milp::solve(p, g_workspace.view(), settings);
@@ -178,5 +180,5 @@ int main(int argc, char** argv) {
       std::cerr << "eta_milp: cannot write " << out_solution << "\n";
       return 2;
     }
-  return 0;
+  return eta::sim::assert_count() == 0 ? 0 : eta::sim::kExitStopped;  // an eta assert was reported above
 }

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "eta/port/posix_udp.hpp"
+#include "eta/sim/run_guard.hpp"
 #include "eta/sim/team.hpp"
 #include "eta/sim/truth.hpp"
 #include "tool_support.hpp"
@@ -43,6 +44,7 @@ int fail(const std::string& what, int code = 2) {
 
 int main(int argc, char** argv) {
   using namespace eta::sim;
+  install_run_guard("eta_node");
   using tools::monotonic_us;
   using tools::to_long;
   long id = -1, discovery_ms = 20000;
@@ -202,6 +204,7 @@ int main(int argc, char** argv) {
   log << format_node_header(me, method_name(method), opt.steps, opt.rounds) << std::flush;
   std::uint64_t delivered = 0;
   for (int step = 1; step <= opt.steps; ++step) {
+    const std::uint64_t asserts_before = assert_count();
     NodeStep rec;
     rec.step = step;
     if (!flags.lockstep) wait_until(sched.period_start(step));
@@ -240,7 +243,16 @@ int main(int argc, char** argv) {
     for (std::uint8_t c : planner.claims()) rec.claims.push_back(c);
     rec.frames_in = static_cast<std::uint32_t>(phases.stats().delivered - delivered);
     delivered = phases.stats().delivered;
-    log << format_node_step(rec) << std::flush;
+    // Stopped (run_guard.hpp): the log keeps the finished steps (a step an assert fired in is
+    // not logged); the launcher sees the exit status.
+    const StopReason stop = stop_requested();
+    if (stop == StopReason::None || assert_count() == asserts_before) log << format_node_step(rec) << std::flush;
+    if (stop != StopReason::None) {
+      return fail("robot " + std::to_string(me) + " stopped in step " + std::to_string(step) + " (" +
+                      (stop == StopReason::Assert ? "assert: " + first_assert() : std::string(to_string(stop))) +
+                      "); its log holds the finished steps",
+                  kExitStopped);
+    }
   }
   NodeLog totals;
   const auto& t = planner.telemetry();

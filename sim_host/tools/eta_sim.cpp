@@ -7,6 +7,7 @@
 #include <string>
 
 #include "eta/sim/report.hpp"
+#include "eta/sim/run_guard.hpp"
 #include "tool_support.hpp"
 
 namespace {
@@ -54,7 +55,14 @@ const char* kUsage =
     "                          Planner<DefaultConfig> (config.hpp), which holds the whole local problem\n"
     "  --record FILE           (one ETA method) every planner input and output as a C++ include, for the\n"
     "                          replay benchmark on the emulated Cortex-M4 (benchmarks/mcu)\n"
-    "  --quiet                 no progress lines on stderr\n";
+    "  --quiet                 no progress lines on stderr\n"
+    "  --time-limit S          stop after the step under way once S seconds (wall clock) have passed\n"
+    "  --trap-on-assert        keep eta's default assert handler (a failed check traps, as on a robot)\n"
+    "                          instead of reporting it and stopping the run\n"
+    "  --inject-assert STEP    (tests of the stop path) report an eta assert at the start of step STEP\n"
+    "A run that stops early (an eta assert: the step it fired in is dropped; SIGINT, SIGTERM or\n"
+    "--time-limit: after the step under way) prints the tables and writes the JSON of the steps it\n"
+    "finished, marked partial, and exits with status 4. Invariant violations: status 3.\n";
 
 int usage_error(const std::string& what) {
   std::cerr << "eta_sim: " << what << " (see --help)\n";
@@ -67,10 +75,12 @@ using eta::sim::tools::make_dir;
 }  // namespace
 
 int main(int argc, char** argv) {
+  eta::sim::install_run_guard("eta_sim");
   std::string scenario_arg = "paper", method_arg = "all", svg_dir, json_file;
   eta::sim::SimOptions opt;
   std::string loss_spec;
-  bool quiet = false, auth = false, key_given = false;
+  bool quiet = false, auth = false, key_given = false, trap = false;
+  double time_limit = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& out) {
@@ -85,6 +95,17 @@ int main(int argc, char** argv) {
       return 0;
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--trap-on-assert") {
+      trap = true;
+    } else if (a == "--time-limit") {
+      char* end = nullptr;
+      if (!value(v) || (time_limit = std::strtod(v.c_str(), &end), end == v.c_str() || *end != '\0') || !(time_limit > 0) ||
+          time_limit > 1e9) {
+        return usage_error("--time-limit needs a number of seconds > 0");
+      }
+    } else if (a == "--inject-assert") {
+      if (!value(v) || !to_long(v, 1, 100000, n)) return usage_error("--inject-assert needs a step in [1, 100000]");
+      opt.inject_assert_step = static_cast<int>(n);
     } else if (a == "--profile") {
       if (!value(v) || v != "mcu") {
         return usage_error("--profile needs mcu (the host profile is gone: the MCU capacity holds the whole local problem)");
@@ -148,6 +169,8 @@ int main(int argc, char** argv) {
       return usage_error("unknown option '" + a + "'");
     }
   }
+  if (trap) (void)eta::set_assert_handler(nullptr);
+  eta::sim::set_time_limit(time_limit);
   opt.authenticate = auth;
   if (auth && !key_given) opt.key = eta::sim::simulation_key(opt.seed);
   std::vector<eta::sim::Method> methods;
@@ -188,7 +211,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     h = (h ^ r.trace_hash) * 1099511628211ull;
+    const bool stopped = r.partial;
     report.methods.push_back(std::move(r));
+    if (stopped) break;  // the methods after it are not run
   }
   report.trace_hash = h;
   eta::sim::print_tables(report, std::cout);
@@ -210,5 +235,13 @@ int main(int argc, char** argv) {
   }
   int violations = 0;
   for (const auto& m : report.methods) violations += m.violations;
+  const eta::sim::MethodResult& last = report.methods.back();
+  if (last.partial) {
+    std::cerr << "eta_sim: the run stopped early (" << last.stop_reason << "): " << eta::sim::method_name(last.method)
+              << " finished " << last.steps.size() << " of " << opt.steps << " steps"
+              << (report.methods.size() < methods.size() ? ", later methods not run" : "")
+              << "; the tables and JSON hold the finished steps, marked partial\n";
+    return eta::sim::kExitStopped;
+  }
   return violations == 0 ? 0 : 3;
 }

@@ -21,6 +21,7 @@
 
 #include "eta/sim/fil.hpp"
 #include "eta/sim/report.hpp"
+#include "eta/sim/run_guard.hpp"
 #include "eta/sim/simulator.hpp"
 #include "eta/sim/team.hpp"
 #include "tool_support.hpp"
@@ -246,6 +247,10 @@ int report_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& 
       std::cerr << "eta_team: eta_sim: " << se << "\n";
       return 1;
     }
+    if (sim.partial) {
+      std::cerr << "eta_team: the reference simulation stopped early (" << sim.stop_reason << ")\n";
+      return eta::sim::kExitStopped;
+    }
     const std::string diff = compare_allocation(sc, team, sim);
     const std::size_t positions = team.steps.size() * sc.robots.size();
     std::string loss;
@@ -351,6 +356,7 @@ int run_m4_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  eta::sim::install_run_guard("eta_team");  // its own SIGINT / SIGTERM handling follows
   using namespace eta::sim;
   std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir, m4_build;
   long timeout_s = -1, watchdog = 1000;

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "../port/port_contract.hpp"
 #include "small_scenario.hpp"
 #include "eta/sim/report.hpp"
@@ -58,8 +60,13 @@ TEST_SUITE("sim") {
     CHECK(parse_error(head + "robot 0 1 1 1 1 3\ntarget 1 1 1 1 - 2\n") == "line 3: target: expected waypoints as X Y pairs");
     CHECK(parse_error(head + "robot 0 1 1 1 1 3\ntarget 1 1 1 3 2 2 2\n") == "line 3: target: LEAVE must be '-' or a step after APPEAR");
     CHECK(parse_error(head + "frobnicate 1\n") == "line 2: unknown keyword 'frobnicate'");
-    CHECK(parse_error(head + "box 0 0 4 4\nrobot 0 5 1 1 1 3\n") == "robot 0 starts outside the box");
-    CHECK(parse_error(head + "box 0 0 4 4\nobstacle 1 1 2 2\nrobot 0 1.5 1.5 1 1 3\n") == "robot 0 starts inside an obstacle");
+    CHECK(parse_error(head + "box 0 0 4 4\nrobot 0 5 1 1 1 3\n") == "line 3: robot 0 starts outside the box");
+    // The box may come after the robots: the check is at the end, and names the robot's line.
+    CHECK(parse_error(head + "robot 9 5 1 1 1 3\nbox 0 0 4 4\n") == "line 2: robot 9 starts outside the box");
+    CHECK(parse_error(head + "box 0 0 4 4\nobstacle 1 1 2 2\nrobot 0 1.5 1.5 1 1 3\n") ==
+          "line 4: robot 0 starts inside the obstacle of line 3");
+    CHECK(parse_error(head + "box 0 0 4 4\nrobot 0 1 1 1 1 3\n\ntarget 1 1 1 1 - 2 2 5 5\n") ==
+          "line 5: target 1 has a waypoint outside the box");
     CHECK(parse_error(head) == "no robot");
   }
 
@@ -234,8 +241,10 @@ TEST_SUITE("sim") {
     write_json(rep, json);
     CHECK(print_warnings(rep, "eta_sim", warnings) == 1);
     CHECK(tables.str().find("/2*") != std::string::npos);
-    CHECK(json.str().find("\"unsolved\": [1]") != std::string::npos);
-    CHECK(json.str().find("\"status\": \"capacity_exceeded\"") != std::string::npos);
+    const nlohmann::json j = nlohmann::json::parse(json.str());
+    CHECK(j["methods"][0]["unsolved"] == nlohmann::json::array({1}));
+    CHECK(j["methods"][0]["solves"][0]["status"] == "capacity_exceeded");
+    CHECK(j["partial"] == false);
     CHECK(warnings.str().rfind("eta_sim: warning: CGO step 1 group 0 (16 robots): capacity_exceeded", 0) == 0);
   }
 
@@ -278,6 +287,41 @@ TEST_SUITE("sim") {
     CHECK(load_scenario_arg("random:1:layout=ring", s).find("clustered or spread") != std::string::npos);
     CHECK(load_scenario_arg("random:1:colour=3", s).find("unknown key") != std::string::npos);
     CHECK(load_scenario_arg("random:1:width=2", s).find("[6, 1000]") != std::string::npos);
+    // Worlds past the planners' stores (the world-stress suite): many targets that come and go,
+    // more obstacles and explored squares than a planner holds.
+    REQUIRE(load_scenario_arg("random:4:robots=20,width=40,height=40,obstacles=40,targets=60,explored=40,churn=1", s) == "");
+    CHECK(s.targets.size() == 60);
+    CHECK(s.obstacles.size() > eta::kMaxObstacles);
+    CHECK(s.explored.size() == 40);
+    int leave = 0;
+    for (const auto& t : s.targets) leave += t.leave > t.appear ? 1 : 0;
+    CHECK(leave == 60);
+    Scenario back;
+    CHECK(parse_scenario(format_scenario(s), back) == "");
+    CHECK(format_scenario(back) == format_scenario(s));
+    CHECK(load_scenario_arg("random:1:targets=256", s).find("[0, 255]") != std::string::npos);
+    CHECK(load_scenario_arg("random:1:churn=2", s).find("unknown key or bad value") != std::string::npos);
+  }
+
+  TEST_CASE("JSON: names with quotes, backslashes and control characters come out escaped and read back") {
+    Scenario sc;
+    REQUIRE(load_scenario_arg("paper", sc) == "");
+    sc.name = "my \"odd\" \\ file\t\x01.scn";
+    SimOptions o;
+    o.steps = 1;
+    MethodResult m;
+    REQUIRE(run_method(sc, Method::IntDirTgt, o, m) == "");
+    RunReport rep;
+    rep.scenario = &sc;
+    rep.options = o;
+    rep.loss_spec = "none";
+    rep.methods.push_back(m);
+    std::ostringstream json;
+    write_json(rep, json);
+    const nlohmann::json j = nlohmann::json::parse(json.str());
+    CHECK(j["scenario"] == sc.name);
+    CHECK(j["methods"][0]["overflow"]["total"] == 0);
+    CHECK(j["methods"][0]["partial"] == false);
   }
 
   TEST_CASE("ETA solves: plan() and the re-solves of update() are rows told apart by round") {

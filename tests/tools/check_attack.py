@@ -85,8 +85,8 @@ def main():
                 problems.append(f"{a['violations']} invariant violations")
             if a["attack_injected"] == 0 or a["attack_accepted"]:
                 problems.append(f"attacker: {a['attack_injected']} injected, {a['attack_accepted']} accepted")
-            if a["peers_full"]:
-                problems.append(f"{a['peers_full']} frames found the peer table full")
+            if a["overflow"]["peers_dropped"]:
+                problems.append(f"{a['overflow']['peers_dropped']} frames found the peer table full")
             if any(a["unsolved"]):
                 problems.append(f"{sum(a['unsolved'])} solves without an answer")
             if ha != hb:
@@ -94,7 +94,7 @@ def main():
             if problems:
                 sys.exit("FAIL: soak: " + "; ".join(problems))
             print(f"OK: soak 16 robots x 1000 periods: 0 violations, {a['attack_injected']} attacker frames, 0 accepted, "
-                  f"dropped {a['dropped']}, knowledge_full {a['knowledge_full']}, peers_full 0, covered {sum(a['covered'])}"
+                  f"dropped {a['dropped']}, overflow {a['overflow']['total']} (peers dropped 0), covered {sum(a['covered'])}"
                   f"/{sum(a['known'])}, trace hash {ha} twice")
         else:
             sys.exit(__doc__)

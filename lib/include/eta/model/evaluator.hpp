@@ -48,7 +48,7 @@ std::size_t link_components(Span<const Robot<T>> robots, Span<const Point<T>> po
                             std::uint8_t* component) noexcept;
 
 /// Scores robots at `positions` (one per robot of w, in order) with weights wt.
-/// @pre positions has w.robots.size() entries; w.targets.size() <= 32.
+/// @pre positions has w.robots.size() entries (a WorldView holds at most kMaxTargets targets).
 template <typename T>
 Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weights& wt) noexcept;
 

@@ -68,6 +68,8 @@ struct SimOptions {
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
                                    ///< C++ include for replay on the MCU (benchmarks/mcu)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
+  /// Tests of the stop path only: report an eta assert at the start of this step (0: never).
+  int inject_assert_step = 0;
 };
 
 struct StepRecord {
@@ -138,6 +140,9 @@ struct MethodResult {
   std::uint64_t cgo_obstacles_left_out = 0;  ///< CGO: known obstacles beyond a group MILP's capacity (farthest left out)
   std::uint64_t cgo_groups_split = 0;        ///< CGO: groups larger than ETA_MAX_ROBOTS, solved in parts
   std::uint64_t trace_hash = 0;
+  /// The run stopped before its last step (run_guard.hpp): `steps` holds the finished ones.
+  bool partial = false;
+  std::string stop_reason;  ///< why (partial only): "assert: CODE at FILE:LINE", "signal", "time_limit"
 };
 
 double median(std::vector<double> v);

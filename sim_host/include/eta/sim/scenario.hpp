@@ -70,7 +70,8 @@ const char* paper_scenario_text();
 std::string load_scenario_arg(const std::string& arg, Scenario& out);
 /// A generated scenario of constant density for scaling runs: `robots` robots in a square whose
 /// area grows with them (the paper's 144 m^2 per 8 robots), one 2 x 2 obstacle per 8 robots
-/// (at most ETA_MAX_OBSTACLES), 3 targets per 4 robots on random two-waypoint paths (at most 32),
+/// (at most ETA_MAX_OBSTACLES), 3 targets per 4 robots on random two-waypoint paths (at most 32:
+/// more than a planner's store from 22 robots on),
 /// robots placed on a grid in small linked clusters; deterministic in `seed`.
 Scenario generated_scenario(std::size_t robots, std::uint64_t seed);
 /// What random_scenario() draws; a value left at -1 is drawn from the seed (in brackets).
@@ -82,14 +83,18 @@ struct RandomScenarioOptions {
   int targets = -1;     ///< moving along two random waypoints [4, 10]
   int layout = -1;      ///< 0: robots start clustered in a corner, 1: spread over the box [0, 1]
   int required = -1;    ///< the most robots a target needs (each target 1..required) [1, 2]
+  int explored = 0;     ///< initially explored 1..2 m squares anywhere in the box [0]
+  bool churn = false;   ///< targets appear in steps 1..20 and leave 5..30 steps later [never leave]
 };
 /// A scenario for quality runs, deterministic in `seed`: the cases of the allocation-quality
 /// issue (clustered or spread starts, 0-3 obstacles, 4-10 moving targets, requirement 1-2) with
 /// speed, sensing 1-2 m/s or m, radio range 4 m, period 4 s, k = 4; every robot starts in the box
 /// and outside every obstacle. @return empty, or why the options cannot make one.
 std::string random_scenario(std::uint64_t seed, const RandomScenarioOptions& options, Scenario& out);
-/// Parses "SEED[:key=value,...]" (keys: robots, width, height, obstacles, targets, layout
-/// clustered|spread, required) into random_scenario(). @return empty, or the error.
+/// Parses "SEED[:key=value,...]" (keys: robots, width, height, obstacles (0..256), targets
+/// (0..255), layout clustered|spread, required, explored (0..256), churn 0|1) into
+/// random_scenario(): more targets, obstacles or explored squares than the planners' stores hold
+/// are allowed (the world-stress suite). @return empty, or the error.
 std::string random_scenario_arg(const std::string& spec, Scenario& out);
 /// Writes s in the format above (round-trips through parse_scenario).
 std::string format_scenario(const Scenario& s);
