@@ -68,7 +68,14 @@ test: test-host-release test-mcu test-determinism test-fuzz test-max-config test
 clean:
 	rm -rf build
 
-.PHONY: bench bench-m4 record-m4 loss-sweep quality
+.PHONY: bench bench-m4 record-m4 loss-sweep quality stress
+# World stress under the default trap handler: worlds past every capacity, 3 seeds each, and
+# teams of 256 and 1,024 robots (table in build/host-release/stress/stress.md; a report).
+stress: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS) --target eta_sim
+	python3 sim_host/tools/stress.py build/host-release/bin/eta_sim build/host-release/stress --seeds 3
+
 # The loss sweep of the ETA modes on the paper's scenario (table + SVG in build/host-release/loss_sweep).
 loss-sweep: deps
 	cmake --preset host-release >/dev/null

@@ -234,6 +234,20 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME eta.sim.attack_spoof_without_auth_steers_the_team COMMAND ${attack} threat spoof:3)
     add_test(NAME eta.sim.soak_16_robots_1000_periods_auth_loss_restarts_forgery COMMAND ${attack} soak)
     set_tests_properties(eta.sim.soak_16_robots_1000_periods_auth_loss_restarts_forgery PROPERTIES TIMEOUT 900)
+    # Nothing of a run is lost: an assert, the time limit or SIGTERM stop eta_sim after a step,
+    # and the finished steps are written, marked partial (tests/tools/check_partial.py).
+    add_test(NAME eta.sim.stopped_runs_keep_their_finished_steps
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_partial.py $<TARGET_FILE:eta_sim>)
+    set_tests_properties(eta.sim.stopped_runs_keep_their_finished_steps PROPERTIES PASS_REGULAR_EXPRESSION "OK: ")
+    # World stress under the default trap handler (sim_host/tools/stress.py): worlds past every
+    # store (targets, obstacles, explored, peers), every method, 100 periods, loss and faults;
+    # no trap, no violation, every period planned, the overflows counted. `make stress` runs more.
+    foreach(world crowd warehouse generated64)
+      add_test(NAME eta.sim.stress_${world}
+        COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/sim_host/tools/stress.py $<TARGET_FILE:eta_sim>
+                ${CMAKE_CURRENT_BINARY_DIR}/stress --case ${world})
+      set_tests_properties(eta.sim.stress_${world} PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "OK: stress")
+    endforeach()
   endif()
   eta_cli_test(eta_milp_afiro_line 0 stdout
     "^status optimal objective -464\\.75314(29|3) bound -464\\.75314(29|3) nodes 1 pivots [0-9]+ time_us [0-9]+ factorizations [0-9]+ forced 0 factor_peak [0-9]+ dives 0 dive_lps 0 dive_incumbents 0 improvement_lps 0 improvements 0 cuts 0 probing_fixed 0 propagation_pruned 0 pump_lps 0 pump_incumbents 0 strong_lps 0 strong_closed 0\n$"

@@ -106,6 +106,9 @@ bool stop_after_step(MethodResult& out, const StepMark& mark) {
   return true;
 }
 
+constexpr const char* kPathsOverfull =
+    "ground truth: more obstacles within one robot's reach than the exact path search holds (ETA_MAX_OBSTACLES)";
+
 std::string check_capacity(const Scenario& s) {
   // More targets, obstacles or robots than a planner's stores or one MILP holds are the world's
   // business: the planners' stores and CGO's group worlds keep the nearest (and count the rest).
@@ -330,6 +333,12 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
       rec.violations += tr.violations(i, rec.before[i]);
       tr.mark_explored(i);
     }
+    if (tr.paths_overfull) {
+      if (out.steps.empty()) return kPathsOverfull;
+      out.partial = true;  // the steps before it stay: the tool writes them, marked partial
+      out.stop_reason = kPathsOverfull;
+      break;
+    }
     rec.after = tr.pos;
     score_step(tr, step, known, rec);
     out.violations += rec.violations;
@@ -453,9 +462,17 @@ class EtaRun {
       if (e.empty()) e = plan_phase();
       if (e.empty()) exchange_rounds();
       if (e.empty()) move_and_score();
+      if (e.empty() && tr_.paths_overfull) {
+        e = kPathsOverfull;
+        out_.steps.pop_back();  // its robots held: not a step of the plan
+      }
       if (e.empty() && stop_after_step(out_, mark)) break;
     }
-    if (!e.empty()) return e;
+    if (!e.empty()) {
+      if (out_.steps.empty()) return e;
+      out_.partial = true;  // what was run stays: the tool writes it, marked partial
+      out_.stop_reason = e;
+    }
     finish();
     return recording_ && !out_.partial ? write_recording(tape_, s_, method_, o_) : "";  // no recording of a partial run
   }

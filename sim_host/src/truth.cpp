@@ -80,8 +80,22 @@ void Truth::mark_explored(std::size_t i) {
   sweep(sq);
 }
 
+Span<const Rect2d> Truth::obstacles_near(const Point2d& from, double reach) {
+  near_.clear();
+  const double r = reach * (1 + 1e-4) + 1e-3;
+  for (const auto& o : s.obstacles) {
+    if (o.hi.x >= from.x - r && o.lo.x <= from.x + r && o.hi.y >= from.y - r && o.lo.y <= from.y + r) near_.push_back(o);
+  }
+  if (near_.size() > kMaxObstacles) {
+    paths_overfull = true;
+    near_.clear();
+  }
+  return Span<const Rect2d>(near_.data(), near_.size());
+}
+
 bool Truth::move(std::size_t i, const Point2d& plan) {
-  const Span<const Rect2d> all(s.obstacles.data(), s.obstacles.size());
+  const Span<const Rect2d> all = obstacles_near(pos[i], budget(i));
+  if (paths_overfull) return false;  // the run stops with that error; the robot holds
   const double d = model::rectilinear_distance(pos[i], plan, s.box, all, paths);
   if (d <= budget(i) * (1 + 1e-4) + 1e-4) {
     pos[i] = plan;
@@ -110,7 +124,7 @@ int Truth::violations(std::size_t i, const Point2d& before) {
   for (const auto& o : s.obstacles) {
     if (o.interior_contains(pos[i])) ++v;
   }
-  const double d = model::rectilinear_distance(before, pos[i], s.box, Span<const Rect2d>(s.obstacles.data(), s.obstacles.size()), paths);
+  const double d = model::rectilinear_distance(before, pos[i], s.box, obstacles_near(before, budget(i)), paths);
   if (!(d <= budget(i) * (1 + 1e-4) + 1e-4)) ++v;
   return v;
 }

@@ -237,6 +237,7 @@ int main(int argc, char** argv) {
     rec.last_status = planner.telemetry().solves != solves0 ? eta::milp::to_string(planner.info().status) : "-";
     const Point2d plan = to_double(planner.next_position());
     rec.blocked = !tr.move(self, plan);
+    if (tr.paths_overfull) return fail("ground truth: more obstacles within the robot's reach than the path search holds", 1);
     rec.violations = tr.violations(self, rec.before);
     tr.mark_explored(self);
     rec.after = tr.pos[self];

@@ -17,7 +17,7 @@ const char* kUsage =
     "  --scenario paper|FILE   scenario (default: paper, built in; FILE in the format of sim_host/scenarios/paper.scn;\n"
     "                          generated:ROBOTS[:SEED]; random:SEED[:robots=N,width=W,height=H,obstacles=K,\n"
     "                          targets=M,layout=clustered|spread,required=R])\n"
-    "  --method M              cgo|int|dir|intdir|intdirtgt|all (default: all)\n"
+    "  --method M              cgo|int|dir|intdir|intdirtgt|all, or a comma-separated list (default: all)\n"
     "  --steps N               planning periods (default: 5)\n"
     "  --seed S                seed of the link models (default: 1)\n"
     "  --rounds R              exchange rounds per period (default: 1)\n"
@@ -177,10 +177,17 @@ int main(int argc, char** argv) {
   if (method_arg == "all") {
     methods = {eta::sim::Method::Int, eta::sim::Method::Dir, eta::sim::Method::IntDir, eta::sim::Method::IntDirTgt,
                eta::sim::Method::Cgo};
-  } else {
-    eta::sim::Method m;
-    if (!eta::sim::parse_method(method_arg, m)) return usage_error("unknown method '" + method_arg + "'");
-    methods = {m};
+  } else {  // one method, or a comma-separated list
+    std::string rest = method_arg;
+    while (true) {
+      const std::size_t comma = rest.find(',');
+      const std::string one = rest.substr(0, comma);
+      eta::sim::Method m;
+      if (!eta::sim::parse_method(one, m)) return usage_error("unknown method '" + one + "'");
+      methods.push_back(m);
+      if (comma == std::string::npos) break;
+      rest = rest.substr(comma + 1);
+    }
   }
   if (!opt.record_file.empty() && (methods.size() != 1 || methods[0] == eta::sim::Method::Cgo)) {
     return usage_error("--record needs one ETA method (int, dir, intdir or intdirtgt)");

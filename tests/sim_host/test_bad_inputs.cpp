@@ -83,18 +83,37 @@ TEST_SUITE("bad input") {
     }
   }
 
-  TEST_CASE("a scenario over the compile-time capacity is refused with its reason") {
+  TEST_CASE("a world past the stores runs; more obstacles near one robot than the path search holds stops it, partial") {
     std::string text = "eta-scenario 1\nbox 0 0 100 100\nrobot 0 1 1 1 1 3\n";
-    for (std::size_t k = 0; k <= eta::kMaxObstacles; ++k) {  // one more than the capacity, in any configuration
+    for (std::size_t k = 0; k <= eta::kMaxObstacles; ++k) {  // one more than a planner holds, far away
       const double x = 0.3 * static_cast<double>(k) + 0.5;
       text += "obstacle " + std::to_string(x) + " 50 " + std::to_string(x + 0.2) + " 51\n";
     }
     eta::sim::Scenario s;
     REQUIRE(eta::sim::parse_scenario(text, s) == "");
+    eta::sim::SimOptions o;
+    o.steps = 3;
     eta::sim::MethodResult r;
-    CHECK(eta::sim::run_method(s, eta::sim::Method::IntDirTgt, eta::sim::SimOptions{}, r) ==
-          "more obstacles than the compile-time capacity (ETA_MAX_OBSTACLES)");
-    CHECK(r.steps.empty());
+    CHECK(eta::sim::run_method(s, eta::sim::Method::IntDirTgt, o, r) == "");
+    CHECK(r.steps.size() == 3);
+    CHECK_FALSE(r.partial);
+    CHECK(r.violations == 0);
+    // The same obstacles around the robot's path: the ground truth cannot check its moves.
+    std::string near = "eta-scenario 1\nbox 0 0 100 100\nrobot 0 1 0.2 1 1 3\n";
+    for (std::size_t k = 0; k <= eta::kMaxObstacles; ++k) {
+      const double x = 0.3 * static_cast<double>(k) + 0.5;
+      near += "obstacle " + std::to_string(x) + " 1 " + std::to_string(x + 0.2) + " 2\n";
+    }
+    REQUIRE(eta::sim::parse_scenario(near, s) == "");
+    const std::string e = eta::sim::run_method(s, eta::sim::Method::IntDirTgt, o, r);
+    CHECK(e == "ground truth: more obstacles within one robot's reach than the exact path search holds (ETA_MAX_OBSTACLES)");
+    CHECK(r.steps.empty());  // it happened in the first step: nothing to keep
+    // More target ids than the wire carries is refused with its reason.
+    std::string many = "eta-scenario 1\nbox 0 0 10 10\nrobot 0 1 1 1 1 3\n";
+    for (int k = 0; k < 256; ++k) many += "target " + std::to_string(k) + " 1 0 1 - 5 5\n";
+    REQUIRE(eta::sim::parse_scenario(many, s) == "");
+    s.targets.push_back(s.targets.back());
+    CHECK(eta::sim::run_method(s, eta::sim::Method::IntDirTgt, o, r) == "more than 256 targets (target ids are 0..255)");
   }
 
   TEST_CASE("fuzz regressions: white space other than blanks and tabs is a blank line in MPS") {

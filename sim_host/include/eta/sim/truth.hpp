@@ -60,6 +60,13 @@ struct Truth {
   explicit Truth(const Scenario& sc);
   void sweep(const Rect2d& r);
   double budget(std::size_t i) const { return s.robots[i].speed * s.tau; }
+  /// The obstacles a path of length <= reach from `from` can meet (those meeting the square
+  /// from +- reach): the exact path search, which holds ETA_MAX_OBSTACLES, sees only these, so
+  /// a world may hold any number. More than it holds near one robot sets `paths_overfull` (the
+  /// simulator then stops the run with that error) and gives none.
+  Span<const Rect2d> obstacles_near(const Point2d& from, double reach);
+  bool paths_overfull = false;
+  std::vector<Rect2d> near_;  ///< obstacles_near()'s result
   /// Robot i senses target t at the start of step (targets at (step - 1) tau).
   bool senses(std::size_t i, const ScenarioTarget& t, int step) const;
   void sense_obstacles(std::size_t i);
