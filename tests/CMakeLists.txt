@@ -149,9 +149,14 @@ if(CMAKE_CROSSCOMPILING)
     add_test(NAME eta.fil.silent_image_is_named_by_the_timeout
       COMMAND ${fil} fault "robot 6: no answer to step 1 share within 15 s" --fil-inject hang:6@1 --fil-watchdog-minstr 4000000 --timeout-s 15)
     add_test(NAME eta.fil.sigterm_stops_every_image COMMAND ${fil} sigterm --steps 50)
+    # 80 targets in 8 x 8 m: every image's target store (ETA_MAX_TARGETS) fills and answers with
+    # its policy (replace the stalest, keep the nearest), bit-identical to the simulator's planners.
+    add_test(NAME eta.fil.target_store_full_on_the_images_matches_sim
+      COMMAND ${fil} full --scenario random:7:robots=8,width=8,height=8,targets=80,layout=clustered --steps 6)
     set_tests_properties(eta.fil.paper_intdirtgt_matches_sim eta.fil.paper_bernoulli30_matches_sim eta.fil.paper_rounds2_matches_sim
       eta.fil.paper_method_int_matches_sim eta.fil.paper_auth_burst_dup_delay_matches_sim eta.fil.hard_fault_is_named eta.fil.hang_is_named_by_the_watchdog eta.fil.garbage_is_named
-      eta.fil.silent_image_is_named_by_the_timeout eta.fil.sigterm_stops_every_image PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS")
+      eta.fil.silent_image_is_named_by_the_timeout eta.fil.sigterm_stops_every_image
+      eta.fil.target_store_full_on_the_images_matches_sim PROPERTIES TIMEOUT 600 PASS_REGULAR_EXPRESSION "PASS")
   endif()
   # The heap proof must be able to fail: this image calls malloc and must not link.
   add_executable(eta_mcu_heap_negative EXCLUDE_FROM_ALL m4/heap_negative.cpp)

@@ -4,6 +4,8 @@
 usage: check_fil.py ETA_TEAM M4_BUILD MODE [ARGS...]
   match ARGS...           the paper team with ARGS and --check-sim: exit 0, "identical", every image's
                           stack high-water mark inside its stack region, no malformed packet
+  full ARGS...            as match, on a world (ARGS' --scenario) that fills the images' target
+                          store: the JSON counts targets replaced or dropped (the store's policy)
   fault REGEX ARGS...     a run that must fail: exit 1, the error matching REGEX (it names the robot)
   sigterm ARGS...         SIGTERM to eta_team while the images plan: exit 1 "interrupted"
 Every mode then requires that no qemu-system-arm process of the run is left (none holds a file of
@@ -49,8 +51,11 @@ def main():
         regex, rest = rest[0], rest[1:]
     log_dir = tempfile.mkdtemp(prefix="eta_fil_")
     cmd = [team, "--port", "m4", "--m4-build", build, "--logs", log_dir] + rest
-    if mode == "match":
+    json_file = os.path.join(log_dir, "team.json")
+    if mode in ("match", "full"):
         cmd.append("--check-sim")
+    if mode == "full":
+        cmd += ["--json", json_file]
     print("$", " ".join(cmd), flush=True)
     t0 = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -75,7 +80,19 @@ def main():
         for pid in left:
             os.kill(pid, signal.SIGKILL)
         ok = False
-    if mode == "match":
+    if mode == "full":
+        import json
+        try:
+            with open(json_file) as f:
+                o = json.load(f)["methods"][0]["overflow"]
+            print(f"images' overflow counts: {o}")
+            if o["targets_replaced"] + o["targets_dropped"] == 0:
+                print("FAIL: the target store never filled")
+                ok = False
+        except (OSError, KeyError, ValueError) as e:
+            print(f"FAIL: no overflow counts in {json_file}: {e}")
+            ok = False
+    if mode in ("match", "full"):
         if proc.returncode != 0 or "identical" not in out:
             print("FAIL: not identical to eta_sim")
             ok = False

@@ -1,6 +1,18 @@
 // The one assert family of eta. ETA_ASSERT is always on (also under NDEBUG): a failed check
 // calls the replaceable handler; if the handler returns, the checking code returns a safe
 // value or status, so a test profile can record failures instead of halting.
+//
+// Which is which:
+// - ETA_ASSERT is for a caller's bug only, a broken contract that no input can cause when the
+//   code around it is right: an index past a FixedVector's size, push_back() where the caller
+//   sized or checked for room, pop_back() on an empty vector, Eigen's internal checks. On a
+//   robot the default handler traps (a HardFault): an assert must never fire in flight.
+// - Everything a sensor, a radio, a scenario or a busy world can deliver is an expected outcome
+//   and returns a Status (status.hpp) or a counted drop, never an assert: a full store
+//   (FixedVector::try_push_back, and the planner's policies in planner::OverflowCounts), a
+//   malformed or stale frame (wire::Drop), a MILP over capacity (milp::MilpStatus), NaN or
+//   out-of-range values (Status::InvalidArgument). The test main fails every test case in which
+//   an assert fired that the case did not expect (tests/support/test_profile.hpp).
 #pragma once
 #include <cstdint>
 
