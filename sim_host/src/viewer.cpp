@@ -3,8 +3,12 @@
 // step side by side, the tables and the charts. `#step=N` opens it at step N; `#selftest` makes the script
 // check itself and write the verdict into <pre id="selftest"> (read by tests/view/check_view.py).
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "eta/sim/report.hpp"
 #include "eta/wire/codec.hpp"
@@ -12,104 +16,118 @@
 namespace eta::sim {
 namespace {
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream o;
-  o << std::setprecision(9) << v;
-  return o.str();
-}
-std::string str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (c == '<') {
-      o += "\\u003c";  // never "</script>" inside the data island
-      continue;
-    }
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    o += c;
-  }
-  return o + "\"";
-}
-std::string rect(const Rect2d& r) { return "[" + num(r.lo.x) + "," + num(r.lo.y) + "," + num(r.hi.x) + "," + num(r.hi.y) + "]"; }
-std::string point(const Point2d& p) { return "[" + num(p.x) + "," + num(p.y) + "]"; }
+using Json = nlohmann::ordered_json;
 
+/// A number for the page (non-finite: null).
+Json num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+Json rect(const Rect2d& r) { return Json::array({num(r.lo.x), num(r.lo.y), num(r.hi.x), num(r.hi.y)}); }
+Json point(const Point2d& p) { return Json::array({num(p.x), num(p.y)}); }
+
+/// The run as the page's data island. Escaped by the JSON library, and every '<' as \u003c, so
+/// that no name can close the <script> element.
 std::string run_json(const RunReport& r) {
   const Scenario& s = *r.scenario;
-  std::ostringstream o;
-  o << "{\"scenario\":" << str(s.name) << ",\"seed\":" << r.options.seed << ",\"loss\":" << str(r.loss_spec)
-    << ",\"rounds\":" << r.options.rounds << ",\"trace_hash\":\"" << std::hex << std::setw(16) << std::setfill('0') << r.trace_hash
-    << std::dec << std::setfill(' ') << "\",\"box\":" << rect(s.box) << ",\"tau\":" << num(s.tau)
-    << ",\"cgo_nodes\":" << r.options.cgo_nodes << ",\"robots\":[";
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const auto& q = s.robots[i];
-    o << (i ? "," : "") << "{\"id\":" << q.id << ",\"speed\":" << num(q.speed) << ",\"sensing\":" << num(q.sensing)
-      << ",\"comm\":" << num(q.comm) << "}";
+  Json j;
+  j["scenario"] = s.name;
+  j["seed"] = r.options.seed;
+  j["loss"] = r.loss_spec;
+  j["rounds"] = r.options.rounds;
+  char hash[17];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.trace_hash));
+  j["trace_hash"] = hash;
+  j["box"] = rect(s.box);
+  j["tau"] = num(s.tau);
+  j["cgo_nodes"] = r.options.cgo_nodes;
+  Json robots = Json::array();
+  for (const auto& q : s.robots) {
+    robots.push_back(Json{{"id", q.id}, {"speed", num(q.speed)}, {"sensing", num(q.sensing)}, {"comm", num(q.comm)}});
   }
-  o << "],\"obstacles\":[";
-  for (std::size_t k = 0; k < s.obstacles.size(); ++k) o << (k ? "," : "") << rect(s.obstacles[k]);
-  o << "],\"drop_reasons\":[";
-  for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
-    o << (d ? "," : "") << str(wire::to_string(static_cast<wire::Drop>(d)));
-  }
-  o << "],\"methods\":[";
-  for (std::size_t mi = 0; mi < r.methods.size(); ++mi) {
-    const MethodResult& m = r.methods[mi];
+  j["robots"] = std::move(robots);
+  Json obstacles = Json::array();
+  for (const auto& o : s.obstacles) obstacles.push_back(rect(o));
+  j["obstacles"] = std::move(obstacles);
+  Json reasons = Json::array();
+  for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) reasons.push_back(wire::to_string(static_cast<wire::Drop>(d)));
+  j["drop_reasons"] = std::move(reasons);
+  Json methods = Json::array();
+  for (const MethodResult& m : r.methods) {
     const auto& t = m.link_total;
-    o << (mi ? "," : "") << "{\"name\":" << str(method_name(m.method)) << ",\"long\":" << str(method_long_name(m.method))
-      << ",\"plan_ms_median\":" << num(median(m.plan_us) / 1000);
+    Json a;
+    a["name"] = method_name(m.method);
+    a["long"] = method_long_name(m.method);
+    a["plan_ms_median"] = num(median(m.plan_us) / 1000);
     double mx = 0;
     for (double v : m.plan_us) mx = v > mx ? v : mx;
-    o << ",\"plan_ms_max\":" << num(mx / 1000) << ",\"calls\":" << m.plan_us.size()
-      << ",\"frames_per_robot_period\":" << num(m.frames_per_robot_period)
-      << ",\"bytes_per_robot_period\":" << num(m.bytes_per_robot_period) << ",\"max_frame\":" << m.max_frame_bytes
-      << ",\"sent\":" << t.sent << ",\"delivered\":" << t.delivered << ",\"lost\":" << t.lost << ",\"duplicated\":" << t.duplicated
-      << ",\"corrupted\":" << t.corrupted << ",\"delayed\":" << t.delayed << ",\"conflicts\":" << m.conflicts
-      << ",\"violations\":" << m.violations << ",\"dropped\":[";
-    for (std::size_t d = 0; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) o << (d ? "," : "") << m.frames_dropped[d];
-    o << "],\"frames_sent\":[";
-    for (std::size_t i = 0; i < m.robot_frames_sent.size(); ++i) o << (i ? "," : "") << m.robot_frames_sent[i];
-    o << "],\"frames_received\":[";
-    for (std::size_t i = 0; i < m.robot_frames_received.size(); ++i) o << (i ? "," : "") << m.robot_frames_received[i];
-    o << "],\"warnings\":[";
-    for (std::size_t k = 0; k < m.warnings.size(); ++k) o << (k ? "," : "") << str(m.warnings[k]);
-    o << "],\"steps\":[";
-    for (std::size_t k = 0; k < m.steps.size(); ++k) {
-      const StepRecord& st = m.steps[k];
-      o << (k ? "," : "") << "{\"step\":" << st.step << ",\"covered\":" << st.covered << ",\"known\":" << st.known
-        << ",\"connected\":" << st.connected << ",\"apart\":" << st.apart << ",\"explored_area\":" << num(st.explored_area)
-        << ",\"unsolved\":" << st.unsolved << ",\"before\":[";
-      for (std::size_t i = 0; i < st.before.size(); ++i) o << (i ? "," : "") << point(st.before[i]);
-      o << "],\"after\":[";
-      for (std::size_t i = 0; i < st.after.size(); ++i) o << (i ? "," : "") << point(st.after[i]);
-      o << "],\"targets\":[";
+    a["plan_ms_max"] = num(mx / 1000);
+    a["calls"] = m.plan_us.size();
+    a["frames_per_robot_period"] = num(m.frames_per_robot_period);
+    a["bytes_per_robot_period"] = num(m.bytes_per_robot_period);
+    a["max_frame"] = m.max_frame_bytes;
+    a["sent"] = t.sent;
+    a["delivered"] = t.delivered;
+    a["lost"] = t.lost;
+    a["duplicated"] = t.duplicated;
+    a["corrupted"] = t.corrupted;
+    a["delayed"] = t.delayed;
+    a["conflicts"] = m.conflicts;
+    a["violations"] = m.violations;
+    a["partial"] = m.partial;
+    a["dropped"] = Json(std::vector<std::uint64_t>(std::begin(m.frames_dropped), std::end(m.frames_dropped)));
+    a["frames_sent"] = m.robot_frames_sent;
+    a["frames_received"] = m.robot_frames_received;
+    a["warnings"] = m.warnings;
+    Json steps = Json::array();
+    for (const StepRecord& st : m.steps) {
+      Json k;
+      k["step"] = st.step;
+      k["covered"] = st.covered;
+      k["known"] = st.known;
+      k["connected"] = st.connected;
+      k["apart"] = st.apart;
+      k["explored_area"] = num(st.explored_area);
+      k["unsolved"] = st.unsolved;
+      Json before = Json::array(), after = Json::array(), targets = Json::array(), explored = Json::array();
+      for (const auto& p : st.before) before.push_back(point(p));
+      for (const auto& p : st.after) after.push_back(point(p));
       for (std::size_t q = 0; q < st.target_pos.size(); ++q) {
-        o << (q ? "," : "") << "{\"id\":" << st.target_id[q] << ",\"x\":" << num(st.target_pos[q].x) << ",\"y\":" << num(st.target_pos[q].y)
-          << ",\"required\":" << st.target_required[q] << ",\"known\":" << (st.target_known[q] ? 1 : 0)
-          << ",\"covered\":" << (st.target_covered[q] ? 1 : 0) << "}";
+        targets.push_back(Json{{"id", st.target_id[q]}, {"x", num(st.target_pos[q].x)}, {"y", num(st.target_pos[q].y)},
+                               {"required", st.target_required[q]}, {"known", st.target_known[q] ? 1 : 0},
+                               {"covered", st.target_covered[q] ? 1 : 0}});
       }
-      o << "],\"explored\":[";
-      for (std::size_t q = 0; q < st.explored.size(); ++q) o << (q ? "," : "") << rect(st.explored[q]);
-      o << "],\"obstacle_known\":[";
-      for (std::size_t q = 0; q < st.obstacle_known.size(); ++q) o << (q ? "," : "") << (st.obstacle_known[q] ? 1 : 0);
+      for (const auto& e : st.explored) explored.push_back(rect(e));
+      k["before"] = std::move(before);
+      k["after"] = std::move(after);
+      k["targets"] = std::move(targets);
+      k["explored"] = std::move(explored);
+      Json known = Json::array();
+      for (bool b : st.obstacle_known) known.push_back(b ? 1 : 0);
+      k["obstacle_known"] = std::move(known);
       // The last solve (plan() or a re-solve, or the group's) that decided each robot this step.
-      o << "],\"solve\":{";
-      bool first = true;
+      Json solve = Json::object();
       for (const GroupSolve& g : m.solves) {
         if (g.step != st.step) continue;
         for (std::uint16_t id : g.robot_ids) {
-          o << (first ? "" : ",") << "\"" << id << "\":{\"status\":" << str(milp::to_string(g.status)) << ",\"nodes\":" << g.nodes
-            << ",\"objective\":" << num(g.objective) << ",\"gap\":" << num(g.gap) << ",\"round\":" << g.round
-            << ",\"robots\":" << g.robots << "}";
-          first = false;  // a later solve of the same robot comes later in the object: it wins
+          solve[std::to_string(id)] = Json{{"status", milp::to_string(g.status)}, {"nodes", g.nodes}, {"objective", num(g.objective)},
+                                           {"gap", num(g.gap)}, {"round", g.round}, {"robots", g.robots}};
         }
       }
-      o << "}}";
+      k["solve"] = std::move(solve);
+      steps.push_back(std::move(k));
     }
-    o << "]}";
+    a["steps"] = std::move(steps);
+    methods.push_back(std::move(a));
   }
-  o << "]}";
-  return o.str();
+  j["methods"] = std::move(methods);
+  const std::string text = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string safe;
+  for (char c : text) {
+    if (c == '<') {
+      safe += "\\u003c";
+    } else {
+      safe += c;
+    }
+  }
+  return safe;
 }
 
 // The page's script. Plain ES2017, no libraries.

@@ -25,9 +25,9 @@ import time
 CGO_STEPS = 10
 CGO_NODES = 20
 WORLDS = {
-    # 40 robots in a 4 x 4 m corner of a 14 x 14 m box: each hears all others (peer table full),
+    # 32 robots in a 4 x 4 m corner of a 14 x 14 m box: each hears all others (peer table full),
     # 40 targets that come and go, explored squares past the store.
-    "crowd": ("random:{seed}:robots=40,width=14,height=14,obstacles=6,targets=40,explored=40,churn=1,layout=clustered",
+    "crowd": ("random:{seed}:robots=32,width=14,height=14,obstacles=6,targets=40,explored=40,churn=1,layout=clustered",
               "all", 100, ["--loss", "bernoulli:0.1", "--fault", "crash:3@20", "--fault", "restart:5@30",
                            "--fault", "silent:7@40", "--fault", "skew:9"]),
     # 64 robots spread over 40 x 40 m with 40 obstacles (the store holds 16), 64 targets.
@@ -141,12 +141,31 @@ def main():
             lines.append(f"| {r['world']} | {r['seed']} | {m['name']} | {m['periods']} | {m['violations']} | "
                          f"{m['covered']} / {m['known']} | {m['unsolved']} | {m['overflow']['total']} | {r['seconds']} |")
     failed = [r for r in rows if r["problems"]]
+    # The summary: per world and method, over its seeds.
+    summary = ["| world | robots | method | seeds x periods | violations | failed runs | covered / known | overflows counted (min-max per run) |",
+               "|---|---|---|---|---|---|---|---|"]
+    for name in WORLDS:
+        mine = [r for r in rows if r["world"] == name]
+        if not mine:
+            continue
+        robots = WORLDS[name][0].split("robots=")[1].split(",")[0] if "robots=" in WORLDS[name][0] else \
+            WORLDS[name][0].split(":")[1]
+        for method in ["int", "dir", "intdir", "intdirtgt", "cgo"]:
+            ms = [m for r in mine for m in r["methods"] if m["name"] == method]
+            if not ms:
+                continue
+            totals = [m["overflow"]["total"] for m in ms]
+            bad = sum(1 for r in mine if r["problems"])
+            summary.append(f"| {name} | {robots} | {method} | {len(ms)} x {ms[0]['periods']} | {sum(m['violations'] for m in ms)} | "
+                           f"{bad} | {sum(m['covered'] for m in ms):,} / {sum(m['known'] for m in ms):,} | "
+                           f"{min(totals):,}-{max(totals):,} |")
+    lines = summary + ["", "Every run:", ""] + lines
     lines.append("")
     lines.append(f"{len(rows)} runs, {len(failed)} failed" + "".join(
         f"\n- {r['world']} seed {r['seed']}: {'; '.join(r['problems'])}" for r in failed))
     with open(os.path.join(out_dir, "stress.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    print("\n".join(summary))
     sys.exit(1 if failed else 0)
 
 

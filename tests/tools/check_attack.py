@@ -94,7 +94,7 @@ def main():
             if problems:
                 sys.exit("FAIL: soak: " + "; ".join(problems))
             print(f"OK: soak 16 robots x 1000 periods: 0 violations, {a['attack_injected']} attacker frames, 0 accepted, "
-                  f"dropped {a['dropped']}, overflow {a['overflow']['total']} (peers dropped 0), covered {sum(a['covered'])}"
+                  f"dropped {a['dropped']}, overflow {dict((k, v) for k, v in a['overflow'].items() if v)}, covered {sum(a['covered'])}"
                   f"/{sum(a['known'])}, trace hash {ha} twice")
         else:
             sys.exit(__doc__)

@@ -28,6 +28,18 @@ eta::model::PathWorkspace<T> g_reach;
 const Rc kWide{{0, 0}, {40, 40}};
 constexpr T kPeriod = 2;
 
+/// The geometry below puts up to 3x each capacity into a 40 x 40 m box with 8-bit target ids:
+/// meaningful up to capacities of 64 (the largest configuration, host-max, holds 255 of each:
+/// every target id fits its store, and these cases say so and return).
+constexpr bool kFillable = eta::kMaxTargets <= 64 && eta::kMaxObstacles <= 64 && eta::kMaxRobots <= 64 && eta::kMaxExplored <= 64;
+#define ETA_REQUIRE_FILLABLE()                                                          \
+  do {                                                                                 \
+    if (!kFillable) {                                                                  \
+      MESSAGE("capacities over 64: this world cannot fill the stores (host-max)");    \
+      return;                                                                          \
+    }                                                                                  \
+  } while (false)
+
 T dist2(const Pt& a, const Pt& b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
 
 void start_one(std::size_t i, const Robot& r, Mode mode = Mode::IntentionsDirectivesTargets) {
@@ -50,6 +62,7 @@ std::size_t state_frame(std::uint8_t* buf, std::uint16_t id, std::uint16_t seq, 
 
 TEST_SUITE("planner overflow") {
   TEST_CASE("a robot that sees more targets than its store keeps the nearest, counts the rest and plans") {
+    ETA_REQUIRE_FILLABLE();
     const Robot me{0, {20, 20}, 1, 30, 30};  // senses the whole box
     start_one(0, me);
     REQUIRE(g_team[0].begin_period(1, me, kWide, kPeriod) == eta::Status::Ok);
@@ -81,6 +94,7 @@ TEST_SUITE("planner overflow") {
   }
 
   TEST_CASE("targets learned over the periods: the stalest is replaced first") {
+    ETA_REQUIRE_FILLABLE();
     const Robot me{0, {20, 20}, 1, 30, 30};
     start_one(0, me);
     for (std::uint16_t round = 1; round <= 3; ++round) {
@@ -97,6 +111,7 @@ TEST_SUITE("planner overflow") {
   }
 
   TEST_CASE("more obstacles than the store: the nearest are kept and the plan avoids them") {
+    ETA_REQUIRE_FILLABLE();
     const Robot me{0, {20, 20}, 1, 30, 30};
     start_one(0, me);
     REQUIRE(g_team[0].begin_period(1, me, kWide, kPeriod) == eta::Status::Ok);
@@ -124,6 +139,7 @@ TEST_SUITE("planner overflow") {
   }
 
   TEST_CASE("explored rectangles past the store are counted, not asserted") {
+    ETA_REQUIRE_FILLABLE();
     const Robot me{0, {20, 20}, 1, 1, 4};
     start_one(0, me);
     REQUIRE(g_team[0].begin_period(1, me, kWide, kPeriod) == eta::Status::Ok);
@@ -138,6 +154,7 @@ TEST_SUITE("planner overflow") {
   }
 
   TEST_CASE("more robots in range than the peer table: the nearest are kept, the k closest are the neighbours") {
+    ETA_REQUIRE_FILLABLE();
     const Robot me{0, {20, 20}, 1, 1, 30};
     start_one(0, me);
     REQUIRE(g_team[0].begin_period(7, me, kWide, kPeriod) == eta::Status::Ok);
@@ -169,6 +186,7 @@ TEST_SUITE("planner overflow") {
   }
 
   TEST_CASE("world stress: a team in a world past every capacity plans every period in every mode") {
+    ETA_REQUIRE_FILLABLE();
     // 4 robots close together (each hears the others), 3 x kMaxTargets targets moving through
     // the box, 2 x kMaxObstacles obstacles, explored squares past the store; 12 periods.
     constexpr std::size_t kTargets = 3 * eta::kMaxTargets, kObstacles = 2 * eta::kMaxObstacles;
