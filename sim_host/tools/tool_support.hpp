@@ -67,7 +67,9 @@ inline bool local_milp_flag(const std::string& flag, const std::string& value, S
                : flag == "--search-restart-calls" ? &opt.search_restart_calls
                                              : nullptr;
   if (field == nullptr) return false;
-  const long most = field == &opt.search_restarts ? eta::planner::kMaxSearchRestarts : 255;
+  const long most = field == &opt.search_restarts  ? long{eta::planner::kMaxSearchRestarts}
+                    : field == &opt.local_explored ? static_cast<long>(eta::kMaxExplored)
+                                                   : 255;
   long n = 0;
   if (to_long(value, 0, most, n)) {
     *field = static_cast<int>(n);

@@ -83,7 +83,7 @@ TEST_SUITE("bad input") {
     }
   }
 
-  TEST_CASE("a world past the stores runs; more obstacles near one robot than the path search holds stops it, partial") {
+  TEST_CASE("a world past the stores runs, and more obstacles near one robot than the path search holds stops it") {
     std::string text = "eta-scenario 1\nbox 0 0 100 100\nrobot 0 1 1 1 1 3\n";
     for (std::size_t k = 0; k <= eta::kMaxObstacles; ++k) {  // one more than a planner holds, far away
       const double x = 0.3 * static_cast<double>(k) + 0.5;

@@ -22,7 +22,8 @@ Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noe
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
       settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount ||
       settings.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours ||
-      settings.search_restarts > kMaxSearchRestarts) {
+      settings.search_restarts > kMaxSearchRestarts || settings.local_targets > kMaxTargets ||
+      settings.local_explored > kMaxExplored) {
     return Status::InvalidArgument;
   }
   if (settings.authenticate && !kWireAuth) return Status::NotSupported;

@@ -469,6 +469,20 @@ TEST_SUITE("planner") {
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.search_restarts = eta::planner::kMaxSearchRestarts;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+    // More local targets or explored rectangles than the stores hold (the Reach view's buffer
+    // has ETA_MAX_EXPLORED rectangles) is refused, not written past.
+    if (eta::kMaxExplored < 255) {
+      s.local_explored = static_cast<std::uint8_t>(eta::kMaxExplored + 1);
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+      s.local_explored = static_cast<std::uint8_t>(eta::kMaxExplored);
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+      s.local_explored = 2;
+    }
+    if (eta::kMaxTargets < 255) {
+      s.local_targets = static_cast<std::uint8_t>(eta::kMaxTargets + 1);
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+      s.local_targets = 4;
+    }
     s.search_restarts = 0;
     s.explored_view = eta::planner::ExploredView::kCount;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);

@@ -82,8 +82,8 @@ struct PlannerSettings {
   bool node_propagation = false;  ///< milp::Settings::node_propagation of the local solves (on: 23 of 40 optimal, README)
   std::uint8_t reliability = 0;  ///< milp::Settings::reliability of the local solves (0: pseudocost
                                  ///< branching; strong branching measured in the README)
-  std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP
-  std::uint8_t local_explored = 2;  ///< at most this many explored rectangles in the MILP (see
+  std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP (<= ETA_MAX_TARGETS)
+  std::uint8_t local_explored = 2;  ///< at most this many explored rectangles in the MILP (<= ETA_MAX_EXPLORED; see
                                     ///< explored_view); E is the lowest priority, and each costs up
                                     ///< to 5 binaries per robot
   ExploredView explored_view = ExploredView::Closest;
@@ -196,7 +196,9 @@ struct PlannerMemory {
 class PlannerCore {
  public:
   constexpr explicit PlannerCore(const PlannerMemory& mem) noexcept : mem_(mem) {}
-  /// @retval InvalidArgument for a null ops table or settings out of range (rounds 0, mode).
+  /// @retval InvalidArgument for a null ops table or settings out of range (rounds 0, mode,
+  /// neighbours, search_restarts, local_targets over ETA_MAX_TARGETS, local_explored over
+  /// ETA_MAX_EXPLORED).
   Status init(port::Radio radio, const PlannerSettings& settings) noexcept;
   /// Starts period `round` at the robot's current state. @retval InvalidArgument: NaN, ranges <= 0,
   /// outside the box, bad tau (the previous state is kept).
