@@ -155,14 +155,7 @@ double rounded(double v, int decimals) {
 nlohmann::ordered_json overflow_json(const MethodResult& m) {
   const planner::OverflowCounts& o = m.overflow;
   nlohmann::ordered_json j;
-  j["targets_replaced"] = o.targets_replaced;
-  j["targets_dropped"] = o.targets_dropped;
-  j["obstacles_replaced"] = o.obstacles_replaced;
-  j["obstacles_dropped"] = o.obstacles_dropped;
-  j["explored_dropped"] = o.explored_dropped;
-  j["peers_replaced"] = o.peers_replaced;
-  j["peers_dropped"] = o.peers_dropped;
-  j["sensing_unshared"] = o.sensing_unshared;
+  planner::OverflowCounts::each(o, [&j](const char* name, std::uint32_t v) { j[name] = v; });
   j["cgo_targets_left_out"] = m.cgo_targets_left_out;
   j["cgo_obstacles_left_out"] = m.cgo_obstacles_left_out;
   j["cgo_groups_split"] = m.cgo_groups_split;

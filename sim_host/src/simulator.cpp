@@ -720,16 +720,7 @@ class EtaRun {
     out_.factorizations += t.factorizations;
     out_.forced_factorizations += t.forced_factorizations;
     out_.factor_peak = std::max<std::uint64_t>(out_.factor_peak, t.factor_peak);
-    planner::OverflowCounts& o = out_.overflow;
-    const planner::OverflowCounts& a = t.overflow;
-    o.targets_replaced += a.targets_replaced;
-    o.targets_dropped += a.targets_dropped;
-    o.obstacles_replaced += a.obstacles_replaced;
-    o.obstacles_dropped += a.obstacles_dropped;
-    o.explored_dropped += a.explored_dropped;
-    o.peers_replaced += a.peers_replaced;
-    o.peers_dropped += a.peers_dropped;
-    o.sensing_unshared += a.sensing_unshared;
+    out_.overflow += t.overflow;
   }
 
   /// Link statistics and every planner's telemetry; the trace hash.

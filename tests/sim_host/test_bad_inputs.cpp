@@ -100,9 +100,10 @@ TEST_SUITE("bad input") {
     CHECK(r.violations == 0);
     // The same obstacles around the robot's path: the ground truth cannot check its moves.
     std::string near = "eta-scenario 1\nbox 0 0 100 100\nrobot 0 1 0.2 1 1 3\n";
+    const double pitch = 3.0 / static_cast<double>(eta::kMaxObstacles + 1);  // all within x 0.5..3.5: in the 4 m reach
     for (std::size_t k = 0; k <= eta::kMaxObstacles; ++k) {
-      const double x = 0.3 * static_cast<double>(k) + 0.5;
-      near += "obstacle " + std::to_string(x) + " 1 " + std::to_string(x + 0.2) + " 2\n";
+      const double x = pitch * static_cast<double>(k) + 0.5;
+      near += "obstacle " + std::to_string(x) + " 1 " + std::to_string(x + pitch / 2) + " 2\n";
     }
     REQUIRE(eta::sim::parse_scenario(near, s) == "");
     const std::string e = eta::sim::run_method(s, eta::sim::Method::IntDirTgt, o, r);

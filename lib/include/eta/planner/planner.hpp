@@ -119,9 +119,32 @@ struct OverflowCounts {
   std::uint32_t peers_dropped = 0;       ///< frames whose sender found no peer slot (also counted as Drop::Overflow)
   std::uint32_t sensing_unshared = 0;    ///< own observations of a period beyond what share() holds
                                          ///< (kMaxTargets targets, kMaxObstacles obstacles): learned, not sent
+  static constexpr std::size_t kFields = 8;
+  /// Calls f(name, counter) for every counter, in declaration order: the one list that sums,
+  /// serialisation and reports go through.
+  template <typename Self, typename F>
+  static void each(Self& o, F&& f) noexcept {
+    f("targets_replaced", o.targets_replaced);
+    f("targets_dropped", o.targets_dropped);
+    f("obstacles_replaced", o.obstacles_replaced);
+    f("obstacles_dropped", o.obstacles_dropped);
+    f("explored_dropped", o.explored_dropped);
+    f("peers_replaced", o.peers_replaced);
+    f("peers_dropped", o.peers_dropped);
+    f("sensing_unshared", o.sensing_unshared);
+  }
   std::uint32_t total() const noexcept {
-    return targets_replaced + targets_dropped + obstacles_replaced + obstacles_dropped + explored_dropped +
-           peers_replaced + peers_dropped + sensing_unshared;
+    std::uint32_t n = 0;
+    each(*this, [&n](const char*, std::uint32_t v) { n += v; });
+    return n;
+  }
+  OverflowCounts& operator+=(const OverflowCounts& b) noexcept {
+    std::uint32_t* mine[kFields] = {};
+    std::size_t k = 0;
+    each(*this, [&](const char*, std::uint32_t& v) { mine[k++] = &v; });
+    k = 0;
+    each(b, [&](const char*, std::uint32_t v) { *mine[k++] += v; });
+    return *this;
   }
 };
 

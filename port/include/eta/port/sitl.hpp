@@ -216,9 +216,7 @@ template <typename IO> void fields(IO& io, Done& m) {
   for (auto& s : t.status) io(s);
   io(t.nodes_total); io(t.nodes_max); io(t.pivots_total); io(t.pivots_max); io(t.shrinks); io(t.factorizations);
   io(t.forced_factorizations); io(t.factor_peak); io(t.fallbacks);
-  planner::OverflowCounts& o = t.overflow;
-  io(o.targets_replaced); io(o.targets_dropped); io(o.obstacles_replaced); io(o.obstacles_dropped);
-  io(o.explored_dropped); io(o.peers_replaced); io(o.peers_dropped); io(o.sensing_unshared);
+  planner::OverflowCounts::each(t.overflow, [&io](const char*, std::uint32_t& v) { io(v); });
   planner::PlanInfo& i = m.info;
   io(i.status); io(i.local_robots); io(i.local_targets); io(i.stats.binaries); io(i.stats.binaries_naive);
   io(i.stats.rows); io(i.stats.cols); io(i.weights.alpha); io(i.weights.beta); io(i.weights.gamma); io(i.weights.delta);
