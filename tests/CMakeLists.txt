@@ -2,6 +2,7 @@
 # tests that read files or call CBC are host-only.
 set(ETA_UNIT_TESTS
   support/test_main.cpp
+  support/planner_fixture.cpp
   lib/test_containers.cpp
   lib/test_eigen.cpp
   lib/milp/test_solver_small.cpp

@@ -8,6 +8,7 @@
 
 #include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
+#include "../../support/planner_fixture.hpp"
 #include "../../support/test_bus.hpp"
 #include "../../support/test_profile.hpp"
 
@@ -20,9 +21,9 @@ using eta::planner::Mode;
 
 namespace {
 
-constexpr std::size_t kTeam = 4;
-eta::planner::Planner<eta::planner::DefaultConfig> g_team[kTeam];
-eta::test::TestBus<kTeam, 96> g_net;
+constexpr std::size_t kTeam = eta::test::kSharedPlanners;  // 3
+auto& g_team = eta::test::g_shared_planners;
+eta::test::TestBus<kTeam> g_net;
 eta::model::PathWorkspace<T> g_reach;
 
 const Rc kWide{{0, 0}, {40, 40}};
@@ -43,6 +44,9 @@ constexpr bool kFillable = eta::kMaxTargets <= 64 && eta::kMaxObstacles <= 64 &&
 T dist2(const Pt& a, const Pt& b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y); }
 
 void start_one(std::size_t i, const Robot& r, Mode mode = Mode::IntentionsDirectivesTargets) {
+  std::uint8_t drain[eta::wire::kMaxFrameBytes];
+  eta::port::RxMeta meta{};
+  while (g_net.pending(i) > 0) (void)g_net.radio(i).ops->recv(g_net.radio(i).ctx, drain, sizeof drain, &meta);
   g_net.place(i, r.id, eta::model::Point<float>{static_cast<float>(r.pos.x), static_cast<float>(r.pos.y)},
               static_cast<float>(r.comm));
   eta::planner::PlannerSettings s;
@@ -166,7 +170,7 @@ TEST_SUITE("planner overflow") {
       const Pt at{me.pos.x + d * (q % 2 ? T(0.6) : T(-0.6)), me.pos.y + d * T(0.8)};
       const std::size_t n = state_frame(frame, static_cast<std::uint16_t>(100 + q), 1, 7, at);
       REQUIRE(g_net.inject(0, frame, n));
-      if (g_net.pending(0) > 80) (void)g_team[0].receive();
+      if (g_net.pending(0) > 48) (void)g_team[0].receive();
     }
     (void)g_team[0].receive();
     const auto& tel = g_team[0].telemetry();
@@ -187,7 +191,7 @@ TEST_SUITE("planner overflow") {
 
   TEST_CASE("world stress: a team in a world past every capacity plans every period in every mode") {
     ETA_REQUIRE_FILLABLE();
-    // 4 robots close together (each hears the others), 3 x kMaxTargets targets moving through
+    // 3 robots close together (each hears the others), 3 x kMaxTargets targets moving through
     // the box, 2 x kMaxObstacles obstacles, explored squares past the store; 12 periods.
     constexpr std::size_t kTargets = 3 * eta::kMaxTargets, kObstacles = 2 * eta::kMaxObstacles;
     Rc obstacles[kObstacles];

@@ -5,6 +5,7 @@
 
 #include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
+#include "../../support/planner_fixture.hpp"
 #include "../../support/test_bus.hpp"
 
 using eta::planner::Mode;
@@ -17,8 +18,7 @@ using Target = eta::model::Target<T>;
 namespace {
 
 // Large enough for the hand-made situations below (2-3 robots, a few targets).
-using TestConfig = eta::planner::Config<160, 192, 2048, 400, 64>;  // with a 64 x 64 explored grid
-eta::planner::Planner<TestConfig> g_planners[3];
+auto& g_planners = eta::test::g_shared_planners;  // PlannerTestConfig: with a 64 x 64 explored grid
 eta::test::TestBus<3> g_bus;
 eta::model::PathWorkspace<T> g_paths;
 
