@@ -291,7 +291,7 @@ TEST_SUITE("sim") {
     // more obstacles and explored squares than a planner holds.
     REQUIRE(load_scenario_arg("random:4:robots=20,width=40,height=40,obstacles=40,targets=60,explored=40,churn=1", s) == "");
     CHECK(s.targets.size() == 60);
-    CHECK(s.obstacles.size() > eta::kMaxObstacles);
+    CHECK(s.obstacles.size() > 20);  // more than the default ETA_MAX_OBSTACLES (16) holds
     CHECK(s.explored.size() == 40);
     int leave = 0;
     for (const auto& t : s.targets) leave += t.leave > t.appear ? 1 : 0;
