@@ -22,16 +22,12 @@ Peer* PlannerCore::peer(std::uint16_t id, bool create, const Point<T>* at) noexc
   if (slot == nullptr && at != nullptr) {
     // Every slot holds a peer heard this round: keep the nearest (the neighbours are the k
     // closest), never evicting a neighbour already selected this period.
-    T worst = dist2(self_.pos, *at);
-    for (Peer& p : peers_) {
-      bool neighbour = false;
-      for (std::size_t k = 0; k < nbr_count_; ++k) neighbour = neighbour || nbr_idx_[k] == &p - peers_;
-      const T d = dist2(self_.pos, p.state.pos);
-      if (!neighbour && d > worst) {
-        worst = d;
-        slot = &p;
+    slot = farthest_beyond(peers_, peers_ + kMaxRobots, dist2(self_.pos, *at), [this](const Peer& p) {
+      for (std::size_t k = 0; k < nbr_count_; ++k) {
+        if (nbr_idx_[k] == &p - peers_) return T(-1);  // a neighbour of this period: never given up
       }
-    }
+      return dist2(self_.pos, p.state.pos);
+    });
   }
   if (slot == nullptr) return nullptr;
   if (slot->used) ++tel_.overflow.peers_replaced;

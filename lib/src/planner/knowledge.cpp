@@ -122,14 +122,8 @@ Status PlannerCore::learn_target(const model::Target<T>& t) noexcept {
     if (k.round != round_ && (old == nullptr || wire::seq_newer(old->round, k.round))) old = &k;
   }
   if (old == nullptr) {
-    T worst = dist2(self_.pos, t.pos);
-    for (KnownTarget& k : targets_) {
-      const T d = dist2(self_.pos, k.target.pos);
-      if (d > worst) {
-        worst = d;
-        old = &k;
-      }
-    }
+    old = farthest_beyond(targets_.begin(), targets_.end(), dist2(self_.pos, t.pos),
+                          [this](const KnownTarget& k) { return dist2(self_.pos, k.target.pos); });
   }
   if (old == nullptr) {
     ++tel_.overflow.targets_dropped;
@@ -160,15 +154,8 @@ Status PlannerCore::learn_obstacle(const Rect<T>& r) noexcept {
   if (obstacles_.try_push_back(r) == Status::Ok) return Status::Ok;
   // Full: keep the obstacles nearest to self (the ones its moves and reachability checks meet;
   // an evicted far one is learned again when the robot comes near it).
-  Rect<T>* far = nullptr;
-  T worst = dist2(self_.pos, r);
-  for (Rect<T>& o : obstacles_) {
-    const T d = dist2(self_.pos, o);
-    if (d > worst) {
-      worst = d;
-      far = &o;
-    }
-  }
+  Rect<T>* far = farthest_beyond(obstacles_.begin(), obstacles_.end(), dist2(self_.pos, r),
+                                 [this](const Rect<T>& o) { return dist2(self_.pos, o); });
   if (far == nullptr) {
     ++tel_.overflow.obstacles_dropped;
     return Status::Full;

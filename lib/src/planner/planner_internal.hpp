@@ -22,6 +22,20 @@ inline T dist2(const Point<T>& p, const Rect<T>& r) noexcept {
   const T dy = p.y < r.lo.y ? r.lo.y - p.y : (p.y > r.hi.y ? p.y - r.hi.y : T(0));
   return dx * dx + dy * dy;
 }
+/// Of `items`, the one with the largest distance(item) if that exceeds `than`, else nullptr: the
+/// entry a full keep-the-nearest store gives up for a new one at `than`.
+template <typename Item, typename Distance>
+Item* farthest_beyond(Item* begin, Item* end, T than, Distance distance) noexcept {
+  Item* far = nullptr;
+  for (Item* it = begin; it != end; ++it) {
+    const T d = distance(*it);
+    if (d > than) {
+      than = d;
+      far = it;
+    }
+  }
+  return far;
+}
 inline bool finite_point(const Point<T>& p) noexcept { return detail::finite(p.x) && detail::finite(p.y); }
 inline bool valid_rect(const Rect<T>& r) noexcept {
   return finite_point(r.lo) && finite_point(r.hi) && r.lo.x < r.hi.x && r.lo.y < r.hi.y;
