@@ -107,14 +107,14 @@ struct PlannerSettings {
 /// What the planner's full stores did, per store, since init() (README, "Reliability"). A busy
 /// world fills them; none of this is an error, and nothing halts.
 struct OverflowCounts {
-  std::uint32_t targets_replaced = 0;    ///< a known target evicted for a new one: the stalest (not
+  std::uint32_t targets_replaced = 0;    ///< a known target evicted for an arriving one: the stalest (not
                                          ///< seen this round), else the farthest from self when the new one is nearer
-  std::uint32_t targets_dropped = 0;     ///< a new target not kept: every known one is of this round and nearer
-  std::uint32_t obstacles_replaced = 0;  ///< the farthest known obstacle evicted for a nearer new one
-  std::uint32_t obstacles_dropped = 0;   ///< a new obstacle not kept: every known one is nearer
+  std::uint32_t targets_dropped = 0;     ///< an arriving target not kept: every known one is of this round and nearer
+  std::uint32_t obstacles_replaced = 0;  ///< the farthest known obstacle evicted for a nearer arriving one
+  std::uint32_t obstacles_dropped = 0;   ///< an arriving obstacle not kept: every known one is nearer
   std::uint32_t explored_dropped = 0;    ///< reported explored rectangles the store dropped (model::add_explored;
                                          ///< the explored grid, where there is one, still marks them)
-  std::uint32_t peers_replaced = 0;      ///< a peer evicted for a new sender: the stalest, else the farthest
+  std::uint32_t peers_replaced = 0;      ///< a peer evicted for an unknown sender: the stalest, else the farthest
                                          ///< (never a neighbour of this period) when the new one is nearer
   std::uint32_t peers_dropped = 0;       ///< frames whose sender found no peer slot (also counted as Drop::Overflow)
   std::uint32_t sensing_unshared = 0;    ///< own observations of a period beyond what share() holds
