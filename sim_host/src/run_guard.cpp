@@ -24,7 +24,10 @@ void on_assert(const AssertInfo& info) {
     g_first_assert = std::string(eta::to_string(info.code)) + " at " + info.file + ":" + std::to_string(info.line);
   }
 }
-void on_signal(int sig) { g_signal = sig; }
+void on_signal(int sig) {
+  g_signal = sig;
+  std::signal(sig, SIG_DFL);  // a second one ends the program at once
+}
 
 }  // namespace
 
@@ -38,11 +41,13 @@ const char* to_string(StopReason r) {
   return "unknown";
 }
 
-void install_run_guard(const char* program) {
+void install_run_guard(const char* program, bool signals) {
   g_program = program;
   eta::set_assert_handler(&on_assert);
-  std::signal(SIGINT, &on_signal);
-  std::signal(SIGTERM, &on_signal);
+  if (signals) {
+    std::signal(SIGINT, &on_signal);
+    std::signal(SIGTERM, &on_signal);
+  }
 }
 
 void set_time_limit(double seconds) {

@@ -50,7 +50,7 @@ int usage(const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  eta::sim::install_run_guard("eta_local_vs_cbc");
+  eta::sim::install_run_guard("eta_local_vs_cbc", false);  // its solves run after the run: a signal ends it
   std::string scenario = "paper";
   int steps = 5;
   double cbc_seconds = 60;

@@ -65,7 +65,7 @@ void report(const eta::milp::Result<T>& r, long long us) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  eta::sim::install_run_guard("eta_milp");
+  eta::sim::install_run_guard("eta_milp", false);  // one solve: a signal ends it
   std::string file, out_mps, out_lp, out_solution;
   eta::milp::Settings<double> settings;
   bool use_float = false;

@@ -44,7 +44,7 @@ int fail(const std::string& what, int code = 2) {
 
 int main(int argc, char** argv) {
   using namespace eta::sim;
-  install_run_guard("eta_node");
+  install_run_guard("eta_node", false);  // SIGTERM ends a node at once (its log is written per step)
   using tools::monotonic_us;
   using tools::to_long;
   long id = -1, discovery_ms = 20000;

@@ -356,7 +356,7 @@ int run_m4_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& 
 }  // namespace
 
 int main(int argc, char** argv) {
-  eta::sim::install_run_guard("eta_team");  // its own SIGINT / SIGTERM handling follows
+  eta::sim::install_run_guard("eta_team", false);  // its own SIGINT / SIGTERM handling follows
   using namespace eta::sim;
   std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir, m4_build;
   long timeout_s = -1, watchdog = 1000;
