@@ -390,4 +390,11 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
   set_tests_properties(${lockstep_tests} PROPERTIES TIMEOUT 900
     ENVIRONMENT "CYCLONEDDS_URI=file://${ETA_CYCLONEDDS_CONFIG};LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+  # Cyclone DDS teams beside the ASan suite stalled at times (a node silent for 30 s after its
+  # last step: 1 in 174 on a fresh clone, 2 in 8 parallel reruns; every serial run passed): run
+  # them alone until that stall is understood.
+  if(ETA_HAVE_CYCLONEDDS)
+    set_tests_properties(eta.net.dds.lockstep_paper_team_matches_sim eta.net.dds.lossy_team_bernoulli30_matches_sim
+      PROPERTIES RUN_SERIAL ON)
+  endif()
 endif()
