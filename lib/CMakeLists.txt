@@ -3,7 +3,14 @@ add_library(eta_core STATIC
   src/status.cpp
   src/milp/basis_factor.cpp
   src/milp/lp_engine.cpp
-  src/milp/branch_and_bound.cpp
+  src/milp/search.cpp
+  src/milp/tree.cpp
+  src/milp/branching.cpp
+  src/milp/node_heuristics.cpp
+  src/milp/domain.cpp
+  src/milp/pump.cpp
+  src/milp/strong_branching.cpp
+  src/milp/extended_search.cpp
   src/model/world.cpp
   src/model/explored.cpp
   src/model/geometry.cpp

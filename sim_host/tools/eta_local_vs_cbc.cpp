@@ -132,6 +132,7 @@ int main(int argc, char** argv) {
     }
     const eta::sim::CbcOutcome c = eta::sim::solve_with_cbc(p, cbc_seconds);
     eta::milp::Settings<double> s;  // the generic configuration (eta_milp --propagate --dive-period 10)
+    s.extensions = eta::milp::extended_search<double>();
     s.node_propagation = true;
     s.dive_period = 10;
     if (generic_nodes > 0) {

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   eta::sim::install_run_guard("eta_milp", false);  // one solve: a signal ends it
   std::string file, out_mps, out_lp, out_solution;
   eta::milp::Settings<double> settings;
+  settings.extensions = eta::milp::extended_search<double>();  // a host tool: every stage
   bool use_float = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -151,17 +152,7 @@ int main(int argc, char** argv) {
       std::cerr << "eta_milp: " << file << ": does not fit the host capacity in float\n";
       return 2;
     }
-    eta::milp::Settings<float> sf;
-    sf.max_nodes = settings.max_nodes;
-    sf.dive_period = settings.dive_period;
-    sf.improve_incumbent = settings.improve_incumbent;
-    sf.pump_rounds = settings.pump_rounds;
-    sf.probing_rounds = settings.probing_rounds;
-    sf.node_propagation = settings.node_propagation;
-    sf.reliability = settings.reliability;
-    sf.strong_candidates = settings.strong_candidates;
-    sf.strong_lookahead = settings.strong_lookahead;
-    sf.strong_pivots = settings.strong_pivots;
+    const eta::milp::Settings<float> sf = eta::milp::same_search<float>(settings);
     const auto t0 = std::chrono::steady_clock::now();
     const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
     const auto t1 = std::chrono::steady_clock::now();

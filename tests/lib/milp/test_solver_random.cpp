@@ -102,6 +102,7 @@ TEST_SUITE("milp") {
     // branching with one-pivot trials (capped bounds) over every candidate; pseudocosts after a
     // feasibility pump at the root; node propagation with propagating dives; root probing.
     eta::milp::Settings<T> rules[6];
+    for (auto& r : rules) r.extensions = eta::milp::extended_search<T>();
     rules[1].reliability = 4;
     rules[2].reliability = 255;
     rules[2].strong_candidates = 16;

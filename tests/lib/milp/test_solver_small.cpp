@@ -297,6 +297,24 @@ TEST_SUITE("milp") {
     CHECK(MilpFixture<T>::solve(s).status == MilpStatus::InvalidInput);
   }
 
+  TEST_CASE_TEMPLATE("an opt-in stage without extended_search() is invalid input; with it, it runs", T, float, double) {
+    knapsack6<T>(T(5), T(12));
+    for (int stage = 0; stage < 4; ++stage) {
+      CAPTURE(stage);
+      eta::milp::Settings<T> s;
+      s.probing_rounds = stage == 0 ? 2u : 0u;
+      s.node_propagation = stage == 1;
+      s.pump_rounds = stage == 2 ? 3u : 0u;
+      s.use_rounding_heuristic = stage != 2;
+      s.reliability = stage == 3 ? 4 : 0;
+      CHECK(MilpFixture<T>::solve(s).status == MilpStatus::InvalidInput);
+      s.extensions = eta::milp::extended_search<T>();
+      const auto r = MilpFixture<T>::solve(s);
+      CHECK(r.status == MilpStatus::Optimal);
+      CHECK(static_cast<double>(r.objective) == doctest::Approx(15.0).epsilon(tol<T>()));  // three items weighing 12
+    }
+  }
+
   TEST_CASE("every solver status has a distinct name") {
     for (int i = 0; i < static_cast<int>(MilpStatus::kCount); ++i) {
       const char* a = eta::milp::to_string(static_cast<MilpStatus>(i));

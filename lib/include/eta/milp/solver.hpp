@@ -49,75 +49,108 @@ using ClockFn = std::uint64_t (*)(void* ctx);
 template <typename T>
 using HeuristicFn = const T* (*)(void* ctx, const T* lp_x);
 
+/// The opt-in search stages: root probing, node propagation, the feasibility pump and
+/// reliability branching (lib/src/milp/search.hpp). A program links their code only when it
+/// names extended_search<T>() (as Settings::extensions); the planner does not.
+template <typename T>
+struct SearchExtensions;
+template <typename T>
+const SearchExtensions<T>* extended_search() noexcept;
+
+/// How solve() searches. Limits first, then tolerances, then the search's stages. Defaults suit
+/// a general MILP; docs/solver.md gives what each stage measured on MIPLIB 3 and the planner.
 template <typename T>
 struct Settings {
-  std::uint32_t max_nodes = 100000;        ///< B&B nodes whose LP is solved, root included
-  std::uint32_t max_iterations = 2000000;  ///< simplex pivots and bound flips in total
+  // Limits: whichever is reached first stops the search with an ...Feasible / ...NoIncumbent status.
+  std::uint32_t max_nodes = 100000;        ///< B&B nodes whose LP is solved, root included (>= 1)
+  std::uint32_t max_iterations = 2000000;  ///< simplex pivots and bound flips in total, every LP of the solve
+  ClockFn clock = nullptr;                 ///< optional monotonic clock for time_limit_us
+  void* clock_ctx = nullptr;               ///< passed to clock
+  std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
   T abs_gap = 0;                           ///< stop when incumbent - bound <= abs_gap (objective units)
   T rel_gap = 0;                           ///< stop when gap <= rel_gap * max(1, |incumbent|)
-  T int_tol = sizeof(T) >= 8 ? T(1e-6) : T(1e-4);    ///< |x - round(x)| below this is integral
-  T primal_tol = sizeof(T) >= 8 ? T(1e-7) : T(2e-5); ///< bound / row violation allowed (absolute)
+
+  // Tolerances (absolute unless stated).
+  T int_tol = sizeof(T) >= 8 ? T(1e-6) : T(1e-4);    ///< |x - round(x)| below this is integral (< 0.5)
+  T primal_tol = sizeof(T) >= 8 ? T(1e-7) : T(2e-5); ///< bound / row violation allowed
   T dual_tol = sizeof(T) >= 8 ? T(1e-7) : T(2e-5);   ///< reduced-cost sign tolerance
   T pivot_tol = sizeof(T) >= 8 ? T(1e-7) : T(1e-5);  ///< smallest |pivot| accepted (relative)
   T opt_tol = sizeof(T) >= 8 ? T(1e-9) : T(1e-5);    ///< relative gap counted as proven optimal
-  std::uint16_t refactor_period = 50;      ///< basis updates between re-inversions
-  bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
-  /// Diving: from a node's LP optimum, fix one fractional integer column per LP (rule by turns:
-  /// the fewest locks, towards the incumbent, the nearest integer), one backtrack per step,
-  /// until the LP is integral or worse than the incumbent. At the root, then every dive_period
-  /// nodes (0: never, the default). Dive LPs are not B&B nodes; their pivots count in
-  /// max_iterations. On MIPLIB 3, 10 proves bell3a and finds better incumbents for pp08a and
-  /// vpm2, but takes more nodes on enigma, gt2 and rgn and more pivots on the random local-shaped
-  /// MILPs (README): opt-in.
-  std::uint32_t dive_period = 0;
-  /// After each new incumbent, for each integer column whose move by one towards a better
-  /// objective is open: that column moved, every other integer column fixed at the incumbent
-  /// except those sharing a row with it, one LP (then a dive) over the rest. Off by default:
-  /// on MIPLIB 3 it changed the tree's path for the worse (gt2 no longer proven in 100,000
-  /// nodes); the planner turns it on (its local MILPs gain from it).
-  bool improve_incumbent = false;
-  /// Probing at the root (0: off): each binary column fixed at 0 and at 1 in turn, the bounds
-  /// propagated over the rows; a side that cannot be satisfied fixes the column, integer bounds
-  /// implied by both sides tighten, and each implication between two binaries (x = a implies
-  /// y = b) that the root LP point violates becomes a row (y + x <= 1, y >= x, ...) while the
-  /// problem's and the workspace's capacities allow; then the root LP is re-solved, up to
-  /// probing_rounds times. The rows are valid for every integer-feasible point and are removed
-  /// from the caller's problem again before solve() returns.
-  std::uint32_t probing_rounds = 0;
-  /// Before each node LP (the root's excepted), the node's bounds propagated over the rows (a
-  /// few passes): a row that cannot be satisfied prunes the node, and the integer columns'
-  /// implied bounds go to its LP (the continuous columns' stay: the LP finds them exactly).
-  bool node_propagation = false;
-  /// Feasibility pump at the root while there is no incumbent (0: off): up to pump_rounds LPs
-  /// (primal simplex from the root basis) that minimise the L1 distance of the integer columns at
-  /// a bound to the rounding of the previous LP point, blended with the objective (weight 0.9^k
-  /// in round k); each LP point is rounded and checked, a repeated rounding flips the columns
-  /// farthest from it. Then the root LP is re-solved with the true costs (its basis stays for
-  /// the tree). Its pivots count with the dives' (heuristic_pivot_percent does not bound it).
-  std::uint32_t pump_rounds = 0;
-  /// Pivots the dives and the incumbent improvement may take together, in percent of the B&B
-  /// pivots so far (the root's included, plus 50); they stop when the share is spent.
-  std::uint32_t heuristic_pivot_percent = 100;
-  /// Reliability branching: a fractional column whose pseudocost has fewer than `reliability`
-  /// observations in either direction is scored by strong branching (both children's LPs,
-  /// dual simplex warm-started, at most strong_pivots pivots each: 0 picks twice the mean
-  /// pivots of a node LP, at least 10), at most strong_candidates columns per node, in order of
-  /// their estimated score (at most 16), until strong_lookahead in a row do not beat the best. Their bounds
-  /// become the children's, a closed side (infeasible or past the cut-off) leaves one child,
-  /// and an integral trial LP is offered as an incumbent. reliability 0: pseudocost branching
-  /// only (most-fractional until pseudocosts exist).
-  std::uint8_t reliability = 0;
-  std::uint8_t strong_candidates = 8;
-  std::uint8_t strong_lookahead = 4;
-  std::uint16_t strong_pivots = 0;
-  ClockFn clock = nullptr;                 ///< optional clock for time_limit_us
-  void* clock_ctx = nullptr;               ///< passed to clock
-  std::uint64_t time_limit_us = 0;         ///< 0: none [us]; checked before each node LP
+  std::uint16_t refactor_period = 50;      ///< basis updates between re-inversions (>= 1)
+
+  // The caller's start and heuristic (both are checked before they are accepted).
   const T* initial_solution = nullptr;     ///< optional start incumbent (ncols values), e.g. last plan
   HeuristicFn<T> heuristic = nullptr;      ///< optional problem-specific heuristic (root, then every period)
   void* heuristic_ctx = nullptr;
   std::uint32_t heuristic_period = 10;     ///< nodes between heuristic calls (>= 1)
+
+  // Node heuristics (always linked).
+  bool use_rounding_heuristic = true;      ///< try rounding the LP solution at each node
+  /// Diving at the root, then every dive_period nodes (0: never): from a node's LP optimum, one
+  /// fractional integer column fixed per LP (by turns: fewest locks, towards the incumbent,
+  /// nearest integer), one backtrack per step, until the LP is integral or worse than the
+  /// incumbent. Dive LPs are not nodes; their pivots count in max_iterations.
+  std::uint32_t dive_period = 0;
+  /// After each new incumbent, per integer column whose move by one improves the objective: that
+  /// column moved, the other integer columns fixed at the incumbent except those sharing a row
+  /// with it, one LP (then a dive) over the rest.
+  bool improve_incumbent = false;
+  /// Pivots the dives and the improvement may take together, in percent of the tree's pivots
+  /// so far (the root's included, plus 50).
+  std::uint32_t heuristic_pivot_percent = 100;
+
+  // The opt-in stages: any of them on needs extensions = extended_search<T>(), else solve()
+  // returns invalid_input.
+  const SearchExtensions<T>* extensions = nullptr;
+  /// Root probing rounds (0: off): each binary fixed at 0 and at 1, the bounds propagated; a
+  /// side that fails fixes the column, bounds both sides imply tighten, and implications the
+  /// root LP point violates become rows of the caller's problem (while its and the workspace's
+  /// capacities allow), removed again before solve() returns; then the root LP is re-solved.
+  std::uint32_t probing_rounds = 0;
+  /// Before each node LP but the root's: the node's bounds propagated over the rows (a few
+  /// passes); an unsatisfiable row prunes the node, implied integer bounds go to its LP.
+  bool node_propagation = false;
+  /// Feasibility pump rounds at the root while there is no incumbent (0: off); its pivots count
+  /// in max_iterations (not in heuristic_pivot_percent).
+  std::uint32_t pump_rounds = 0;
+  /// Reliability branching: a fractional column with fewer than `reliability` pseudocost
+  /// observations in a direction is scored by strong branching (both children's LPs, at most
+  /// strong_pivots pivots each, 0: twice a node LP's mean, at least 10), at most
+  /// strong_candidates (<= 16) columns per node by estimate, until strong_lookahead in a row do
+  /// not beat the best. 0: pseudocost branching only (most-fractional until pseudocosts exist).
+  std::uint8_t reliability = 0;
+  std::uint8_t strong_candidates = 8;
+  std::uint8_t strong_lookahead = 4;
+  std::uint16_t strong_pivots = 0;
 };
+
+/// The search of `from` in another scalar: its limits, gaps and stages, with To's default
+/// tolerances; the caller's start, heuristic and stages table (typed by scalar) are not carried
+/// over: extensions is extended_search<To>() where from named one.
+template <typename To, typename From>
+Settings<To> same_search(const Settings<From>& from) noexcept {
+  Settings<To> to;
+  to.max_nodes = from.max_nodes;
+  to.max_iterations = from.max_iterations;
+  to.clock = from.clock;
+  to.clock_ctx = from.clock_ctx;
+  to.time_limit_us = from.time_limit_us;
+  to.abs_gap = static_cast<To>(from.abs_gap);
+  to.rel_gap = static_cast<To>(from.rel_gap);
+  to.use_rounding_heuristic = from.use_rounding_heuristic;
+  to.dive_period = from.dive_period;
+  to.improve_incumbent = from.improve_incumbent;
+  to.heuristic_pivot_percent = from.heuristic_pivot_percent;
+  to.extensions = from.extensions != nullptr ? extended_search<To>() : nullptr;
+  to.probing_rounds = from.probing_rounds;
+  to.node_propagation = from.node_propagation;
+  to.pump_rounds = from.pump_rounds;
+  to.reliability = from.reliability;
+  to.strong_candidates = from.strong_candidates;
+  to.strong_lookahead = from.strong_lookahead;
+  to.strong_pivots = from.strong_pivots;
+  return to;
+}
 
 template <typename T>
 struct Result {
