@@ -18,6 +18,7 @@ add_library(eta_core STATIC
   src/model/linearize.cpp
   src/model/formulation.cpp
   src/model/position_search.cpp
+  src/model/heuristic.cpp
   src/model/cgo.cpp
   src/wire/auth.cpp
   src/wire/codec.cpp

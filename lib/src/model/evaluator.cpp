@@ -92,7 +92,7 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
       if (!e.interior_contains(positions[i])) ++s.outside;
     }
   }
-  s.weighted = wt.alpha * s.covered + wt.beta * s.connected + wt.gamma * s.apart + wt.delta * s.outside;
+  s.weighted = wt.sum(s.covered, s.connected, s.apart, s.outside);
   return s;
 }
 

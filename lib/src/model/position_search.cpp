@@ -23,13 +23,6 @@ constexpr T kPast = T(1e-3);
 constexpr double kDirX[8] = {1, -1, 0, 0, 0.5, -0.5, 0.5, -0.5};
 constexpr double kDirY[8] = {0, 0, 1, -1, 0.5, 0.5, -0.5, -0.5};
 
-constexpr std::int64_t kUnscored = INT64_MIN;
-
-template <typename T>
-bool better(const PositionScore<T>& a, const PositionScore<T>& b) noexcept {
-  if (a.weighted != b.weighted) return a.weighted > b.weighted;
-  return a.shortfall < b.shortfall * (T(1) - T(1e-6)) - T(1e-9);
-}
 
 /// Where robot i may end: the columns' bounds and the L1 budget around its position.
 template <typename T>
@@ -200,7 +193,7 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
     }
   }
   PositionScore<T> s;
-  s.weighted = wt.alpha * covered + wt.beta * connected + wt.gamma * apart + wt.delta * outside;
+  s.weighted = wt.sum(covered, connected, apart, outside);
   s.shortfall = shortfall;
   return s;
 }

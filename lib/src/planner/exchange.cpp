@@ -213,13 +213,13 @@ Status PlannerCore::update() noexcept {
   Point<T> best = plan_;
   std::uint16_t best_from = self_.id;
   std::int64_t best_score = mode == Mode::Directives
-                                ? weigh(w, own_score_.covered, own_score_.connected, own_score_.apart, own_score_.outside)
+                                ? w.sum(own_score_.covered, own_score_.connected, own_score_.apart, own_score_.outside)
                                 : score(plan_, claims);
   for (std::size_t k = 0; k < nbr_count_; ++k) {
     const Peer* p = &peers_[nbr_idx_[k]];
     if (!p->heard.directive) continue;
     const wire::ScoreTag& s = p->directive_score;
-    const std::int64_t v = mode == Mode::Directives ? weigh(w, s.covered, s.connected, s.apart, s.outside)
+    const std::int64_t v = mode == Mode::Directives ? w.sum(s.covered, s.connected, s.apart, s.outside)
                                                     : score(p->directive, claims);
     if ((v > best_score || (v == best_score && p->id < best_from)) && keeps_claims(p->directive) && !abandoned(p->directive) &&
         reachable_for_me(p->directive, world)) {

@@ -211,7 +211,7 @@ std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
     if (s.senses(0, k) && scoring_.targets[k].required <= 1) ++mine;
   }
-  return weigh(w, mine, s.connected, s.apart, s.outside);
+  return w.sum(mine, s.connected, s.apart, s.outside);
 }
 
 }  // namespace eta::planner

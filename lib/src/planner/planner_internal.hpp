@@ -61,8 +61,5 @@ inline Status phase_status(milp::MilpStatus st) noexcept {
   if (st == milp::MilpStatus::CapacityExceeded) return Status::CapacityExceeded;
   return Status::Ok;
 }
-inline std::int64_t weigh(const model::Weights& w, std::uint32_t t, std::uint32_t c, std::uint32_t a, std::uint32_t e) noexcept {
-  return w.alpha * t + w.beta * c + w.gamma * a + w.delta * e;
-}
 
 }  // namespace eta::planner::internal

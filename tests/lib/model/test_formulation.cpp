@@ -12,7 +12,7 @@
 #include "../../support/milp_fixture.hpp"
 #include "eta/model/formulation.hpp"
 #include "eta/model/linearize.hpp"
-#include "eta/model/position_search.hpp"
+#include "eta/model/heuristic.hpp"
 
 using eta::model::Point;
 using eta::model::Rect;

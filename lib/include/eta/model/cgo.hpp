@@ -4,7 +4,7 @@
 #include <cstdint>
 
 #include "eta/milp/solver.hpp"
-#include "eta/model/formulation.hpp"
+#include "eta/model/heuristic.hpp"
 
 namespace eta::model {
 

@@ -16,6 +16,11 @@ struct Weights {
   std::int64_t alpha = 0, beta = 0, gamma = 0, delta = 0;
   /// All zero (the default everywhere): "lexicographic, from the instance's bounds".
   constexpr bool automatic() const noexcept { return alpha == 0 && beta == 0 && gamma == 0 && delta == 0; }
+  /// The weighted objective alpha T + beta C + gamma A + delta E (T targets covered, C pairs
+  /// connected, A pairs apart, E robot-rectangle pairs outside), the one place it is written.
+  constexpr std::int64_t sum(std::int64_t t, std::int64_t c, std::int64_t a, std::int64_t e) const noexcept {
+    return alpha * t + beta * c + gamma * a + delta * e;
+  }
 };
 
 /// Weights from the instance's bounds (n robots, e explored rectangles):

@@ -7,25 +7,34 @@
 // Moves: one robot at a time, towards each compass direction in steps of its motion budget
 // (b, b/2, ... b/16) and straight towards each target, clipped to the box and the L1 budget,
 // never inside a known obstacle (with the MILP's clearance). A move is kept when it raises the
-// weighted score alpha T + beta C + gamma A + delta E, or keeps it and shrinks the weighted
+// weighted score (Weights::sum), or keeps it and shrinks the weighted
 // shortfall (how far the unmet relations are from holding), which leads across plateaus.
 // Deterministic; no allocation; cost O(evaluations x (targets x robots + robots^2) x sides).
 #pragma once
 #include <cstdint>
 
 #include "eta/milp/model.hpp"
+#include "eta/model/formulation.hpp"
 #include "eta/model/world.hpp"
 
 namespace eta::model {
 
-struct Formulation;  // formulation.hpp (which includes this header for its heuristic's scratch)
-
 /// The MILP's view of a position set: the weighted score and how far unmet relations are off.
 template <typename T>
 struct PositionScore {
-  std::int64_t weighted = 0;  ///< alpha T + beta C + gamma A + delta E (offset included)
+  std::int64_t weighted = 0;  ///< Weights::sum of T, C, A, E (offset included); kUnscored: not scored
   T shortfall = 0;            ///< weighted distance [m] the unmet relations miss by
 };
+/// PositionScore::weighted of a position set that was not scored (its world does not fit).
+inline constexpr std::int64_t kUnscored = INT64_MIN;
+
+/// The one order of position sets: a higher weighted score, else a shortfall smaller by more
+/// than its rounding (relative 1e-6, absolute 1e-9 m).
+template <typename T>
+constexpr bool better(const PositionScore<T>& a, const PositionScore<T>& b) noexcept {
+  if (a.weighted != b.weighted) return a.weighted > b.weighted;
+  return a.shortfall < b.shortfall * (T(1) - T(1e-6)) - T(1e-9);
+}
 
 /// The relations' values of a position set, per robot (so that a move of one robot rescores in
 /// O(targets + robots + explored) relation tests). Caller-owned; capacities in the view.
@@ -68,14 +77,14 @@ enum class Descent : std::uint8_t {
 };
 
 /// Scores positions `at` (one per robot of w) as formulation f counts them, filling rel.
-/// weighted == INT64_MIN when w does not fit rel.
+/// weighted == kUnscored when w does not fit rel.
 template <typename T>
 PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at,
                                  const RelationView<T>& rel) noexcept;
 
 /// Improves `at` in place (robots whose columns p bounds to one point do not move) within at
 /// most max_evaluations scorings. @pre at holds a position per robot of w, each inside its
-/// columns' bounds. @return the score of the final positions (weighted == INT64_MIN and `at`
+/// columns' bounds. @return the score of the final positions (weighted == kUnscored and `at`
 /// unchanged when w does not fit rel).
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,

@@ -20,7 +20,7 @@
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
 #include "eta/model/explored.hpp"
-#include "eta/model/formulation.hpp"
+#include "eta/model/heuristic.hpp"
 #include "eta/port/radio.hpp"
 #include "eta/wire/codec.hpp"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "eta/model/explored.hpp"
-#include "eta/model/formulation.hpp"
+#include "eta/model/heuristic.hpp"
 #include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
 #include "eta/sim/scenario.hpp"
