@@ -89,12 +89,12 @@ int main() {
   eta::planner::PlannerSettings settings;
   settings.mode = static_cast<eta::planner::Mode>(kMode);
   settings.rounds = static_cast<std::uint8_t>(kRounds);
-  settings.max_nodes = kNodes;
+  settings.tuning.solver.max_nodes = kNodes;
   settings.explored_view = static_cast<eta::planner::ExploredView>(kExploredView);
   settings.explored_margin_percent = static_cast<std::uint8_t>(kExploredMargin);
   settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
-  settings.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
-  settings.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
+  settings.tuning.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
+  settings.tuning.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
   const eta::model::Rect<T> box{{kBox[0], kBox[1]}, {kBox[2], kBox[3]}};
   std::printf("robot step instructions_plan_update instructions_period match\n");
   unsigned mismatches = 0;

@@ -393,8 +393,8 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
   const planner::PlannerSettings ps = planner_settings(s, m, o);
   f << "constexpr int kExploredView = " << static_cast<int>(ps.explored_view) << ";\nconstexpr int kExploredMargin = "
     << static_cast<int>(ps.explored_margin_percent) << ";\nconstexpr int kLocalExplorers = " << static_cast<int>(ps.local_explorers)
-    << ";\nconstexpr int kSearchRestarts = " << static_cast<int>(ps.search_restarts)
-    << ";\nconstexpr int kSearchRestartCalls = " << static_cast<int>(ps.search_restart_calls)
+    << ";\nconstexpr int kSearchRestarts = " << static_cast<int>(ps.tuning.search_restarts)
+    << ";\nconstexpr int kSearchRestartCalls = " << static_cast<int>(ps.tuning.search_restart_calls)
     << ";\nconstexpr unsigned kGrid = " << (ps.explored_view == planner::ExploredView::Reach ? kSimGrid : 0) << ";\n";
   f << "constexpr RecRobot kRobots[] = {\n";
   for (const auto& r : s.robots) f << "  {" << r.id << ", " << hf(r.speed) << ", " << hf(r.sensing) << ", " << hf(r.comm) << "},\n";

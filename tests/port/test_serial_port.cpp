@@ -288,7 +288,9 @@ TEST_SUITE("port") {
     sitl::Hello h;
     h.id = 7;
     h.settings.rounds = 3;
-    h.settings.max_nodes = 77;
+    h.settings.tuning.solver.max_nodes = 77;
+    h.settings.budget.pivots = 1234;
+    h.settings.budget.scorings = 567;
     h.settings.key.bytes[15] = 0xAB;
     h.inject = sitl::Inject::Hang;
     h.inject_step = 4;
@@ -300,7 +302,9 @@ TEST_SUITE("port") {
     CHECK(g.config == sitl::config_fingerprint());
     CHECK(g.id == 7);
     CHECK(g.settings.rounds == 3);
-    CHECK(g.settings.max_nodes == 77);
+    CHECK(g.settings.tuning.solver.max_nodes == 77);
+    CHECK(g.settings.budget.pivots == 1234);
+    CHECK(g.settings.budget.scorings == 567);
     CHECK(g.settings.key.bytes[15] == 0xAB);
     CHECK(g.inject == sitl::Inject::Hang);
     CHECK(g.inject_step == 4);

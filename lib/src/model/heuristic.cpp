@@ -99,6 +99,7 @@ bool index_columns(const milp::ProblemView<T>& p, const Formulation& f, const Wo
   s.formulation = &f;
   s.world = w;
   s.heuristic_calls = 0;
+  s.scorings = 0;
   return true;
 }
 
@@ -169,17 +170,23 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
   const Formulation& f = *sv->formulation;
   Point<T> at[kMaxRobots];
   const Span<Point<T>> span(at, n);
-  if (sv->search_evaluations == 0) {
+  // The scorings this call may spend: search_evaluations per search, within what the solve's
+  // budget has left.
+  const auto allowance = [sv]() {
+    const std::uint32_t left = sv->scorings < sv->scoring_budget ? sv->scoring_budget - sv->scorings : 0u;
+    return sv->search_evaluations < left ? sv->search_evaluations : left;
+  };
+  if (sv->search_evaluations == 0 || allowance() < 2) {
     for (std::size_t i = 0; i < n; ++i) at[i] = Point<T>{lp_x[f.x[i]], lp_x[f.y[i]]};
   } else {
     const Descent descent = sv->search_restarts > 0 ? Descent::Staged : Descent::Sweep;
     feasible_positions(sv->world, f, *sv->problem, lp_x, span);
-    PositionScore<T> s = improve_positions(sv->world, f, *sv->problem, span, sv->search_evaluations, sv->relations, descent);
-    if (sv->heuristic_calls == 0) {
+    PositionScore<T> s = improve_positions(sv->world, f, *sv->problem, span, allowance(), sv->relations, descent, &sv->scorings);
+    if (sv->heuristic_calls == 0 && allowance() >= 2) {
       Point<T> here[kMaxRobots];
       for (std::size_t i = 0; i < n; ++i) here[i] = sv->world.robots[i].pos;
-      const PositionScore<T> h = improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n),
-                                                   sv->search_evaluations, sv->relations, descent);
+      const PositionScore<T> h = improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n), allowance(),
+                                                   sv->relations, descent, &sv->scorings);
       if (better(h, s)) {
         for (std::size_t i = 0; i < n; ++i) at[i] = here[i];
         s = h;
@@ -193,7 +200,9 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
       if (static_cast<T>(s.weighted) + T(0.5) < bound) {
         // Other kicks at each call of a solve, the same on every run.
         const std::uint32_t seed = 12345u + sv->heuristic_calls * 7919u;
-        s = restart_positions(sv->world, f, p, span, s, sv->search_restarts, sv->search_evaluations, seed, sv->relations);
+        const std::uint32_t left = sv->scorings < sv->scoring_budget ? sv->scoring_budget - sv->scorings : 0u;
+        s = restart_positions(sv->world, f, p, span, s, sv->search_restarts, sv->search_evaluations, seed, sv->relations,
+                              sv->scoring_budget == kNoScoringLimit ? kNoScoringLimit : left, &sv->scorings);
       }
     }
   }

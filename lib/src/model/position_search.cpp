@@ -229,12 +229,20 @@ void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp:
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
-                                   Descent descent) noexcept {
+                                   Descent descent, std::uint32_t* scorings) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
   const std::size_t explorers = w.explorer_count();
+  std::uint32_t evaluations = 0;
+  struct Tally {  // adds the scorings spent to *out on every return
+    std::uint32_t* out;
+    const std::uint32_t& spent;
+    ~Tally() {
+      if (out != nullptr) *out += spent;
+    }
+  } tally{scorings, evaluations};
   PositionScore<T> best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
   if (best.weighted == kUnscored) return best;
-  std::uint32_t evaluations = 1;
+  evaluations = 1;
   SavedRobot<T> saved[2];
   // Tries q for robot i (and r for robot j, unless j == n); keeps the move when better.
   // @return false once the budget is spent.
@@ -375,15 +383,18 @@ PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, 
 template <typename T>
 PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, PositionScore<T> score, std::uint32_t restarts,
-                                   std::uint32_t max_evaluations, std::uint32_t seed, const RelationView<T>& rel) noexcept {
+                                   std::uint32_t max_evaluations, std::uint32_t seed, const RelationView<T>& rel,
+                                   std::uint32_t budget, std::uint32_t* scorings) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
   if (n == 0 || n > kMaxRobots || score.weighted == kUnscored) return score;
+  std::uint32_t spent = 0;
   std::uint32_t state = seed;
   const auto draw = [&state]() noexcept {  // the high 24 bits of a 32-bit LCG (Numerical Recipes)
     state = state * 1664525u + 1013904223u;
     return state >> 8;
   };
-  for (std::uint32_t k = 0; k < restarts; ++k) {
+  for (std::uint32_t k = 0; k < restarts && budget - spent >= 2; ++k) {
+    const std::uint32_t allowance = min_of(max_evaluations, budget - spent);
     Point<T> trial[kMaxRobots];
     for (std::size_t i = 0; i < n; ++i) trial[i] = at[i];
     const std::size_t i = draw() % n;
@@ -392,12 +403,13 @@ PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, 
     const Point<T> q = r.clip(Point<T>{r.x0 + u * (r.x1 - r.x0), r.y0 + v * (r.y1 - r.y0)});
     if (clear_of_obstacles(w, q)) trial[i] = q;
     const PositionScore<T> s =
-        improve_positions(w, f, p, Span<Point<T>>(trial, n), max_evaluations, rel, Descent::Staged);
+        improve_positions(w, f, p, Span<Point<T>>(trial, n), allowance, rel, Descent::Staged, &spent);
     if (s.weighted != kUnscored && better(s, score)) {
       score = s;
       for (std::size_t j = 0; j < n; ++j) at[j] = trial[j];
     }
   }
+  if (scorings != nullptr) *scorings += spent;
   return score;
 }
 
@@ -407,16 +419,17 @@ template PositionScore<double> score_positions(const WorldView<double>&, const F
                                                const RelationView<double>&) noexcept;
 template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                                 Span<Point<float>>, std::uint32_t, const RelationView<float>&,
-                                                Descent) noexcept;
+                                                Descent, std::uint32_t*) noexcept;
 template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
                                                  const milp::ProblemView<double>&, Span<Point<double>>, std::uint32_t,
-                                                 const RelationView<double>&, Descent) noexcept;
+                                                 const RelationView<double>&, Descent, std::uint32_t*) noexcept;
 template PositionScore<float> restart_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                                 Span<Point<float>>, PositionScore<float>, std::uint32_t, std::uint32_t,
-                                                std::uint32_t, const RelationView<float>&) noexcept;
+                                                std::uint32_t, const RelationView<float>&, std::uint32_t, std::uint32_t*) noexcept;
 template PositionScore<double> restart_positions(const WorldView<double>&, const Formulation&,
                                                  const milp::ProblemView<double>&, Span<Point<double>>, PositionScore<double>,
-                                                 std::uint32_t, std::uint32_t, std::uint32_t, const RelationView<double>&) noexcept;
+                                                 std::uint32_t, std::uint32_t, std::uint32_t, const RelationView<double>&,
+                                                 std::uint32_t, std::uint32_t*) noexcept;
 template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                  const float*, Span<Point<float>>) noexcept;
 template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

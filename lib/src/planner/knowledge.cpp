@@ -21,9 +21,14 @@ const char* to_string(Mode m) noexcept {
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
       settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount ||
-      settings.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours ||
-      settings.search_restarts > kMaxSearchRestarts || settings.local_targets > kMaxTargets ||
+      settings.tuning.solver.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours ||
+      settings.tuning.search_restarts > kMaxSearchRestarts || settings.local_targets > kMaxTargets ||
       settings.local_explored > kMaxExplored) {
+    return Status::InvalidArgument;
+  }
+  const milp::Settings<T>& solver = settings.tuning.solver;
+  if ((solver.probing_rounds != 0 || solver.node_propagation || solver.pump_rounds != 0 || solver.reliability != 0) &&
+      solver.extensions == nullptr) {
     return Status::InvalidArgument;
   }
   if (settings.authenticate && !kWireAuth) return Status::NotSupported;
@@ -60,6 +65,9 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
   tau_ = tau;
   round_ = round;
   started_ = true;
+  info_.period_pivots = 0;
+  info_.period_scorings = 0;
+  if (settings_.budget.time_us != 0) period_start_us_ = radio_.ops->now_us(radio_.ctx);
   plan_ = self.pos;
   seen_targets_.clear();
   seen_obstacles_.clear();

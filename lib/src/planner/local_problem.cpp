@@ -138,30 +138,29 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       return milp::MilpStatus::InvalidInput;
     }
     if (b == Status::Ok) {
-      milp::Settings<T> s;
+      milp::Settings<T> s = budgeted_solver_settings();
       // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
       // heuristic completes the LP's positions at nodes.
       Point<T> here[kMaxLocalRobots];
       for (std::size_t i = 0; i < local_.robots.size(); ++i) here[i] = local_.robots[i].pos;
-      mem_.start.search_evaluations = settings_.search_evaluations;
-      mem_.start.search_restarts = settings_.search_restarts;
-      mem_.start.restart_calls = settings_.search_restart_calls == 255 ? 0xFFFFFFFFu : settings_.search_restart_calls;
-      if (model::index_columns(mem_.problem, f, model::view(local_), mem_.start)) {
+      const PlannerTuning& tuning = settings_.tuning;
+      mem_.start.search_evaluations = tuning.search_evaluations;
+      mem_.start.search_restarts = tuning.search_restarts;
+      mem_.start.restart_calls = tuning.search_restart_calls == kEveryCall ? 0xFFFFFFFFu : tuning.search_restart_calls;
+      const bool indexed = model::index_columns(mem_.problem, f, model::view(local_), mem_.start);
+      const std::uint32_t scorings = settings_.budget.scorings;
+      mem_.start.scoring_budget = scorings == 0 ? model::kNoScoringLimit
+                                  : info_.period_scorings < scorings ? scorings - info_.period_scorings : 0u;
+      if (indexed) {
         if (model::start_solution(mem_.start, Span<const Point<T>>(here, local_.robots.size()), mem_.start.x)) {
           s.initial_solution = mem_.start.x;
         }
         s.heuristic = &model::complete_lp_positions<T>;
         s.heuristic_ctx = &mem_.start;
-        s.heuristic_period = 5;
       }
-      s.max_nodes = settings_.max_nodes;
-      s.max_iterations = settings_.max_iterations;
-      s.dive_period = settings_.dive_period;
-      s.heuristic_pivot_percent = settings_.heuristic_pivot_percent;
-      s.improve_incumbent = settings_.improve_incumbent;
-      s.reliability = settings_.reliability;
-      s.node_propagation = settings_.node_propagation;
       const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
+      info_.period_pivots += r.iterations;
+      if (indexed) info_.period_scorings += mem_.start.scorings;
       count_solve(r);
       info_.objective = r.objective;
       info_.bound = r.best_bound;
@@ -189,6 +188,30 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       return milp::MilpStatus::CapacityExceeded;
     }
   }
+}
+
+namespace {
+std::uint64_t port_clock(void* ctx) noexcept {
+  const port::Radio* radio = static_cast<const port::Radio*>(ctx);
+  return radio->ops->now_us(radio->ctx);
+}
+}  // namespace
+
+milp::Settings<T> PlannerCore::budgeted_solver_settings() noexcept {
+  milp::Settings<T> s = settings_.tuning.solver;
+  const PlanningBudget& b = settings_.budget;
+  if (b.pivots != 0) {
+    const std::uint32_t left = info_.period_pivots < b.pivots ? b.pivots - info_.period_pivots : 0u;
+    if (left < s.max_iterations) s.max_iterations = left;
+  }
+  if (b.time_us != 0) {
+    const std::uint64_t used = radio_.ops->now_us(radio_.ctx) - period_start_us_;
+    const std::uint64_t left = used < b.time_us ? b.time_us - used : 1u;  // 1 us: out of time at the first node
+    if (s.time_limit_us == 0 || left < s.time_limit_us) s.time_limit_us = left;
+    s.clock = &port_clock;  // the deadline is on the port's clock
+    s.clock_ctx = &radio_;
+  }
+  return s;
 }
 
 bool PlannerCore::reachable_for_me(const Point<T>& p, const model::World<T, kMaxLocalRobots>& world) noexcept {

@@ -47,7 +47,7 @@ T dist(const Pt& a, const Pt& b) {
 
 void start(const Team& team, Mode mode, eta::planner::PlannerSettings s = {}) {
   s.mode = mode;
-  s.max_nodes = 400;  // these cases test the update rules: let the local MILPs reach their optimum
+  s.tuning.solver.max_nodes = 400;  // these cases test the update rules: let the local MILPs reach their optimum
   for (std::size_t i = 0; i < team.n; ++i) {
     g_bus.place(i, team.robots[i].id, eta::model::Point<float>{static_cast<float>(team.robots[i].pos.x),
                                                                static_cast<float>(team.robots[i].pos.y)},
@@ -465,9 +465,9 @@ TEST_SUITE("planner") {
     s.rounds = 0;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.rounds = 1;
-    s.search_restarts = static_cast<std::uint8_t>(eta::planner::kMaxSearchRestarts + 1);
+    s.tuning.search_restarts = static_cast<std::uint8_t>(eta::planner::kMaxSearchRestarts + 1);
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
-    s.search_restarts = eta::planner::kMaxSearchRestarts;
+    s.tuning.search_restarts = eta::planner::kMaxSearchRestarts;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
     // More local targets or explored rectangles than the stores hold (the Reach view's buffer
     // has ETA_MAX_EXPLORED rectangles) is refused, not written past.
@@ -483,7 +483,7 @@ TEST_SUITE("planner") {
       CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
       s.local_targets = 4;
     }
-    s.search_restarts = 0;
+    s.tuning.search_restarts = 0;
     s.explored_view = eta::planner::ExploredView::kCount;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.explored_view = eta::planner::ExploredView::Reach;
@@ -504,7 +504,7 @@ TEST_SUITE("planner") {
       CHECK(e.explored_margin_percent == 100);
       CHECK(e.local_explorers == 0);
       CHECK(e.rounds == 3);
-      CHECK(e.search_restarts == base.search_restarts);
+      CHECK(e.tuning.search_restarts == base.tuning.search_restarts);
       CHECK(no_grid.init(g_bus.radio(0), e) == eta::Status::NotSupported);
       CHECK(g_planners[0].init(g_bus.radio(0), e) == eta::Status::Ok);
     }

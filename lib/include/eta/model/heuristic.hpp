@@ -35,6 +35,11 @@ struct StartView {
   /// Heuristic calls of a solve (counted by heuristic_calls) that may restart: the first ones.
   std::uint32_t restart_calls = 0xFFFFFFFFu;
   std::uint32_t heuristic_calls = 0;  ///< reset by index_columns()
+  /// Scorings all heuristic calls of this solve may spend together (kNoScoringLimit: no bound
+  /// beyond search_evaluations per call); a call with fewer than 2 left completes the LP's
+  /// positions as they are.
+  std::uint32_t scoring_budget = kNoScoringLimit;
+  std::uint32_t scorings = 0;  ///< scorings spent by this solve's heuristic calls (reset by index_columns())
 };
 /// Robots: the most robots a problem has whose positions the heuristic searches (more: the LP's
 /// positions are completed as they are).

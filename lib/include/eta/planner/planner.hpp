@@ -45,43 +45,75 @@ enum class ExploredView : std::uint8_t {
   Closest = 0,
   /// The largest rectangles of explored ground within self's reach this period, from the
   /// explored grid (never full; needs Config's Grid > 0, else init() says NotSupported), largest
-  /// first. With explored_margin_percent 100 (exploring_settings(), ExploringConfig): +28% targets
-  /// covered and 58% of the box explored against 47% on the quality benchmark (README), at 5.6x
-  /// the M4 instructions and with the local optimum found less often, so it is not the default.
+  /// first. exploring_settings() uses it; docs/planner.md gives what it costs and gains.
   Reach,
   kCount
 };
 
-/// The most PlannerSettings::search_restarts.
+/// The most PlannerTuning::search_restarts.
 inline constexpr std::uint8_t kMaxSearchRestarts = 32;
+/// PlannerTuning::search_restart_calls: every heuristic call of a solve may restart.
+inline constexpr std::uint8_t kEveryCall = 255;
 
-struct PlannerSettings {
-  Mode mode = Mode::IntentionsDirectivesTargets;
-  std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
-  std::uint8_t neighbours = kMaxNeighbours;  ///< k: neighbours in the local MILP (1..ETA_MAX_NEIGHBOURS)
-  std::uint32_t max_nodes = 20;  ///< branch-and-bound node limit per solve (at most the workspace's pool);
-                                 ///< the position search finds most optima at the root, more nodes
-                                 ///< mostly prove them (see README)
-  std::uint32_t max_iterations = 200000;    ///< simplex pivots per solve
-  /// Scorings the position search (model/position_search.hpp) may spend per heuristic call of a
-  /// solve (0: the LP's positions are completed as they are).
+/// The solver settings every local solve starts from: milp::Settings with 20 nodes, 200,000
+/// pivots, the heuristic every 5 nodes, incumbent improvement on, the dives' and the
+/// improvement's pivots at most 10% of the tree's; no opt-in stage (docs/planner.md measures them).
+constexpr milp::Settings<Scalar> local_solver_settings() noexcept {
+  milp::Settings<Scalar> s;
+  s.max_nodes = 20;
+  s.max_iterations = 200000;
+  s.heuristic_period = 5;
+  s.improve_incumbent = true;
+  s.heuristic_pivot_percent = 10;
+  return s;
+}
+
+/// How the local MILPs are solved: the solver's settings, forwarded whole, and the position
+/// search that is its heuristic. The defaults are the measured ones; a mission changes
+/// PlannerSettings and PlanningBudget, not these.
+struct PlannerTuning {
+  /// Forwarded to every local solve, where the planner sets initial_solution, heuristic and
+  /// heuristic_ctx (the position search), and lowers max_iterations and time_limit_us to what
+  /// the PlanningBudget leaves. max_nodes is at most the workspace's node pool; an opt-in stage
+  /// (probing, node_propagation, pump_rounds, reliability) needs extensions =
+  /// milp::extended_search<Scalar>(), which links its code into the image.
+  milp::Settings<Scalar> solver = local_solver_settings();
+  /// Scorings the position search (model/position_search.hpp) may spend per heuristic call
+  /// (0: the LP's positions are completed as they are).
   std::uint32_t search_evaluations = 500;
   /// Restarts of the position search (model::restart_positions) at each of the first
   /// search_restart_calls heuristic calls of a solve whose positions score below the node's LP
   /// bound, each up to search_evaluations scorings, with Staged descents (0..kMaxSearchRestarts;
-  /// 0: one Sweep descent per call). 8 at the first 2 calls reaches CBC's optimum on 36 of the
-  /// paper run's 40 local MILPs (33 without) at 11.5 M / 64 M instructions per planning call on
-  /// the M4, median / max (README, "The local optimum").
+  /// 0: one Sweep descent per call).
   std::uint8_t search_restarts = 8;
-  /// How many heuristic calls of a solve (the first ones: the root's, then every
-  /// heuristic_period nodes) may restart; later calls descend once. 255: every call.
+  /// How many heuristic calls of a solve (the first ones) may restart; kEveryCall: all of them.
   std::uint8_t search_restart_calls = 2;
-  std::uint32_t dive_period = 0;  ///< milp::Settings::dive_period of the local solves
-  std::uint32_t heuristic_pivot_percent = 10;  ///< milp::Settings::heuristic_pivot_percent of the local solves
-  bool improve_incumbent = true;               ///< milp::Settings::improve_incumbent of the local solves
-  bool node_propagation = false;  ///< milp::Settings::node_propagation of the local solves (on: 23 of 40 optimal, README)
-  std::uint8_t reliability = 0;  ///< milp::Settings::reliability of the local solves (0: pseudocost
-                                 ///< branching; strong branching measured in the README)
+};
+
+/// A bound on the planner's work in one period: every local solve of plan() and of each
+/// round's update() together. Where a bound is reached, the solves that follow keep their
+/// start point (where the robots are, or their intentions) and the answer is still checked
+/// reachable. 0 everywhere: unbounded (each solve only has PlannerTuning::solver's limits).
+struct PlanningBudget {
+  /// Simplex pivots and bound flips [count] per period (0: no bound). Deterministic.
+  std::uint32_t pivots = 0;
+  /// Position-search scorings [count] per period (0: no bound). Deterministic.
+  std::uint32_t scorings = 0;
+  /// Port clock time [us] from begin_period() that the solves may use (0: no deadline); checked
+  /// before each node LP. Not deterministic: what the robot does depends on its clock.
+  std::uint32_t time_us = 0;
+  constexpr bool bounded() const noexcept { return pivots != 0 || scorings != 0 || time_us != 0; }
+};
+
+/// What a robot's mission sets: the protocol, the local problem, its authentication and its
+/// budget. PlannerTuning holds the rest.
+struct PlannerSettings {
+  Mode mode = Mode::IntentionsDirectivesTargets;
+  std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
+  std::uint8_t neighbours = kMaxNeighbours;  ///< k: neighbours in the local MILP (1..ETA_MAX_NEIGHBOURS)
+  model::Weights weights{};              ///< all zero: lexicographic
+  std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
+                              ///< (0: any path). Neighbours all link to self, so 2 sees the star.
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP (<= ETA_MAX_TARGETS)
   std::uint8_t local_explored = 2;  ///< at most this many explored rectangles in the MILP (<= ETA_MAX_EXPLORED; see
                                     ///< explored_view); E is the lowest priority, and each costs up
@@ -93,15 +125,14 @@ struct PlannerSettings {
   std::uint8_t explored_margin_percent = 0;
   /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
   std::uint8_t local_explorers = 0;
-  model::Weights weights{};              ///< all zero: lexicographic
-  std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
-                              ///< (0: any path). Neighbours all link to self, so 2 sees the star.
   /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
   /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
   /// used. Needs ETA_WIRE_AUTH and ETA_MTU >= wire::kMinMtuAuth. Off: tags are neither written
   /// nor checked (an authenticated frame is read as a plain one).
   bool authenticate = false;
   wire::AuthKey key{};  ///< the team's key: provisioned, never sent
+  PlanningBudget budget{};
+  PlannerTuning tuning{};
 };
 
 /// What the planner's full stores did, per store, since init() (README, "Reliability"). A busy
@@ -174,8 +205,10 @@ struct PlanInfo {
   std::uint8_t local_targets = 0;
   model::FormulationStats stats;
   model::Weights weights;          ///< the weights of the last local MILP's objective
-  std::uint32_t nodes = 0, pivots = 0;
+  std::uint32_t nodes = 0, pivots = 0;      ///< of the last local solve
   Scalar objective = 0, bound = 0;          ///< of the last local solve (MILP objective, its bound)
+  std::uint32_t period_pivots = 0;          ///< pivots of every local solve of this period (PlanningBudget::pivots)
+  std::uint32_t period_scorings = 0;        ///< position-search scorings of this period (PlanningBudget::scorings)
   model::WorldStatus world = model::WorldStatus::Ok;  ///< why the local world was refused (InvalidInput)
   std::uint16_t chosen_from = 0xFFFF;  ///< id whose candidate update() took (own id: own plan / re-solve)
   bool resolved_alone = false;         ///< update() took the re-solve candidate
@@ -220,8 +253,9 @@ class PlannerCore {
  public:
   constexpr explicit PlannerCore(const PlannerMemory& mem) noexcept : mem_(mem) {}
   /// @retval InvalidArgument for a null ops table or settings out of range (rounds 0, mode,
-  /// neighbours, search_restarts, local_targets over ETA_MAX_TARGETS, local_explored over
-  /// ETA_MAX_EXPLORED).
+  /// neighbours, tuning.solver invalid or max_nodes 0, tuning.search_restarts, local_targets over
+  /// ETA_MAX_TARGETS, local_explored over ETA_MAX_EXPLORED; an opt-in solver stage without
+  /// tuning.solver.extensions).
   Status init(port::Radio radio, const PlannerSettings& settings) noexcept;
   /// Starts period `round` at the robot's current state. @retval InvalidArgument: NaN, ranges <= 0,
   /// outside the box, bad tau (the previous state is kept).
@@ -276,6 +310,8 @@ class PlannerCore {
   /// status) and keeps it in info_.status.
   milp::MilpStatus solve_local(bool fixed, bool claims) noexcept;
   milp::MilpStatus build_and_solve_local(bool fixed, bool claims) noexcept;
+  /// settings_.tuning.solver with the caller's budget left in this period applied.
+  milp::Settings<Scalar> budgeted_solver_settings() noexcept;
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
   bool reachable_for_me(const Point<Scalar>& p, const model::World<Scalar, kMaxLocalRobots>& world) noexcept;
@@ -298,6 +334,7 @@ class PlannerCore {
   std::uint16_t round_ = 0;
   std::uint16_t seq_ = 0;
   bool started_ = false;
+  std::uint64_t period_start_us_ = 0;  ///< port clock at begin_period() (when budget.time_us is set)
   FixedVector<KnownTarget, kMaxTargets> targets_;
   FixedVector<Rect<Scalar>, kMaxObstacles> obstacles_;
   FixedVector<Rect<Scalar>, kMaxExplored> explored_;
@@ -343,12 +380,9 @@ using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNo
 /// DefaultConfig with the 64 x 64 explored grid (512 B) that exploring_settings() needs.
 using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
 
-/// `base` with the opt-in that explores most (README, "Why the teams explore little"): the
-/// local MILP's explored rectangles are the largest explored ground within self's reach (the
-/// grid: a Config with Grid > 0 such as ExploringConfig), grown by the sensing square, E of every
-/// local robot. Measured on the quality benchmark: 1,520 targets covered against 1,192 and 58% of
-/// the box explored against 47%; 64.0 M / 82.8 M M4 instructions per planning call (median /
-/// max) against 11.5 M / 64.0 M.
+/// `base` with the opt-in that explores most: the local MILP's explored rectangles are the
+/// largest explored ground within self's reach (the grid: a Config with Grid > 0 such as
+/// ExploringConfig), grown by the sensing square, E of every local robot (docs/planner.md).
 constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
   base.explored_view = ExploredView::Reach;
   base.explored_margin_percent = 100;

@@ -33,7 +33,7 @@ namespace eta::port::sitl {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "fields travel in the byte order of both ends: little-endian");
 
-inline constexpr std::uint8_t kVersion = 2;  ///< 2: Done carries the planner's OverflowCounts
+inline constexpr std::uint8_t kVersion = 3;  ///< 3: Hello carries the PlanningBudget's pivots and scorings
 
 /// The compile-time configuration both ends must share to plan the same (capacities, MTU, scalar).
 constexpr std::uint32_t config_fingerprint() noexcept {
@@ -183,8 +183,11 @@ template <typename IO> void fields(IO& io, Boot& m) { io(m.version); }
 template <typename IO> void fields(IO& io, Hello& m) {
   io(m.version); io(m.config); io(m.id);
   planner::PlannerSettings& s = m.settings;
-  io(s.mode); io(s.rounds); io(s.neighbours); io(s.max_nodes); io(s.max_iterations); io(s.search_evaluations);
-  io(s.dive_period); io(s.heuristic_pivot_percent); io(s.improve_incumbent); io(s.local_targets); io(s.local_explored);
+  milp::Settings<Scalar>& solver = s.tuning.solver;
+  io(s.mode); io(s.rounds); io(s.neighbours); io(solver.max_nodes); io(solver.max_iterations);
+  io(s.tuning.search_evaluations); io(solver.dive_period); io(solver.heuristic_pivot_percent);
+  io(solver.improve_incumbent); io(s.local_targets); io(s.local_explored);
+  io(s.budget.pivots); io(s.budget.scorings);
   io(s.weights.alpha); io(s.weights.beta); io(s.weights.gamma); io(s.weights.delta); io(s.max_hops); io(s.authenticate);
   for (auto& b : s.key.bytes) io(b);
   io(m.inject); io(m.inject_step); io(m.watchdog_minstr);

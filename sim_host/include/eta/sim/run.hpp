@@ -42,7 +42,7 @@ struct SimOptions {
   std::uint64_t seed = 1;
   int rounds = 1;
   LossModel loss;
-  std::uint32_t eta_nodes = planner::PlannerSettings{}.max_nodes;  ///< node limit of each ETA local solve
+  std::uint32_t eta_nodes = planner::PlannerSettings{}.tuning.solver.max_nodes;  ///< node limit of each ETA local solve
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   int local_explored = -1;         ///< ETA: PlannerSettings::local_explored (-1: the planner's default)
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
