@@ -79,36 +79,31 @@ std::uint64_t percentile(std::uint64_t* v, std::size_t n, std::size_t pct) {
   return v[std::min(n - 1, n * pct / 100)];
 }
 
-}  // namespace
+/// What one replay of every recorded call measured.
+struct ReplayResult {
+  unsigned mismatches = 0;         ///< outputs that differ from the host's recording
+  unsigned out_of_reach = 0;       ///< outputs farther than speed x tau (L1) or outside the box
+  std::uint32_t max_pivots = 0;    ///< PlanInfo::period_pivots, largest over the calls
+  std::uint32_t max_scorings = 0;  ///< PlanInfo::period_scorings, largest over the calls
+};
 
-ETA_INSTRUCTION_CLOCK_ISR
-
-int main() {
-  eta::bench::clock_start();
+/// Replays every recorded call with `settings`, printing one line per call when `print`.
+/// @return false when a phase refused its input.
+bool replay(const eta::planner::PlannerSettings& settings, bool print, ReplayResult* out) {
   using T = eta::Scalar;
-  eta::planner::PlannerSettings settings;
-  settings.mode = static_cast<eta::planner::Mode>(kMode);
-  settings.rounds = static_cast<std::uint8_t>(kRounds);
-  settings.tuning.solver.max_nodes = kNodes;
-  settings.explored_view = static_cast<eta::planner::ExploredView>(kExploredView);
-  settings.explored_margin_percent = static_cast<std::uint8_t>(kExploredMargin);
-  settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
-  settings.tuning.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
-  settings.tuning.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
   const eta::model::Rect<T> box{{kBox[0], kBox[1]}, {kBox[2], kBox[3]}};
-  std::printf("robot step instructions_plan_update instructions_period match\n");
-  unsigned mismatches = 0;
   unsigned current = ~0u;
+  g_port = ReplayPort{};
   for (std::size_t c = 0; c < kCallCount; ++c) {
     const RecCall& call = kCalls[c];
     const RecRobot& r = kRobots[call.robot];
     if (call.robot != current) {
       current = call.robot;
-      if (g_planner.init(eta::port::Radio{&kReplayOps, &g_port}, settings) != eta::Status::Ok) return 2;
+      if (g_planner.init(eta::port::Radio{&kReplayOps, &g_port}, settings) != eta::Status::Ok) return false;
     }
     const std::uint64_t t0 = ticks();
     const eta::model::Robot<T> self{static_cast<std::uint16_t>(r.id), {call.x, call.y}, r.speed, r.sensing, r.comm};
-    if (g_planner.begin_period(static_cast<std::uint16_t>(call.step), self, box, kTau) != eta::Status::Ok) return 2;
+    if (g_planner.begin_period(static_cast<std::uint16_t>(call.step), self, box, kTau) != eta::Status::Ok) return false;
     for (unsigned k = call.obs0; k < call.obs0 + call.nobs; ++k) {
       const RecObs& o = kObs[k];
       if (o.kind == 1) {
@@ -136,11 +131,44 @@ int main() {
     g_period[c] = instructions(t2 - t0);
     const auto p = g_planner.next_position();
     const bool match = bits(p.x) == bits(call.out_x) && bits(p.y) == bits(call.out_y);
-    mismatches += match ? 0 : 1;
-    std::printf("%u %d %lu %lu %s\n", r.id, call.step, static_cast<unsigned long>(g_plan[c]),
-                static_cast<unsigned long>(g_period[c]), match ? "yes" : "NO");
+    const T l1 = (p.x > call.x ? p.x - call.x : call.x - p.x) + (p.y > call.y ? p.y - call.y : call.y - p.y);
+    const bool in_reach = box.contains(p) && l1 <= r.speed * kTau * T(1.0001);
+    out->mismatches += match ? 0 : 1;
+    out->out_of_reach += in_reach ? 0 : 1;
+    out->max_pivots = std::max(out->max_pivots, g_planner.info().period_pivots);
+    out->max_scorings = std::max(out->max_scorings, g_planner.info().period_scorings);
+    if (print) {
+      std::printf("%u %d %lu %lu %s\n", r.id, call.step, static_cast<unsigned long>(g_plan[c]),
+                  static_cast<unsigned long>(g_period[c]), match ? "yes" : "NO");
+    }
   }
+  return true;
+}
+
+/// Two budgets for the budgeted replays [pivots, scorings per period].
+constexpr std::uint32_t kBudgets[2][2] = {{1500, 3000}, {500, 1000}};
+
+}  // namespace
+
+ETA_INSTRUCTION_CLOCK_ISR
+
+int main() {
+  eta::bench::clock_start();
+  eta::planner::PlannerSettings settings;
+  settings.mode = static_cast<eta::planner::Mode>(kMode);
+  settings.rounds = static_cast<std::uint8_t>(kRounds);
+  settings.tuning.solver.max_nodes = kNodes;
+  settings.explored_view = static_cast<eta::planner::ExploredView>(kExploredView);
+  settings.explored_margin_percent = static_cast<std::uint8_t>(kExploredMargin);
+  settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
+  settings.tuning.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
+  settings.tuning.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
+  std::printf("robot step instructions_plan_update instructions_period match\n");
+  ReplayResult full;
+  if (!replay(settings, true, &full)) return 2;
+  const unsigned mismatches = full.mismatches;
   const std::size_t n = kCallCount;
+  const std::uint32_t sent = g_port.sent, bytes = g_port.bytes;
   const std::uint64_t pmax = *std::max_element(g_plan, g_plan + n), qmax = *std::max_element(g_period, g_period + n);
   const std::uint64_t pmed = percentile(g_plan, n, 50), p90 = percentile(g_plan, n, 90);
   const std::uint64_t qmed = percentile(g_period, n, 50);
@@ -150,8 +178,29 @@ int main() {
               static_cast<unsigned long>(pmed), static_cast<unsigned long>(p90), static_cast<unsigned long>(pmax));
   std::printf("%s per period (all phases): median %lu max %lu\n", eta::bench::kClockUnit, static_cast<unsigned long>(qmed),
               static_cast<unsigned long>(qmax));
-  std::printf("frames sent per robot period %lu.%02lu, bytes %lu\n", static_cast<unsigned long>(g_port.sent / n),
-              static_cast<unsigned long>((g_port.sent % n) * 100 / n), static_cast<unsigned long>(g_port.bytes / n));
+  std::printf("frames sent per robot period %lu.%02lu, bytes %lu\n", static_cast<unsigned long>(sent / n),
+              static_cast<unsigned long>((sent % n) * 100 / n), static_cast<unsigned long>(bytes / n));
   std::printf("sizeof(Planner<DefaultConfig>) %lu bytes\n", static_cast<unsigned long>(sizeof g_planner));
-  return mismatches == 0 ? 0 : 1;
+  std::printf("budget unbounded: pivots per period max %lu, scorings per period max %lu\n",
+              static_cast<unsigned long>(full.max_pivots), static_cast<unsigned long>(full.max_scorings));
+  // The same calls under two PlanningBudgets: outputs differ from the recording (not compared);
+  // every period's work stays within the budget and every answer within reach.
+  unsigned budget_failures = 0;
+  for (const auto& budget : kBudgets) {
+    eta::planner::PlannerSettings b = settings;
+    b.budget.pivots = budget[0];
+    b.budget.scorings = budget[1];
+    ReplayResult r;
+    if (!replay(b, false, &r)) return 2;
+    const bool within = r.max_pivots <= budget[0] && r.max_scorings <= budget[1] && r.out_of_reach == 0;
+    budget_failures += within ? 0 : 1;
+    std::printf("budget pivots %lu scorings %lu: %s per planning call median %lu max %lu; pivots max %lu, "
+                "scorings max %lu, answers out of reach %u, same as unbounded %lu of %lu\n",
+                static_cast<unsigned long>(budget[0]), static_cast<unsigned long>(budget[1]), eta::bench::kClockUnit,
+                static_cast<unsigned long>(percentile(g_plan, n, 50)),
+                static_cast<unsigned long>(*std::max_element(g_plan, g_plan + n)),
+                static_cast<unsigned long>(r.max_pivots), static_cast<unsigned long>(r.max_scorings), r.out_of_reach,
+                static_cast<unsigned long>(n - r.mismatches), static_cast<unsigned long>(n));
+  }
+  return mismatches == 0 && budget_failures == 0 ? 0 : 1;
 }

@@ -1,5 +1,7 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <initializer_list>
 
@@ -455,6 +457,64 @@ TEST_SUITE("planner") {
     }
   }
 
+  TEST_CASE("the planning budget bounds every period's pivots and scorings, and the answer stays reachable") {
+    Team team;
+    team.robots[0] = Robot{0, {2, 2}, 2, 1, 4};
+    team.robots[1] = Robot{1, {3, 2}, 2, 1, 4};
+    team.robots[2] = Robot{2, {2, 3}, 2, 1, 4};
+    team.n = 3;
+    team.targets[0] = Target{0, {T(3.5), T(3.2)}, 1};
+    team.targets[1] = Target{1, {T(1.2), T(2.9)}, 2};
+    team.nt = 2;
+    team.obstacles[0] = Rc{{T(2.3), T(2.3)}, {T(2.7), T(2.7)}};
+    team.no = 1;
+    const auto run = [&](const eta::planner::PlanningBudget& b, std::uint32_t* pivots, std::uint32_t* scorings) {
+      eta::planner::PlannerSettings s;
+      s.rounds = 2;
+      s.budget = b;
+      start(team, Mode::IntentionsDirectivesTargets, s);
+      *pivots = *scorings = 0;
+      for (std::uint16_t round = 1; round <= 3; ++round) {
+        sense_and_share(team, round);
+        for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+        for (int r = 0; r < s.rounds; ++r) {
+          for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
+          for (std::size_t i = 0; i < team.n; ++i) (void)g_planners[i].receive();
+          for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+        }
+        check_reachable(team);
+        for (std::size_t i = 0; i < team.n; ++i) {
+          const eta::planner::PlanInfo& info = g_planners[i].info();
+          if (b.pivots != 0) CHECK(info.period_pivots <= b.pivots);
+          if (b.scorings != 0) CHECK(info.period_scorings <= b.scorings);
+          *pivots = std::max(*pivots, info.period_pivots);
+          *scorings = std::max(*scorings, info.period_scorings);
+        }
+      }
+    };
+    std::uint32_t free_pivots = 0, free_scorings = 0;
+    run(eta::planner::PlanningBudget{}, &free_pivots, &free_scorings);
+    REQUIRE(free_pivots > 8);  // the budgets below bind
+    REQUIRE(free_scorings > 8);
+    for (std::uint32_t share : {2u, 8u}) {
+      CAPTURE(share);
+      eta::planner::PlanningBudget b;
+      b.pivots = free_pivots / share;
+      b.scorings = free_scorings / share;
+      std::uint32_t pivots = 0, scorings = 0;
+      run(b, &pivots, &scorings);
+      CHECK(pivots <= b.pivots);
+      CHECK(scorings <= b.scorings);
+    }
+    eta::planner::PlanningBudget one;  // one pivot: every solve keeps its start point
+    one.pivots = 1;
+    one.scorings = 1;
+    std::uint32_t pivots = 0, scorings = 0;
+    run(one, &pivots, &scorings);
+    CHECK(pivots <= 1);
+    CHECK(scorings == 0);  // fewer than the 2 a search needs: the LP's positions as they are
+  }
+
   TEST_CASE("settings are checked") {
     eta::planner::PlannerSettings s;
     s.neighbours = 0;
@@ -469,6 +529,15 @@ TEST_SUITE("planner") {
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
     s.tuning.search_restarts = eta::planner::kMaxSearchRestarts;
     CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+    // An opt-in solver stage needs its code linked (milp::extended_search), else init() refuses it.
+    s.tuning.solver.node_propagation = true;
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.tuning.solver.extensions = eta::milp::extended_search<eta::Scalar>();
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+    s.tuning.solver = eta::planner::local_solver_settings();
+    s.tuning.solver.max_nodes = 0;
+    CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+    s.tuning.solver.max_nodes = 20;
     // More local targets or explored rectangles than the stores hold (the Reach view's buffer
     // has ETA_MAX_EXPLORED rectangles) is refused, not written past.
     if (eta::kMaxExplored < 255) {
