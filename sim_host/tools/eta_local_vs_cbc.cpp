@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       if (!error.empty()) return usage(error);
     } else if (a == "--eta-nodes") {
       const long n = std::strtol(v, &end, 10);
-      if (*end != '\0' || n < 1 || n > 100000) return usage("--eta-nodes needs a count in [1, 100000]");
+      if (*end != '\0' || n < 1 || n > 10000000) return usage("--eta-nodes needs a count in [1, 10000000]");
       opt.eta_nodes = static_cast<std::uint32_t>(n);
     } else if (a == "--generic-node-limit") {
       generic_nodes = std::strtol(v, &end, 10);

@@ -12,7 +12,7 @@
 
 namespace {
 
-const char* kUsage =
+const std::string kUsage = std::string(
     "usage: eta_sim [options]\n"
     "  --scenario paper|FILE   scenario (default: paper, built in; FILE in the format of sim_host/scenarios/paper.scn;\n"
     "                          generated:ROBOTS[:SEED]; random:SEED[:robots=N,width=W,height=H,obstacles=K,\n"
@@ -28,7 +28,7 @@ const char* kUsage =
     "  --auth-key HEX          the same with this key (32 hex digits)\n"
     "  --attack A              forge:P | replay:P | spoof:ID: an attacker in range of every robot (ETA); the\n"
     "                          tables and JSON count its frames injected and accepted\n"
-    "  --eta-nodes N           node limit of each ETA local MILP (default: 20)\n"
+    "  --eta-nodes N           node limit of each ETA local MILP (default: ") + std::to_string(eta::sim::SimOptions{}.eta_nodes) + ")\n" + std::string(
     "  --cgo-nodes N           node limit of each CGO MILP (default: 300)\n"
     "  --preset P              ETA methods: default, or exploring (planner::exploring_settings(): the\n"
     "                          grid's rectangles in reach, grown by the sensing square, E of every local\n"
@@ -51,8 +51,6 @@ const char* kUsage =
     "  --svg DIR               one SVG per step and method, and DIR/index.html\n"
     "  --json FILE             the results as JSON\n"
     "  --export-milp DIR       every MILP solved, in MPS (stepN_METHOD_robotID.mps, stepN_cgo_groupG.mps)\n"
-    "  --profile mcu           (the only profile, kept for scripts) every robot plans in the capacity of\n"
-    "                          Planner<DefaultConfig> (config.hpp), which holds the whole local problem\n"
     "  --record FILE           (one ETA method) every planner input and output as a C++ include, for the\n"
     "                          replay benchmark on the emulated Cortex-M4 (benchmarks/mcu)\n"
     "  --quiet                 no progress lines on stderr\n"
@@ -62,7 +60,7 @@ const char* kUsage =
     "  --inject-assert STEP    (tests of the stop path) report an eta assert at the start of step STEP\n"
     "A run that stops early (an eta assert: the step it fired in is dropped; SIGINT, SIGTERM or\n"
     "--time-limit: after the step under way) prints the tables and writes the JSON of the steps it\n"
-    "finished, marked partial, and exits with status 4. Invariant violations: status 3.\n";
+    "finished, marked partial, and exits with status 4. Invariant violations: status 3.\n");
 
 int usage_error(const std::string& what) {
   std::cerr << "eta_sim: " << what << " (see --help)\n";
@@ -106,10 +104,6 @@ int main(int argc, char** argv) {
     } else if (a == "--inject-assert") {
       if (!value(v) || !to_long(v, 1, 100000, n)) return usage_error("--inject-assert needs a step in [1, 100000]");
       opt.inject_assert_step = static_cast<int>(n);
-    } else if (a == "--profile") {
-      if (!value(v) || v != "mcu") {
-        return usage_error("--profile needs mcu (the host profile is gone: the MCU capacity holds the whole local problem)");
-      }
     } else if (a == "--scenario") {
       if (!value(scenario_arg)) return usage_error("--scenario needs a value");
     } else if (a == "--method") {

@@ -80,7 +80,7 @@ inline bool local_milp_flag(const std::string& flag, const std::string& value, S
 }
 
 struct TeamFlags {
-  std::string scenario = "paper", port = "udp", method = "intdirtgt", profile = "mcu";
+  std::string scenario = "paper", port = "udp", method = "intdirtgt";
   Method method_id = Method::IntDirTgt;  ///< `method`, parsed
   SimOptions opt;  ///< steps, rounds, eta_nodes
   long period_ms = 1000, udp_base = 47400, dds_domain = 0;
@@ -93,7 +93,7 @@ struct TeamFlags {
   std::vector<std::string> args() const {
     std::vector<std::string> a = {"--scenario", scenario, "--port", port, "--method", method, "--steps", std::to_string(opt.steps),
                                   "--rounds", std::to_string(opt.rounds), "--eta-nodes", std::to_string(opt.eta_nodes),
-                                  "--profile", profile, "--period-ms", std::to_string(period_ms), "--udp-base",
+                                  "--period-ms", std::to_string(period_ms), "--udp-base",
                                   std::to_string(udp_base), "--dds-domain", std::to_string(dds_domain)};
     if (!range_gate) a.push_back("--no-range-gate");
     if (lockstep) a.push_back("--lockstep");
@@ -111,15 +111,17 @@ struct TeamFlags {
   }
 };
 
-inline constexpr const char* kTeamFlagsUsage =
+/// The team flags' help; defaults come from the code.
+inline std::string team_flags_usage() {
+  return std::string(
     "  --scenario paper|FILE   the team's scenario (default: paper); every node reads the same one\n"
     "  --port udp|dds|m4       the network port (default: udp); m4: every robot a Cortex-M4 firmware image\n"
     "                          in QEMU on an emulated serial radio (eta_team --m4-build)\n"
     "  --method M              int|dir|intdir|intdirtgt (default: intdirtgt)\n"
     "  --steps N               periods (default: 5)\n"
     "  --rounds R              exchange rounds per period (default: 1)\n"
-    "  --eta-nodes N           node limit of each local MILP (default: 50)\n"
-    "  --profile mcu           as eta_sim (the only profile)\n"
+    "  --eta-nodes N           node limit of each local MILP (default: ") + std::to_string(eta::sim::SimOptions{}.eta_nodes) + ")\n" +
+    std::string(
     "  --period-ms P           real-time period [ms] (default: 1000)\n"
     "  --udp-base PORT         UDP: the robot at scenario index j uses 127.0.0.1:PORT+j (default: 47400)\n"
     "  --dds-domain D          DDS: domain id (default: 0)\n"
@@ -130,7 +132,8 @@ inline constexpr const char* kTeamFlagsUsage =
     "  --loss MODEL            the simulator's link models on the received frames (bernoulli, burst, dup,\n"
     "                          corrupt; repeatable), as eta_sim --loss with the same --seed\n"
     "  --seed S                seed of the link models and of the derived team key (default: 1)\n"
-    "  --auth, --auth-key HEX  authenticate every frame, as eta_sim\n";
+    "  --auth, --auth-key HEX  authenticate every frame, as eta_sim\n");
+}
 
 /// If argv[i] is a team flag, consumes it and its value (advancing i).
 /// @return 1 taken, 0 not a team flag, -1 a bad or missing value (error says which).
@@ -180,9 +183,6 @@ inline int parse_team_flag(int argc, char** argv, int& i, TeamFlags& f, std::str
   } else if (a == "--port") {
     if (!value() || (v != "udp" && v != "dds" && v != "m4")) return bad("--port needs udp, dds or m4");
     f.port = v;
-  } else if (a == "--profile") {
-    if (!value() || v != "mcu") return bad("--profile needs mcu (the host profile is gone)");
-    f.profile = v;
   } else if (a == "--steps") {
     if (!value() || !to_long(v, 1, 100000, n)) return bad("--steps needs an integer in [1, 100000]");
     f.opt.steps = static_cast<int>(n);
@@ -213,7 +213,7 @@ std::string parse_args(int argc, char** argv, TeamFlags& f, const char* usage, O
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << usage << kTeamFlagsUsage;
+      std::cout << usage << team_flags_usage();
       return "help";
     }
     std::string error;

@@ -297,7 +297,7 @@ TEST_SUITE("milp") {
     CHECK(MilpFixture<T>::solve(s).status == MilpStatus::InvalidInput);
   }
 
-  TEST_CASE_TEMPLATE("an opt-in stage without extended_search() is invalid input; with it, it runs", T, float, double) {
+  TEST_CASE_TEMPLATE("an opt-in stage is invalid input without extended_search(), and runs with it", T, float, double) {
     knapsack6<T>(T(5), T(12));
     for (int stage = 0; stage < 4; ++stage) {
       CAPTURE(stage);
