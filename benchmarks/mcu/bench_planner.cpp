@@ -26,8 +26,10 @@ struct RecCall {
   unsigned obs0, nobs, share0, nshare, exch0, nexch;
   float out_x, out_y;
 };
+/// sim_host's ObservationKind, as the recording writes it.
+enum RecKind : int { kRecTarget = 1, kRecObstacle = 2, kRecExplored = 3 };
 struct RecObs {
-  int kind, id, required;
+  int kind, id, required;  ///< kind: a RecKind
   float x0, y0, x1, y1;
 };
 struct RecFrame {
@@ -106,10 +108,10 @@ bool replay(const eta::planner::PlannerSettings& settings, bool print, ReplayRes
     if (g_planner.begin_period(static_cast<std::uint16_t>(call.step), self, box, kTau) != eta::Status::Ok) return false;
     for (unsigned k = call.obs0; k < call.obs0 + call.nobs; ++k) {
       const RecObs& o = kObs[k];
-      if (o.kind == 1) {
+      if (o.kind == kRecTarget) {
         (void)g_planner.observe_target(eta::model::Target<T>{static_cast<std::uint8_t>(o.id), {o.x0, o.y0},
                                                              static_cast<std::uint8_t>(o.required)});
-      } else if (o.kind == 2) {
+      } else if (o.kind == kRecObstacle) {
         (void)g_planner.observe_obstacle(eta::model::Rect<T>{{o.x0, o.y0}, {o.x1, o.y1}});
       } else {
         (void)g_planner.observe_explored(eta::model::Rect<T>{{o.x0, o.y0}, {o.x1, o.y1}});

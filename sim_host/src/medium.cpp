@@ -221,14 +221,9 @@ void Medium::advance() {
   }
   if (attack_.kind != Attack::None) inject(due);
   for (auto& p : due) {
-    hash_ ^= p.sender;
-    hash_ *= 1099511628211ull;
-    hash_ ^= ids_[p.to];
-    hash_ *= 1099511628211ull;
-    for (std::uint8_t b : p.bytes) {
-      hash_ ^= b;
-      hash_ *= 1099511628211ull;
-    }
+    hash_.mix(p.sender);
+    hash_.mix(ids_[p.to]);
+    for (std::uint8_t b : p.bytes) hash_.byte(b);
     inbox_[p.to].push_back(std::move(p));
   }
 }

@@ -1,3 +1,4 @@
+#include "eta/detail/hash.hpp"
 #include "eta/sim/simulator.hpp"
 
 #include <algorithm>
@@ -61,13 +62,6 @@ struct CgoMemory {
 double now_us() {
   using namespace std::chrono;
   return static_cast<double>(duration_cast<nanoseconds>(steady_clock::now().time_since_epoch()).count()) / 1000.0;
-}
-void fnv(std::uint64_t& h, const void* data, std::size_t n) {
-  const auto* b = static_cast<const std::uint8_t*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= b[i];
-    h *= 1099511628211ull;
-  }
 }
 
 std::string export_problem(const std::string& dir, const std::string& name, const milp::ProblemView<T>& p) {
@@ -358,7 +352,7 @@ std::string run_cgo(const Scenario& s, const SimOptions& o, MethodResult& out) {
 /// Every input of every planning call, for replay on the MCU (see benchmarks/mcu/bench_planner.cpp).
 struct Recording {
   struct Obs {
-    int kind;  // 1 target, 2 obstacle, 3 explored
+    ObservationKind kind;
     int id, required;
     double x0, y0, x1, y1;
   };
@@ -416,7 +410,7 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
   }
   f << "};\nconstexpr RecObs kObs[] = {\n";
   for (const auto& x : obs) {
-    f << "  {" << x.kind << ", " << x.id << ", " << x.required << ", " << hf(x.x0) << ", " << hf(x.y0) << ", " << hf(x.x1) << ", " << hf(x.y1) << "},\n";
+    f << "  {" << static_cast<int>(x.kind) << ", " << x.id << ", " << x.required << ", " << hf(x.x0) << ", " << hf(x.y0) << ", " << hf(x.x1) << ", " << hf(x.y1) << "},\n";
   }
   if (obs.empty()) f << "  {0, 0, 0, 0.0f, 0.0f, 0.0f, 0.0f},\n";
   f << "};\nconstexpr RecFrame kFrames[] = {\n";
@@ -545,7 +539,7 @@ class EtaRun {
         tape_.current[i] = tape_.calls.size();
         tape_.calls.push_back(Recording::Call{i, step, tr_.pos[i].x, tr_.pos[i].y, {}, {}, {}});
       }
-      auto record_obs = [this, i](int kind, int id, int req, double x0, double y0, double x1, double y1) {
+      auto record_obs = [this, i](ObservationKind kind, int id, int req, double x0, double y0, double x1, double y1) {
         if (recording_) tape_.calls[tape_.current[i]].obs.push_back(Recording::Obs{kind, id, req, x0, y0, x1, y1});
       };
       medium_.place(i, r.id, tr_.pos[i], r.comm);
@@ -771,16 +765,16 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
 }  // namespace
 
 std::uint64_t trace_hash(const MethodResult& r, std::uint64_t medium_hash) {
-  std::uint64_t h = 1469598103934665603ull;
+  detail::Fnv1a64 h;
   for (const auto& st : r.steps) {
     for (const auto& p : st.after) {
-      fnv(h, &p.x, sizeof p.x);
-      fnv(h, &p.y, sizeof p.y);
+      h.bytes(&p.x, sizeof p.x);
+      h.bytes(&p.y, sizeof p.y);
     }
-    fnv(h, &st.covered, sizeof st.covered);
+    h.bytes(&st.covered, sizeof st.covered);
   }
-  fnv(h, &medium_hash, sizeof medium_hash);
-  return h;
+  h.bytes(&medium_hash, sizeof medium_hash);
+  return h.value;
 }
 
 std::string parse_auth_key(const std::string& hex, wire::AuthKey& out) {

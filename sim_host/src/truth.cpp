@@ -256,7 +256,7 @@ std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t
                                std::vector<bool>& known, const ObservationHook& hook) {
   const Scenario& s = tr.s;
   const auto& r = s.robots[i];
-  auto record = [&hook](int kind, int id, int req, double x0, double y0, double x1, double y1) {
+  auto record = [&hook](ObservationKind kind, int id, int req, double x0, double y0, double x1, double y1) {
     if (hook) hook(kind, id, req, x0, y0, x1, y1);
   };
   tr.sense_obstacles(i);
@@ -268,7 +268,7 @@ std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t
   if (step == 1) {
     for (const auto& e : s.explored) {
       (void)p.observe_explored(to_scalar(e));  // known to everyone at the start
-      record(3, 0, 0, e.lo.x, e.lo.y, e.hi.x, e.hi.y);
+      record(ObservationKind::Explored, 0, 0, e.lo.x, e.lo.y, e.hi.x, e.hi.y);
     }
   }
   for (std::size_t k = 0; k < s.targets.size(); ++k) {
@@ -277,13 +277,13 @@ std::string begin_robot_period(Truth& tr, std::size_t i, int step, std::uint16_t
     const auto& t = s.targets[k];
     const Point2d at = t.at(step * s.tau, s.tau);
     (void)p.observe_target(model::Target<Scalar>{t.id, to_scalar(at), t.required});
-    record(1, t.id, t.required, at.x, at.y, 0, 0);
+    record(ObservationKind::Target, t.id, t.required, at.x, at.y, 0, 0);
   }
   for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
     if (dist_to_rect(tr.pos[i], s.obstacles[k]) <= r.sensing) {
       (void)p.observe_obstacle(to_scalar(s.obstacles[k]));
       const Rect2d& ob = s.obstacles[k];
-      record(2, 0, 0, ob.lo.x, ob.lo.y, ob.hi.x, ob.hi.y);
+      record(ObservationKind::Obstacle, 0, 0, ob.lo.x, ob.lo.y, ob.hi.x, ob.hi.y);
     }
   }
   return "";

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "eta/detail/hash.hpp"
 #include "eta/sim/report.hpp"
 #include "eta/sim/run_guard.hpp"
 #include "tool_support.hpp"
@@ -203,7 +204,7 @@ int main(int argc, char** argv) {
   report.scenario = &sc;
   report.options = opt;
   report.loss_spec = loss_spec.empty() ? "none" : loss_spec;
-  std::uint64_t h = 1469598103934665603ull;
+  eta::detail::Fnv1a64 h;
   for (auto m : methods) {
     eta::sim::MethodResult r;
     const std::string e = eta::sim::run_method(sc, m, opt, r);
@@ -211,12 +212,12 @@ int main(int argc, char** argv) {
       std::cerr << "eta_sim: " << eta::sim::method_name(m) << ": " << e << "\n";
       return 1;
     }
-    h = (h ^ r.trace_hash) * 1099511628211ull;
+    h.mix(r.trace_hash);
     const bool stopped = r.partial;
     report.methods.push_back(std::move(r));
     if (stopped) break;  // the methods after it are not run
   }
-  report.trace_hash = h;
+  report.trace_hash = h.value;
   eta::sim::print_tables(report, std::cout);
   (void)eta::sim::print_warnings(report, "eta_sim", std::cerr);
   if (!json_file.empty()) {

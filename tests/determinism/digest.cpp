@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "eta/detail/hash.hpp"
 #include "eta/config.hpp"
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
@@ -23,16 +24,7 @@ std::uint32_t bits(float v) {
   return b;
 }
 
-/// FNV-1a over 32-bit words.
-struct Fnv {
-  std::uint32_t h = 2166136261u;
-  void add(std::uint32_t w) {
-    for (int i = 0; i < 4; ++i) {
-      h ^= (w >> (8 * i)) & 0xFFu;
-      h *= 16777619u;
-    }
-  }
-};
+using Fnv = eta::detail::Fnv1a32;  // over 32-bit words (word_le)
 }  // namespace
 
 int main() {
@@ -45,13 +37,13 @@ int main() {
     const auto r = eta::milp::solve(p, g_workspace.view(), eta::milp::Settings<float>{});
     Fnv x;
     if (r.has_incumbent()) {
-      for (eta::milp::Index j = 0; j < p.cols(); ++j) x.add(bits(r.x[j]));
+      for (eta::milp::Index j = 0; j < p.cols(); ++j) x.word_le(bits(r.x[j]));
     }
     std::printf("milp %d %s nodes %lu pivots %lu objective %08lx bound %08lx x %08lx\n", seed,
                 eta::milp::to_string(r.status), static_cast<unsigned long>(r.nodes),
                 static_cast<unsigned long>(r.iterations), static_cast<unsigned long>(bits(r.objective)),
-                static_cast<unsigned long>(bits(r.best_bound)), static_cast<unsigned long>(x.h));
-    all.add(x.h);
+                static_cast<unsigned long>(bits(r.best_bound)), static_cast<unsigned long>(x.value));
+    all.word_le(x.value);
   }
   // Geometry and the evaluator on seeded random worlds.
   eta::sim::SplitMix64 rng{2007};
@@ -88,8 +80,8 @@ int main() {
     std::printf("world %d %s distance %08lx score %ld %ld\n", trial, eta::model::to_string(eta::model::validate(w)),
                 static_cast<unsigned long>(bits(d)), static_cast<long>(s.weighted / 1000000),
                 static_cast<long>(s.weighted % 1000000));
-    all.add(bits(d));
+    all.word_le(bits(d));
   }
-  std::printf("digest %08lx\n", static_cast<unsigned long>(all.h));
+  std::printf("digest %08lx\n", static_cast<unsigned long>(all.value));
   return 0;
 }

@@ -4,6 +4,8 @@
 // deterministic noise. Linked through extended_search<T>() only.
 #include "search.hpp"
 
+#include "eta/detail/hash.hpp"
+
 namespace eta::milp::detail {
 
 using eta::detail::abs_of;
@@ -169,12 +171,13 @@ LpStatus FeasibilityPump<T>::solve_with_rounding_fixed() noexcept {
 
 template <typename T>
 void FeasibilityPump<T>::break_cycle(std::uint32_t round, bool same) noexcept {
-  std::uint32_t h = 2166136261u;  // FNV-1a of the rounding
+  eta::detail::Fnv1a32 rounding;
   for (Index j = 0; j < b_.n_; ++j) {
     if (!b_.p_.is_integer(j)) continue;
-    h = (h ^ static_cast<std::uint32_t>(static_cast<std::int32_t>(rounded_[j]))) * 16777619u;
-    h = (h ^ j) * 16777619u;
+    rounding.mix(static_cast<std::uint32_t>(static_cast<std::int32_t>(rounded_[j])));
+    rounding.mix(j);
   }
+  const std::uint32_t h = rounding.value;
   bool seen = false;
   for (std::uint32_t k = 0; k < kHistory; ++k) seen = seen || history_[k] == h;
   history_[round % kHistory] = h;

@@ -26,6 +26,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include "eta/detail/hash.hpp"
 #include "eta/planner/planner.hpp"
 #include "eta/port/serial_link.hpp"
 
@@ -39,11 +40,9 @@ inline constexpr std::uint8_t kVersion = 3;  ///< 3: Hello carries the PlanningB
 constexpr std::uint32_t config_fingerprint() noexcept {
   const std::size_t v[] = {kMaxRobots, kMaxNeighbours, kMaxTargets, kMaxObstacles, kMaxExplored, kMilpMaxRows,
                            kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, kMtu, kPolygonSides, sizeof(Scalar), kWireAuth ? 1u : 0u};
-  std::uint32_t h = 2166136261u;  // FNV-1a over the values
-  for (std::size_t x : v) {
-    for (int b = 0; b < 4; ++b) h = (h ^ static_cast<std::uint8_t>(x >> (8 * b))) * 16777619u;
-  }
-  return h;
+  detail::Fnv1a32 h;  // over the values' low 32 bits
+  for (std::size_t x : v) h.word_le(static_cast<std::uint32_t>(x));
+  return h.value;
 }
 inline constexpr std::uint8_t kShare = 0xFF;  ///< Go's phase at the start of a period
 

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "eta/detail/hash.hpp"
 #include "eta/model/world.hpp"
 #include "eta/port/radio.hpp"
 
@@ -91,7 +92,7 @@ class Medium {
   std::uint64_t bytes_sent() const { return bytes_sent_; }
   std::size_t max_frame() const { return max_frame_; }
   /// FNV-1a over every delivered frame (sender, receiver, bytes), in delivery order.
-  std::uint64_t hash() const { return hash_; }
+  std::uint64_t hash() const { return hash_.value; }
   /// Attacker frames put into inboxes so far.
   std::uint64_t frames_injected() const { return injected_total_; }
   /// True when robot i's inbox starts with attacker frames not read yet: its next receive() reads
@@ -141,7 +142,7 @@ class Medium {
   std::uint16_t spoof_seq_ = 0x4000;
   std::uint64_t frames_sent_ = 0, bytes_sent_ = 0;
   std::size_t max_frame_ = 0;
-  std::uint64_t hash_ = 1469598103934665603ull;
+  detail::Fnv1a64 hash_;
 };
 
 }  // namespace eta::sim

@@ -97,9 +97,13 @@ int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers);
 /// The planner settings of an ETA method (not Cgo) under options o.
 planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o);
 
-/// Called with each observation a robot makes: kind 1 target (x0, y0 = position), 2 obstacle,
-/// 3 explored (rectangles).
-using ObservationHook = std::function<void(int kind, int id, int required, double x0, double y0, double x1, double y1)>;
+/// What a robot observed. The values are those of the planner recording (Recording::Obs, read by
+/// benchmarks/mcu/bench_planner.cpp).
+enum class ObservationKind : int { Target = 1, Obstacle = 2, Explored = 3 };
+/// Called with each observation a robot makes: a target (x0, y0: its position; id, required),
+/// an obstacle or an explored rectangle (x0, y0, x1, y1: its corners).
+using ObservationHook =
+    std::function<void(ObservationKind kind, int id, int required, double x0, double y0, double x1, double y1)>;
 
 class RemoteRobot;  // simulator.hpp
 
