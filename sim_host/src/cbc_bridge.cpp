@@ -1,5 +1,7 @@
 #include "eta/sim/cbc_bridge.hpp"
 
+#include "eta/sim/child_process.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <chrono>
@@ -74,46 +76,32 @@ CbcOutcome solve_in_process(const eta::milp::ProblemView<double>& p, double time
 // ClpSimplexDual::dualColumn0, seen on local MILPs of the paper run): each solve runs in a child
 // process, so such a MILP is reported as crashed instead of ending the caller.
 CbcOutcome solve_with_cbc(const eta::milp::ProblemView<double>& p, double time_limit_s) {
-  std::fflush(nullptr);  // the child must not write the parent's buffered output a second time
-  int fd[2];
-  if (::pipe(fd) != 0) return solve_in_process(p, time_limit_s);
-  const pid_t child = ::fork();
-  if (child < 0) {
-    ::close(fd[0]);
-    ::close(fd[1]);
-    return solve_in_process(p, time_limit_s);
-  }
-  if (child == 0) {
-    ::close(fd[0]);
-    const CbcOutcome out = solve_in_process(p, time_limit_s);
-    const auto* bytes = reinterpret_cast<const char*>(&out);
-    std::size_t done = 0;
-    while (done < sizeof out) {
-      const ssize_t k = ::write(fd[1], bytes + done, sizeof out - done);
-      if (k <= 0) break;
-      done += static_cast<std::size_t>(k);
-    }
-    ::_exit(done == sizeof out ? 0 : 1);
-  }
-  ::close(fd[1]);
+  ChildProcess child;
+  const std::string e = child.fork_call(
+      [&](int result_fd) {
+        const CbcOutcome out = solve_in_process(p, time_limit_s);
+        const auto* bytes = reinterpret_cast<const char*>(&out);
+        std::size_t done = 0;
+        while (done < sizeof out) {
+          const ssize_t k = ::write(result_fd, bytes + done, sizeof out - done);
+          if (k <= 0) break;
+          done += static_cast<std::size_t>(k);
+        }
+        return done == sizeof out ? 0 : 1;
+      },
+      SpawnOptions{});
+  if (!e.empty()) return solve_in_process(p, time_limit_s);
   CbcOutcome out;
   auto* bytes = reinterpret_cast<char*>(&out);
   std::size_t got = 0;
   while (got < sizeof out) {
-    const ssize_t k = ::read(fd[0], bytes + got, sizeof out - got);
+    const ssize_t k = ::read(child.result_fd(), bytes + got, sizeof out - got);
+    if (k < 0 && errno == EINTR) continue;
     if (k <= 0) break;
     got += static_cast<std::size_t>(k);
   }
-  ::close(fd[0]);
-  int status = 0;
-  bool waited = true;
-  while (::waitpid(child, &status, 0) < 0) {
-    if (errno != EINTR) {
-      waited = false;
-      break;
-    }
-  }
-  if (!waited || got != sizeof out || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+  child.close_out();
+  if (!child.wait(-1) || got != sizeof out || !child.succeeded()) {
     out = CbcOutcome{};
     out.ran = true;
     out.crashed = true;

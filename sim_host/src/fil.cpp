@@ -15,6 +15,7 @@
 #include <cstring>
 #include <memory>
 
+#include "eta/sim/child_process.hpp"
 #include "eta/sim/simulator.hpp"
 
 namespace eta::sim {
@@ -55,22 +56,15 @@ struct SocketStream {
 /// One robot's image: its QEMU process, its line, its report.
 struct Image {
   std::uint16_t id = 0;
-  pid_t pid = -1;
+  ChildProcess qemu;
   int listen_fd = -1;
   SocketStream stream;
   std::unique_ptr<SerialLink> link;
   std::string socket_path, log_path;
-  bool exited = false;
-  int status = 0;
   port::Radio medium{nullptr, nullptr};  ///< its port on the simulated medium (set by init)
   FilRobotReport report;
 };
 
-std::string describe_exit(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return "signal " + std::to_string(WTERMSIG(status));
-  return "status " + std::to_string(status);
-}
 
 /// Every image of the run. The destructor stops whatever still runs.
 class Team {
@@ -118,8 +112,8 @@ class Team {
 
   /// The image stopped or broke its line: the error that names it.
   std::string gone(Image& im, const std::string& during) {
-    reap(im, 2000);
-    std::string what = im.exited ? "its QEMU exited (" + describe_exit(im.status) + ")" : "its serial line closed";
+    (void)im.qemu.wait(2000);
+    std::string what = im.qemu.exited() ? "its QEMU exited (" + describe_exit(im.qemu.status()) + ")" : "its serial line closed";
     return "robot " + std::to_string(im.id) + ": " + what + " during " + during +
            (f_.log_dir.empty() ? std::string() : " (see " + im.log_path + ")");
   }
@@ -127,19 +121,6 @@ class Team {
   /// After the run: Quit to every image, its End report, its QEMU's exit. @return empty, else the error.
   std::string finish();
 
-  /// Waits up to ms for the image's QEMU to exit; records its status.
-  void reap(Image& im, int ms) {
-    for (int k = 0; !im.exited && im.pid > 0; ++k) {
-      int st = 0;
-      if (waitpid(im.pid, &st, WNOHANG) == im.pid) {
-        im.exited = true;
-        im.status = st;
-        break;
-      }
-      if (k * 10 >= ms) break;
-      usleep(10000);
-    }
-  }
 
  private:
   std::string spawn(Image& im) {
@@ -147,23 +128,13 @@ class Team {
     std::vector<std::string> args = {f_.qemu, "-M", f_.machine, "-display", "none", "-monitor", "none", "-chardev", chardev,
                                      "-serial", "chardev:radio", "-semihosting-config", "enable=on,target=native", "-icount",
                                      "shift=0", "-kernel", f_.image};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid < 0) return std::string("fork: ") + std::strerror(errno);
-    if (pid == 0) {
-      const int log = open(im.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int null = open("/dev/null", O_RDONLY);
-      if (null >= 0) dup2(null, 0);
-      if (log >= 0) {
-        dup2(log, 1);
-        dup2(log, 2);
-      }
-      execvp(argv[0], argv.data());
-      _exit(127);
-    }
-    im.pid = pid;
+    SpawnOptions o;
+    o.in = Stdio::Null;
+    o.out = o.err = im.log_path == "/dev/null" ? Stdio::Null : Stdio::File;
+    o.out_file = o.err_file = im.log_path;
+    o.search_path = true;
+    const std::string e = im.qemu.spawn(args, o);
+    if (!e.empty()) return e;
     ++rep_.qemu_started;
     return "";
   }
@@ -173,9 +144,11 @@ class Team {
     for (;;) {
       pollfd p{im.listen_fd, POLLIN, 0};
       if (::poll(&p, 1, 20) > 0) break;
-      reap(im, 0);
-      if (im.exited) return "robot " + std::to_string(im.id) + ": QEMU exited before connecting (" + describe_exit(im.status) +
-                            (im.status == 127 << 8 ? ", is " + f_.qemu + " installed?" : "") + ")";
+      if (!im.qemu.running()) {
+        const int st = im.qemu.status();
+        return "robot " + std::to_string(im.id) + ": QEMU exited before connecting (" + describe_exit(st) +
+               (st == 127 << 8 ? ", is " + f_.qemu + " installed?" : "") + ")";
+      }
       if (wall_s() > give_up) return "robot " + std::to_string(im.id) + ": QEMU did not connect within 30 s";
     }
     im.stream.fd = ::accept4(im.listen_fd, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
@@ -186,18 +159,10 @@ class Team {
   }
 
   void stop_all() {
+    std::vector<ChildProcess*> qemus;
+    for (Image& im : images_) qemus.push_back(&im.qemu);
+    (void)ChildProcess::terminate_all(qemus);
     for (Image& im : images_) {
-      if (im.pid > 0 && !im.exited) kill(im.pid, SIGTERM);
-    }
-    for (Image& im : images_) {
-      reap(im, 2000);
-      if (im.pid > 0 && !im.exited) {
-        kill(im.pid, SIGKILL);
-        int st = 0;
-        waitpid(im.pid, &st, 0);
-        im.exited = true;
-        im.status = st;
-      }
       if (im.stream.fd >= 0) close(im.stream.fd);
       if (im.listen_fd >= 0) close(im.listen_fd);
       im.stream.fd = im.listen_fd = -1;
@@ -207,7 +172,7 @@ class Team {
     dir_.clear();
     int left = 0;
     for (const Image& im : images_) {
-      if (im.pid > 0 && kill(im.pid, 0) == 0) ++left;  // a zombie is reaped above; anything else is a leak
+      if (im.qemu.started() && kill(im.qemu.pid(), 0) == 0) ++left;  // every QEMU is reaped above; anything else is a leak
     }
     rep_.qemu_left = left;
     rep_.robots.clear();
@@ -502,9 +467,8 @@ std::string Team::finish() {
     return f.what();
   }
   for (Image& im : images_) {
-    reap(im, 10000);
-    if (!im.exited) return "robot " + std::to_string(im.id) + ": QEMU still running 10 s after Quit";
-    if (!WIFEXITED(im.status) || WEXITSTATUS(im.status) != 0) return "robot " + std::to_string(im.id) + ": QEMU ended with " + describe_exit(im.status) + " after Quit";
+    if (!im.qemu.wait(10000)) return "robot " + std::to_string(im.id) + ": QEMU still running 10 s after Quit";
+    if (!im.qemu.succeeded()) return "robot " + std::to_string(im.id) + ": QEMU ended with " + describe_exit(im.qemu.status()) + " after Quit";
   }
   return "";
 }

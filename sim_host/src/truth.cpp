@@ -237,6 +237,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
                                   : planner::Mode::IntentionsDirectivesTargets;
   ps.rounds = static_cast<std::uint8_t>(o.rounds);
   ps.tuning.solver.max_nodes = o.eta_nodes;
+  ps.budget = o.budget;
   ps.weights = s.weights;
   ps.neighbours = static_cast<std::uint8_t>(s.k);
   ps.authenticate = o.authenticate;

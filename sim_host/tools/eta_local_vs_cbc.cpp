@@ -39,13 +39,13 @@ std::uint64_t clock_us(void*) {
   return static_cast<std::uint64_t>(duration_cast<microseconds>(steady_clock::now().time_since_epoch()).count());
 }
 
-int usage(const std::string& why) {
-  std::cerr << "eta_local_vs_cbc: " << why << "\n"
-            << "usage: eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]\n"
-               "                        [--generic-node-limit N] [--eta-nodes N] [--local-explored N]\n"
-               "                        [--preset default|exploring] [--explored-view closest|reach] [--explored-margin P] [--local-explorers N]\n"
-               "                        [--search-restarts N] [--search-restart-calls N]\n";
-  return 2;
+/// A number in (lo, hi] (lo_open) or [lo, hi] into *out. @return it parsed.
+bool to_double(const std::string& v, double lo, double hi, bool lo_open, double* out) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(lo_open ? d > lo : d >= lo) || !(d <= hi)) return false;
+  *out = d;
+  return true;
 }
 }  // namespace
 
@@ -57,44 +57,37 @@ int main(int argc, char** argv) {
   double min_percent = 0;
   long generic_nodes = 0;  // 0: CBC's time as the generic solver's limit
   eta::sim::SimOptions opt;  // the planner's run (its defaults unless an option says otherwise)
-  std::string error;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (v == nullptr) return usage("missing value after " + a);
-    ++i;
-    char* end = nullptr;
-    if (a == "--scenario") {
-      scenario = v;
-    } else if (a == "--steps") {
-      steps = static_cast<int>(std::strtol(v, &end, 10));
-      if (*end != '\0' || steps < 1) return usage("--steps needs a positive count");
-    } else if (a == "--cbc-seconds") {
-      cbc_seconds = std::strtod(v, &end);
-      if (*end != '\0' || !(cbc_seconds > 0)) return usage("--cbc-seconds needs a positive number");
-    } else if (a == "--min-optimal-percent") {
-      min_percent = std::strtod(v, &end);
-      if (*end != '\0' || !(min_percent >= 0 && min_percent <= 100)) return usage("--min-optimal-percent needs 0..100");
-    } else if (eta::sim::tools::local_milp_flag(a, v, opt, error)) {
-      if (!error.empty()) return usage(error);
-    } else if (a == "--eta-nodes") {
-      const long n = std::strtol(v, &end, 10);
-      if (*end != '\0' || n < 1 || n > 10000000) return usage("--eta-nodes needs a count in [1, 10000000]");
-      opt.eta_nodes = static_cast<std::uint32_t>(n);
-    } else if (a == "--generic-node-limit") {
-      generic_nodes = std::strtol(v, &end, 10);
-      if (*end != '\0' || generic_nodes < 1 || generic_nodes > 100000000) return usage("--generic-node-limit needs a positive count");
-    } else {
-      return usage("unknown option '" + a + "'");
-    }
-  }
+  eta::sim::cli::CommandLine cl("eta_local_vs_cbc",
+                                "eta_local_vs_cbc: the planner's answers to its own local MILPs (ETA w/Int.Dir.Tgt) against "
+                                "CBC's optimum");
+  cl.text("--scenario", &scenario, "the scenario (as eta_sim's; default: paper)", "--scenario needs a value", "SCENARIO");
+  cl.integer("--steps", &steps, 1, 100000, "planning periods (default: 5)");
+  cl.value("--cbc-seconds", "CBC's time limit per MILP [s] (default: 60)", "--cbc-seconds needs a positive number",
+           [&cbc_seconds](const std::string& v) {
+             return to_double(v, 0, 1e9, true, &cbc_seconds) ? std::string() : "--cbc-seconds needs a positive number";
+           }, "S");
+  cl.value("--min-optimal-percent", "pass only when the planner has CBC's optimum on at least P% of those CBC proved",
+           "--min-optimal-percent needs 0..100", [&min_percent](const std::string& v) {
+             return to_double(v, 0, 100, false, &min_percent) ? std::string() : "--min-optimal-percent needs 0..100";
+           }, "P");
+  cl.integer("--generic-node-limit", &generic_nodes, 1, 100000000,
+             "the generic solver without a time limit but this node limit; it must prove CBC's optimum on every MILP CBC "
+             "proved");
+  cl.integer("--eta-nodes", &opt.eta_nodes, 1, 10000000,
+             "node limit of each local MILP (default: PlannerTuning's, " + std::to_string(opt.eta_nodes) + ")");
+  eta::sim::tools::add_local_milp_options(cl, opt);
+  cl.footer("Exit codes: 0 the planner has CBC's T on every MILP CBC solved and CBC's optimum on at least P percent of "
+            "those CBC proved (and the generic solver proved each of those under --generic-node-limit); 1 otherwise; 2 "
+            "bad usage, a failed run, or CBC missing.");
+  const int parsed = cl.parse(argc, argv);
+  if (parsed >= 0) return parsed;
   if (!eta::sim::cbc_available()) {
     std::cerr << "eta_local_vs_cbc: built without CBC (coinor-libcbc-dev)\n";
     return 2;
   }
   eta::sim::Scenario sc;
   const std::string err = eta::sim::load_scenario_arg(scenario, sc);
-  if (!err.empty()) return usage(err);
+  if (!err.empty()) return cl.error(err);
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("eta_local_vs_cbc_" + std::to_string(::getpid()));
   fs::create_directories(dir);

@@ -17,6 +17,7 @@
 #include "eta/sim/host_capacity.hpp"
 #include "eta/sim/milp_io.hpp"
 #include "eta/sim/run_guard.hpp"
+#include "cli.hpp"
 
 namespace {
 eta::sim::HostProblem g_problem;
@@ -25,19 +26,11 @@ eta::milp::Problem<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::kH
 eta::milp::Workspace<float, eta::sim::kHostRows, eta::sim::kHostCols, eta::sim::kHostNnz, eta::sim::kHostNodes>
     g_workspace_f;
 
-int usage(const std::string& why) {
-  std::cerr << "eta_milp: " << why << "\n"
-            << "usage: eta_milp FILE.mps [--node-limit N] [--dive-period N] [--improve] [--probing N] [--propagate] [--pump N] [--reliability N]\n"
-            << "                         [--strong-candidates N] [--strong-lookahead N] [--strong-pivots N] [--float]\n"
-               "                         [--write-mps OUT] [--write-lp OUT] [--solution OUT]\n"
-               "  --solution OUT  the incumbent, one 'column value' line per column (nothing without one)\n";
-  return 2;
-}
-
-bool parse_count(const char* s, std::uint32_t* out, bool zero_ok = false) {
+/// An unsigned count into *out (zero_ok: 0 allowed), at most max.
+bool parse_count(const std::string& s, std::uint32_t* out, bool zero_ok = false, std::uint32_t max = 0xFFFFFFFFu) {
   char* end = nullptr;
-  const unsigned long long v = std::strtoull(s, &end, 10);
-  if (end == s || *s == '-' || *end != '\0' || (v == 0 && !zero_ok) || v > 0xFFFFFFFFull) return false;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (s.empty() || s[0] == '-' || *end != '\0' || (v == 0 && !zero_ok) || v > max) return false;
   *out = static_cast<std::uint32_t>(v);
   return true;
 }
@@ -70,60 +63,46 @@ int main(int argc, char** argv) {
   eta::milp::Settings<double> settings;
   settings.extensions = eta::milp::extended_search<double>();  // a host tool: every stage
   bool use_float = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (a == "--node-limit") {
-      const char* v = value();
-      if (v == nullptr || !parse_count(v, &settings.max_nodes)) return usage("--node-limit needs a positive count");
-    } else if (a == "--dive-period") {
-      const char* v = value();
-      if (v == nullptr || !parse_count(v, &settings.dive_period)) return usage("--dive-period needs a positive count");
-    } else if (a == "--improve") {
-      settings.improve_incumbent = true;
-    } else if (a == "--probing") {
-      const char* v = value();
-      if (v == nullptr || !parse_count(v, &settings.probing_rounds, true)) return usage("--probing needs a count of rounds");
-    } else if (a == "--propagate") {
-      settings.node_propagation = true;
-    } else if (a == "--pump") {
-      const char* v = value();
-      if (v == nullptr || !parse_count(v, &settings.pump_rounds, true)) return usage("--pump needs a count of rounds");
-    } else if (a == "--reliability" || a == "--strong-candidates" || a == "--strong-lookahead" ||
-               a == "--strong-pivots") {
-      const char* v = value();
-      std::uint32_t n = 0;
-      const std::uint32_t max = a == "--strong-pivots" ? 0xFFFFu : (a == "--strong-candidates" ? 16u : 0xFFu);
-      if (v == nullptr || !parse_count(v, &n, true) || n > max) {
-        return usage(a + " needs a count up to " + std::to_string(max));
-      }
-      if (a == "--reliability") settings.reliability = static_cast<std::uint8_t>(n);
-      if (a == "--strong-candidates") settings.strong_candidates = static_cast<std::uint8_t>(n);
-      if (a == "--strong-lookahead") settings.strong_lookahead = static_cast<std::uint8_t>(n);
-      if (a == "--strong-pivots") settings.strong_pivots = static_cast<std::uint16_t>(n);
-    } else if (a == "--float") {
-      use_float = true;
-    } else if (a == "--write-mps") {
-      const char* v = value();
-      if (v == nullptr) return usage("--write-mps needs a file");
-      out_mps = v;
-    } else if (a == "--write-lp") {
-      const char* v = value();
-      if (v == nullptr) return usage("--write-lp needs a file");
-      out_lp = v;
-    } else if (a == "--solution") {
-      const char* v = value();
-      if (v == nullptr) return usage("--solution needs a file");
-      out_solution = v;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage("unknown option '" + a + "'");
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      return usage("more than one input file");
-    }
-  }
-  if (file.empty()) return usage("no input file");
+  eta::sim::cli::CommandLine cl("eta_milp", "eta_milp: solves an MPS file with eta's solver (host capacity, double; --float: float)");
+  cl.positional("file", &file, "the MILP in MPS format");
+  const auto count = [&cl](const std::string& name, std::uint32_t* out, bool zero_ok, const std::string& needs,
+                           const std::string& help) {
+    cl.value(name, help, needs, [=](const std::string& v) {
+      return parse_count(v, out, zero_ok) ? std::string() : needs;
+    }, "N");
+  };
+  count("--node-limit", &settings.max_nodes, false, "--node-limit needs a positive count", "branch-and-bound nodes (default: 100000)");
+  count("--dive-period", &settings.dive_period, false, "--dive-period needs a positive count", "a dive at the root, then every N nodes");
+  cl.flag("--improve", &settings.improve_incumbent, "incumbent improvement after each new incumbent");
+  count("--probing", &settings.probing_rounds, true, "--probing needs a count of rounds", "rounds of root probing");
+  cl.flag("--propagate", &settings.node_propagation, "bound propagation before each node LP");
+  count("--pump", &settings.pump_rounds, true, "--pump needs a count of rounds", "feasibility-pump rounds at the root");
+  std::uint32_t reliability = settings.reliability, candidates = settings.strong_candidates,
+                lookahead = settings.strong_lookahead, strong_pivots = settings.strong_pivots;
+  const auto small = [&cl](const std::string& name, std::uint32_t* out, std::uint32_t max, const std::string& help) {
+    const std::string needs = name + " needs a count up to " + std::to_string(max);
+    cl.value(name, help, needs, [=](const std::string& v) {
+      return parse_count(v, out, true, max) ? std::string() : needs;
+    }, "N");
+  };
+  small("--reliability", &reliability, 0xFFu, "reliability branching: strong branching until N observations (0: off)");
+  small("--strong-candidates", &candidates, 16u, "columns strong branching scores per node (default: 8)");
+  small("--strong-lookahead", &lookahead, 0xFFu, "candidates in a row that do not beat the best before it stops (default: 4)");
+  small("--strong-pivots", &strong_pivots, 0xFFFFu, "pivots per trial LP (0: twice a node LP's mean)");
+  cl.flag("--float", &use_float, "solve in float (the MCU scalar)");
+  cl.text("--write-mps", &out_mps, "the problem as read, in MPS", "--write-mps needs a file", "OUT");
+  cl.text("--write-lp", &out_lp, "the problem as read, in LP format", "--write-lp needs a file", "OUT");
+  cl.text("--solution", &out_solution, "the incumbent, one 'column value' line per column (nothing without one)",
+          "--solution needs a file", "OUT");
+  cl.footer("Prints: status NAME objective V bound V nodes N pivots N time_us T and the stages' counters. "
+            "Exit codes: 0 solved (any solver status), 2 bad usage or malformed file.");
+  const int parsed = cl.parse(argc, argv);
+  if (parsed >= 0) return parsed;
+  if (file.empty()) return cl.error("no input file");
+  settings.reliability = static_cast<std::uint8_t>(reliability);
+  settings.strong_candidates = static_cast<std::uint8_t>(candidates);
+  settings.strong_lookahead = static_cast<std::uint8_t>(lookahead);
+  settings.strong_pivots = static_cast<std::uint16_t>(strong_pivots);
   eta::sim::HostMilp model;
   const std::string err = eta::sim::read_mps_file(file, model);
   if (!err.empty()) {
@@ -139,12 +118,12 @@ int main(int argc, char** argv) {
   if (!out_mps.empty()) {
     std::ofstream os(out_mps);
     eta::sim::write_mps(static_cast<const eta::milp::ProblemView<double>&>(p), os, &model);
-    if (!os) return usage("cannot write " + out_mps);
+    if (!os) return cl.error("cannot write " + out_mps);
   }
   if (!out_lp.empty()) {
     std::ofstream os(out_lp);
     eta::sim::write_lp(static_cast<const eta::milp::ProblemView<double>&>(p), os, &model);
-    if (!os) return usage("cannot write " + out_lp);
+    if (!os) return cl.error("cannot write " + out_lp);
   }
   if (use_float) {
     auto pf = g_problem_f.view();

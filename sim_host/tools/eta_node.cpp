@@ -23,17 +23,6 @@
 
 namespace {
 
-const char* kUsage =
-    "usage: eta_node --id ID [options]\n"
-    "  --id ID                 this robot's id (one of the scenario's robots)\n"
-    "  --start-us T            period 1 starts at CLOCK_MONOTONIC time T [us]; without it the node\n"
-    "                          prints 'READY ID' when its port is up and reads 'START T' from stdin\n"
-    "  --discovery-timeout-ms T  DDS: wait at most T for every peer to match (default 20000);\n"
-    "                          configure Cyclone DDS with CYCLONEDDS_URI\n"
-    "  --log FILE              the node's log (default: node<ID>.log)\n"
-    "  With --lockstep the node closes each phase only when the launcher says so: it prints\n"
-    "  'DONE STEP K SENT' (frames sent so far) and reads 'GO STEP K ID:N ...' (each robot's frames\n"
-    "  sent so far), then waits until those have all arrived.\n";
 
 int fail(const std::string& what, int code = 2) {
   std::cerr << "eta_node: " << what << "\n";
@@ -51,25 +40,27 @@ int main(int argc, char** argv) {
   long long start_us = -1;
   std::string log_file;
   tools::TeamFlags flags;
-  const std::string parsed = tools::parse_args(argc, argv, flags, kUsage, [&](const std::string& a, auto value) -> std::string {
-    std::string v;
-    long n = 0;
-    if (a == "--id") {
-      if (!value(v) || !to_long(v, 0, 65534, id)) return "--id needs an integer in [0, 65534]";
-    } else if (a == "--start-us") {
-      if (!value(v) || !to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return "--start-us needs a non-negative integer";
-      start_us = n;
-    } else if (a == "--discovery-timeout-ms") {
-      if (!value(v) || !to_long(v, 1, 600000, discovery_ms)) return "--discovery-timeout-ms needs an integer in [1, 600000]";
-    } else if (a == "--log") {
-      if (!value(log_file)) return "--log needs a file";
-    } else {
-      return "unknown option '" + a + "' (see --help)";
-    }
-    return "";
-  });
-  if (parsed == "help") return 0;
-  if (!parsed.empty()) return fail(parsed);
+  cli::CommandLine cl("eta_node", "eta_node: one robot of a team, planning over a real port (eta_team starts one per robot)");
+  cl.integer("--id", &id, 0, 65534, "this robot's id (one of the scenario's robots; required)", "an integer");
+  cl.value("--start-us", "period 1 starts at CLOCK_MONOTONIC time T [us]; without it the node prints 'READY ID' when its "
+           "port is up and reads 'START T' from stdin",
+           "--start-us needs a non-negative integer", [&start_us](const std::string& v) {
+             long n = 0;
+             if (!tools::to_long(v, 0, 0x7FFFFFFFFFFFFFFFL, n)) return std::string("--start-us needs a non-negative integer");
+             start_us = n;
+             return std::string();
+           }, "T");
+  cl.integer("--discovery-timeout-ms", &discovery_ms, 1, 600000,
+             "DDS: wait at most T for every peer to match (default 20000); configure Cyclone DDS with CYCLONEDDS_URI");
+  cl.text("--log", &log_file, "the node's log (default: node<ID>.log)", "--log needs a file", "FILE");
+  tools::add_team_options(cl, flags);
+  cl.footer("With --lockstep the node closes each phase only when the launcher says so: it prints 'DONE STEP K SENT' "
+            "(frames sent so far) and reads 'GO STEP K ID:N ...' (each robot's frames sent so far), then waits until "
+            "those have all arrived.");
+  const int parsed = cl.parse(argc, argv);
+  if (parsed >= 0) return parsed;
+  const std::string inconsistent = tools::check_team_flags(flags);
+  if (!inconsistent.empty()) return cl.error(inconsistent);
   const SimOptions& opt = flags.opt;
   const long udp_base = flags.udp_base, dds_domain = flags.dds_domain, period_ms = flags.period_ms;
   if (id < 0) return fail("--id is required (see --help)");

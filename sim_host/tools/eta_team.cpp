@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "eta/sim/child_process.hpp"
 #include "eta/sim/fil.hpp"
 #include "eta/sim/report.hpp"
 #include "eta/sim/run_guard.hpp"
@@ -31,33 +32,18 @@ namespace {
 using eta::sim::tools::monotonic_us;
 using eta::sim::tools::make_dir;
 
-const char* kUsage =
-    "usage: eta_team [options]: the team flags below go to every node\n"
-    "  --logs DIR              where each node's log and stderr go (default: eta_team_logs)\n"
-    "  --json FILE             the results as JSON (eta_sim's format)\n"
-    "  --svg DIR               one SVG per step and DIR/index.html, the run viewer (as eta_sim's)\n"
-    "  --check-sim             also run eta_sim's simulation in process (no loss) and require the\n"
-    "                          same allocation: every position bit for bit, covered/known per step\n"
-    "  --dds-config FILE       DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the\n"
-    "                          loopback-only port/cyclonedds/loopback.xml of this source tree)\n"
-    "  --node PATH             the eta_node binary (default: next to eta_team)\n"
-    "  --timeout-s T           stop everything after T s past the last period (default: 30; --port m4:\n"
-    "                          the wall-clock bound on one image's answer, default 120)\n"
-    "  Firmware in the loop (--port m4): each robot is the eta_fil_robot image in its own\n"
-    "  qemu-system-arm -M netduinoplus2 -icount shift=0, on a serial line to eta_team, which is the\n"
-    "  radio medium (eta_sim's: range, --loss, --seed) and the world, in lock step.\n"
-    "  --m4-build DIR          the stm32f405 preset's build tree (its bin/eta_fil_robot)\n"
-    "  --fil-inject K:ID@STEP  make robot ID misbehave from period STEP: hardfault, hang, garbage\n"
-    "  --fil-watchdog-minstr N an image's budget per phase [million instructions] (default: 1000)\n"
-    "  --qemu PATH             qemu-system-arm (default: from PATH)\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
-
-int usage_error(const std::string& what) {
-  std::cerr << "eta_team: " << what << " (see --help)\n";
-  return 2;
+/// SIGINT and SIGTERM set g_stop (the team is stopped and reaped); SIGPIPE is ignored.
+void handle_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
 }
+
 
 std::string self_dir() {
   char buf[PATH_MAX];
@@ -68,59 +54,63 @@ std::string self_dir() {
   return s.substr(0, s.rfind('/'));
 }
 
-struct Child {
+/// One eta_node process and what the launcher knows of it.
+struct Node {
   std::uint16_t id = 0;
-  pid_t pid = -1;
-  int in = -1, out = -1;  ///< its stdin (we write), its stdout (we read)
-  std::string out_text;
-  bool ready = false, exited = false;
-  int status = 0;
+  eta::sim::ChildProcess proc;
+  std::string out_text;  ///< what it printed on stdout, not yet read as lines
+  bool ready = false;
   // Lock step: the phase the node last said it is done with, and its frames sent by then.
   int done_step = 0, done_phase = -1;
   std::uint64_t sent = 0;
   std::string where;  ///< its true position this period ("X Y", exact)
 };
 
+/// Reads what node n has printed into n.out_text. @return false once its stdout is closed.
+bool read_output(Node& n) {
+  if (n.proc.out_fd() < 0) return false;
+  pollfd p{n.proc.out_fd(), POLLIN, 0};
+  if (poll(&p, 1, 0) <= 0 || (p.revents & (POLLIN | POLLHUP)) == 0) return true;
+  char buf[512];
+  const ssize_t k = read(n.proc.out_fd(), buf, sizeof buf);
+  if (k <= 0) {
+    n.proc.close_out();
+    return false;
+  }
+  n.out_text.append(buf, static_cast<std::size_t>(k));
+  return true;
+}
+
 /// Lock step: reads what the nodes printed; once every node is done with (step, k), tells every
 /// node "GO step k ID:SENT ..." (each robot's frames sent so far). @return empty, else the error.
-std::string lockstep_turn(std::vector<Child>& kids, int& step, int& k, int rounds) {
-  for (Child& c : kids) {
-    if (c.out < 0) continue;
-    pollfd p{c.out, POLLIN, 0};
-    if (poll(&p, 1, 0) <= 0 || (p.revents & (POLLIN | POLLHUP)) == 0) continue;
-    char buf[512];
-    const ssize_t n = read(c.out, buf, sizeof buf);
-    if (n <= 0) {
-      close(c.out);
-      c.out = -1;
-      continue;
-    }
-    c.out_text.append(buf, static_cast<std::size_t>(n));
+std::string lockstep_turn(std::vector<Node>& nodes, int& step, int& k, int rounds) {
+  for (Node& n : nodes) {
+    if (!read_output(n)) continue;
     std::size_t eol;
-    while ((eol = c.out_text.find('\n')) != std::string::npos) {
-      std::istringstream is(c.out_text.substr(0, eol));
-      c.out_text.erase(0, eol + 1);
+    while ((eol = n.out_text.find('\n')) != std::string::npos) {
+      std::istringstream is(n.out_text.substr(0, eol));
+      n.out_text.erase(0, eol + 1);
       std::string word;
       int s = 0, ph = 0;
       unsigned long long sent = 0;
       std::string x, y;
       if (!(is >> word) || word == "READY") continue;
-      if (word != "DONE" || !(is >> s >> ph >> sent >> x >> y)) return "node " + std::to_string(c.id) + ": unexpected line on its stdout";
-      c.done_step = s;
-      c.done_phase = ph;
-      c.sent = sent;
-      c.where = x + " " + y;
+      if (word != "DONE" || !(is >> s >> ph >> sent >> x >> y)) return "node " + std::to_string(n.id) + ": unexpected line on its stdout";
+      n.done_step = s;
+      n.done_phase = ph;
+      n.sent = sent;
+      n.where = x + " " + y;
     }
   }
-  for (const Child& c : kids) {
-    if (c.done_step != step || c.done_phase != k) return "";  // someone is still working
+  for (const Node& n : nodes) {
+    if (n.done_step != step || n.done_phase != k) return "";  // someone is still working
   }
   std::string line = "GO " + std::to_string(step) + " " + std::to_string(k);
-  for (const Child& c : kids) line += " " + std::to_string(c.id) + ":" + std::to_string(c.sent) + " " + c.where;
+  for (const Node& n : nodes) line += " " + std::to_string(n.id) + ":" + std::to_string(n.sent) + " " + n.where;
   line += "\n";
-  for (Child& c : kids) {
-    if (c.in >= 0 && write(c.in, line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
-      return "cannot write to node " + std::to_string(c.id);
+  for (Node& n : nodes) {
+    if (n.proc.in_fd() >= 0 && write(n.proc.in_fd(), line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+      return "cannot write to node " + std::to_string(n.id);
     }
   }
   if (++k > rounds) {
@@ -130,82 +120,163 @@ std::string lockstep_turn(std::vector<Child>& kids, int& step, int& k, int round
   return "";
 }
 
-/// Starts one node. @return empty, else the error.
-std::string spawn(Child& c, const std::string& node, const std::vector<std::string>& args, const std::string& err_file) {
-  int to_child[2], from_child[2];
-  if (pipe2(to_child, O_CLOEXEC) != 0) return std::string("pipe: ") + std::strerror(errno);
-  if (pipe2(from_child, O_CLOEXEC) != 0) {
-    close(to_child[0]);
-    close(to_child[1]);
-    return std::string("pipe: ") + std::strerror(errno);
-  }
-  std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(node.c_str()));
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) return std::string("fork: ") + std::strerror(errno);
-  if (pid == 0) {
-    const int err = open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(to_child[0], 0);
-    dup2(from_child[1], 1);
-    if (err >= 0) dup2(err, 2);
-    execv(node.c_str(), argv.data());
-    _exit(127);
-  }
-  close(to_child[0]);
-  close(from_child[1]);
-  c.pid = pid;
-  c.in = to_child[1];
-  c.out = from_child[0];
-  return "";
+/// How many nodes still run (reaping those that exited).
+std::size_t running(std::vector<Node>& nodes) {
+  std::size_t n = 0;
+  for (Node& x : nodes) n += x.proc.running() ? 1u : 0u;
+  return n;
 }
 
-/// Reaps children that have exited. @return how many are still running.
-std::size_t reap(std::vector<Child>& kids) {
-  std::size_t running = 0;
-  for (Child& c : kids) {
-    if (c.pid <= 0 || c.exited) continue;
-    int st = 0;
-    const pid_t r = waitpid(c.pid, &st, WNOHANG);
-    if (r == c.pid) {
-      c.exited = true;
-      c.status = st;
-    } else {
-      ++running;
-    }
-  }
-  return running;
-}
+/// A node team over a real port: one eta_node per robot, their logs in `logs`.
+class NodeTeam {
+ public:
+  NodeTeam(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& flags, std::string node, std::string logs,
+           long timeout_s)
+      : sc_(sc), flags_(flags), node_(std::move(node)), logs_(std::move(logs)), timeout_s_(timeout_s), nodes_(sc.robots.size()) {}
 
-/// Stops every child still running: SIGTERM, then SIGKILL after 2 s. @return how many were killed.
-int stop_all(std::vector<Child>& kids) {
-  (void)reap(kids);
-  int killed = 0;
-  for (Child& c : kids) {
-    if (c.pid > 0 && !c.exited) {
-      kill(c.pid, SIGTERM);
-      ++killed;
+  /// Starts every node, waits for them all to be ready, releases period 1 and runs until every
+  /// node has exited (or the deadline, or a failure), then stops what still runs.
+  /// @return empty, else the failure.
+  std::string run() {
+    std::string failure = start();
+    if (failure.empty()) failure = wait_ready();
+    if (failure.empty()) failure = release();
+    if (failure.empty()) failure = flags_.lockstep ? run_lockstep() : run_real_time();
+    std::vector<eta::sim::ChildProcess*> procs;
+    for (Node& n : nodes_) procs.push_back(&n.proc);
+    const int killed = eta::sim::ChildProcess::terminate_all(procs);
+    int clean = 0;
+    for (const Node& n : nodes_) clean += n.proc.succeeded() ? 1 : 0;
+    std::cerr << "eta_team: " << nodes_.size() << " node processes over " << flags_.port << ": " << clean
+              << " exited cleanly, " << killed << " stopped by eta_team; logs in " << logs_ << "\n";
+    if (!failure.empty()) return failure;
+    for (const Node& n : nodes_) {
+      if (!n.proc.succeeded()) return "node " + std::to_string(n.id) + " failed (see " + err_file(n) + ")";
     }
+    return "";
   }
-  const std::uint64_t until = monotonic_us() + 2000000u;
-  while (reap(kids) > 0 && monotonic_us() < until) usleep(10000);
-  for (Child& c : kids) {
-    if (c.pid > 0 && !c.exited) kill(c.pid, SIGKILL);
-  }
-  for (Child& c : kids) {
-    if (c.pid > 0 && !c.exited) {
-      int st = 0;
-      waitpid(c.pid, &st, 0);
-      c.exited = true;
-      c.status = st;
+  const std::vector<Node>& nodes() const { return nodes_; }
+  std::string log_file(const Node& n) const { return logs_ + "/node" + std::to_string(n.id) + ".log"; }
+
+ private:
+  std::string err_file(const Node& n) const { return logs_ + "/node" + std::to_string(n.id) + ".err"; }
+
+  std::string start() {
+    for (std::size_t j = 0; j < nodes_.size(); ++j) {
+      Node& n = nodes_[j];
+      n.id = sc_.robots[j].id;
+      std::vector<std::string> argv = {node_};
+      for (const std::string& a : flags_.args()) argv.push_back(a);
+      for (const std::string& a : {std::string("--id"), std::to_string(n.id), std::string("--log"), log_file(n)}) argv.push_back(a);
+      (void)std::remove(log_file(n).c_str());
+      eta::sim::SpawnOptions o;
+      o.in = o.out = eta::sim::Stdio::Pipe;
+      o.err = eta::sim::Stdio::File;
+      o.err_file = err_file(n);
+      const std::string e = n.proc.spawn(argv, o);
+      if (!e.empty()) return e;
     }
-    if (c.in >= 0) close(c.in);
-    if (c.out >= 0) close(c.out);
-    c.in = c.out = -1;
+    return "";
   }
-  return killed;
-}
+
+  /// Until every node says READY (its port is up; DDS: every peer matched), at most 60 s.
+  std::string wait_ready() {
+    launched_ = monotonic_us();
+    const std::uint64_t ready_by = launched_ + 60000000u;
+    std::size_t ready = 0;
+    while (ready < nodes_.size()) {
+      if (g_stop) return "interrupted";
+      if (monotonic_us() > ready_by) return "nodes not ready after 60 s";
+      std::vector<pollfd> fds;
+      std::vector<Node*> who;
+      for (Node& n : nodes_) {
+        if (!n.ready && n.proc.out_fd() >= 0) {
+          fds.push_back(pollfd{n.proc.out_fd(), POLLIN, 0});
+          who.push_back(&n);
+        }
+      }
+      if (poll(fds.data(), fds.size(), 50) < 0 && errno != EINTR) return "poll failed";
+      for (std::size_t k = 0; k < fds.size(); ++k) {
+        if ((fds[k].revents & (POLLIN | POLLHUP)) == 0) continue;
+        char buf[256];
+        const ssize_t got = read(fds[k].fd, buf, sizeof buf);
+        if (got <= 0) return "node " + std::to_string(who[k]->id) + " exited before it was ready (see " + err_file(*who[k]) + ")";
+        who[k]->out_text.append(buf, static_cast<std::size_t>(got));
+        if (who[k]->out_text.find("READY") != std::string::npos) {
+          who[k]->ready = true;
+          ++ready;
+        }
+      }
+    }
+    return "";
+  }
+
+  /// Period 1 starts a little later on the shared CLOCK_MONOTONIC (DDS: a settle time after the
+  /// last match, so the first best-effort samples are not lost).
+  std::string release() {
+    std::cerr << "eta_team: all " << nodes_.size() << " nodes ready " << (monotonic_us() - launched_) / 1000 << " ms after launch\n";
+    start_us_ = monotonic_us() + (flags_.port == "dds" ? 300000u : 100000u);
+    const std::string line = "START " + std::to_string(start_us_) + "\n";
+    for (Node& n : nodes_) {
+      if (write(n.proc.in_fd(), line.data(), line.size()) != static_cast<ssize_t>(line.size())) {
+        return "cannot start node " + std::to_string(n.id);
+      }
+      n.out_text.clear();
+      if (!flags_.lockstep) n.proc.close_in();  // lock step: the launcher keeps talking to the nodes
+    }
+    return "";
+  }
+
+  /// Real time: until every node has exited, or --timeout-s after the last period.
+  std::string run_real_time() {
+    const eta::sim::SimOptions& opt = flags_.opt;
+    const std::uint64_t end_by = start_us_ +
+                                 static_cast<std::uint64_t>(opt.steps) * static_cast<std::uint64_t>(flags_.period_ms) * 1000u +
+                                 static_cast<std::uint64_t>(timeout_s_) * 1000000u;
+    while (running(nodes_) > 0) {
+      if (g_stop) return "interrupted";
+      if (monotonic_us() > end_by) return "nodes still running " + std::to_string(timeout_s_) + " s after the last period";
+      usleep(20000);
+    }
+    return "";
+  }
+
+  /// Lock step: no deadline from the clock; a node that stops answering ends the run after --timeout-s.
+  std::string run_lockstep() {
+    const eta::sim::SimOptions& opt = flags_.opt;
+    int step = 1, phase = 0;
+    std::uint64_t last_turn = monotonic_us();
+    while (running(nodes_) > 0) {
+      if (g_stop) return "interrupted";
+      const int before = step * 1000 + phase;
+      const std::string e = lockstep_turn(nodes_, step, phase, opt.rounds);
+      if (!e.empty()) return e;
+      if (step * 1000 + phase != before) last_turn = monotonic_us();
+      if (monotonic_us() > last_turn + static_cast<std::uint64_t>(timeout_s_) * 1000000u) {
+        std::string waiting;
+        for (const Node& n : nodes_) {
+          if (!n.proc.exited() && (n.done_step != step || n.done_phase != phase)) waiting += " " + std::to_string(n.id);
+        }
+        return "lock step: step " + std::to_string(step) + " phase " + std::to_string(phase) + ": no word from node(s)" + waiting +
+               " for " + std::to_string(timeout_s_) + " s";
+      }
+      for (const Node& n : nodes_) {
+        if (n.proc.exited() && !n.proc.succeeded() && step <= opt.steps) {
+          return "node " + std::to_string(n.id) + " failed in step " + std::to_string(step) + " (see " + err_file(n) + ")";
+        }
+      }
+      usleep(1000);
+    }
+    return "";
+  }
+
+  const eta::sim::Scenario& sc_;
+  const eta::sim::tools::TeamFlags& flags_;
+  std::string node_, logs_;
+  long timeout_s_;
+  std::vector<Node> nodes_;
+  std::uint64_t launched_ = 0, start_us_ = 0;
+};
 
 std::string read_file(const std::string& path) {
   std::ifstream f(path);
@@ -300,11 +371,7 @@ std::pair<std::uint64_t, std::uint64_t> median_max(std::vector<std::uint64_t> v)
 /// --port m4: the firmware-in-the-loop team (eta/sim/fil.hpp). @return the exit code.
 int run_m4_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& flags, eta::sim::FilOptions fil, const Outputs& outs) {
   using namespace eta::sim;
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  handle_stop_signals();
   fil.stop = &g_stop;
   MethodResult team;
   FilReport rep;
@@ -353,216 +420,17 @@ int run_m4_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& 
   return report_team(sc, flags, team, title.str(), extra.str(), "firmware in the loop, lock step", 0, outs);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  eta::sim::install_run_guard("eta_team", false);  // its own SIGINT / SIGTERM handling follows
+/// The node team's logs read back and scored as eta_sim's tables. @return the exit code.
+int report_node_team(const eta::sim::Scenario& sc, const eta::sim::tools::TeamFlags& flags, const NodeTeam& team,
+                     const Outputs& outs) {
   using namespace eta::sim;
-  std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir, m4_build;
-  long timeout_s = -1, watchdog = 1000;
-  bool check_sim = false;
-  FilOptions fil;
-  tools::TeamFlags flags;
-  const std::string parsed = tools::parse_args(argc, argv, flags, kUsage, [&](const std::string& a, auto value) -> std::string {
-    std::string v;
-    if (a == "--dds-config") {
-      if (!value(dds_config)) return "--dds-config needs a file";
-    } else if (a == "--logs") {
-      if (!value(logs)) return "--logs needs a directory";
-    } else if (a == "--json") {
-      if (!value(json_file)) return "--json needs a file";
-    } else if (a == "--svg") {
-      if (!value(svg_dir)) return "--svg needs a directory";
-    } else if (a == "--check-sim") {
-      check_sim = true;
-    } else if (a == "--node") {
-      if (!value(node)) return "--node needs a path";
-    } else if (a == "--timeout-s") {
-      if (!value(v) || !tools::to_long(v, 1, 86400, timeout_s)) return "--timeout-s needs an integer in [1, 86400]";
-    } else if (a == "--m4-build") {
-      if (!value(m4_build)) return "--m4-build needs a directory";
-    } else if (a == "--fil-inject") {
-      FilOptions::Inject in;
-      if (!value(v)) return "--fil-inject needs KIND:ID@STEP";
-      const std::string e = parse_fil_inject(v, in);
-      if (!e.empty()) return e;
-      fil.inject.push_back(in);
-    } else if (a == "--fil-watchdog-minstr") {
-      if (!value(v) || !tools::to_long(v, 1, 4000000, watchdog)) return "--fil-watchdog-minstr needs an integer in [1, 4000000]";
-    } else if (a == "--qemu") {
-      if (!value(fil.qemu)) return "--qemu needs a path";
-    } else {
-      return "unknown option '" + a + "'";
-    }
-    return "";
-  });
-  if (parsed == "help") return 0;
-  if (!parsed.empty()) return usage_error(parsed);
   const SimOptions& opt = flags.opt;
-  const std::string& port = flags.port;
-  const long period_ms = flags.period_ms;
-  const Method method = flags.method_id;
-  Scenario sc;
-  const std::string err = load_scenario_arg(flags.scenario, sc);
-  if (!err.empty()) {
-    std::cerr << "eta_team: scenario " << err << "\n";
-    return 2;
-  }
-  if (sc.robots.empty()) return usage_error("the scenario has no robots");
-  if (!make_dir(logs)) {
-    std::cerr << "eta_team: cannot create directory " << logs << "\n";
-    return 2;
-  }
-  Outputs outs{check_sim, json_file, svg_dir};
-  if (port == "m4") {
-    if (m4_build.empty()) return usage_error("--port m4 needs --m4-build DIR (the stm32f405 preset's build tree)");
-    if (flags.lockstep || flags.period_ms != 1000) std::cerr << "eta_team: --port m4 is always lock step (--lockstep, --period-ms ignored)\n";
-    fil.image = m4_build + "/bin/eta_fil_robot";
-    fil.log_dir = logs;
-    fil.timeout_s = timeout_s > 0 ? static_cast<double>(timeout_s) : 120.0;
-    fil.watchdog_minstr = static_cast<std::uint32_t>(watchdog);
-    return run_m4_team(sc, flags, fil, outs);
-  }
-  if (!fil.inject.empty() || !m4_build.empty()) return usage_error("--m4-build and --fil-inject need --port m4");
-  if (timeout_s < 0) timeout_s = 30;
-  if (node.empty()) node = self_dir() + "/eta_node";
-  if (access(node.c_str(), X_OK) != 0) {
-    std::cerr << "eta_team: no eta_node at " << node << " (use --node)\n";
-    return 2;
-  }
-  if (port == "dds") {
-    const char* uri = std::getenv("CYCLONEDDS_URI");
-    if (uri == nullptr || *uri == '\0') {
-      std::string cfg = dds_config.empty() ? std::string(ETA_CYCLONEDDS_CONFIG) : dds_config;
-      char abs[PATH_MAX];
-      if (realpath(cfg.c_str(), abs) == nullptr) {
-        std::cerr << "eta_team: no Cyclone DDS config at " << cfg << "\n";
-        return 2;
-      }
-      setenv("CYCLONEDDS_URI", (std::string("file://") + abs).c_str(), 1);
-    }
-    std::cerr << "eta_team: CYCLONEDDS_URI=" << std::getenv("CYCLONEDDS_URI") << "\n";
-  }
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  signal(SIGPIPE, SIG_IGN);
-
-  // Start every node.
-  std::vector<Child> kids(sc.robots.size());
-  std::string failure;
-  for (std::size_t j = 0; j < sc.robots.size() && failure.empty(); ++j) {
-    Child& c = kids[j];
-    c.id = sc.robots[j].id;
-    const std::string base = logs + "/node" + std::to_string(c.id);
-    std::vector<std::string> args = flags.args();
-    for (const std::string& x : {std::string("--id"), std::to_string(c.id), std::string("--log"), base + ".log"}) args.push_back(x);
-    (void)std::remove((base + ".log").c_str());
-    failure = spawn(c, node, args, base + ".err");
-  }
-  // Wait until every node says READY (its port is up; DDS: every peer matched).
-  const std::uint64_t launched = monotonic_us();
-  const std::uint64_t ready_by = launched + 60000000u;
-  std::size_t ready = 0;
-  while (failure.empty() && ready < kids.size()) {
-    if (g_stop) failure = "interrupted";
-    if (monotonic_us() > ready_by) failure = "nodes not ready after 60 s";
-    std::vector<pollfd> fds;
-    std::vector<Child*> who;
-    for (Child& c : kids) {
-      if (!c.ready && c.out >= 0) {
-        fds.push_back(pollfd{c.out, POLLIN, 0});
-        who.push_back(&c);
-      }
-    }
-    if (poll(fds.data(), fds.size(), 50) < 0 && errno != EINTR) failure = "poll failed";
-    for (std::size_t k = 0; k < fds.size() && failure.empty(); ++k) {
-      if ((fds[k].revents & (POLLIN | POLLHUP)) == 0) continue;
-      char buf[256];
-      const ssize_t n = read(fds[k].fd, buf, sizeof buf);
-      if (n <= 0) {
-        failure = "node " + std::to_string(who[k]->id) + " exited before it was ready (see " + logs + "/node" +
-                  std::to_string(who[k]->id) + ".err)";
-        break;
-      }
-      who[k]->out_text.append(buf, static_cast<std::size_t>(n));
-      if (who[k]->out_text.find("READY") != std::string::npos) {
-        who[k]->ready = true;
-        ++ready;
-      }
-    }
-  }
-  std::uint64_t start = 0;
-  if (failure.empty()) {
-    // Period 1 starts a little later on the shared CLOCK_MONOTONIC (DDS: a settle time after
-    // the last match, so the first best-effort samples are not lost).
-    std::cerr << "eta_team: all " << kids.size() << " nodes ready " << (monotonic_us() - launched) / 1000 << " ms after launch\n";
-    start = monotonic_us() + (port == "dds" ? 300000u : 100000u);
-    const std::string line = "START " + std::to_string(start) + "\n";
-    for (Child& c : kids) {
-      if (write(c.in, line.data(), line.size()) != static_cast<ssize_t>(line.size())) failure = "cannot start node " + std::to_string(c.id);
-      c.out_text.clear();
-      if (!flags.lockstep) {  // lock step: the launcher keeps talking to the nodes
-        close(c.in);
-        c.in = -1;
-      }
-    }
-  }
-  // Run: until every node has exited, or the deadline.
-  const std::uint64_t end_by = start + static_cast<std::uint64_t>(opt.steps) * static_cast<std::uint64_t>(period_ms) * 1000u +
-                               static_cast<std::uint64_t>(timeout_s) * 1000000u;
-  // Lock step: no deadline from the clock; a node that stops answering ends the run after --timeout-s.
-  int lock_step = 1, lock_phase = 0;
-  std::uint64_t last_turn = monotonic_us();
-  while (failure.empty() && reap(kids) > 0) {
-    if (g_stop) failure = "interrupted";
-    if (flags.lockstep) {
-      const int before = lock_step * 1000 + lock_phase;
-      failure = lockstep_turn(kids, lock_step, lock_phase, opt.rounds);
-      if (lock_step * 1000 + lock_phase != before) last_turn = monotonic_us();
-      if (failure.empty() && monotonic_us() > last_turn + static_cast<std::uint64_t>(timeout_s) * 1000000u) {
-        std::string waiting;
-        for (const Child& c : kids) {
-          if (!c.exited && (c.done_step != lock_step || c.done_phase != lock_phase)) waiting += " " + std::to_string(c.id);
-        }
-        failure = "lock step: step " + std::to_string(lock_step) + " phase " + std::to_string(lock_phase) + ": no word from node(s)" +
-                  waiting + " for " + std::to_string(timeout_s) + " s";
-      }
-      for (const Child& c : kids) {
-        if (failure.empty() && c.exited && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) && lock_step <= opt.steps) {
-          failure = "node " + std::to_string(c.id) + " failed in step " + std::to_string(lock_step) + " (see " + logs + "/node" +
-                    std::to_string(c.id) + ".err)";
-        }
-      }
-      usleep(1000);
-      continue;
-    }
-    if (monotonic_us() > end_by) failure = "nodes still running " + std::to_string(timeout_s) + " s after the last period";
-    usleep(20000);
-  }
-  const int killed = stop_all(kids);
-  int clean = 0;
-  for (const Child& c : kids) clean += c.exited && WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0 ? 1 : 0;
-  std::cerr << "eta_team: " << kids.size() << " node processes over " << port << ": " << clean << " exited cleanly, " << killed
-            << " stopped by eta_team; logs in " << logs << "\n";
-  if (!failure.empty()) {
-    std::cerr << "eta_team: " << failure << "\n";
-    return 1;
-  }
-  for (const Child& c : kids) {
-    if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
-      std::cerr << "eta_team: node " << c.id << " failed (see " << logs << "/node" << c.id << ".err)\n";
-      return 1;
-    }
-  }
-
-  // Collect and score.
-  std::vector<NodeLog> node_logs(kids.size());
+  const std::vector<Node>& nodes = team.nodes();
+  std::vector<NodeLog> node_logs(nodes.size());
   int misses = 0;
   std::uint64_t gated = 0, no_state = 0, port_errors = 0, overflow = 0;
-  for (std::size_t j = 0; j < kids.size(); ++j) {
-    const std::string path = logs + "/node" + std::to_string(kids[j].id) + ".log";
+  for (std::size_t j = 0; j < nodes.size(); ++j) {
+    const std::string path = team.log_file(nodes[j]);
     const std::string e = parse_node_log(read_file(path), node_logs[j]);
     if (!e.empty() || !node_logs[j].complete) {
       std::cerr << "eta_team: " << path << ": " << (e.empty() ? "incomplete" : e) << "\n";
@@ -574,17 +442,121 @@ int main(int argc, char** argv) {
     port_errors += node_logs[j].port_errors;
     overflow += node_logs[j].overflow;
   }
-  MethodResult team;
-  const std::string e = assemble_team(sc, method, opt, node_logs, team);
+  MethodResult result;
+  const std::string e = assemble_team(sc, flags.method_id, opt, node_logs, result);
   if (!e.empty()) {
     std::cerr << "eta_team: " << e << "\n";
     return 1;
   }
   std::ostringstream title, network;
-  title << "eta_team: " << kids.size() << " processes over " << port << ", " << opt.steps << " periods of " << period_ms
-        << " ms, " << opt.rounds << " round(s)\n";
+  title << "eta_team: " << nodes.size() << " processes over " << flags.port << ", " << opt.steps << " periods of "
+        << flags.period_ms << " ms, " << opt.rounds << " round(s)\n";
   network << "Network: frames out of radio range (range gate) " << gated << ", senders without a State " << no_state
           << ", port errors " << port_errors << ", frames dropped by full phase buffers " << overflow
           << "; period deadline misses " << misses << "\n";
-  return report_team(sc, flags, team, title.str(), network.str(), flags.lockstep ? "lock step" : "real time", misses, outs);
+  return report_team(sc, flags, result, title.str(), network.str(), flags.lockstep ? "lock step" : "real time", misses, outs);
+}
+
+/// DDS: CYCLONEDDS_URI, from --dds-config or this tree's loopback-only configuration when unset.
+/// @return empty, else the error.
+std::string configure_dds(const std::string& dds_config) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri == nullptr || *uri == '\0') {
+    const std::string cfg = dds_config.empty() ? std::string(ETA_CYCLONEDDS_CONFIG) : dds_config;
+    char abs[PATH_MAX];
+    if (realpath(cfg.c_str(), abs) == nullptr) return "no Cyclone DDS config at " + cfg;
+    setenv("CYCLONEDDS_URI", (std::string("file://") + abs).c_str(), 1);
+  }
+  std::cerr << "eta_team: CYCLONEDDS_URI=" << std::getenv("CYCLONEDDS_URI") << "\n";
+  return "";
+}
+
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  eta::sim::install_run_guard("eta_team", false);  // its own SIGINT / SIGTERM handling follows
+  using namespace eta::sim;
+  std::string logs = "eta_team_logs", json_file, node, dds_config, svg_dir, m4_build;
+  long timeout_s = -1, watchdog = 1000;
+  bool check_sim = false;
+  FilOptions fil;
+  tools::TeamFlags flags;
+  cli::CommandLine cl("eta_team", "eta_team: runs a team as one process per robot on this machine; the team flags go to every node");
+  cl.text("--logs", &logs, "where each node's log and stderr go (default: eta_team_logs)", "--logs needs a directory", "DIR");
+  cl.text("--json", &json_file, "the results as JSON (eta_sim's format)", "--json needs a file", "FILE");
+  cl.text("--svg", &svg_dir, "one SVG per step and DIR/index.html, the run viewer (as eta_sim's)", "--svg needs a directory", "DIR");
+  cl.flag("--check-sim", &check_sim,
+          "also run eta_sim's simulation in process (no loss) and require the same allocation: every position bit for "
+          "bit, covered/known per step");
+  cl.text("--dds-config", &dds_config,
+          "DDS: Cyclone DDS config when CYCLONEDDS_URI is unset (default: the loopback-only port/cyclonedds/loopback.xml "
+          "of this source tree)",
+          "--dds-config needs a file", "FILE");
+  cl.text("--node", &node, "the eta_node binary (default: next to eta_team)", "--node needs a path", "PATH");
+  cl.integer("--timeout-s", &timeout_s, 1, 86400,
+             "stop everything after T s past the last period (default: 30; --port m4: the wall-clock bound on one image's "
+             "answer, default 120)");
+  cl.text("--m4-build", &m4_build,
+          "firmware in the loop (--port m4): the stm32f405 preset's build tree (its bin/eta_fil_robot); each robot is that "
+          "image in its own qemu-system-arm -M netduinoplus2 -icount shift=0, on a serial line to eta_team, which is the "
+          "radio medium (eta_sim's: range, --loss, --seed) and the world, in lock step",
+          "--m4-build needs a directory", "DIR");
+  cl.repeated("--fil-inject", "make robot ID misbehave from period STEP: hardfault, hang, garbage", "--fil-inject needs KIND:ID@STEP",
+              [&fil](const std::string& v) {
+                FilOptions::Inject in;
+                const std::string e = parse_fil_inject(v, in);
+                if (e.empty()) fil.inject.push_back(in);
+                return e;
+              }, "K:ID@STEP");
+  cl.integer("--fil-watchdog-minstr", &watchdog, 1, 4000000, "an image's budget per phase [million instructions] (default: 1000)");
+  cl.text("--qemu", &fil.qemu, "qemu-system-arm (default: from PATH)", "--qemu needs a path", "PATH");
+  tools::add_team_options(cl, flags);
+  const int parsed = cl.parse(argc, argv);
+  if (parsed >= 0) return parsed;
+  const std::string inconsistent = tools::check_team_flags(flags);
+  if (!inconsistent.empty()) return cl.error(inconsistent);
+  Scenario sc;
+  const std::string err = load_scenario_arg(flags.scenario, sc);
+  if (!err.empty()) {
+    std::cerr << "eta_team: scenario " << err << "\n";
+    return 2;
+  }
+  if (sc.robots.empty()) return cl.error("the scenario has no robots");
+  if (!make_dir(logs)) {
+    std::cerr << "eta_team: cannot create directory " << logs << "\n";
+    return 2;
+  }
+  const Outputs outs{check_sim, json_file, svg_dir};
+  if (flags.port == "m4") {
+    if (m4_build.empty()) return cl.error("--port m4 needs --m4-build DIR (the stm32f405 preset's build tree)");
+    if (flags.lockstep || flags.period_ms != 1000) std::cerr << "eta_team: --port m4 is always lock step (--lockstep, --period-ms ignored)\n";
+    fil.image = m4_build + "/bin/eta_fil_robot";
+    fil.log_dir = logs;
+    fil.timeout_s = timeout_s > 0 ? static_cast<double>(timeout_s) : 120.0;
+    fil.watchdog_minstr = static_cast<std::uint32_t>(watchdog);
+    return run_m4_team(sc, flags, fil, outs);
+  }
+  if (!fil.inject.empty() || !m4_build.empty()) return cl.error("--m4-build and --fil-inject need --port m4");
+  if (timeout_s < 0) timeout_s = 30;
+  if (node.empty()) node = self_dir() + "/eta_node";
+  if (access(node.c_str(), X_OK) != 0) {
+    std::cerr << "eta_team: no eta_node at " << node << " (use --node)\n";
+    return 2;
+  }
+  if (flags.port == "dds") {
+    const std::string e = configure_dds(dds_config);
+    if (!e.empty()) {
+      std::cerr << "eta_team: " << e << "\n";
+      return 2;
+    }
+  }
+  handle_stop_signals();
+  NodeTeam team(sc, flags, node, logs, timeout_s);
+  const std::string failure = team.run();
+  if (!failure.empty()) {
+    std::cerr << "eta_team: " << failure << "\n";
+    return 1;
+  }
+  return report_node_team(sc, flags, team, outs);
 }

@@ -44,6 +44,7 @@ struct SimOptions {
   LossModel loss;
   std::uint32_t eta_nodes = planner::PlannerSettings{}.tuning.solver.max_nodes;  ///< node limit of each ETA local solve
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
+  planner::PlanningBudget budget{};  ///< ETA: PlannerSettings::budget (pivots, scorings per period; no clock)
   int local_explored = -1;         ///< ETA: PlannerSettings::local_explored (-1: the planner's default)
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
