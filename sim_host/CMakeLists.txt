@@ -9,7 +9,7 @@ endif()
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.scn ETA_PAPER_SCENARIO)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_scenario.inc
      CONTENT "R\"eta_scn(${ETA_PAPER_SCENARIO})eta_scn\"\n" @ONLY)
-add_library(eta_sim_host STATIC src/milp_io.cpp src/cbc_bridge.cpp src/scenario.cpp src/medium.cpp src/truth.cpp src/team.cpp src/simulator.cpp src/report.cpp src/viewer.cpp src/run_guard.cpp src/child_process.cpp)
+add_library(eta_sim_host STATIC src/milp_io.cpp src/cbc_bridge.cpp src/scenario.cpp src/medium.cpp src/truth.cpp src/team.cpp src/simulator.cpp src/cgo_run.cpp src/eta_run.cpp src/recording.cpp src/sim_parsers.cpp src/report.cpp src/viewer.cpp src/run_guard.cpp src/child_process.cpp)
 target_include_directories(eta_sim_host PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/paper.scn)
 add_library(eta::sim_host ALIAS eta_sim_host)
