@@ -253,6 +253,66 @@ T LpEngine<T>::dual_pivot(std::uint32_t j, bool below) const noexcept {
 }
 
 template <typename T>
+std::uint32_t LpEngine<T>::primal_entering(bool bland, T* dir) const noexcept {
+  std::uint32_t q = nvars();
+  T best = T(0);
+  for (std::uint32_t j = 0; j < nvars(); ++j) {
+    const std::uint8_t st = w_.var_state[j];
+    if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
+    const T dj = w_.d[j];
+    T dj_dir = T(0);
+    if ((st == kAtLower || st == kAtZero) && dj < -s_.dual_tol) dj_dir = T(1);
+    if ((st == kAtUpper || st == kAtZero) && dj > s_.dual_tol) dj_dir = T(-1);
+    if (dj_dir == T(0)) continue;
+    if (abs_of(dj) > best) {
+      best = abs_of(dj);
+      q = j;
+      *dir = dj_dir;
+      if (bland) break;
+    }
+  }
+  return q;
+}
+
+template <typename T>
+std::uint32_t LpEngine<T>::primal_leaving(const T* alpha, T dir, bool phase1, bool bland, T* t, bool* to_upper) const noexcept {
+  const std::uint32_t m = m_;
+  // Harris two-pass ratio test on x_B(t) = x_B - dir * t * alpha. Pivots below pivot_tol
+  // relative to the column's largest entry are never taken.
+  T amax = T(1);
+  for (std::uint32_t k = 0; k < m; ++k) amax = abs_of(alpha[k]) > amax ? abs_of(alpha[k]) : amax;
+  const T ptol = s_.pivot_tol * amax;
+  T tmax = infinity<T>();
+  bool up = false;
+  for (std::uint32_t k = 0; k < m; ++k) {
+    if (abs_of(alpha[k]) <= ptol) continue;
+    const T lim = primal_ratio(w_.head[k], -dir * alpha[k], phase1, s_.primal_tol, &up);
+    if (lim < tmax) tmax = lim;
+  }
+  std::uint32_t r = m;
+  T best_piv = T(0);
+  if (tmax < infinity<T>()) {
+    for (std::uint32_t k = 0; k < m; ++k) {
+      const T a = alpha[k];
+      if (abs_of(a) <= ptol) continue;
+      const std::uint32_t j = w_.head[k];
+      const T ratio = primal_ratio(j, -dir * a, phase1, T(0), &up);
+      if (!(ratio <= tmax)) continue;
+      // Harris: the largest pivot among the near-minimal ratios. Bland (anti-cycling): the
+      // exact minimum ratio, ties to the smallest variable index.
+      const bool better = bland ? (r == m || ratio < *t || (ratio <= *t && j < w_.head[r])) : abs_of(a) > best_piv;
+      if (better) {
+        best_piv = abs_of(a);
+        r = k;
+        *t = ratio < T(0) ? T(0) : ratio;
+        *to_upper = up;
+      }
+    }
+  }
+  return r;
+}
+
+template <typename T>
 LpStatus LpEngine<T>::solve_primal() noexcept {
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
@@ -295,24 +355,8 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
 
     // Pricing: Dantzig, with Bland's smallest index after a run of degenerate pivots.
     const bool bland = degenerate > 30;
-    std::uint32_t q = nvars();
-    T best = T(0);
     T dir = T(0);
-    for (std::uint32_t j = 0; j < nvars(); ++j) {
-      const std::uint8_t st = w_.var_state[j];
-      if (st == kBasic || !(w_.lb[j] < w_.ub[j])) continue;
-      const T dj = w_.d[j];
-      T dj_dir = T(0);
-      if ((st == kAtLower || st == kAtZero) && dj < -s_.dual_tol) dj_dir = T(1);
-      if ((st == kAtUpper || st == kAtZero) && dj > s_.dual_tol) dj_dir = T(-1);
-      if (dj_dir == T(0)) continue;
-      if (abs_of(dj) > best) {
-        best = abs_of(dj);
-        q = j;
-        dir = dj_dir;
-        if (bland) break;
-      }
-    }
+    const std::uint32_t q = primal_entering(bland, &dir);
     if (q == nvars()) {
       if (updates_ > 0 && !retried_refactor) {  // confirm on values recomputed from the inverse
         retried_refactor = true;
@@ -336,41 +380,9 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     retried_refactor = false;
     ftran(q, alpha);
 
-    // Harris two-pass ratio test on x_B(t) = x_B - dir * t * alpha. Pivots below pivot_tol
-    // relative to the column's largest entry are never taken.
-    T amax = T(1);
-    for (std::uint32_t k = 0; k < m; ++k) amax = abs_of(alpha[k]) > amax ? abs_of(alpha[k]) : amax;
-    const T ptol = s_.pivot_tol * amax;
-    T tmax = infinity<T>();
-    bool up = false;
-    for (std::uint32_t k = 0; k < m; ++k) {
-      if (abs_of(alpha[k]) <= ptol) continue;
-      const T lim = primal_ratio(w_.head[k], -dir * alpha[k], phase1, s_.primal_tol, &up);
-      if (lim < tmax) tmax = lim;
-    }
-    std::uint32_t r = m;
     T t = infinity<T>();
     bool to_upper = false;
-    T best_piv = T(0);
-    if (tmax < infinity<T>()) {
-      for (std::uint32_t k = 0; k < m; ++k) {
-        const T a = alpha[k];
-        if (abs_of(a) <= ptol) continue;
-        const std::uint32_t j = w_.head[k];
-        const T ratio = primal_ratio(j, -dir * a, phase1, T(0), &up);
-        if (!(ratio <= tmax)) continue;
-        // Harris: the largest pivot among the near-minimal ratios. Bland (anti-cycling): the
-        // exact minimum ratio, ties to the smallest variable index.
-        const bool better = bland ? (r == m || ratio < t || (ratio <= t && j < w_.head[r]))
-                                  : abs_of(a) > best_piv;
-        if (better) {
-          best_piv = abs_of(a);
-          r = k;
-          t = ratio < T(0) ? T(0) : ratio;
-          to_upper = up;
-        }
-      }
-    }
+    const std::uint32_t r = primal_leaving(alpha, dir, phase1, bland, &t, &to_upper);
     const T range = w_.ub[q] - w_.lb[q];
     const bool flip = finite(range) && range <= t;
     if (!flip && r == m) {
@@ -424,6 +436,81 @@ bool LpEngine<T>::make_dual_feasible() noexcept {
 }
 
 template <typename T>
+bool LpEngine<T>::restart_dual(bool fresh_factor) noexcept {
+  if (fresh_factor && !refactor()) return false;
+  compute_primal();
+  compute_duals(false);
+  return make_dual_feasible();
+}
+
+template <typename T>
+std::uint32_t LpEngine<T>::dual_leaving_row() const noexcept {
+  std::uint32_t r = m_;
+  T worst = T(0);
+  for (std::uint32_t k = 0; k < m_; ++k) {
+    const T inf = abs_of(infeasibility(w_.head[k]));
+    if (inf > worst) {
+      worst = inf;
+      r = k;
+    }
+  }
+  return r;
+}
+
+template <typename T>
+std::uint32_t LpEngine<T>::dual_entering(bool below) const noexcept {
+  const Index* const row_list = w_.pattern;
+  // Eligible entering variables move x_leaving towards its violated bound.
+  T tmax = infinity<T>();
+  for (std::uint32_t t = 0; t < row_nnz_; ++t) {
+    const std::uint32_t j = row_list[t];
+    const T a = dual_pivot(j, below);
+    if (a == T(0)) continue;
+    const T lim = (abs_of(w_.d[j]) + s_.dual_tol) / a;
+    if (lim < tmax) tmax = lim;
+  }
+  if (!(tmax < infinity<T>())) return nvars();
+  std::uint32_t q = nvars();
+  T best_piv = T(0);
+  for (std::uint32_t t = 0; t < row_nnz_; ++t) {
+    const std::uint32_t j = row_list[t];
+    const T a = dual_pivot(j, below);
+    if (a == T(0)) continue;
+    if (abs_of(w_.d[j]) / a <= tmax && a > best_piv) {
+      best_piv = a;
+      q = j;
+    }
+  }
+  return q;
+}
+
+template <typename T>
+void LpEngine<T>::dual_pivot_step(std::uint32_t r, std::uint32_t q, bool below, const T* alpha, T arq) noexcept {
+  const std::uint32_t leaving = w_.head[r];
+  const T target = below ? w_.lb[leaving] : w_.ub[leaving];
+  const Index* const row_list = w_.pattern;
+  // Dual step: keep reduced costs of the right sign (wrong-signed within tolerance count as 0).
+  T dq = w_.d[q];
+  const std::uint8_t stq = w_.var_state[q];
+  if ((stq == kAtLower && dq < 0) || (stq == kAtUpper && dq > 0) || stq == kAtZero) dq = T(0);
+  const T theta = dq / arq;
+  for (std::uint32_t t = 0; t < row_nnz_; ++t) w_.d[row_list[t]] -= theta * alpha_at(row_list[t]);  // all nonbasic
+  w_.d[q] = T(0);
+  w_.d[leaving] = -theta;
+  // Primal step: the entering variable moves so that x_leaving lands on its bound.
+  const T step = (w_.x[leaving] - target) / alpha[r];
+  w_.x[q] += step;
+  for (std::uint32_t k = 0; k < m_; ++k) {
+    if (alpha[k] != T(0)) w_.x[w_.head[k]] -= step * alpha[k];
+  }
+  w_.var_state[leaving] = below ? kAtLower : kAtUpper;
+  w_.x[leaving] = target;
+  set_basic(r, q, leaving);
+  update_basis(r, alpha);
+  ++counters_->iterations;
+}
+
+template <typename T>
 LpStatus LpEngine<T>::solve_dual(T cutoff, std::uint32_t max_pivots) noexcept {
   const std::uint32_t m = m_;
   const std::uint32_t lp_cap = 50u * (nvars() + 20u);
@@ -439,29 +526,14 @@ LpStatus LpEngine<T>::solve_dual(T cutoff, std::uint32_t max_pivots) noexcept {
   for (;;) {
     if (!budget_left()) return LpStatus::IterationLimit;
     if (++lp_iters > lp_cap) return LpStatus::Numerical;
-    if (needs_refactor()) {
-      if (!refactor()) return LpStatus::NeedPrimal;
-      compute_primal();
-      compute_duals(false);
-      if (!make_dual_feasible()) return LpStatus::NeedPrimal;
-    }
+    if (needs_refactor() && !restart_dual(true)) return LpStatus::NeedPrimal;
     // Leaving row: the largest bound violation.
-    std::uint32_t r = m;
-    T worst = T(0);
-    for (std::uint32_t k = 0; k < m; ++k) {
-      const T inf = abs_of(infeasibility(w_.head[k]));
-      if (inf > worst) {
-        worst = inf;
-        r = k;
-      }
-    }
+    const std::uint32_t r = dual_leaving_row();
     if (r == m) {
       // Confirm on values recomputed from the inverse (the incremental updates drift).
       if (updates_ > 0 && !retried_refactor) {
         retried_refactor = true;
-        compute_primal();
-        compute_duals(false);
-        if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+        if (!restart_dual(false)) return LpStatus::NeedPrimal;
         continue;
       }
       return LpStatus::Optimal;
@@ -469,41 +541,15 @@ LpStatus LpEngine<T>::solve_dual(T cutoff, std::uint32_t max_pivots) noexcept {
     retried_refactor = false;
     if (objective() > cutoff) return LpStatus::Cutoff;
     if (lp_iters > max_pivots) return LpStatus::PivotCap;
-
-    const std::uint32_t leaving = w_.head[r];
-    const bool below = infeasibility(leaving) > T(0);
-    const T target = below ? w_.lb[leaving] : w_.ub[leaving];
+    const bool below = infeasibility(w_.head[r]) > T(0);
     pivot_row(r);
-    const Index* const row_list = w_.pattern;
-    // Eligible entering variables move x_leaving towards its violated bound.
-    T tmax = infinity<T>();
-    for (std::uint32_t t = 0; t < row_nnz_; ++t) {
-      const std::uint32_t j = row_list[t];
-      const T a = dual_pivot(j, below);
-      if (a == T(0)) continue;
-      const T lim = (abs_of(w_.d[j]) + s_.dual_tol) / a;
-      if (lim < tmax) tmax = lim;
-    }
-    if (!(tmax < infinity<T>())) {
+    const std::uint32_t q = dual_entering(below);
+    if (q == nvars()) {
       if (updates_ >= kConfirmAfter) {  // confirm primal infeasibility on a fresh inverse
-        if (!refactor()) return LpStatus::NeedPrimal;
-        compute_primal();
-        compute_duals(false);
-        if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+        if (!restart_dual(true)) return LpStatus::NeedPrimal;
         continue;
       }
       return LpStatus::Infeasible;
-    }
-    std::uint32_t q = nvars();
-    T best_piv = T(0);
-    for (std::uint32_t t = 0; t < row_nnz_; ++t) {
-      const std::uint32_t j = row_list[t];
-      const T a = dual_pivot(j, below);
-      if (a == T(0)) continue;
-      if (abs_of(w_.d[j]) / a <= tmax && a > best_piv) {
-        best_piv = a;
-        q = j;
-      }
     }
     ftran(q, alpha);
     const T arq = alpha_at(q);
@@ -511,31 +557,10 @@ LpStatus LpEngine<T>::solve_dual(T cutoff, std::uint32_t max_pivots) noexcept {
     if (diff > T(1e-3) * (T(1) + abs_of(arq)) || abs_of(alpha[r]) <= s_.pivot_tol) {
       if (updates_ == 0) return LpStatus::Numerical;
       ++counters_->forced_refactorizations;
-      if (!refactor()) return LpStatus::NeedPrimal;
-      compute_primal();
-      compute_duals(false);
-      if (!make_dual_feasible()) return LpStatus::NeedPrimal;
+      if (!restart_dual(true)) return LpStatus::NeedPrimal;
       continue;
     }
-    // Dual step: keep reduced costs of the right sign (wrong-signed within tolerance count as 0).
-    T dq = w_.d[q];
-    const std::uint8_t stq = w_.var_state[q];
-    if ((stq == kAtLower && dq < 0) || (stq == kAtUpper && dq > 0) || stq == kAtZero) dq = T(0);
-    const T theta = dq / arq;
-    for (std::uint32_t t = 0; t < row_nnz_; ++t) w_.d[row_list[t]] -= theta * alpha_at(row_list[t]);  // all nonbasic
-    w_.d[q] = T(0);
-    w_.d[leaving] = -theta;
-    // Primal step: the entering variable moves so that x_leaving lands on its bound.
-    const T step = (w_.x[leaving] - target) / alpha[r];
-    w_.x[q] += step;
-    for (std::uint32_t k = 0; k < m; ++k) {
-      if (alpha[k] != T(0)) w_.x[w_.head[k]] -= step * alpha[k];
-    }
-    w_.var_state[leaving] = below ? kAtLower : kAtUpper;
-    w_.x[leaving] = target;
-    set_basic(r, q, leaving);
-    update_basis(r, alpha);
-    ++counters_->iterations;
+    dual_pivot_step(r, q, below, alpha, arq);
   }
 }
 

@@ -83,6 +83,24 @@ class LpEngine {
   void update_basis(std::uint32_t r, const T* alpha) noexcept;
   void set_basic(std::uint32_t r, std::uint32_t entering, std::uint32_t leaving) noexcept;
   bool make_dual_feasible() noexcept;
+  // The dual simplex's steps (solve_dual).
+  /// Primal values and reduced costs recomputed (after a fresh factorization when asked), then
+  /// made dual feasible by bound flips. @return false when the factorization or the flips fail.
+  bool restart_dual(bool fresh_factor) noexcept;
+  /// The basis position with the largest bound violation (m_: none).
+  std::uint32_t dual_leaving_row() const noexcept;
+  /// After pivot_row(): the entering variable by the two-pass (Harris) ratio test on the pivot
+  /// row, moving x_leaving towards its violated bound (below: its lower). nvars(): none.
+  std::uint32_t dual_entering(bool below) const noexcept;
+  /// The reduced costs, the primal values and the basis after the pivot (r, q).
+  void dual_pivot_step(std::uint32_t r, std::uint32_t q, bool below, const T* alpha, T arq) noexcept;
+  // The primal simplex's steps (solve_primal).
+  /// Dantzig pricing (Bland's smallest index when bland): the entering variable and its
+  /// direction (+1 up, -1 down). nvars(): none.
+  std::uint32_t primal_entering(bool bland, T* dir) const noexcept;
+  /// The Harris two-pass ratio test (Bland: exact minimum, smallest index) on x_B - dir t alpha:
+  /// the leaving position (m_: none), its step t and the bound it leaves at.
+  std::uint32_t primal_leaving(const T* alpha, T dir, bool phase1, bool bland, T* t, bool* to_upper) const noexcept;
   void perturb_bounds(std::uint32_t round) noexcept;
   void restore_bounds() noexcept;
   T nonbasic_value(std::uint32_t j) const noexcept;
