@@ -38,11 +38,8 @@ bool BasisFactor<T>::push(Index idx, T val) noexcept {
 }
 
 template <typename T>
-FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
+bool BasisFactor<T>::split_basis(const Index* head) noexcept {
   const std::uint32_t m = m_;
-  etas_ = 0;
-  used_ = 0;
-  steps_ = 0;
   for (std::uint32_t i = 0; i < m; ++i) {
     w_.row_pos[i] = kNoIndex;
     w_.row_step[i] = kNoIndex;
@@ -58,7 +55,7 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
     const std::uint32_t j = head[k];
     if (j >= n_) {
       const std::uint32_t i = j - n_;
-      if (w_.row_pos[i] != kNoIndex) return FactorStatus::Singular;  // a logical twice
+      if (w_.row_pos[i] != kNoIndex) return false;  // a logical twice
       w_.row_pos[i] = static_cast<Index>(k);
       w_.pos_info[k] = static_cast<Index>(i);
     } else {
@@ -67,6 +64,13 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
       ++s;
     }
   }
+  steps_ = s;
+  return true;
+}
+
+template <typename T>
+void BasisFactor<T>::order_kernel() noexcept {
+  const std::uint32_t s = steps_;
   // Kernel nonzeros per column (in `pattern`, scratch here) and per row.
   for (std::uint32_t t = 0; t < s; ++t) {
     const std::uint32_t j = w_.step_col[t];
@@ -95,84 +99,108 @@ FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
     w_.step_pos[u] = sp;
     w_.step_col[u] = sc;
   }
-  steps_ = s;
   for (std::uint32_t t = 0; t < s; ++t) {
     w_.col_step[w_.step_col[t]] = static_cast<Index>(t);
     w_.pos_info[w_.step_pos[t]] = static_cast<Index>(kKernelBit | t);
   }
-  FactorStatus status = FactorStatus::Ok;
-  for (std::uint32_t t = 0; t < s && status == FactorStatus::Ok; ++t) {
-    // Column t, scattered, then reduced by the L columns before it (left-looking).
-    const std::uint32_t j = w_.step_col[t];
-    std::uint32_t np = 0;
-    T cmax = T(0);
-    std::uint32_t first = t;  // the earliest step whose pivot row the column touches: L columns
-                              // before it cannot reach the column (they only fill later rows)
-    for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
-      const Index i = w_.col_row[e];
-      if (w_.row_pos[i] != kNoIndex) continue;
-      w_.fwork[i] = col_value(e);
-      w_.mark[i] = 1;
-      w_.pattern[np++] = i;
-      if (abs_of(col_value(e)) > cmax) cmax = abs_of(col_value(e));
-      if (w_.row_step[i] < first) first = w_.row_step[i];
-    }
-    for (std::uint32_t u = first; u < t; ++u) {
-      const T v = w_.fwork[w_.step_row[u]];
-      if (v == T(0)) continue;
-      for (std::uint32_t f = w_.step_begin[2 * u + 1]; f < w_.step_begin[2 * u + 2]; ++f) {
-        const Index i = w_.pool_index[f];
-        if (w_.mark[i] == 0) {
-          w_.mark[i] = 1;
-          w_.pattern[np++] = i;
-        }
-        w_.fwork[i] -= w_.pool_value[f] * v;
+}
+
+template <typename T>
+std::uint32_t BasisFactor<T>::load_reduced_column(std::uint32_t t, T* cmax) noexcept {
+  // Column t, scattered, then reduced by the L columns before it (left-looking).
+  const std::uint32_t j = w_.step_col[t];
+  std::uint32_t np = 0;
+  *cmax = T(0);
+  std::uint32_t first = t;  // the earliest step whose pivot row the column touches: L columns
+                            // before it cannot reach the column (they only fill later rows)
+  for (std::uint32_t e = w_.col_start[j]; e < w_.col_start[j + 1]; ++e) {
+    const Index i = w_.col_row[e];
+    if (w_.row_pos[i] != kNoIndex) continue;
+    w_.fwork[i] = col_value(e);
+    w_.mark[i] = 1;
+    w_.pattern[np++] = i;
+    if (abs_of(col_value(e)) > *cmax) *cmax = abs_of(col_value(e));
+    if (w_.row_step[i] < first) first = w_.row_step[i];
+  }
+  for (std::uint32_t u = first; u < t; ++u) {
+    const T v = w_.fwork[w_.step_row[u]];
+    if (v == T(0)) continue;
+    for (std::uint32_t f = w_.step_begin[2 * u + 1]; f < w_.step_begin[2 * u + 2]; ++f) {
+      const Index i = w_.pool_index[f];
+      if (w_.mark[i] == 0) {
+        w_.mark[i] = 1;
+        w_.pattern[np++] = i;
       }
+      w_.fwork[i] -= w_.pool_value[f] * v;
     }
-    // Threshold pivoting, Markowitz choice: the sparsest row among the large-enough entries.
-    T amax = T(0);
+  }
+  return np;
+}
+
+template <typename T>
+Index BasisFactor<T>::choose_pivot_row(std::uint32_t np, T cmax, T tol) const noexcept {
+  // Threshold pivoting, Markowitz choice: the sparsest row among the large-enough entries.
+  T amax = T(0);
+  for (std::uint32_t q = 0; q < np; ++q) {
+    const Index i = w_.pattern[q];
+    if (w_.row_step[i] == kNoIndex && abs_of(w_.fwork[i]) > amax) amax = abs_of(w_.fwork[i]);
+  }
+  Index pr = kNoIndex;
+  if (amax > tol * (cmax > T(1) ? cmax : T(1))) {
+    const T threshold = kPivotThreshold * amax;
     for (std::uint32_t q = 0; q < np; ++q) {
       const Index i = w_.pattern[q];
-      if (w_.row_step[i] == kNoIndex && abs_of(w_.fwork[i]) > amax) amax = abs_of(w_.fwork[i]);
+      if (w_.row_step[i] != kNoIndex) continue;
+      const T a = abs_of(w_.fwork[i]);
+      if (a < threshold) continue;
+      const bool better = pr == kNoIndex || w_.row_count[i] < w_.row_count[pr] ||
+                          (w_.row_count[i] == w_.row_count[pr] && (a > abs_of(w_.fwork[pr]) ||
+                                                                   (a == abs_of(w_.fwork[pr]) && i < pr)));
+      if (better) pr = i;
     }
-    std::uint32_t pr = kNoIndex;
-    if (amax > tol * (cmax > T(1) ? cmax : T(1))) {
-      const T threshold = kPivotThreshold * amax;
-      for (std::uint32_t q = 0; q < np; ++q) {
-        const Index i = w_.pattern[q];
-        if (w_.row_step[i] != kNoIndex) continue;
-        const T a = abs_of(w_.fwork[i]);
-        if (a < threshold) continue;
-        const bool better = pr == kNoIndex || w_.row_count[i] < w_.row_count[pr] ||
-                            (w_.row_count[i] == w_.row_count[pr] && (a > abs_of(w_.fwork[pr]) ||
-                                                                     (a == abs_of(w_.fwork[pr]) && i < pr)));
-        if (better) pr = i;
-      }
+  }
+  return pr;
+}
+
+template <typename T>
+FactorStatus BasisFactor<T>::store_step(std::uint32_t t, Index pr, std::uint32_t np) noexcept {
+  FactorStatus status = FactorStatus::Ok;
+  // U: the entries in rows pivoted before; L: the others, divided by the pivot.
+  w_.step_begin[2 * t] = static_cast<FactorIndex>(used_);
+  for (std::uint32_t q = 0; q < np && status == FactorStatus::Ok; ++q) {
+    const Index i = w_.pattern[q];
+    if (w_.row_step[i] != kNoIndex && w_.fwork[i] != T(0) && !push(w_.row_step[i], w_.fwork[i])) {
+      status = FactorStatus::Full;
     }
-    if (pr == kNoIndex) {
-      status = FactorStatus::Singular;
-    } else {
-      // U: the entries in rows pivoted before; L: the others, divided by the pivot.
-      w_.step_begin[2 * t] = static_cast<FactorIndex>(used_);
-      for (std::uint32_t q = 0; q < np && status == FactorStatus::Ok; ++q) {
-        const Index i = w_.pattern[q];
-        if (w_.row_step[i] != kNoIndex && w_.fwork[i] != T(0) && !push(w_.row_step[i], w_.fwork[i])) {
-          status = FactorStatus::Full;
-        }
-      }
-      w_.step_begin[2 * t + 1] = static_cast<FactorIndex>(used_);
-      const T piv = w_.fwork[pr];
-      w_.step_diag[t] = piv;
-      w_.row_step[pr] = static_cast<Index>(t);
-      w_.step_row[t] = static_cast<Index>(pr);
-      for (std::uint32_t q = 0; q < np && status == FactorStatus::Ok; ++q) {
-        const Index i = w_.pattern[q];
-        if (w_.row_step[i] == kNoIndex && w_.fwork[i] != T(0) && !push(i, w_.fwork[i] / piv)) {
-          status = FactorStatus::Full;
-        }
-      }
-      w_.step_begin[2 * t + 2] = static_cast<FactorIndex>(used_);
+  }
+  w_.step_begin[2 * t + 1] = static_cast<FactorIndex>(used_);
+  const T piv = w_.fwork[pr];
+  w_.step_diag[t] = piv;
+  w_.row_step[pr] = static_cast<Index>(t);
+  w_.step_row[t] = static_cast<Index>(pr);
+  for (std::uint32_t q = 0; q < np && status == FactorStatus::Ok; ++q) {
+    const Index i = w_.pattern[q];
+    if (w_.row_step[i] == kNoIndex && w_.fwork[i] != T(0) && !push(i, w_.fwork[i] / piv)) {
+      status = FactorStatus::Full;
     }
+  }
+  w_.step_begin[2 * t + 2] = static_cast<FactorIndex>(used_);
+  return status;
+}
+
+template <typename T>
+FactorStatus BasisFactor<T>::factor(const Index* head, T tol) noexcept {
+  etas_ = 0;
+  used_ = 0;
+  steps_ = 0;
+  if (!split_basis(head)) return FactorStatus::Singular;
+  order_kernel();
+  FactorStatus status = FactorStatus::Ok;
+  for (std::uint32_t t = 0; t < steps_ && status == FactorStatus::Ok; ++t) {
+    T cmax = T(0);
+    const std::uint32_t np = load_reduced_column(t, &cmax);
+    const Index pr = choose_pivot_row(np, cmax, tol);
+    status = pr == kNoIndex ? FactorStatus::Singular : store_step(t, pr, np);
     for (std::uint32_t q = 0; q < np; ++q) {
       w_.fwork[w_.pattern[q]] = T(0);
       w_.mark[w_.pattern[q]] = 0;

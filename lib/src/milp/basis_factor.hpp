@@ -67,6 +67,19 @@ class BasisFactor {
 
  private:
   bool push(Index idx, T val) noexcept;
+  // The factorization's steps (factor()).
+  /// Logicals to their rows, the structural columns of head into the kernel (steps_ of them).
+  /// @return false when a logical is basic twice.
+  bool split_basis(const Index* head) noexcept;
+  /// Kernel columns by ascending count of kernel nonzeros (stable), with the rows' counts.
+  void order_kernel() noexcept;
+  /// Kernel column t scattered into fwork and reduced by the L columns before it; its rows in
+  /// pattern, *cmax its largest original entry. @return the rows touched.
+  std::uint32_t load_reduced_column(std::uint32_t t, T* cmax) noexcept;
+  /// Threshold pivoting with Markowitz's choice among the rows not pivoted yet. kNoIndex: none.
+  Index choose_pivot_row(std::uint32_t np, T cmax, T tol) const noexcept;
+  /// Step t's U and L entries into the pool, pivot row pr. @return Full when the pool is.
+  FactorStatus store_step(std::uint32_t t, Index pr, std::uint32_t np) noexcept;
   /// Kernel solve and logical rows: from fwork (by row, consumed; kernel rows) into out (by
   /// position; holds -b_i at each logical row's position on entry).
   void ftran_work(T* out) noexcept;

@@ -392,23 +392,28 @@ LpStatus LpEngine<T>::solve_primal() noexcept {
     if (flip) t = range;
     degenerate = t <= s_.primal_tol ? degenerate + 1 : 0;
 
-    w_.x[q] += dir * t;
-    if (t != T(0)) {
-      for (std::uint32_t k = 0; k < m; ++k) w_.x[w_.head[k]] -= dir * t * alpha[k];
-    }
-    ++counters_->iterations;
-    if (flip) {
-      w_.var_state[q] = dir > 0 ? kAtUpper : kAtLower;
-      w_.x[q] = nonbasic_value(q);
-      continue;
-    }
-    const std::uint32_t leaving = w_.head[r];
-    w_.var_state[leaving] = to_upper ? kAtUpper : kAtLower;
-    w_.x[leaving] = nonbasic_value(leaving);
-    set_basic(r, q, leaving);
-    update_basis(r, alpha);
-    duals_fresh_ = false;  // the primal simplex recomputes d each iteration instead of updating it
+    primal_step(q, dir, t, flip ? m : r, to_upper, alpha);
   }
+}
+
+template <typename T>
+void LpEngine<T>::primal_step(std::uint32_t q, T dir, T t, std::uint32_t r, bool to_upper, const T* alpha) noexcept {
+  w_.x[q] += dir * t;
+  if (t != T(0)) {
+    for (std::uint32_t k = 0; k < m_; ++k) w_.x[w_.head[k]] -= dir * t * alpha[k];
+  }
+  ++counters_->iterations;
+  if (r == m_) {  // a bound flip: q goes to its other bound, the basis stays
+    w_.var_state[q] = dir > 0 ? kAtUpper : kAtLower;
+    w_.x[q] = nonbasic_value(q);
+    return;
+  }
+  const std::uint32_t leaving = w_.head[r];
+  w_.var_state[leaving] = to_upper ? kAtUpper : kAtLower;
+  w_.x[leaving] = nonbasic_value(leaving);
+  set_basic(r, q, leaving);
+  update_basis(r, alpha);
+  duals_fresh_ = false;  // the primal simplex recomputes d each iteration instead of updating it
 }
 
 template <typename T>

@@ -101,6 +101,9 @@ class LpEngine {
   /// The Harris two-pass ratio test (Bland: exact minimum, smallest index) on x_B - dir t alpha:
   /// the leaving position (m_: none), its step t and the bound it leaves at.
   std::uint32_t primal_leaving(const T* alpha, T dir, bool phase1, bool bland, T* t, bool* to_upper) const noexcept;
+  /// q moves by dir t, the basic values with it; r: the leaving position (leaving at its upper
+  /// bound when to_upper), m_: a bound flip of q.
+  void primal_step(std::uint32_t q, T dir, T t, std::uint32_t r, bool to_upper, const T* alpha) noexcept;
   void perturb_bounds(std::uint32_t round) noexcept;
   void restore_bounds() noexcept;
   T nonbasic_value(std::uint32_t j) const noexcept;
