@@ -226,158 +226,218 @@ void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp:
   }
 }
 
+namespace {
+
+/// One descent of improve_positions(): the moves of each kind, tried in a fixed order; each
+/// method returns false once the scoring budget is spent (the descent then ends).
 template <typename T>
-PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
-                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
-                                   Descent descent, std::uint32_t* scorings) noexcept {
-  const std::size_t n = min_of(at.size(), w.robots.size());
-  const std::size_t explorers = w.explorer_count();
-  std::uint32_t evaluations = 0;
-  struct Tally {  // adds the scorings spent to *out on every return
-    std::uint32_t* out;
-    const std::uint32_t& spent;
-    ~Tally() {
-      if (out != nullptr) *out += spent;
-    }
-  } tally{scorings, evaluations};
-  PositionScore<T> best = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
-  if (best.weighted == kUnscored) return best;
-  evaluations = 1;
-  SavedRobot<T> saved[2];
-  // Tries q for robot i (and r for robot j, unless j == n); keeps the move when better.
-  // @return false once the budget is spent.
-  auto attempt2 = [&](std::size_t i, const Point<T>& qi, std::size_t j, const Point<T>& qj) {
-    const bool pair = j < n;
-    if ((qi.x == at[i].x && qi.y == at[i].y) && (!pair || (qj.x == at[j].x && qj.y == at[j].y))) return true;
-    if (!clear_of_obstacles(w, qi) || (pair && !clear_of_obstacles(w, qj))) return true;
-    const Point<T> oi = at[i], oj = pair ? at[j] : Point<T>{};
-    saved[0].save(w, n, rel, i);
-    at[i] = qi;
-    fill_robot(w, at.data(), n, rel, i);
+class PositionDescent {
+ public:
+  PositionDescent(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, Span<Point<T>> at,
+                  std::uint32_t max_evaluations, const RelationView<T>& rel, PositionScore<T> start) noexcept
+      : w_(w), f_(f), p_(p), at_(at), rel_(rel), n_(min_of(at.size(), w.robots.size())), explorers_(w.explorer_count()),
+        max_evaluations_(max_evaluations), best_(start) {}
+
+  /// Passes of every move until a pass improves nothing (or the budget is spent).
+  void run(Descent descent) noexcept;
+  const PositionScore<T>& best() const noexcept { return best_; }
+  std::uint32_t evaluations() const noexcept { return evaluations_; }
+
+ private:
+  /// Tries qi for robot i (and qj for robot j, unless j == n_); keeps the move when better.
+  bool attempt2(std::size_t i, const Point<T>& qi, std::size_t j, const Point<T>& qj) noexcept;
+  bool attempt(std::size_t i, const Point<T>& q) noexcept { return attempt2(i, q, n_, q); }
+  /// Robot i alone: towards each target, the repairs of its unmet relations, the compass steps
+  /// (Staged: at its level only, which grows when no compass step helps).
+  bool single_moves(std::size_t i, bool staged, int* level, bool* level_moved) noexcept;
+  /// Repairs: the smallest move along an axis that makes one unmet relation hold (discs apart
+  /// from robot j, outside an explored rectangle), just past its boundary.
+  bool repairs(std::size_t i, const Reach<T>& r) noexcept;
+  /// Chains: robot i takes an uncovered target and robot j takes over a target i leaves.
+  bool chains() noexcept;
+  /// Pairs: two robots step apart (or together) along an axis at once, where one alone cannot
+  /// without losing a relation it holds.
+  bool pairs() noexcept;
+
+  const WorldView<T>& w_;
+  const Formulation& f_;
+  const milp::ProblemView<T>& p_;
+  Span<Point<T>> at_;
+  const RelationView<T>& rel_;
+  std::size_t n_, explorers_;
+  std::uint32_t max_evaluations_;
+  std::uint32_t evaluations_ = 1;  ///< the start's scoring counts
+  PositionScore<T> best_;
+  SavedRobot<T> saved_[2];
+};
+
+template <typename T>
+bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t j, const Point<T>& qj) noexcept {
+  const bool pair = j < n_;
+  if ((qi.x == at_[i].x && qi.y == at_[i].y) && (!pair || (qj.x == at_[j].x && qj.y == at_[j].y))) return true;
+  if (!clear_of_obstacles(w_, qi) || (pair && !clear_of_obstacles(w_, qj))) return true;
+  const Point<T> oi = at_[i], oj = pair ? at_[j] : Point<T>{};
+  saved_[0].save(w_, n_, rel_, i);
+  at_[i] = qi;
+  fill_robot(w_, at_.data(), n_, rel_, i);
+  if (pair) {
+    saved_[1].save(w_, n_, rel_, j);
+    at_[j] = qj;
+    fill_robot(w_, at_.data(), n_, rel_, j);
+  }
+  const PositionScore<T> s = total(w_, f_, n_, rel_);
+  if (better(s, best_)) {
+    best_ = s;
+  } else {  // undo in reverse order: j's saved values hold i's moved ones
     if (pair) {
-      saved[1].save(w, n, rel, j);
-      at[j] = qj;
-      fill_robot(w, at.data(), n, rel, j);
+      at_[j] = oj;
+      saved_[1].restore(w_, n_, rel_, j);
     }
-    const PositionScore<T> s = total(w, f, n, rel);
-    if (better(s, best)) {
-      best = s;
-    } else {  // undo in reverse order: j's saved values hold i's moved ones
-      if (pair) {
-        at[j] = oj;
-        saved[1].restore(w, n, rel, j);
+    at_[i] = oi;
+    saved_[0].restore(w_, n_, rel_, i);
+  }
+  return ++evaluations_ < max_evaluations_;
+}
+
+template <typename T>
+bool PositionDescent<T>::repairs(std::size_t i, const Reach<T>& r) noexcept {
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (j == i) continue;
+    const T need = apart_shortfall(at_[i], at_[j], w_.robots[i].sensing + w_.robots[j].sensing);
+    if (!(need > T(0))) continue;
+    const T dist = need + max_of(abs_of(at_[i].x - at_[j].x), abs_of(at_[i].y - at_[j].y)) + kPast<T>;
+    const Point<T> q[4] = {{at_[j].x + dist, at_[i].y}, {at_[j].x - dist, at_[i].y},
+                           {at_[i].x, at_[j].y + dist}, {at_[i].x, at_[j].y - dist}};
+    for (const Point<T>& c : q) {
+      if (!attempt(i, r.clip(c))) return false;
+    }
+  }
+  for (std::size_t ri = 0; i < explorers_ && ri < w_.explored.size(); ++ri) {
+    const Rect<T>& e = w_.explored[ri];
+    if (!(outside_depth(at_[i], e, false) > T(0))) continue;
+    const Rect<T> g = outside_region(e, false);
+    const Point<T> q[4] = {{g.lo.x - kPast<T>, at_[i].y}, {g.hi.x + kPast<T>, at_[i].y},
+                           {at_[i].x, g.lo.y - kPast<T>}, {at_[i].x, g.hi.y + kPast<T>}};
+    for (const Point<T>& c : q) {
+      if (!attempt(i, r.clip(c))) return false;
+    }
+  }
+  return true;
+}
+
+template <typename T>
+bool PositionDescent<T>::single_moves(std::size_t i, bool staged, int* level, bool* level_moved) noexcept {
+  const Reach<T> r = reach_of(w_, f_, p_, i);
+  if (!(r.budget > T(0)) || (r.x0 >= r.x1 && r.y0 >= r.y1)) return true;
+  for (const Target<T>& t : w_.targets) {
+    if (!attempt(i, r.clip(t.pos))) return false;
+  }
+  if (!repairs(i, r)) return false;
+  T step = r.budget;
+  const int first = staged ? level[i] : 0, last = staged ? level[i] + 1 : kSteps;
+  for (int s = 0; s < first; ++s) step *= T(0.5);
+  const PositionScore<T> before_compass = best_;
+  for (int s = first; s < last && s < kSteps; ++s, step *= T(0.5)) {
+    for (int d = 0; d < 8; ++d) {
+      const Point<T> q{at_[i].x + step * static_cast<T>(kDirX[d]), at_[i].y + step * static_cast<T>(kDirY[d])};
+      if (!attempt(i, r.clip(q))) return false;
+    }
+  }
+  if (staged && level[i] < kSteps && !better(best_, before_compass)) {
+    ++level[i];
+    *level_moved = true;
+  }
+  return true;
+}
+
+template <typename T>
+bool PositionDescent<T>::chains() noexcept {
+  for (std::size_t k = 0; k < w_.targets.size(); ++k) {
+    const Target<T>& t = w_.targets[k];
+    std::uint32_t within = 0;
+    for (std::size_t i = 0; i < n_; ++i) within += rel_.cover[i * rel_.max_targets + k] <= T(0) ? 1u : 0u;
+    if (within >= t.required) continue;
+    for (std::size_t i = 0; i < n_; ++i) {
+      const Reach<T> ri = reach_of(w_, f_, p_, i);
+      const Point<T> qi = ri.clip(t.pos);
+      if (!(ri.budget > T(0)) || within_excess(qi, t.pos, w_.robots[i].sensing) > T(0)) continue;
+      for (std::size_t l = 0; l < w_.targets.size(); ++l) {
+        if (l == k || rel_.cover[i * rel_.max_targets + l] > T(0)) continue;  // i does not hold target l
+        const Target<T>& u = w_.targets[l];
+        for (std::size_t j = 0; j < n_; ++j) {
+          if (j == i) continue;
+          const Reach<T> rj = reach_of(w_, f_, p_, j);
+          if (!(rj.budget > T(0))) continue;
+          if (!attempt2(i, qi, j, rj.clip(u.pos))) return false;
+        }
       }
-      at[i] = oi;
-      saved[0].restore(w, n, rel, i);
     }
-    return ++evaluations < max_evaluations;
-  };
-  auto attempt = [&](std::size_t i, const Point<T>& q) { return attempt2(i, q, n, q); };
-  // Passes of every move until a pass improves nothing (or the budget is spent).
+  }
+  return true;
+}
+
+template <typename T>
+bool PositionDescent<T>::pairs() noexcept {
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Reach<T> ri = reach_of(w_, f_, p_, i);
+    if (!(ri.budget > T(0))) continue;
+    for (std::size_t j = i + 1; j < n_; ++j) {
+      const Reach<T> rj = reach_of(w_, f_, p_, j);
+      if (!(rj.budget > T(0))) continue;
+      T step = min_of(ri.budget, rj.budget) * T(0.5);
+      for (int s = 0; s < kPairSteps; ++s, step *= T(0.5)) {
+        for (int d = 0; d < 4; ++d) {
+          const T dx = step * static_cast<T>(kDirX[d]), dy = step * static_cast<T>(kDirY[d]);
+          const Point<T> qi = ri.clip(Point<T>{at_[i].x + dx, at_[i].y + dy});
+          const Point<T> qj = rj.clip(Point<T>{at_[j].x - dx, at_[j].y - dy});
+          if (!attempt2(i, qi, j, qj)) return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+template <typename T>
+void PositionDescent<T>::run(Descent descent) noexcept {
   const bool staged = descent == Descent::Staged;
   int level[kMaxRobots] = {};  // Staged: each robot's compass step is its budget / 2^level
   bool improved = true;
   while (improved) {
     improved = false;
     bool level_moved = false;
-    const PositionScore<T> before = best;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Reach<T> r = reach_of(w, f, p, i);
-      if (!(r.budget > T(0)) || (r.x0 >= r.x1 && r.y0 >= r.y1)) continue;
-      for (const Target<T>& t : w.targets) {
-        if (!attempt(i, r.clip(t.pos))) return best;
-      }
-      // Repairs: the smallest move along an axis that makes one unmet relation hold (discs
-      // apart from robot j, outside an explored rectangle), just past its boundary.
-      for (std::size_t j = 0; j < n; ++j) {
-        if (j == i) continue;
-        const T need = apart_shortfall(at[i], at[j], w.robots[i].sensing + w.robots[j].sensing);
-        if (!(need > T(0))) continue;
-        const T dist = need + max_of(abs_of(at[i].x - at[j].x), abs_of(at[i].y - at[j].y)) + kPast<T>;
-        const Point<T> q[4] = {{at[j].x + dist, at[i].y}, {at[j].x - dist, at[i].y},
-                               {at[i].x, at[j].y + dist}, {at[i].x, at[j].y - dist}};
-        for (const Point<T>& c : q) {
-          if (!attempt(i, r.clip(c))) return best;
-        }
-      }
-      for (std::size_t ri = 0; i < explorers && ri < w.explored.size(); ++ri) {
-        const Rect<T>& e = w.explored[ri];
-        if (!(outside_depth(at[i], e, false) > T(0))) continue;
-        const Rect<T> g = outside_region(e, false);
-        const Point<T> q[4] = {{g.lo.x - kPast<T>, at[i].y}, {g.hi.x + kPast<T>, at[i].y},
-                               {at[i].x, g.lo.y - kPast<T>}, {at[i].x, g.hi.y + kPast<T>}};
-        for (const Point<T>& c : q) {
-          if (!attempt(i, r.clip(c))) return best;
-        }
-      }
-      T step = r.budget;
-      const int first = staged ? level[i] : 0, last = staged ? level[i] + 1 : kSteps;
-      for (int s = 0; s < first; ++s) step *= T(0.5);
-      const PositionScore<T> before_compass = best;
-      for (int s = first; s < last && s < kSteps; ++s, step *= T(0.5)) {
-        for (int d = 0; d < 8; ++d) {
-          const Point<T> q{at[i].x + step * static_cast<T>(kDirX[d]), at[i].y + step * static_cast<T>(kDirY[d])};
-          if (!attempt(i, r.clip(q))) return best;
-        }
-      }
-      if (staged && level[i] < kSteps && !better(best, before_compass)) {
-        ++level[i];
-        level_moved = true;
-      }
+    const PositionScore<T> before = best_;
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!single_moves(i, staged, level, &level_moved)) return;
     }
-    if (staged && (better(best, before) || level_moved)) {  // single moves first
+    if (staged && (better(best_, before) || level_moved)) {  // single moves first
       improved = true;
       continue;
     }
-    const PositionScore<T> before_chains = best;
-    // Chains: robot i takes an uncovered target and robot j takes over a target i leaves.
-    for (std::size_t k = 0; k < w.targets.size(); ++k) {
-      const Target<T>& t = w.targets[k];
-      std::uint32_t within = 0;
-      for (std::size_t i = 0; i < n; ++i) within += rel.cover[i * rel.max_targets + k] <= T(0) ? 1u : 0u;
-      if (within >= t.required) continue;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Reach<T> ri = reach_of(w, f, p, i);
-        const Point<T> qi = ri.clip(t.pos);
-        if (!(ri.budget > T(0)) || within_excess(qi, t.pos, w.robots[i].sensing) > T(0)) continue;
-        for (std::size_t l = 0; l < w.targets.size(); ++l) {
-          if (l == k || rel.cover[i * rel.max_targets + l] > T(0)) continue;  // i does not hold target l
-          const Target<T>& u = w.targets[l];
-          for (std::size_t j = 0; j < n; ++j) {
-            if (j == i) continue;
-            const Reach<T> rj = reach_of(w, f, p, j);
-            if (!(rj.budget > T(0))) continue;
-            if (!attempt2(i, qi, j, rj.clip(u.pos))) return best;
-          }
-        }
-      }
-    }
-    if (staged && better(best, before_chains)) {
+    const PositionScore<T> before_chains = best_;
+    if (!chains()) return;
+    if (staged && better(best_, before_chains)) {
       improved = true;
       continue;
     }
-    // Pairs: two robots step apart (or together) along an axis at once, where one alone cannot
-    // without losing a relation it holds.
-    for (std::size_t i = 0; i < n; ++i) {
-      const Reach<T> ri = reach_of(w, f, p, i);
-      if (!(ri.budget > T(0))) continue;
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const Reach<T> rj = reach_of(w, f, p, j);
-        if (!(rj.budget > T(0))) continue;
-        T step = min_of(ri.budget, rj.budget) * T(0.5);
-        for (int s = 0; s < kPairSteps; ++s, step *= T(0.5)) {
-          for (int d = 0; d < 4; ++d) {
-            const T dx = step * static_cast<T>(kDirX[d]), dy = step * static_cast<T>(kDirY[d]);
-            const Point<T> qi = ri.clip(Point<T>{at[i].x + dx, at[i].y + dy});
-            const Point<T> qj = rj.clip(Point<T>{at[j].x - dx, at[j].y - dy});
-            if (!attempt2(i, qi, j, qj)) return best;
-          }
-        }
-      }
-    }
-    improved = better(best, before);
+    if (!pairs()) return;
+    improved = better(best_, before);
   }
-  return best;
+}
+
+}  // namespace
+
+template <typename T>
+PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
+                                   Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
+                                   Descent descent, std::uint32_t* scorings) noexcept {
+  const std::size_t n = min_of(at.size(), w.robots.size());
+  const PositionScore<T> start = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
+  if (start.weighted == kUnscored) return start;
+  PositionDescent<T> d(w, f, p, at, max_evaluations, rel, start);
+  d.run(descent);
+  if (scorings != nullptr) *scorings += d.evaluations();
+  return d.best();
 }
 
 template <typename T>
