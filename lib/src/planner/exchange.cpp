@@ -149,6 +149,47 @@ Status PlannerCore::exchange() noexcept {
   return ok ? Status::Ok : Status::Full;
 }
 
+Status PlannerCore::resolve_against_intentions() noexcept {
+  // Re-solve for self alone, neighbours fixed at their intentions.
+  // A re-solve without an answer keeps the plan (sol_ would be where the robot is now).
+  const milp::MilpStatus st = solve_local(true, false);
+  if (milp::has_solution(st) && reachable_for_me(sol_[0], local_)) {
+    plan_ = sol_[0];
+    info_.resolved_alone = true;
+    info_.chosen_from = self_.id;
+  } else if (milp::has_solution(st)) {
+    ++tel_.fallbacks;
+  }
+  compute_claims(local_);
+  return phase_status(st);
+}
+
+std::size_t PlannerCore::binding_claims(std::uint8_t* kept) const noexcept {
+  std::size_t nkept = 0;
+  for (std::size_t c = 0; c < my_claim_count_; ++c) {
+    for (const model::Target<T>& t : scoring_.targets) {
+      if (t.id == my_claims_[c]) kept[nkept++] = t.id;
+    }
+  }
+  return nkept;
+}
+
+bool PlannerCore::senses_all(const Point<T>& at, const std::uint8_t* kept, std::size_t nkept) const noexcept {
+  for (std::size_t c = 0; c < nkept; ++c) {
+    for (const model::Target<T>& t : scoring_.targets) {
+      if (t.id == kept[c] && dist2(at, t.pos) > self_.sensing * self_.sensing) return false;
+    }
+  }
+  return true;
+}
+
+bool PlannerCore::abandoned(const Point<T>& at) const noexcept {
+  for (std::size_t q = 0; q < abandoned_count_; ++q) {
+    if (dist2(at, abandoned_[q]) < T(1e-6)) return true;
+  }
+  return false;
+}
+
 Status PlannerCore::update() noexcept {
   if (!started_) return Status::InvalidArgument;
   const Mode mode = settings_.mode;
@@ -166,20 +207,7 @@ Status PlannerCore::update() noexcept {
     return Status::Ok;
   }
   select_neighbours(true);
-  if (mode == Mode::Intentions) {
-    // Re-solve for self alone, neighbours fixed at their intentions.
-    // A re-solve without an answer keeps the plan (sol_ would be where the robot is now).
-    const milp::MilpStatus st = solve_local(true, false);
-    if (milp::has_solution(st) && reachable_for_me(sol_[0], local_)) {
-      plan_ = sol_[0];
-      info_.resolved_alone = true;
-      info_.chosen_from = self_.id;
-    } else if (milp::has_solution(st)) {
-      ++tel_.fallbacks;
-    }
-    compute_claims(local_);
-    return phase_status(st);
-  }
+  if (mode == Mode::Intentions) return resolve_against_intentions();
   // Candidates: own plan and every neighbour's directive. With directives alone the sender's own
   // score decides (ours is the local solution's) in the world plan() solved; otherwise every
   // candidate is scored in the scoring world, neighbours at their intentions.
@@ -190,26 +218,8 @@ Status PlannerCore::update() noexcept {
   // neighbour claims (still in the scoring world after the claims filter) stay covered, so that
   // the robots that yielded them to it can rely on it.
   std::uint8_t kept[kMaxTargets];
-  std::size_t nkept = 0;
-  for (std::size_t c = 0; c < my_claim_count_ && claims; ++c) {
-    for (const model::Target<T>& t : scoring_.targets) {
-      if (t.id == my_claims_[c]) kept[nkept++] = t.id;
-    }
-  }
-  auto keeps_claims = [&](const Point<T>& at) {
-    for (std::size_t c = 0; c < nkept; ++c) {
-      for (const model::Target<T>& t : scoring_.targets) {
-        if (t.id == kept[c] && dist2(at, t.pos) > self_.sensing * self_.sensing) return false;
-      }
-    }
-    return true;
-  };
-  auto abandoned = [&](const Point<T>& at) {
-    for (std::size_t q = 0; q < abandoned_count_; ++q) {
-      if (dist2(at, abandoned_[q]) < T(1e-6)) return true;
-    }
-    return false;
-  };
+  const std::size_t nkept = claims ? binding_claims(kept) : 0;
+  const auto keeps_claims = [&](const Point<T>& at) { return senses_all(at, kept, nkept); };
   Point<T> best = plan_;
   std::uint16_t best_from = self_.id;
   std::int64_t best_score = mode == Mode::Directives

@@ -314,6 +314,15 @@ class PlannerCore {
   milp::Settings<Scalar> budgeted_solver_settings() noexcept;
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
+  /// update() in Mode::Intentions: a re-solve for self alone, the neighbours at their intentions.
+  Status resolve_against_intentions() noexcept;
+  /// The targets this robot claimed that are still in the scoring world (a claim binds): into
+  /// kept (kMaxTargets ids). @return how many.
+  std::size_t binding_claims(std::uint8_t* kept) const noexcept;
+  /// `at` is within sensing range of each of the nkept targets in kept (of the scoring world).
+  bool senses_all(const Point<Scalar>& at, const std::uint8_t* kept, std::size_t nkept) const noexcept;
+  /// `at` is a plan given up earlier in this period.
+  bool abandoned(const Point<Scalar>& at) const noexcept;
   bool reachable_for_me(const Point<Scalar>& p, const model::World<Scalar, kMaxLocalRobots>& world) noexcept;
   wire::FrameWriter writer() noexcept;  ///< into tx_, authenticated when the settings say so
   bool send(wire::FrameWriter& w) noexcept;
