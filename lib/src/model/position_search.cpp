@@ -101,15 +101,11 @@ struct SavedRobot {
   }
 };
 
-/// The score from the relation values of n robots.
+/// T: targets with enough robots within their polygons; a miss adds alpha times the smallest
+/// excesses still needed to *shortfall.
 template <typename T>
-PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t n, const RelationView<T>& rel) noexcept {
-  const Weights& wt = f.weights;
-  const T alpha = static_cast<T>(wt.alpha), beta = static_cast<T>(wt.beta), gamma = static_cast<T>(wt.gamma),
-          delta = static_cast<T>(wt.delta);
-  std::int64_t covered = 0, connected = 0, apart = 0, outside = 0;
-  T shortfall = 0;
-  // T: robots within each target's polygon; a miss costs the smallest excesses still needed.
+std::int64_t covered_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T alpha, T* shortfall) noexcept {
+  std::int64_t covered = 0;
   for (std::size_t k = 0; k < w.targets.size(); ++k) {
     std::uint32_t within = 0;
     for (std::size_t i = 0; i < n; ++i) within += rel.cover[i * rel.max_targets + k] <= T(0) ? 1u : 0u;
@@ -127,21 +123,34 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
       }
       if (least == n) break;
       used[least] = true;
-      shortfall += alpha * rel.cover[least * rel.max_targets + k];
+      *shortfall += alpha * rel.cover[least * rel.max_targets + k];
     }
   }
-  // A: discs apart; C: pairs connected through at most f.hops direct links.
+  return covered;
+}
+
+/// A: pairs whose discs are apart; the others add gamma times their shortfall.
+template <typename T>
+std::int64_t apart_term(std::size_t n, const RelationView<T>& rel, T gamma, T* shortfall) noexcept {
+  std::int64_t apart = 0;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const T s = rel.apart[i * rel.max_robots + j];
       if (s <= T(0)) {
         ++apart;
       } else {
-        shortfall += gamma * s;
+        *shortfall += gamma * s;
       }
     }
   }
-  // Link sets as bit words; from each robot, f.hops levels of breadth-first search.
+  return apart;
+}
+
+/// C: pairs connected through at most `hops` direct links (link sets as bit words, from each
+/// robot `hops` levels of breadth-first search); the others add beta times their link excess.
+template <typename T>
+std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<T>& rel, T beta, T* shortfall) noexcept {
+  std::int64_t connected = 0;
   constexpr std::size_t kWords = (kMaxRobots + 63) / 64;
   std::uint64_t adj[kMaxRobots][kWords] = {};
   for (std::size_t i = 0; i < n; ++i) {
@@ -155,7 +164,7 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t reached[kWords] = {}, frontier[kWords] = {};
     reached[i / 64] = frontier[i / 64] = std::uint64_t{1} << (i % 64);
-    for (std::size_t h = 0; h < f.hops; ++h) {
+    for (std::size_t h = 0; h < hops; ++h) {
       std::uint64_t next[kWords] = {};
       bool any = false;
       for (std::size_t wd = 0; wd < kWords; ++wd) {
@@ -176,11 +185,17 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
       if ((reached[j / 64] >> (j % 64) & 1u) != 0) {
         ++connected;
       } else if (e < milp::infinity<T>()) {
-        shortfall += beta * e;
+        *shortfall += beta * e;
       }
     }
   }
-  // E: outside each explored rectangle.
+  return connected;
+}
+
+/// E: explorer-rectangle pairs with the robot outside; the others add delta times their depth.
+template <typename T>
+std::int64_t outside_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T delta, T* shortfall) noexcept {
+  std::int64_t outside = 0;
   const std::size_t explorers = min_of(w.explorer_count(), n);
   for (std::size_t i = 0; i < explorers; ++i) {
     for (std::size_t r = 0; r < w.explored.size(); ++r) {
@@ -188,10 +203,22 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
       if (d <= T(0)) {
         ++outside;
       } else {
-        shortfall += delta * d;
+        *shortfall += delta * d;
       }
     }
   }
+  return outside;
+}
+
+/// The score from the relation values of n robots (the shortfall summed in the order T, A, C, E).
+template <typename T>
+PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t n, const RelationView<T>& rel) noexcept {
+  const Weights& wt = f.weights;
+  T shortfall = 0;
+  const std::int64_t covered = covered_term(w, n, rel, static_cast<T>(wt.alpha), &shortfall);
+  const std::int64_t apart = apart_term(n, rel, static_cast<T>(wt.gamma), &shortfall);
+  const std::int64_t connected = connected_term(n, f.hops, rel, static_cast<T>(wt.beta), &shortfall);
+  const std::int64_t outside = outside_term(w, n, rel, static_cast<T>(wt.delta), &shortfall);
   PositionScore<T> s;
   s.weighted = wt.sum(covered, connected, apart, outside);
   s.shortfall = shortfall;
