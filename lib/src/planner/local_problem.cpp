@@ -13,6 +13,14 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
   out = model::World<T, kMaxLocalRobots>{};
   out.box = box_;
   out.tau = tau_;
+  add_local_robots(out, fixed, robots);
+  add_local_targets(out, claims, targets);
+  add_local_obstacles(out);
+  add_local_explored(out, explored);
+  out.explorers = settings_.local_explorers;
+}
+
+void PlannerCore::add_local_robots(model::World<T, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept {
   (void)out.robots.push_back(self_);
   for (std::size_t k = 0; k + 1 < robots && k < nbr_count_; ++k) {
     const Peer* p = &peers_[nbr_idx_[k]];
@@ -29,6 +37,9 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
     if (inside) continue;  // a report inconsistent with what self knows: leave that neighbour out
     (void)out.robots.push_back(r);
   }
+}
+
+void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept {
   // Fresh targets, closest first; with claims, what higher-priority neighbours (lower ids)
   // claim is subtracted from the requirement and fully claimed targets are left out.
   std::uint8_t order[kMaxTargets];
@@ -56,6 +67,9 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
     }
     (void)out.targets.push_back(t);
   }
+}
+
+void PlannerCore::add_local_obstacles(model::World<T, kMaxLocalRobots>& out) noexcept {
   // Obstacles known from neighbours are grown by the wire's rounding (< 1 cm): a robot that
   // stopped right at an obstacle it did not know may lie just inside such a copy. Such a copy
   // is trimmed back to the robot (it stands outside the true obstacle); deeper is a real
@@ -74,6 +88,9 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
     }
     if (o.lo.x < o.hi.x && o.lo.y < o.hi.y) (void)out.obstacles.push_back(o);
   }
+}
+
+void PlannerCore::add_local_explored(model::World<T, kMaxLocalRobots>& out, std::size_t explored) noexcept {
   // Explored rectangles (ExploredView), grown by the margin.
   Rect<T> pieces[kMaxExplored];
   std::size_t got = 0;
@@ -98,7 +115,6 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
     const Rect<T>& e = pieces[q];
     (void)out.explored.push_back(Rect<T>{{e.lo.x - grow, e.lo.y - grow}, {e.hi.x + grow, e.hi.y + grow}});
   }
-  out.explorers = settings_.local_explorers;
 }
 
 void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {

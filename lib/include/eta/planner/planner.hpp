@@ -305,6 +305,15 @@ class PlannerCore {
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
   void build_local(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots, std::size_t targets,
                    std::size_t explored) noexcept;
+  // build_local()'s parts, in this order.
+  /// Self, then up to robots - 1 selected neighbours (those whose report is consistent).
+  void add_local_robots(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept;
+  /// Up to `targets` fresh targets, closest first (with claims: less what higher-priority neighbours claim).
+  void add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
+  /// Every known obstacle, a neighbour's copy trimmed back to a robot just inside it.
+  void add_local_obstacles(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
+  /// Up to `explored` rectangles (ExploredView), grown by the margin.
+  void add_local_explored(model::World<Scalar, kMaxLocalRobots>& out, std::size_t explored) noexcept;
   /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot:
   /// where each is now unless the status has a solution). Counts the outcome (Telemetry::solves,
   /// status) and keeps it in info_.status.
