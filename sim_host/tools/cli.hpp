@@ -43,38 +43,12 @@ class CommandLine {
   /// ("--steps needs an integer in [1, 100000]"). The last occurrence wins.
   CLI::Option* value(const std::string& name, const std::string& help, const std::string& needs, Parse parse,
                      const std::string& type = "VALUE") {
-    needs_[name] = needs;
-    CLI::Option* o = app_.add_option(
-        name,
-        [this, parse](const CLI::results_t& r) {
-          const std::string e = parse(r.back());
-          if (e.empty()) return true;
-          fail(e);
-          return false;
-        },
-        wrap(help));
-    o->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)->type_name(type);
-    return o;
+    return add(name, help, needs, std::move(parse), type, false);
   }
   /// An option that may be repeated; each value, in order, goes to parse.
   CLI::Option* repeated(const std::string& name, const std::string& help, const std::string& needs, Parse parse,
                         const std::string& type = "VALUE") {
-    needs_[name] = needs;
-    CLI::Option* o = app_.add_option(
-        name,
-        [this, parse](const CLI::results_t& r) {
-          for (const std::string& v : r) {
-            const std::string e = parse(v);
-            if (!e.empty()) {
-              fail(e);
-              return false;
-            }
-          }
-          return true;
-        },
-        wrap(help + " (repeatable)"));
-    o->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)->type_name(type);
-    return o;
+    return add(name, help + " (repeatable)", needs, std::move(parse), type, true);
   }
   /// A string option stored into *out.
   CLI::Option* text(const std::string& name, std::string* out, const std::string& help, const std::string& needs,
@@ -134,6 +108,27 @@ class CommandLine {
   }
 
  private:
+  CLI::Option* add(const std::string& name, const std::string& help, const std::string& needs, Parse parse,
+                   const std::string& type, bool repeatable) {
+    needs_[name] = needs;
+    CLI::Option* o = app_.add_option(
+        name,
+        [this, parse, repeatable](const CLI::results_t& r) {
+          // One value: the last occurrence; repeatable: every occurrence, in order.
+          for (std::size_t k = repeatable ? 0 : r.size() - 1; k < r.size(); ++k) {
+            const std::string e = parse(r[k]);
+            if (!e.empty()) {
+              fail(e);
+              return false;
+            }
+          }
+          return true;
+        },
+        wrap(help));
+    o->expected(1)->type_name(type)->multi_option_policy(repeatable ? CLI::MultiOptionPolicy::TakeAll
+                                                                     : CLI::MultiOptionPolicy::TakeLast);
+    return o;
+  }
   static constexpr std::size_t kHelpWidth = 100;  ///< columns of --help
   static constexpr std::size_t kNameColumn = 30;  ///< where the descriptions start
   /// text broken at spaces so that each line ends before kHelpWidth when it starts at `indent`.

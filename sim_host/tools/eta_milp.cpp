@@ -55,6 +55,20 @@ void report(const eta::milp::Result<T>& r, long long us) {
               r.nodes, r.iterations, us, r.refactorizations, r.forced_refactorizations, r.factor_nnz_max, r.dives,
               r.dive_lps, r.dive_incumbents, r.improvement_lps, r.improvements, r.cuts, r.probing_fixed, r.propagation_pruned, r.pump_lps, r.pump_incumbents, r.strong_lps, r.strong_closed);
 }
+/// Solves p, prints the result line and writes the solution file. @return the exit code.
+template <typename T>
+int solve_and_report(const eta::milp::ProblemView<T>& p, const eta::milp::WorkspaceView<T>& ws,
+                     const eta::milp::Settings<T>& settings, const eta::sim::HostMilp& model, const std::string& out_solution) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const eta::milp::Result<T> r = eta::milp::solve(p, ws, settings);
+  const auto t1 = std::chrono::steady_clock::now();
+  report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
+  if (!out_solution.empty() && !write_solution(r, model, out_solution)) {
+    std::cerr << "eta_milp: cannot write " << out_solution << "\n";
+    return 2;
+  }
+  return eta::sim::assert_count() == 0 ? 0 : eta::sim::kExitStopped;  // an eta assert was reported above
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,24 +145,8 @@ int main(int argc, char** argv) {
       std::cerr << "eta_milp: " << file << ": does not fit the host capacity in float\n";
       return 2;
     }
-    const eta::milp::Settings<float> sf = eta::milp::same_search<float>(settings);
-    const auto t0 = std::chrono::steady_clock::now();
-    const eta::milp::Result<float> r = eta::milp::solve(pf, g_workspace_f.view(), sf);
-    const auto t1 = std::chrono::steady_clock::now();
-    report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
-    if (!out_solution.empty() && !write_solution(r, model, out_solution)) {
-      std::cerr << "eta_milp: cannot write " << out_solution << "\n";
-      return 2;
-    }
-    return eta::sim::assert_count() == 0 ? 0 : eta::sim::kExitStopped;  // an eta assert was reported above
+    return solve_and_report(pf, g_workspace_f.view(), eta::milp::same_search<float>(settings), model, out_solution);
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  const eta::milp::Result<double> r = eta::milp::solve(p, g_workspace.view(), settings);
-  const auto t1 = std::chrono::steady_clock::now();
-  report(r, static_cast<long long>(std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count()));
-  if (!out_solution.empty() && !write_solution(r, model, out_solution)) {
-      std::cerr << "eta_milp: cannot write " << out_solution << "\n";
-      return 2;
-    }
-  return eta::sim::assert_count() == 0 ? 0 : eta::sim::kExitStopped;  // an eta assert was reported above
+  return solve_and_report(static_cast<const eta::milp::ProblemView<double>&>(p), g_workspace.view(), settings, model,
+                          out_solution);
 }

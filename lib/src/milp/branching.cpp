@@ -5,11 +5,6 @@
 
 namespace eta::milp::detail {
 
-using eta::detail::abs_of;
-using eta::detail::finite;
-using eta::detail::floor_of;
-using eta::detail::max_of;
-
 template <typename T>
 std::uint32_t BranchAndBound<T>::scan_branching(T z, Branch<T>* best, Candidate<T>* cand,
                                                 std::uint32_t* ncand) const noexcept {

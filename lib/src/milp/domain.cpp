@@ -5,11 +5,6 @@
 
 namespace eta::milp::detail {
 
-using eta::detail::abs_of;
-using eta::detail::finite;
-using eta::detail::floor_of;
-using eta::detail::max_of;
-
 template <typename T>
 bool BranchAndBound<T>::propagate() noexcept {
   constexpr int kPasses = 4;

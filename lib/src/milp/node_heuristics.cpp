@@ -5,11 +5,6 @@
 
 namespace eta::milp::detail {
 
-using eta::detail::abs_of;
-using eta::detail::finite;
-using eta::detail::floor_of;
-using eta::detail::max_of;
-
 /// Locks of column j: rows that rounding it down (up) could violate.
 template <typename T>
 void BranchAndBound<T>::count_locks(Index j, std::uint32_t* down, std::uint32_t* up) const noexcept {

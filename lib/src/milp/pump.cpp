@@ -8,9 +8,6 @@
 
 namespace eta::milp::detail {
 
-using eta::detail::abs_of;
-using eta::detail::floor_of;
-
 /// One run of the pump over the search's root LP. The current rounding lives in the
 /// incumbent's storage (free while there is none; an incumbent found overwrites it and the
 /// pump stops).

@@ -28,10 +28,6 @@ const char* to_string(MilpStatus s) noexcept {
 
 namespace detail {
 
-using eta::detail::abs_of;
-using eta::detail::finite;
-using eta::detail::floor_of;
-using eta::detail::max_of;
 
 template <typename T>
 bool is_feasible(const ProblemView<T>& p, const T* x, T tol, T int_tol) noexcept {

@@ -20,6 +20,11 @@
 namespace eta::milp {
 namespace detail {
 
+using eta::detail::abs_of;
+using eta::detail::finite;
+using eta::detail::floor_of;
+using eta::detail::max_of;
+
 /// How a dive picks the next column to fix (see Settings::dive_period).
 enum class DiveRule : std::uint8_t { Coefficient, Guided, Fractional };
 /// Pivots added to the tree's when sharing them with the dives (small problems' roots take few).
@@ -101,16 +106,12 @@ class BranchAndBound {
   /// Objective distance below the incumbent that a node must reach to be worth exploring
   /// (optimality tolerance; for an integral objective, anything less than 1 is no improvement).
   T proof_tol() const noexcept {
-    using eta::detail::abs_of;
-    using eta::detail::max_of;
     const T scale = max_of(T(1), abs_of(incumbent_z_));
     const T tol = max_of(s_.opt_tol * scale, T(10) * s_.primal_tol);
     return integral_objective_ ? max_of(tol, T(1) - tol) : tol;
   }
   /// Cut-off for node LPs: a node whose bound reaches it cannot improve the incumbent enough.
   T cutoff() const noexcept {
-    using eta::detail::abs_of;
-    using eta::detail::max_of;
     if (!has_incumbent_) return infinity<T>();
     const T scale = max_of(T(1), abs_of(incumbent_z_));
     return incumbent_z_ - max_of(proof_tol(), max_of(s_.abs_gap, s_.rel_gap * scale));

@@ -4,11 +4,6 @@
 
 namespace eta::milp::detail {
 
-using eta::detail::abs_of;
-using eta::detail::finite;
-using eta::detail::floor_of;
-using eta::detail::max_of;
-
 template <typename T>
 void BranchAndBound<T>::strong_branch(T z, Branch<T>* best) noexcept {
   Candidate<T> cand[kMaxStrongCandidates];

@@ -5,11 +5,6 @@
 
 namespace eta::milp::detail {
 
-using eta::detail::abs_of;
-using eta::detail::finite;
-using eta::detail::floor_of;
-using eta::detail::max_of;
-
 template <typename T>
 void BranchAndBound<T>::tighten_from_root() noexcept {
   // Reduced-cost tightening: moving a column nonbasic at the root by t costs at least d_j * t.
