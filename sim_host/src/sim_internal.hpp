@@ -72,27 +72,11 @@ struct StepMark {
   std::size_t plan_calls, solves, warnings;
 };
 /// At the start of a step (and the injected assert of SimOptions::inject_assert_step).
-inline StepMark begin_guarded_step(const SimOptions& o, int step, const MethodResult& out) {
-  const StepMark m{assert_count(), out.plan_us.size(), out.solves.size(), out.warnings.size()};
-  if (step == o.inject_assert_step) assert_failed(ErrorCode::IndexOutOfRange, __FILE__, __LINE__);
-  return m;
-}
+StepMark begin_guarded_step(const SimOptions& o, int step, const MethodResult& out);
 /// After a step: true when the run stops here (run_guard.hpp). A step during which an assert
 /// fired is not kept (nor its timings, solves and warnings); one that a signal or the time
 /// limit ends is.
-inline bool stop_after_step(MethodResult& out, const StepMark& mark) {
-  const StopReason r = stop_requested();
-  if (r == StopReason::None) return false;
-  if (assert_count() != mark.asserts && !out.steps.empty()) {
-    out.steps.pop_back();
-    out.plan_us.resize(mark.plan_calls);
-    out.solves.resize(mark.solves);
-    out.warnings.resize(mark.warnings);
-  }
-  out.partial = true;
-  out.stop_reason = r == StopReason::Assert ? "assert: " + first_assert() : to_string(r);
-  return true;
-}
+bool stop_after_step(MethodResult& out, const StepMark& mark);
 
 inline constexpr const char* kPathsOverfull =
     "ground truth: more obstacles within one robot's reach than the exact path search holds (ETA_MAX_OBSTACLES)";

@@ -24,6 +24,30 @@ std::string check_capacity(const Scenario& s) {
 
 }  // namespace
 
+namespace internal {
+
+StepMark begin_guarded_step(const SimOptions& o, int step, const MethodResult& out) {
+  const StepMark m{assert_count(), out.plan_us.size(), out.solves.size(), out.warnings.size()};
+  if (step == o.inject_assert_step) assert_failed(ErrorCode::IndexOutOfRange, __FILE__, __LINE__);
+  return m;
+}
+
+bool stop_after_step(MethodResult& out, const StepMark& mark) {
+  const StopReason r = stop_requested();
+  if (r == StopReason::None) return false;
+  if (assert_count() != mark.asserts && !out.steps.empty()) {
+    out.steps.pop_back();
+    out.plan_us.resize(mark.plan_calls);
+    out.solves.resize(mark.solves);
+    out.warnings.resize(mark.warnings);
+  }
+  out.partial = true;
+  out.stop_reason = r == StopReason::Assert ? "assert: " + first_assert() : to_string(r);
+  return true;
+}
+
+}  // namespace internal
+
 std::uint64_t trace_hash(const MethodResult& r, std::uint64_t medium_hash) {
   detail::Fnv1a64 h;
   for (const auto& st : r.steps) {
