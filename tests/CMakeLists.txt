@@ -103,27 +103,16 @@ if(CMAKE_CROSSCOMPILING)
   # Worst-case stack of the solver and the model's entry points from -fcallgraph-info=su; fails
   # on recursion or dynamic frames.
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  # One .ci file per source of eta_core (its SOURCES, the one list).
+  get_target_property(eta_core_sources eta_core SOURCES)
+  set(eta_core_callgraphs "")
+  foreach(src IN LISTS eta_core_sources)
+    list(APPEND eta_core_callgraphs ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/${src}.ci)
+  endforeach()
   add_test(NAME eta.${ETA_MCU}.stack_depth_bounded
     COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/stack_depth.py
             "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored(|eta::planner::PlannerCore::|eta::model::complete_lp_positions"
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/branch_and_bound.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/basis_factor.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/milp/lp_engine.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/world.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/explored.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/geometry.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/evaluator.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/linearize.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/formulation.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/position_search.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/model/cgo.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/auth.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/wire/codec.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/knowledge.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/intake.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/local_problem.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/planner/exchange.cpp.ci
-            ${CMAKE_BINARY_DIR}/lib/CMakeFiles/eta_core.dir/src/assert.cpp.ci)
+            ${eta_core_callgraphs})
   # A firmware project consuming the installed cross build (examples/minimal_firmware).
   if(ETA_MCU STREQUAL "m4")
     add_test(NAME eta.package.cortex_m4f_example_against_installed_cross_build

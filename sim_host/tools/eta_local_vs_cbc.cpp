@@ -47,6 +47,97 @@ bool to_double(const std::string& v, double lo, double hi, bool lo_open, double*
   *out = d;
   return true;
 }
+/// What the comparisons found so far.
+struct Tally {
+  std::size_t exported = 0;
+  int crashed = 0, solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0, generic_same = 0;
+  double cbc_total = 0, generic_total = 0;
+  std::vector<double> losses;  ///< relative loss of the planner's objective on each MILP CBC proved
+};
+
+/// The generic configuration (eta_milp --propagate --dive-period 10): a node limit, else CBC's
+/// time on this MILP as its time limit.
+eta::milp::Settings<double> generic_settings(long generic_nodes, double cbc_seconds) {
+  eta::milp::Settings<double> s;
+  s.extensions = eta::milp::extended_search<double>();
+  s.node_propagation = true;
+  s.dive_period = 10;
+  if (generic_nodes > 0) {
+    s.max_nodes = static_cast<std::uint32_t>(generic_nodes);
+    s.max_iterations = 0xFFFFFFFFu;
+  } else {
+    s.clock = &clock_us;
+    s.time_limit_us = static_cast<std::uint64_t>(std::max(cbc_seconds, 1e-3) * 1e6);
+  }
+  return s;
+}
+
+/// The exported MILP of solve g against CBC and the generic solver: one line, and the tally.
+/// @return empty, else the error.
+std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::path& dir, double cbc_seconds, long generic_nodes,
+                        Tally& t) {
+  ++t.exported;
+  const std::string name = "step" + std::to_string(g.step) + "_intdirtgt_robot" + std::to_string(g.group) + ".mps";
+  eta::sim::HostMilp model;
+  const std::string e = eta::sim::read_mps_file((dir / name).string(), model);
+  auto p = g_problem.view();
+  if (!e.empty() || eta::sim::load(model, p) != eta::Status::Ok) {
+    return name + ": " + (e.empty() ? "does not fit the host capacity" : e);
+  }
+  const eta::sim::CbcOutcome c = eta::sim::solve_with_cbc(p, cbc_seconds);
+  const eta::milp::Settings<double> s = generic_settings(generic_nodes, c.seconds);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = eta::milp::solve(p, g_workspace.view(), s);
+  const double generic_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.crashed += c.crashed ? 1 : 0;
+  const bool have_cbc = c.ran && !c.crashed && !c.infeasible && std::isfinite(c.objective);
+  const double alpha = static_cast<double>(std::max<std::int64_t>(g.alpha, 1));
+  const long eta_t = static_cast<long>(std::floor(g.objective / alpha + 1e-9));
+  const long cbc_t = have_cbc ? static_cast<long>(std::floor(c.objective / alpha + 1e-9)) : -1;
+  double loss = 0;
+  if (have_cbc) {
+    ++t.solved;
+    // CBC stopped by its time limit: its incumbent's T is a lower bound on the optimum's.
+    t.same_t += (c.optimal ? eta_t == cbc_t : eta_t >= cbc_t) ? 1 : 0;
+    if (c.optimal) {
+      ++t.proven;
+      const double scale = std::max(1.0, std::fabs(c.objective));
+      loss = (c.objective - g.objective) / scale;
+      t.losses.push_back(loss);
+      t.optimal += std::fabs(c.objective - g.objective) <= 1e-6 * scale ? 1 : 0;
+      if (r.status == eta::milp::MilpStatus::Optimal && std::fabs(r.objective - c.objective) <= 1e-6 * scale) ++t.generic_same;
+      if (r.status == eta::milp::MilpStatus::Optimal) {
+        ++t.generic_proven;
+        t.generic_total += generic_s;
+        t.cbc_total += c.seconds;
+      }
+    }
+  }
+  const char* cbc_status = c.crashed ? "crashed" : c.optimal ? "optimal" : c.infeasible ? "infeasible" : "stopped";
+  std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective, cbc_status, c.seconds,
+              eta_t, cbc_t, loss, eta::milp::to_string(r.status), generic_s);
+  return "";
+}
+
+/// Prints the summary. @return the verdict (see the exit codes above).
+bool summarize(Tally& t, double cbc_seconds, double min_percent, long generic_nodes) {
+  std::sort(t.losses.begin(), t.losses.end());
+  const double pct = t.proven > 0 ? 100.0 * t.optimal / t.proven : 0.0;
+  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s), CBC crashed on %d\n", t.exported, t.solved,
+              t.proven, cbc_seconds, t.crashed);
+  std::printf("planner has CBC's T: %d of %d\n", t.same_t, t.solved);
+  std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", t.optimal, t.proven, pct,
+              t.losses.empty() ? 0.0 : t.losses[t.losses.size() / 2], t.losses.empty() ? 0.0 : t.losses.back());
+  if (generic_nodes > 0) {
+    std::printf("generic eta solver proves %d of %d within %ld nodes, %d at CBC's optimum (eta %.2f s, CBC %.2f s on those)\n",
+                t.generic_proven, t.proven, generic_nodes, t.generic_same, t.generic_total, t.cbc_total);
+  } else {
+    std::printf("generic eta solver proves %d of %d within CBC's time on each (eta %.2f s, CBC %.2f s on those)\n",
+                t.generic_proven, t.proven, t.generic_total, t.cbc_total);
+  }
+  return t.same_t == t.solved && t.solved > 0 && pct >= min_percent && (generic_nodes == 0 || t.generic_same == t.proven);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,84 +197,16 @@ int main(int argc, char** argv) {
     return eta::sim::kExitStopped;
   }
   std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T loss generic_status generic_s\n");
-  int crashed = 0;
-  int solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0, generic_same = 0;
-  double cbc_total = 0, generic_total = 0;
-  std::vector<double> losses;
-  std::size_t exported = 0;
+  Tally tally;
   for (const auto& g : res.solves) {
     if (g.round != 0) continue;  // update()'s re-solves are not exported
-    ++exported;
-    const std::string name = "step" + std::to_string(g.step) + "_intdirtgt_robot" + std::to_string(g.group) + ".mps";
-    eta::sim::HostMilp model;
-    const std::string e = eta::sim::read_mps_file((dir / name).string(), model);
-    auto p = g_problem.view();
-    if (!e.empty() || eta::sim::load(model, p) != eta::Status::Ok) {
-      std::cerr << "eta_local_vs_cbc: " << name << ": " << (e.empty() ? "does not fit the host capacity" : e) << "\n";
+    const std::string e = compare_one(g, dir, cbc_seconds, generic_nodes, tally);
+    if (!e.empty()) {
+      std::cerr << "eta_local_vs_cbc: " << e << "\n";
       fs::remove_all(dir);
       return 2;
     }
-    const eta::sim::CbcOutcome c = eta::sim::solve_with_cbc(p, cbc_seconds);
-    eta::milp::Settings<double> s;  // the generic configuration (eta_milp --propagate --dive-period 10)
-    s.extensions = eta::milp::extended_search<double>();
-    s.node_propagation = true;
-    s.dive_period = 10;
-    if (generic_nodes > 0) {
-      s.max_nodes = static_cast<std::uint32_t>(generic_nodes);
-      s.max_iterations = 0xFFFFFFFFu;
-    } else {
-      s.clock = &clock_us;
-      s.time_limit_us = static_cast<std::uint64_t>(std::max(c.seconds, 1e-3) * 1e6);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto r = eta::milp::solve(p, g_workspace.view(), s);
-    const double generic_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    crashed += c.crashed ? 1 : 0;
-    const bool have_cbc = c.ran && !c.crashed && !c.infeasible && std::isfinite(c.objective);
-    const double alpha = static_cast<double>(std::max<std::int64_t>(g.alpha, 1));
-    const long eta_t = static_cast<long>(std::floor(g.objective / alpha + 1e-9));
-    const long cbc_t = have_cbc ? static_cast<long>(std::floor(c.objective / alpha + 1e-9)) : -1;
-    double loss = 0;
-    if (have_cbc) {
-      ++solved;
-      // CBC stopped by its time limit: its incumbent's T is a lower bound on the optimum's.
-      same_t += (c.optimal ? eta_t == cbc_t : eta_t >= cbc_t) ? 1 : 0;
-      if (c.optimal) {
-        ++proven;
-        loss = (c.objective - g.objective) / std::max(1.0, std::fabs(c.objective));
-        losses.push_back(loss);
-        optimal += std::fabs(c.objective - g.objective) <= 1e-6 * std::max(1.0, std::fabs(c.objective)) ? 1 : 0;
-        if (r.status == eta::milp::MilpStatus::Optimal &&
-            std::fabs(r.objective - c.objective) <= 1e-6 * std::max(1.0, std::fabs(c.objective))) {
-          ++generic_same;
-        }
-        if (r.status == eta::milp::MilpStatus::Optimal) {
-          ++generic_proven;
-          generic_total += generic_s;
-          cbc_total += c.seconds;
-        }
-      }
-    }
-    const char* cbc_status = c.crashed ? "crashed" : c.optimal ? "optimal" : c.infeasible ? "infeasible" : "stopped";
-    std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective, cbc_status,
-                c.seconds, eta_t, cbc_t, loss, eta::milp::to_string(r.status), generic_s);
   }
   fs::remove_all(dir);
-  std::sort(losses.begin(), losses.end());
-  const double pct = proven > 0 ? 100.0 * optimal / proven : 0.0;
-  std::printf("local MILPs %zu, CBC solved %d (proven optimal %d within %.0f s), CBC crashed on %d\n", exported, solved,
-              proven, cbc_seconds, crashed);
-  std::printf("planner has CBC's T: %d of %d\n", same_t, solved);
-  std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", optimal, proven, pct,
-              losses.empty() ? 0.0 : losses[losses.size() / 2], losses.empty() ? 0.0 : losses.back());
-  if (generic_nodes > 0) {
-    std::printf("generic eta solver proves %d of %d within %ld nodes, %d at CBC's optimum (eta %.2f s, CBC %.2f s on those)\n",
-                generic_proven, proven, generic_nodes, generic_same, generic_total, cbc_total);
-  } else {
-    std::printf("generic eta solver proves %d of %d within CBC's time on each (eta %.2f s, CBC %.2f s on those)\n",
-                generic_proven, proven, generic_total, cbc_total);
-  }
-  const bool ok = same_t == solved && solved > 0 && pct >= min_percent &&
-                  (generic_nodes == 0 || generic_same == proven);
-  return ok ? 0 : 1;
+  return summarize(tally, cbc_seconds, min_percent, generic_nodes) ? 0 : 1;
 }
