@@ -78,6 +78,98 @@ std::size_t keep_nearest(std::vector<std::size_t>& items, std::size_t cap, const
   return left;
 }
 
+/// Group `members`' united knowledge at `step`: its robots, the targets any of them senses and
+/// the obstacles any knows (of more than one MILP holds, the nearest: counted in
+/// out.cgo_*_left_out), and the cgo_explored rectangles of their explored union closest to the
+/// group's centroid.
+model::World<T> group_world(const Scenario& s, const Truth& tr, int step, const SimOptions& o,
+                            const std::vector<std::size_t>& members, MethodResult& out) {
+  model::World<T> gw;
+  gw.box = to_scalar(s.box);
+  gw.tau = static_cast<T>(s.tau);
+  for (std::size_t i : members) {
+    const auto& r = s.robots[i];
+    (void)gw.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
+                                              static_cast<T>(r.comm)});
+  }
+  std::vector<std::size_t> targets, obstacles;
+  for (std::size_t k = 0; k < s.targets.size(); ++k) {
+    bool seen = false;
+    for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
+    if (seen) targets.push_back(k);
+  }
+  for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+    bool kn = false;
+    for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
+    if (kn) obstacles.push_back(k);
+  }
+  out.cgo_targets_left_out += keep_nearest(targets, kMaxTargets, members, [&](std::size_t i, std::size_t k) {
+    const Point2d p = s.targets[k].at(step * s.tau, s.tau);
+    return std::hypot(p.x - tr.pos[i].x, p.y - tr.pos[i].y);
+  });
+  out.cgo_obstacles_left_out += keep_nearest(obstacles, kMaxObstacles, members,
+                                             [&](std::size_t i, std::size_t k) { return dist_to_rect(tr.pos[i], s.obstacles[k]); });
+  for (std::size_t k : targets) {
+    (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
+  }
+  for (std::size_t k : obstacles) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
+  model::World<T> all;
+  Point2d centre{0, 0};
+  for (std::size_t i : members) {
+    centre.x += tr.pos[i].x / static_cast<double>(members.size());
+    centre.y += tr.pos[i].y / static_cast<double>(members.size());
+    for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_scalar(r));
+  }
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  for (std::size_t q = 0; q < all.explored.size(); ++q) {
+    const TR& r = all.explored[q];
+    by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
+  }
+  std::stable_sort(by_distance.begin(), by_distance.end());
+  for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
+    (void)gw.explored.push_back(all.explored[by_distance[q].second]);
+  }
+  return gw;
+}
+
+/// The record of group g's solve.
+GroupSolve group_solve(const Scenario& s, int step, std::size_t g, const std::vector<std::size_t>& members,
+                       const model::GroupResult<T>& res, double us) {
+  GroupSolve gs;
+  gs.step = step;
+  gs.group = static_cast<int>(g);
+  gs.robots = static_cast<int>(members.size());
+  gs.status = res.status;
+  gs.objective = static_cast<double>(res.objective);
+  gs.bound = static_cast<double>(res.bound);
+  gs.gap = static_cast<double>(res.gap);
+  gs.alpha = res.weights.alpha;
+  gs.nodes = res.nodes;
+  gs.pivots = res.pivots;
+  gs.time_us = us;
+  gs.rows = res.stats.rows;
+  gs.cols = res.stats.cols;
+  gs.binaries = res.stats.binaries;
+  gs.binaries_naive = res.stats.binaries_naive;
+  for (std::size_t i : members) gs.robot_ids.push_back(s.robots[i].id);
+  return gs;
+}
+
+/// The warning for a group without an answer (its robots stay where they are).
+std::string unsolved_warning(int step, std::size_t g, std::size_t robots, const model::World<T>& gw, milp::MilpStatus status,
+                             const milp::ProblemView<T>& pv, const SimOptions& o) {
+  const milp::ProblemSize need = model::formulation_size(robots, gw.targets.size(), gw.obstacles.size(), gw.explored.size(),
+                                                         static_cast<std::size_t>(o.cgo_hops));
+  return "CGO step " + std::to_string(step) + " group " + std::to_string(g) + " (" + std::to_string(robots) +
+         " robots): " + milp::to_string(status) +
+         (status == milp::MilpStatus::CapacityExceeded
+              ? " (its MILP may need " + std::to_string(need.rows) + " rows, " + std::to_string(need.cols) + " columns, " +
+                    std::to_string(need.nnz) + " nonzeros; CGO holds " + std::to_string(pv.max_rows()) + ", " +
+                    std::to_string(pv.max_cols()) + ", " + std::to_string(pv.max_nnz()) + ")"
+              : "") +
+         ": its robots stay where they are";
+}
+
 }  // namespace
 
 /// CGO's plan for `step` from the ground truth now (obstacles sensed): one MILP per
@@ -92,54 +184,8 @@ std::string cgo_plan(const Scenario& s, const Truth& tr, int step, const SimOpti
   groups = parts.size();
   plan = tr.pos;
   for (std::size_t g = 0; g < groups; ++g) {
-    // The group's united knowledge.
     const std::vector<std::size_t>& members = parts[g];
-    model::World<T> gw;
-    gw.box = to_scalar(s.box);
-    gw.tau = static_cast<T>(s.tau);
-    for (std::size_t i : members) {
-      const auto& r = s.robots[i];
-      (void)gw.robots.push_back(model::Robot<T>{r.id, to_scalar(tr.pos[i]), static_cast<T>(r.speed), static_cast<T>(r.sensing),
-                                                static_cast<T>(r.comm)});
-    }
-    std::vector<std::size_t> targets, obstacles;
-    for (std::size_t k = 0; k < s.targets.size(); ++k) {
-      bool seen = false;
-      for (std::size_t i : members) seen = seen || tr.senses(i, s.targets[k], step);
-      if (seen) targets.push_back(k);
-    }
-    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-      bool kn = false;
-      for (std::size_t i : members) kn = kn || tr.knows_obstacle[i][k];
-      if (kn) obstacles.push_back(k);
-    }
-    out.cgo_targets_left_out += keep_nearest(targets, kMaxTargets, members, [&](std::size_t i, std::size_t k) {
-      const Point2d p = s.targets[k].at(step * s.tau, s.tau);
-      return std::hypot(p.x - tr.pos[i].x, p.y - tr.pos[i].y);
-    });
-    out.cgo_obstacles_left_out += keep_nearest(obstacles, kMaxObstacles, members,
-                                               [&](std::size_t i, std::size_t k) { return dist_to_rect(tr.pos[i], s.obstacles[k]); });
-    for (std::size_t k : targets) {
-      (void)gw.targets.push_back(model::Target<T>{s.targets[k].id, to_scalar(s.targets[k].at(step * s.tau, s.tau)), s.targets[k].required});
-    }
-    for (std::size_t k : obstacles) (void)gw.obstacles.push_back(to_scalar(s.obstacles[k]));
-    // The group's explored union, then the cgo_explored rectangles closest to its centroid.
-    model::World<T> all;
-    Point2d centre{0, 0};
-    for (std::size_t i : members) {
-      centre.x += tr.pos[i].x / static_cast<double>(members.size());
-      centre.y += tr.pos[i].y / static_cast<double>(members.size());
-      for (const auto& r : tr.explored[i].explored) (void)model::add_explored(all.explored.view(), to_scalar(r));
-    }
-    std::vector<std::pair<double, std::size_t>> by_distance;
-    for (std::size_t q = 0; q < all.explored.size(); ++q) {
-      const TR& r = all.explored[q];
-      by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
-    }
-    std::stable_sort(by_distance.begin(), by_distance.end());
-    for (std::size_t q = 0; q < by_distance.size() && static_cast<int>(q) < o.cgo_explored; ++q) {
-      (void)gw.explored.push_back(all.explored[by_distance[q].second]);
-    }
+    const model::World<T> gw = group_world(s, tr, step, o, members, out);
     milp::Settings<T> st;
     st.max_nodes = o.cgo_nodes;
     st.max_iterations = 5000000;
@@ -157,39 +203,11 @@ std::string cgo_plan(const Scenario& s, const Truth& tr, int step, const SimOpti
     const double t1 = now_us();
     const std::string e = export_problem(o.export_dir, "step" + std::to_string(step) + "_cgo_group" + std::to_string(g), pv);
     if (!e.empty()) return e;
-    GroupSolve gs;
-    gs.step = step;
-    gs.group = static_cast<int>(g);
-    gs.robots = static_cast<int>(members.size());
-    gs.status = res.status;
-    gs.objective = static_cast<double>(res.objective);
-    gs.bound = static_cast<double>(res.bound);
-    gs.gap = static_cast<double>(res.gap);
-    gs.alpha = res.weights.alpha;
-    gs.nodes = res.nodes;
-    gs.pivots = res.pivots;
-    gs.time_us = t1 - t0;
-    gs.rows = res.stats.rows;
-    gs.cols = res.stats.cols;
-    gs.binaries = res.stats.binaries;
-    gs.binaries_naive = res.stats.binaries_naive;
-    for (std::size_t i : members) gs.robot_ids.push_back(s.robots[i].id);
-    out.solves.push_back(gs);
+    out.solves.push_back(group_solve(s, step, g, members, res, t1 - t0));
     rec.plan_us.push_back(t1 - t0);
     if (!milp::has_solution(res.status)) {
       ++rec.unsolved;
-      const milp::ProblemSize need =
-          model::formulation_size(members.size(), gw.targets.size(), gw.obstacles.size(), gw.explored.size(),
-                                  static_cast<std::size_t>(o.cgo_hops));
-      out.warnings.push_back("CGO step " + std::to_string(step) + " group " + std::to_string(g) + " (" +
-                             std::to_string(members.size()) + " robots): " + milp::to_string(res.status) +
-                             (res.status == milp::MilpStatus::CapacityExceeded
-                                  ? " (its MILP may need " + std::to_string(need.rows) + " rows, " + std::to_string(need.cols) +
-                                        " columns, " + std::to_string(need.nnz) + " nonzeros; CGO holds " +
-                                        std::to_string(pv.max_rows()) + ", " + std::to_string(pv.max_cols()) + ", " +
-                                        std::to_string(pv.max_nnz()) + ")"
-                                  : "") +
-                             ": its robots stay where they are");
+      out.warnings.push_back(unsolved_warning(step, g, members.size(), gw, res.status, pv, o));
       continue;  // plan keeps them exactly where they are (not via the scalar type)
     }
     for (std::size_t q = 0; q < members.size(); ++q) plan[members[q]] = to_double(at[q]);
