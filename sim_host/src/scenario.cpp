@@ -30,13 +30,184 @@ Point2d ScenarioTarget::at(double time, double tau) const {
   return path.back();
 }
 
+namespace {
+
+/// The rest of the line as numbers. @return false on a token that is not one.
+bool read_numbers(std::istringstream& ls, std::vector<double>& v) {
+  std::string tok;
+  while (ls >> tok) {
+    char* end = nullptr;
+    const double d = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') return false;
+    v.push_back(d);
+  }
+  return true;
+}
+
+/// X0 Y0 X1 Y1 into r. @return empty, else the error.
+std::string read_rect(std::istringstream& ls, Rect2d& r) {
+  std::vector<double> v;
+  if (!read_numbers(ls, v) || v.size() != 4) return "expected X0 Y0 X1 Y1";
+  for (double d : v) {
+    if (!finite(d)) return "not a finite number";
+  }
+  r = Rect2d{{v[0], v[1]}, {v[2], v[3]}};
+  if (!(r.lo.x < r.hi.x && r.lo.y < r.hi.y)) return "lower-left must be below and left of upper-right";
+  return "";
+}
+
+/// "weights auto" or four non-negative integers (the rest of `line` after the keyword). @return empty, else the error.
+std::string read_weights(std::istringstream& ls, const std::string& line, model::Weights& w) {
+  std::string tok;
+  if (ls >> tok && tok == "auto") {
+    w = model::Weights{};
+    return "";
+  }
+  ls.clear();
+  ls.str(line.substr(line.find("weights") + 7));
+  std::vector<double> v;
+  if (!read_numbers(ls, v) || v.size() != 4) return "weights: expected 'auto' or four integers";
+  for (double d : v) {
+    if (!finite(d) || d < 0 || d != std::floor(d) || d > 1e15) return "weights: expected non-negative integers";
+  }
+  w = model::Weights{static_cast<std::int64_t>(v[0]), static_cast<std::int64_t>(v[1]), static_cast<std::int64_t>(v[2]),
+                     static_cast<std::int64_t>(v[3])};
+  return "";
+}
+
+/// "robot ID X Y SPEED SENSING COMM" into s. @return empty, else the error.
+std::string read_robot(std::istringstream& ls, Scenario& s) {
+  std::vector<double> v;
+  if (!read_numbers(ls, v) || v.size() != 6) return "robot: expected ID X Y SPEED SENSING COMM";
+  for (double d : v) {
+    if (!finite(d)) return "robot: not a finite number";
+  }
+  if (v[0] < 0 || v[0] > 65534 || v[0] != std::floor(v[0])) return "robot: ID must be an integer in [0, 65534]";
+  if (v[3] < 0) return "robot: negative speed";
+  if (v[4] <= 0 || v[5] <= 0) return "robot: ranges must be positive";
+  for (const auto& r : s.robots) {
+    if (r.id == v[0]) return "robot: duplicate id " + std::to_string(r.id);
+  }
+  s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(v[0]), Point2d{v[1], v[2]}, v[3], v[4], v[5]});
+  return "";
+}
+
+/// "target ID REQUIRED SPEED APPEAR LEAVE X Y [X Y ...]" into s. @return empty, else the error.
+std::string read_target(std::istringstream& ls, Scenario& s) {
+  std::string tok[5];
+  for (auto& t : tok) {
+    if (!(ls >> t)) return "target: expected ID REQUIRED SPEED APPEAR LEAVE X Y [X Y ...]";
+  }
+  std::vector<double> v;
+  if (!read_numbers(ls, v) || v.size() < 2 || v.size() % 2 != 0) return "target: expected waypoints as X Y pairs";
+  ScenarioTarget t;
+  char* end = nullptr;
+  const long id = std::strtol(tok[0].c_str(), &end, 10);
+  if (*end != '\0' || id < 0 || id > 255) return "target: ID must be an integer in [0, 255]";
+  const long req = std::strtol(tok[1].c_str(), &end, 10);
+  if (*end != '\0' || req < 1 || req > 255) return "target: REQUIRED must be an integer in [1, 255]";
+  t.speed = std::strtod(tok[2].c_str(), &end);
+  if (*end != '\0' || !finite(t.speed) || t.speed < 0) return "target: SPEED must be a number >= 0";
+  const long appear = std::strtol(tok[3].c_str(), &end, 10);
+  if (*end != '\0' || appear < 1 || appear > 1000000) return "target: APPEAR must be a step in [1, 1000000]";
+  long leave = -1;
+  if (tok[4] != "-") {
+    leave = std::strtol(tok[4].c_str(), &end, 10);
+    if (*end != '\0' || leave <= appear || leave > 1000001) return "target: LEAVE must be '-' or a step after APPEAR";
+  }
+  t.id = static_cast<std::uint8_t>(id);
+  t.required = static_cast<std::uint8_t>(req);
+  t.appear = static_cast<int>(appear);
+  t.leave = static_cast<int>(leave);
+  for (std::size_t i = 0; i < v.size(); i += 2) {
+    if (!finite(v[i]) || !finite(v[i + 1])) return "target: not a finite number";
+    t.path.push_back(Point2d{v[i], v[i + 1]});
+  }
+  for (const auto& o : s.targets) {
+    if (o.id == t.id) return "target: duplicate id " + std::to_string(o.id);
+  }
+  s.targets.push_back(t);
+  return "";
+}
+
+/// Where each robot, target and obstacle was given (line numbers), for the checks at the end.
+struct Lines {
+  std::vector<int> robot, target, obstacle;
+};
+
+/// One line after the header (its keyword read into key). @return empty, else the error.
+std::string read_line(const std::string& key, std::istringstream& ls, const std::string& line, int n, Scenario& s, Lines& lines) {
+  if (key == "box") {
+    const std::string e = read_rect(ls, s.box);
+    return e.empty() ? "" : "box: " + e;
+  }
+  if (key == "tau") {
+    std::vector<double> v;
+    if (!read_numbers(ls, v) || v.size() != 1 || !finite(v[0]) || v[0] <= 0) return "tau: expected one positive number";
+    s.tau = v[0];
+    return "";
+  }
+  if (key == "k") {
+    std::vector<double> v;
+    if (!read_numbers(ls, v) || v.size() != 1 || v[0] < 1 || v[0] > 64 || v[0] != std::floor(v[0])) {
+      return "k: expected an integer in [1, 64]";
+    }
+    s.k = static_cast<int>(v[0]);
+    return "";
+  }
+  if (key == "weights") return read_weights(ls, line, s.weights);
+  if (key == "obstacle" || key == "explored") {
+    Rect2d r;
+    const std::string e = read_rect(ls, r);
+    if (!e.empty()) return key + ": " + e;
+    (key == "obstacle" ? s.obstacles : s.explored).push_back(r);
+    if (key == "obstacle") lines.obstacle.push_back(n);
+    return "";
+  }
+  if (key == "robot") {
+    const std::string e = read_robot(ls, s);
+    if (e.empty()) lines.robot.push_back(n);
+    return e;
+  }
+  if (key == "target") {
+    const std::string e = read_target(ls, s);
+    if (e.empty()) lines.target.push_back(n);
+    return e;
+  }
+  return "unknown keyword '" + key + "'";
+}
+
+/// Everything in the box (which any line may give), robots outside obstacles. @return empty,
+/// else the error with the line it concerns.
+std::string check_placement(const Scenario& s, const Lines& lines) {
+  auto at = [](int given, const std::string& what) { return "line " + std::to_string(given) + ": " + what; };
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    if (!s.box.contains(r.start)) return at(lines.robot[i], "robot " + std::to_string(r.id) + " starts outside the box");
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      if (s.obstacles[k].interior_contains(r.start)) {
+        return at(lines.robot[i],
+                  "robot " + std::to_string(r.id) + " starts inside the obstacle of line " + std::to_string(lines.obstacle[k]));
+      }
+    }
+  }
+  for (std::size_t i = 0; i < s.targets.size(); ++i) {
+    for (const auto& p : s.targets[i].path) {
+      if (!s.box.contains(p)) return at(lines.target[i], "target " + std::to_string(s.targets[i].id) + " has a waypoint outside the box");
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
 std::string parse_scenario(const std::string& text, Scenario& out) {
   Scenario s;
   std::istringstream in(text);
   std::string line;
   int n = 0;
   bool header = false;
-  std::vector<int> robot_line, target_line, obstacle_line;  // where each was given, for the checks at the end
+  Lines lines;
   auto fail = [&n](const std::string& what) { return "line " + std::to_string(n) + ": " + what; };
   while (std::getline(in, line)) {
     ++n;
@@ -52,131 +223,13 @@ std::string parse_scenario(const std::string& text, Scenario& out) {
       header = true;
       continue;
     }
-    auto numbers = [&ls](std::vector<double>& v) {
-      std::string tok;
-      while (ls >> tok) {
-        char* end = nullptr;
-        const double d = std::strtod(tok.c_str(), &end);
-        if (end == tok.c_str() || *end != '\0') return false;
-        v.push_back(d);
-      }
-      return true;
-    };
-    auto rect = [&](Rect2d& r) -> std::string {
-      std::vector<double> v;
-      if (!numbers(v) || v.size() != 4) return "expected X0 Y0 X1 Y1";
-      for (double d : v) {
-        if (!finite(d)) return "not a finite number";
-      }
-      r = Rect2d{{v[0], v[1]}, {v[2], v[3]}};
-      if (!(r.lo.x < r.hi.x && r.lo.y < r.hi.y)) return "lower-left must be below and left of upper-right";
-      return "";
-    };
-    if (key == "box") {
-      const std::string e = rect(s.box);
-      if (!e.empty()) return fail("box: " + e);
-    } else if (key == "tau") {
-      std::vector<double> v;
-      if (!numbers(v) || v.size() != 1 || !finite(v[0]) || v[0] <= 0) return fail("tau: expected one positive number");
-      s.tau = v[0];
-    } else if (key == "k") {
-      std::vector<double> v;
-      if (!numbers(v) || v.size() != 1 || v[0] < 1 || v[0] > 64 || v[0] != std::floor(v[0])) {
-        return fail("k: expected an integer in [1, 64]");
-      }
-      s.k = static_cast<int>(v[0]);
-    } else if (key == "weights") {
-      std::string tok;
-      std::vector<double> v;
-      if (ls >> tok && tok == "auto") {
-        s.weights = model::Weights{};
-      } else {
-        ls.clear();
-        ls.str(line.substr(line.find("weights") + 7));
-        if (!numbers(v) || v.size() != 4) return fail("weights: expected 'auto' or four integers");
-        for (double d : v) {
-          if (!finite(d) || d < 0 || d != std::floor(d) || d > 1e15) return fail("weights: expected non-negative integers");
-        }
-        s.weights = model::Weights{static_cast<std::int64_t>(v[0]), static_cast<std::int64_t>(v[1]),
-                                   static_cast<std::int64_t>(v[2]), static_cast<std::int64_t>(v[3])};
-      }
-    } else if (key == "obstacle" || key == "explored") {
-      Rect2d r;
-      const std::string e = rect(r);
-      if (!e.empty()) return fail(key + ": " + e);
-      (key == "obstacle" ? s.obstacles : s.explored).push_back(r);
-      if (key == "obstacle") obstacle_line.push_back(n);
-    } else if (key == "robot") {
-      std::vector<double> v;
-      if (!numbers(v) || v.size() != 6) return fail("robot: expected ID X Y SPEED SENSING COMM");
-      for (double d : v) {
-        if (!finite(d)) return fail("robot: not a finite number");
-      }
-      if (v[0] < 0 || v[0] > 65534 || v[0] != std::floor(v[0])) return fail("robot: ID must be an integer in [0, 65534]");
-      if (v[3] < 0) return fail("robot: negative speed");
-      if (v[4] <= 0 || v[5] <= 0) return fail("robot: ranges must be positive");
-      for (const auto& r : s.robots) {
-        if (r.id == v[0]) return fail("robot: duplicate id " + std::to_string(r.id));
-      }
-      s.robots.push_back(ScenarioRobot{static_cast<std::uint16_t>(v[0]), Point2d{v[1], v[2]}, v[3], v[4], v[5]});
-      robot_line.push_back(n);
-    } else if (key == "target") {
-      std::string tok[5];
-      for (auto& t : tok) {
-        if (!(ls >> t)) return fail("target: expected ID REQUIRED SPEED APPEAR LEAVE X Y [X Y ...]");
-      }
-      std::vector<double> v;
-      if (!numbers(v) || v.size() < 2 || v.size() % 2 != 0) return fail("target: expected waypoints as X Y pairs");
-      ScenarioTarget t;
-      char* end = nullptr;
-      const long id = std::strtol(tok[0].c_str(), &end, 10);
-      if (*end != '\0' || id < 0 || id > 255) return fail("target: ID must be an integer in [0, 255]");
-      const long req = std::strtol(tok[1].c_str(), &end, 10);
-      if (*end != '\0' || req < 1 || req > 255) return fail("target: REQUIRED must be an integer in [1, 255]");
-      t.speed = std::strtod(tok[2].c_str(), &end);
-      if (*end != '\0' || !finite(t.speed) || t.speed < 0) return fail("target: SPEED must be a number >= 0");
-      const long appear = std::strtol(tok[3].c_str(), &end, 10);
-      if (*end != '\0' || appear < 1 || appear > 1000000) return fail("target: APPEAR must be a step in [1, 1000000]");
-      long leave = -1;
-      if (tok[4] != "-") {
-        leave = std::strtol(tok[4].c_str(), &end, 10);
-        if (*end != '\0' || leave <= appear || leave > 1000001) return fail("target: LEAVE must be '-' or a step after APPEAR");
-      }
-      t.id = static_cast<std::uint8_t>(id);
-      t.required = static_cast<std::uint8_t>(req);
-      t.appear = static_cast<int>(appear);
-      t.leave = static_cast<int>(leave);
-      for (std::size_t i = 0; i < v.size(); i += 2) {
-        if (!finite(v[i]) || !finite(v[i + 1])) return fail("target: not a finite number");
-        t.path.push_back(Point2d{v[i], v[i + 1]});
-      }
-      for (const auto& o : s.targets) {
-        if (o.id == t.id) return fail("target: duplicate id " + std::to_string(o.id));
-      }
-      s.targets.push_back(t);
-      target_line.push_back(n);
-    } else {
-      return fail("unknown keyword '" + key + "'");
-    }
+    const std::string e = read_line(key, ls, line, n, s, lines);
+    if (!e.empty()) return fail(e);
   }
   if (!header) return "line 1: empty scenario (expected 'eta-scenario 1')";
   if (s.robots.empty()) return "no robot";
-  // Everything must lie in the box (which any line may give); robots outside obstacles.
-  auto at = [](int given, const std::string& what) { return "line " + std::to_string(given) + ": " + what; };
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const auto& r = s.robots[i];
-    if (!s.box.contains(r.start)) return at(robot_line[i], "robot " + std::to_string(r.id) + " starts outside the box");
-    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
-      if (s.obstacles[k].interior_contains(r.start)) {
-        return at(robot_line[i], "robot " + std::to_string(r.id) + " starts inside the obstacle of line " + std::to_string(obstacle_line[k]));
-      }
-    }
-  }
-  for (std::size_t i = 0; i < s.targets.size(); ++i) {
-    for (const auto& p : s.targets[i].path) {
-      if (!s.box.contains(p)) return at(target_line[i], "target " + std::to_string(s.targets[i].id) + " has a waypoint outside the box");
-    }
-  }
+  const std::string placed = check_placement(s, lines);
+  if (!placed.empty()) return placed;
   s.name = "file";
   out = s;
   return "";
