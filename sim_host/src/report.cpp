@@ -164,96 +164,86 @@ nlohmann::ordered_json overflow_json(const MethodResult& m) {
 }
 }  // namespace
 
-void write_json(const RunReport& r, std::ostream& os) {
+namespace {
+
+/// One method's results: per step, per solve, the messages, the overflow counts.
+nlohmann::ordered_json method_json(const MethodResult& m, const SimOptions& options) {
   using Json = nlohmann::ordered_json;
-  Json j;
-  j["scenario"] = r.scenario != nullptr ? r.scenario->name : "";
-  j["seed"] = r.options.seed;
-  j["steps"] = r.options.steps;
-  j["rounds"] = r.options.rounds;
-  j["loss"] = r.loss_spec;
-  if (r.scenario != nullptr) {
-    const auto& b = r.scenario->box;
-    j["box"] = {b.lo.x, b.lo.y, b.hi.x, b.hi.y};
+  Json a;
+  a["name"] = method_name(m.method);
+  a["partial"] = m.partial;
+  if (m.partial) a["stop_reason"] = m.stop_reason;
+  auto list = [&](auto f) {
+    Json l = Json::array();
+    for (const auto& st : m.steps) l.push_back(f(st));
+    return l;
+  };
+  a["covered"] = list([](const StepRecord& s) { return s.covered; });
+  a["known"] = list([](const StepRecord& s) { return s.known; });
+  a["objective"] = list([](const StepRecord& s) { return s.objective; });
+  a["connected"] = list([](const StepRecord& s) { return s.connected; });
+  a["unsolved"] = list([](const StepRecord& s) { return s.unsolved; });
+  a["apart"] = list([](const StepRecord& s) { return s.apart; });
+  a["outside"] = list([](const StepRecord& s) { return s.outside; });
+  a["explored_area"] = list([](const StepRecord& s) { return rounded(s.explored_area, 6); });
+  a["cgo_objective"] = list([](const StepRecord& s) { return s.cgo_objective; });
+  a["round_objective"] = list([](const StepRecord& s) { return Json(s.round_objective); });
+  // Per robot and period (ETA) or per period for the whole team (CGO); and per solve.
+  std::vector<double> solve_us;
+  for (const auto& g : m.solves) solve_us.push_back(g.time_us);
+  a["plan_time_us_median"] = rounded(median(m.plan_us), 1);
+  a["plan_time_us_max"] = rounded(max_of(m.plan_us), 1);
+  a["solve_time_us_median"] = rounded(median(solve_us), 1);
+  a["solve_time_us_max"] = rounded(max_of(solve_us), 1);
+  a["warnings"] = m.warnings;
+  a["violations"] = m.violations;
+  a["conflicts"] = m.conflicts;
+  a["blocked"] = m.blocked;
+  a["frames_per_robot_period"] = rounded(m.frames_per_robot_period, 3);
+  a["bytes_per_robot_period"] = rounded(m.bytes_per_robot_period, 3);
+  a["max_frame_bytes"] = m.max_frame_bytes;
+  a["trace_hash"] = hex(m.trace_hash);
+  a["authenticated"] = options.authenticate;
+  a["attack_injected"] = m.attack_injected;
+  a["attack_accepted"] = m.attack_accepted;
+  a["overflow"] = overflow_json(m);
+  Json dropped;
+  for (std::size_t d = 1; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
+    dropped[wire::to_string(static_cast<wire::Drop>(d))] = m.frames_dropped[d];
   }
-  j["trace_hash"] = hex(r.trace_hash);
-  bool partial = false;
-  for (const auto& m : r.methods) partial = partial || m.partial;
-  j["partial"] = partial;
-  Json methods = Json::array();
-  for (const auto& m : r.methods) {
-    Json a;
-    a["name"] = method_name(m.method);
-    a["partial"] = m.partial;
-    if (m.partial) a["stop_reason"] = m.stop_reason;
-    auto list = [&](auto f) {
-      Json l = Json::array();
-      for (const auto& st : m.steps) l.push_back(f(st));
-      return l;
-    };
-    a["covered"] = list([](const StepRecord& s) { return s.covered; });
-    a["known"] = list([](const StepRecord& s) { return s.known; });
-    a["objective"] = list([](const StepRecord& s) { return s.objective; });
-    a["connected"] = list([](const StepRecord& s) { return s.connected; });
-    a["unsolved"] = list([](const StepRecord& s) { return s.unsolved; });
-    a["apart"] = list([](const StepRecord& s) { return s.apart; });
-    a["outside"] = list([](const StepRecord& s) { return s.outside; });
-    a["explored_area"] = list([](const StepRecord& s) { return rounded(s.explored_area, 6); });
-    a["cgo_objective"] = list([](const StepRecord& s) { return s.cgo_objective; });
-    a["round_objective"] = list([](const StepRecord& s) { return Json(s.round_objective); });
-    // Per robot and period (ETA) or per period for the whole team (CGO); and per solve.
-    std::vector<double> solve_us;
-    for (const auto& g : m.solves) solve_us.push_back(g.time_us);
-    a["plan_time_us_median"] = rounded(median(m.plan_us), 1);
-    a["plan_time_us_max"] = rounded(max_of(m.plan_us), 1);
-    a["solve_time_us_median"] = rounded(median(solve_us), 1);
-    a["solve_time_us_max"] = rounded(max_of(solve_us), 1);
-    a["warnings"] = m.warnings;
-    a["violations"] = m.violations;
-    a["conflicts"] = m.conflicts;
-    a["blocked"] = m.blocked;
-    a["frames_per_robot_period"] = rounded(m.frames_per_robot_period, 3);
-    a["bytes_per_robot_period"] = rounded(m.bytes_per_robot_period, 3);
-    a["max_frame_bytes"] = m.max_frame_bytes;
-    a["trace_hash"] = hex(m.trace_hash);
-    a["authenticated"] = r.options.authenticate;
-    a["attack_injected"] = m.attack_injected;
-    a["attack_accepted"] = m.attack_accepted;
-    a["overflow"] = overflow_json(m);
-    Json dropped;
-    for (std::size_t d = 1; d < static_cast<std::size_t>(wire::Drop::kCount); ++d) {
-      dropped[wire::to_string(static_cast<wire::Drop>(d))] = m.frames_dropped[d];
-    }
-    a["dropped"] = dropped;
-    a["shrinks"] = m.shrinks;
-    a["factorizations"] = m.factorizations;
-    a["forced_factorizations"] = m.forced_factorizations;
-    a["factor_peak"] = m.factor_peak;
-    Json solves = Json::array();
-    for (const auto& g : m.solves) {
-      Json q;
-      q["step"] = g.step;
-      q["who"] = g.group;
-      q["round"] = g.round;
-      q["robots"] = g.robots;
-      q["status"] = milp::to_string(g.status);
-      q["nodes"] = g.nodes;
-      q["pivots"] = g.pivots;
-      q["rows"] = g.rows;
-      q["cols"] = g.cols;
-      q["binaries"] = g.binaries;
-      q["binaries_naive"] = g.binaries_naive;
-      q["objective"] = rounded(g.objective, 1);
-      q["bound"] = rounded(g.bound, 1);
-      q["gap"] = std::isfinite(g.gap) ? Json(rounded(g.gap, 3)) : Json(nullptr);
-      q["alpha"] = g.alpha;
-      q["time_us"] = rounded(g.time_us, 1);
-      solves.push_back(std::move(q));
-    }
-    a["solves"] = std::move(solves);
-    methods.push_back(std::move(a));
+  a["dropped"] = dropped;
+  a["shrinks"] = m.shrinks;
+  a["factorizations"] = m.factorizations;
+  a["forced_factorizations"] = m.forced_factorizations;
+  a["factor_peak"] = m.factor_peak;
+  Json solves = Json::array();
+  for (const auto& g : m.solves) {
+    Json q;
+    q["step"] = g.step;
+    q["who"] = g.group;
+    q["round"] = g.round;
+    q["robots"] = g.robots;
+    q["status"] = milp::to_string(g.status);
+    q["nodes"] = g.nodes;
+    q["pivots"] = g.pivots;
+    q["rows"] = g.rows;
+    q["cols"] = g.cols;
+    q["binaries"] = g.binaries;
+    q["binaries_naive"] = g.binaries_naive;
+    q["objective"] = rounded(g.objective, 1);
+    q["bound"] = rounded(g.bound, 1);
+    q["gap"] = std::isfinite(g.gap) ? Json(rounded(g.gap, 3)) : Json(nullptr);
+    q["alpha"] = g.alpha;
+    q["time_us"] = rounded(g.time_us, 1);
+    solves.push_back(std::move(q));
   }
-  j["methods"] = std::move(methods);
+  a["solves"] = std::move(solves);
+  return a;
+}
+
+/// The ETA methods' link statistics (totals and per directed link).
+nlohmann::ordered_json link_stats_json(const RunReport& r) {
+  using Json = nlohmann::ordered_json;
   Json links = Json::array();
   for (const auto& m : r.methods) {
     if (m.method == Method::Cgo) continue;
@@ -272,7 +262,31 @@ void write_json(const RunReport& r, std::ostream& os) {
     l["links"] = std::move(per);
     links.push_back(std::move(l));
   }
-  j["link_stats"] = std::move(links);
+  return links;
+}
+
+}  // namespace
+
+void write_json(const RunReport& r, std::ostream& os) {
+  using Json = nlohmann::ordered_json;
+  Json j;
+  j["scenario"] = r.scenario != nullptr ? r.scenario->name : "";
+  j["seed"] = r.options.seed;
+  j["steps"] = r.options.steps;
+  j["rounds"] = r.options.rounds;
+  j["loss"] = r.loss_spec;
+  if (r.scenario != nullptr) {
+    const auto& b = r.scenario->box;
+    j["box"] = {b.lo.x, b.lo.y, b.hi.x, b.hi.y};
+  }
+  j["trace_hash"] = hex(r.trace_hash);
+  bool partial = false;
+  for (const auto& m : r.methods) partial = partial || m.partial;
+  j["partial"] = partial;
+  Json methods = Json::array();
+  for (const auto& m : r.methods) methods.push_back(method_json(m, r.options));
+  j["methods"] = std::move(methods);
+  j["link_stats"] = link_stats_json(r);
   // Non-finite numbers are written as null; invalid UTF-8 in a name is replaced, never an error.
   os << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
