@@ -23,6 +23,46 @@ Json num(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 Json rect(const Rect2d& r) { return Json::array({num(r.lo.x), num(r.lo.y), num(r.hi.x), num(r.hi.y)}); }
 Json point(const Point2d& p) { return Json::array({num(p.x), num(p.y)}); }
 
+/// One step of a method for the page: the team before and after, the targets, the explored
+/// ground, the known obstacles and the solve that decided each robot.
+Json step_json(const StepRecord& st, const MethodResult& m) {
+  Json k;
+  k["step"] = st.step;
+  k["covered"] = st.covered;
+  k["known"] = st.known;
+  k["connected"] = st.connected;
+  k["apart"] = st.apart;
+  k["explored_area"] = num(st.explored_area);
+  k["unsolved"] = st.unsolved;
+  Json before = Json::array(), after = Json::array(), targets = Json::array(), explored = Json::array();
+  for (const auto& p : st.before) before.push_back(point(p));
+  for (const auto& p : st.after) after.push_back(point(p));
+  for (std::size_t q = 0; q < st.target_pos.size(); ++q) {
+    targets.push_back(Json{{"id", st.target_id[q]}, {"x", num(st.target_pos[q].x)}, {"y", num(st.target_pos[q].y)},
+                           {"required", st.target_required[q]}, {"known", st.target_known[q] ? 1 : 0},
+                           {"covered", st.target_covered[q] ? 1 : 0}});
+  }
+  for (const auto& e : st.explored) explored.push_back(rect(e));
+  k["before"] = std::move(before);
+  k["after"] = std::move(after);
+  k["targets"] = std::move(targets);
+  k["explored"] = std::move(explored);
+  Json known = Json::array();
+  for (bool b : st.obstacle_known) known.push_back(b ? 1 : 0);
+  k["obstacle_known"] = std::move(known);
+  // The last solve (plan() or a re-solve, or the group's) that decided each robot this step.
+  Json solve = Json::object();
+  for (const GroupSolve& g : m.solves) {
+    if (g.step != st.step) continue;
+    for (std::uint16_t id : g.robot_ids) {
+      solve[std::to_string(id)] = Json{{"status", milp::to_string(g.status)}, {"nodes", g.nodes}, {"objective", num(g.objective)},
+                                       {"gap", num(g.gap)}, {"round", g.round}, {"robots", g.robots}};
+    }
+  }
+  k["solve"] = std::move(solve);
+  return k;
+}
+
 /// The run as the page's data island. Escaped by the JSON library, and every '<' as \u003c, so
 /// that no name can close the <script> element.
 std::string run_json(const RunReport& r) {
@@ -77,43 +117,7 @@ std::string run_json(const RunReport& r) {
     a["frames_received"] = m.robot_frames_received;
     a["warnings"] = m.warnings;
     Json steps = Json::array();
-    for (const StepRecord& st : m.steps) {
-      Json k;
-      k["step"] = st.step;
-      k["covered"] = st.covered;
-      k["known"] = st.known;
-      k["connected"] = st.connected;
-      k["apart"] = st.apart;
-      k["explored_area"] = num(st.explored_area);
-      k["unsolved"] = st.unsolved;
-      Json before = Json::array(), after = Json::array(), targets = Json::array(), explored = Json::array();
-      for (const auto& p : st.before) before.push_back(point(p));
-      for (const auto& p : st.after) after.push_back(point(p));
-      for (std::size_t q = 0; q < st.target_pos.size(); ++q) {
-        targets.push_back(Json{{"id", st.target_id[q]}, {"x", num(st.target_pos[q].x)}, {"y", num(st.target_pos[q].y)},
-                               {"required", st.target_required[q]}, {"known", st.target_known[q] ? 1 : 0},
-                               {"covered", st.target_covered[q] ? 1 : 0}});
-      }
-      for (const auto& e : st.explored) explored.push_back(rect(e));
-      k["before"] = std::move(before);
-      k["after"] = std::move(after);
-      k["targets"] = std::move(targets);
-      k["explored"] = std::move(explored);
-      Json known = Json::array();
-      for (bool b : st.obstacle_known) known.push_back(b ? 1 : 0);
-      k["obstacle_known"] = std::move(known);
-      // The last solve (plan() or a re-solve, or the group's) that decided each robot this step.
-      Json solve = Json::object();
-      for (const GroupSolve& g : m.solves) {
-        if (g.step != st.step) continue;
-        for (std::uint16_t id : g.robot_ids) {
-          solve[std::to_string(id)] = Json{{"status", milp::to_string(g.status)}, {"nodes", g.nodes}, {"objective", num(g.objective)},
-                                           {"gap", num(g.gap)}, {"round", g.round}, {"robots", g.robots}};
-        }
-      }
-      k["solve"] = std::move(solve);
-      steps.push_back(std::move(k));
-    }
+    for (const StepRecord& st : m.steps) steps.push_back(step_json(st, m));
     a["steps"] = std::move(steps);
     methods.push_back(std::move(a));
   }
