@@ -215,6 +215,9 @@ std::uint64_t port_clock(void* ctx) noexcept {
 
 milp::Settings<T> PlannerCore::budgeted_solver_settings() noexcept {
   milp::Settings<T> s = settings_.tuning.solver;
+  s.initial_solution = nullptr;  // the planner's own (build_and_solve_local), never the caller's
+  s.heuristic = nullptr;
+  s.heuristic_ctx = nullptr;
   const PlanningBudget& b = settings_.budget;
   if (b.pivots != 0) {
     const std::uint32_t left = info_.period_pivots < b.pivots ? b.pivots - info_.period_pivots : 0u;

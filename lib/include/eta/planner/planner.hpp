@@ -319,7 +319,8 @@ class PlannerCore {
   /// status) and keeps it in info_.status.
   milp::MilpStatus solve_local(bool fixed, bool claims) noexcept;
   milp::MilpStatus build_and_solve_local(bool fixed, bool claims) noexcept;
-  /// settings_.tuning.solver with the caller's budget left in this period applied.
+  /// settings_.tuning.solver with the budget left in this period applied, and without a start
+  /// point or heuristic (the planner sets its own).
   milp::Settings<Scalar> budgeted_solver_settings() noexcept;
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
