@@ -91,7 +91,7 @@ struct Settings {
   /// nearest integer), one backtrack per step, until the LP is integral or worse than the
   /// incumbent. Dive LPs are not nodes; their pivots count in max_iterations.
   std::uint32_t dive_period = 0;
-  /// After each new incumbent, per integer column whose move by one improves the objective: that
+  /// After each incumbent found, per integer column whose move by one improves the objective: that
   /// column moved, the other integer columns fixed at the incumbent except those sharing a row
   /// with it, one LP (then a dive) over the rest.
   bool improve_incumbent = false;
