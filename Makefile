@@ -89,13 +89,15 @@ quality: deps
 	cmake --build --preset host-release -j $(JOBS) --target eta_sim
 	python3 sim_host/tools/quality.py build/host-release/bin/eta_sim build/host-release/quality
 
-# Re-records the paper scenario's planning calls that the M4 planner benchmark replays (run it
+# Re-records the paper scenario's planning calls that the M4 planner benchmarks replay, one per capacity rung (run it
 # after changing the planner; eta.m4.planner_replay_matches_host then checks bit identity).
 record-m4: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS) --target eta_sim
 	build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --quiet \
 	  --record benchmarks/mcu/paper_calls.inc
+	for rung in medium small; do build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --quiet \
+	  --capacity $$rung --record benchmarks/mcu/paper_calls_$$rung.inc || exit 1; done
 bench: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)

@@ -11,12 +11,19 @@ eta_strict_warnings(eta_bench)
 
 # The MCU planner replay (benchmarks/mcu/bench_planner.cpp) on the host: wall ns per call, for
 # profilers (`valgrind --tool=callgrind build/host-release/bin/eta_bench_planner_replay`). With the
-# default configuration (float, DefaultConfig capacities: what `make record-m4` recorded) it
+# default configuration (float, config.hpp's capacities: what `make record-m4` recorded) each
 # must reproduce the recorded outputs bit for bit, as the M4 image does.
-add_executable(eta_bench_planner_replay mcu/bench_planner.cpp)
-target_link_libraries(eta_bench_planner_replay PRIVATE eta::core)
-eta_strict_warnings(eta_bench_planner_replay)
-if(ETA_CONFIG_DEFINES STREQUAL "")
-  add_test(NAME eta.bench.host_planner_replay_matches_recording COMMAND eta_bench_planner_replay)
-  set_tests_properties(eta.bench.host_planner_replay_matches_recording PROPERTIES PASS_REGULAR_EXPRESSION "mismatches 0")
-endif()
+foreach(rung IN ITEMS default medium small)
+  set(suffix "")
+  if(NOT rung STREQUAL "default")
+    set(suffix "_${rung}")
+  endif()
+  add_executable(eta_bench_planner_replay${suffix} mcu/bench_planner.cpp)
+  target_link_libraries(eta_bench_planner_replay${suffix} PRIVATE eta::core)
+  target_compile_definitions(eta_bench_planner_replay${suffix} PRIVATE ETA_REPLAY_CALLS="paper_calls${suffix}.inc")
+  eta_strict_warnings(eta_bench_planner_replay${suffix})
+  if(ETA_CONFIG_DEFINES STREQUAL "")
+    add_test(NAME eta.bench.host_planner_replay${suffix}_matches_recording COMMAND eta_bench_planner_replay${suffix})
+    set_tests_properties(eta.bench.host_planner_replay${suffix}_matches_recording PROPERTIES PASS_REGULAR_EXPRESSION "mismatches 0")
+  endif()
+endforeach()

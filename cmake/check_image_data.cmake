@@ -1,6 +1,7 @@
-# cmake -DSIZE=arm-none-eabi-size -DIMAGE=file.elf -DMAX_DATA=bytes -P check_image_data.cmake
+# cmake -DSIZE=arm-none-eabi-size -DIMAGE=file.elf -DMAX_DATA=bytes [-DMAX_RAM=bytes] -P check_image_data.cmake
 # Fails if the image's .data (initialised RAM, also stored in flash) exceeds MAX_DATA bytes: a
-# static planner must stay in .bss (zero-initialised), not be copied from flash.
+# static planner must stay in .bss (zero-initialised), not be copied from flash. With MAX_RAM,
+# also fails if its static RAM (.data + .bss) exceeds MAX_RAM bytes.
 execute_process(COMMAND ${SIZE} -A ${IMAGE} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "size failed on ${IMAGE}")
@@ -21,4 +22,8 @@ endif()
 if(data GREATER MAX_DATA)
   message(FATAL_ERROR "${IMAGE}: .data is ${data} bytes (at most ${MAX_DATA}); .bss ${bss}")
 endif()
-message(STATUS "${IMAGE}: .data ${data} bytes, .bss ${bss} bytes")
+math(EXPR ram "${data} + ${bss}")
+if(DEFINED MAX_RAM AND ram GREATER MAX_RAM)
+  message(FATAL_ERROR "${IMAGE}: static RAM (.data + .bss) is ${ram} bytes (at most ${MAX_RAM})")
+endif()
+message(STATUS "${IMAGE}: .data ${data} bytes, .bss ${bss} bytes, static RAM ${ram} bytes")

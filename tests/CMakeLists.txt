@@ -90,10 +90,17 @@ if(CMAKE_CROSSCOMPILING)
     COMMAND ${CMAKE_COMMAND} -DNM=${ETA_MCU_NM} -DIMAGE=$<TARGET_FILE:eta_mcu_image>
             -P ${CMAKE_SOURCE_DIR}/cmake/check_no_heap_symbols.cmake)
   # The production image's start-up (static constructors, then main) runs one planner period on
-  # the null port to a plan: exit 0 (before, the start-up skipped the constructors and the static
-  # planner's views were null: the image faulted in plan()).
-  add_test(NAME eta.${ETA_MCU}.production_image_runs_a_period
-    COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-mcu.sh ${ETA_MCU} $<TARGET_FILE:eta_mcu_image_check>)
+  # the null port to a plan: exit 0 (a start-up that skipped the static constructors would leave
+  # the planner's views null, and the image would fault in plan()).
+  foreach(suffix IN ITEMS "" _medium _small)  # one production image per capacity rung
+    add_test(NAME eta.${ETA_MCU}.production_image${suffix}_runs_a_period
+      COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-mcu.sh ${ETA_MCU} $<TARGET_FILE:eta_mcu_image${suffix}_check>)
+  endforeach()
+  # SmallConfig's promise: the small image's RAM (data + bss) leaves a 64 KiB-SRAM part at least
+  # 24 KiB for the application's own data and the stack.
+  add_test(NAME eta.${ETA_MCU}.small_image_fits_64k_sram_with_24k_to_spare
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_MCU_SIZE} -DIMAGE=$<TARGET_FILE:eta_mcu_image_small> -DMAX_DATA=256 -DMAX_RAM=40960
+            -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)
   add_test(NAME eta.${ETA_MCU}.static_planner_is_bss
     COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_MCU_SIZE} -DIMAGE=$<TARGET_FILE:eta_mcu_image> -DMAX_DATA=256
             -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)

@@ -1,5 +1,5 @@
-// eta_mcu_bench_planner: Planner<DefaultConfig> on the emulated MCU (M4, M7, RV32), replaying every
-// planning call of the paper's scenario as the host simulator recorded it (paper_calls.inc:
+// eta_mcu_bench_planner: the planner on the emulated MCU (M4, M7, RV32), replaying every planning
+// call of the paper's scenario as the host simulator recorded it (ETA_REPLAY_CALLS, paper_calls.inc by default:
 // each robot's state, sensing and received frames per period, and the position the host chose).
 // Counts instructions per planning call under -icount shift=0 (instruction_clock.hpp),
 // and checks that every output is bit-identical to the host's: exit code 1 on a mismatch.
@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <type_traits>
 
 #include "eta/planner/planner.hpp"
 #include "instruction_clock.hpp"
@@ -35,7 +36,10 @@ struct RecObs {
 struct RecFrame {
   unsigned offset, len;
 };
-#include "paper_calls.inc"
+#ifndef ETA_REPLAY_CALLS  // the recording (benchmarks/mcu/CMakeLists.txt: one replay per recording)
+#define ETA_REPLAY_CALLS "paper_calls.inc"
+#endif
+#include ETA_REPLAY_CALLS
 
 constexpr std::size_t kCallCount = sizeof kCalls / sizeof kCalls[0];
 /// A port that serves recorded frames and swallows what the planner sends.
@@ -63,8 +67,13 @@ std::uint64_t replay_now(void*) { return 0; }
 eta::port::RadioCaps replay_caps(void*) { return eta::port::RadioCaps{0, 1}; }
 constexpr eta::port::RadioOps kReplayOps{nullptr, &replay_send, &replay_recv, &replay_now, &replay_caps};
 
-// DefaultConfig, with the explored grid a recording made with ExploredView::Reach needs.
-using BenchConfig = eta::planner::Config<eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes, kGrid>;
+// The recording's capacity rung (sim::Capacity), with the explored grid a recording made with
+// ExploredView::Reach needs.
+using Rung = std::conditional_t<kCapacity == 1, eta::planner::MediumConfig,
+                                std::conditional_t<kCapacity == 2, eta::planner::SmallConfig, eta::planner::DefaultConfig>>;
+constexpr const char* kRungName = kCapacity == 1 ? "MediumConfig" : kCapacity == 2 ? "SmallConfig" : "DefaultConfig";
+using BenchConfig = eta::planner::Config<Rung::kRows, Rung::kCols, Rung::kNnz, Rung::kNodes, kGrid, Rung::kNeighbours,
+                                         Rung::kLocalTargets, Rung::kLocalExplored>;
 eta::planner::Planner<BenchConfig> g_planner;
 std::uint64_t g_plan[kCallCount];
 std::uint64_t g_period[kCallCount];
@@ -165,6 +174,9 @@ int main() {
   settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
   settings.tuning.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
   settings.tuning.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
+  settings.neighbours = static_cast<std::uint8_t>(kNeighbours);
+  settings.local_targets = static_cast<std::uint8_t>(kLocalTargets);
+  settings.local_explored = static_cast<std::uint8_t>(kLocalExplored);
   std::printf("robot step instructions_plan_update instructions_period match\n");
   ReplayResult full;
   if (!replay(settings, true, &full)) return 2;
@@ -182,7 +194,7 @@ int main() {
               static_cast<unsigned long>(qmax));
   std::printf("frames sent per robot period %lu.%02lu, bytes %lu\n", static_cast<unsigned long>(sent / n),
               static_cast<unsigned long>((sent % n) * 100 / n), static_cast<unsigned long>(bytes / n));
-  std::printf("sizeof(Planner<DefaultConfig>) %lu bytes\n", static_cast<unsigned long>(sizeof g_planner));
+  std::printf("sizeof(Planner<%s>) %lu bytes\n", kRungName, static_cast<unsigned long>(sizeof g_planner));
   std::printf("budget unbounded: pivots per period max %lu, scorings per period max %lu\n",
               static_cast<unsigned long>(full.max_pivots), static_cast<unsigned long>(full.max_scorings));
   // The same calls under two PlanningBudgets: outputs differ from the recording (not compared);

@@ -11,6 +11,10 @@ constexpr int kLocalExplorers = 0;
 constexpr int kSearchRestarts = 8;
 constexpr int kSearchRestartCalls = 2;
 constexpr unsigned kGrid = 0;
+constexpr int kCapacity = 0;  // sim::Capacity: default
+constexpr unsigned kNeighbours = 4;
+constexpr unsigned kLocalTargets = 4;
+constexpr unsigned kLocalExplored = 2;
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},
   {1, 0x1.333334p+0f, 0x1.ccccccp+0f, 0x1p+2f},

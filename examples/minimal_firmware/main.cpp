@@ -1,5 +1,7 @@
-// A minimal firmware main: one static Planner<DefaultConfig> running a planning period on the
-// null port, every phase's result checked; exit code 0 when the period produced a plan.
+// A minimal firmware main: one static planner running a planning period on the null port, every
+// phase's result checked; exit code 0 when the period produced a plan. FirmwareConfig is the
+// capacity rung (docs/capacity.md: DefaultConfig, MediumConfig or SmallConfig); eta's MCU builds
+// link one image per rung (ETA_FIRMWARE_CONFIG).
 // Built three ways by eta's ctest (against the installed package on the host, through
 // add_subdirectory, cross-compiled for cortex-m4f against an installed cross build), and it is
 // eta's own production image on the MCU targets (nosys, NDEBUG, no heap: its size, stack use and
@@ -11,8 +13,13 @@
 #include "eta/planner/planner.hpp"
 #include "eta/port/null_port.hpp"
 
+#ifndef ETA_FIRMWARE_CONFIG
+#define ETA_FIRMWARE_CONFIG DefaultConfig
+#endif
+
 namespace {
-eta::planner::Planner<eta::planner::DefaultConfig> g_planner;  // the firmware's planner, static
+using FirmwareConfig = eta::planner::ETA_FIRMWARE_CONFIG;
+eta::planner::Planner<FirmwareConfig> g_planner;  // the firmware's planner, static
 volatile eta::Scalar g_sink;
 }  // namespace
 
@@ -22,7 +29,7 @@ int main() {
   const eta::port::Radio radio = eta::port::null_radio();
   const eta::model::Rect<Scalar> box{{0, 0}, {12, 12}};
   const eta::model::Robot<Scalar> self{0, {1, 3}, 2, Scalar(1.5), 4};
-  if (g_planner.init(radio, eta::planner::PlannerSettings{}) != eta::Status::Ok) return 2;
+  if (g_planner.init(radio, eta::planner::settings_for<FirmwareConfig>()) != eta::Status::Ok) return 2;
   if (g_planner.begin_period(1, self, box, 4) != eta::Status::Ok) return 3;
   // Every phase's result is checked, as firmware should: a distinct exit code per failure. The
   // null port refuses every frame (NotSupported), so share() and exchange() say Full, as they would

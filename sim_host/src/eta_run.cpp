@@ -340,7 +340,11 @@ class EtaRun {
 }  // namespace
 
 std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResult& out) {
-  return EtaRun<RobotMemory>(s, m, o, out).run();
+  switch (o.capacity) {
+    case Capacity::Medium: return EtaRun<MemoryFor<planner::MediumConfig>>(s, m, o, out).run();
+    case Capacity::Small: return EtaRun<MemoryFor<planner::SmallConfig>>(s, m, o, out).run();
+    default: return EtaRun<RobotMemory>(s, m, o, out).run();
+  }
 }
 
 std::string run_eta_remote(const Scenario& s, Method m, const SimOptions& o, const RemoteFactory& make, MethodResult& out) {

@@ -229,6 +229,15 @@ int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers) {
   return conflicts;
 }
 
+const char* to_string(Capacity c) {
+  switch (c) {
+    case Capacity::Default: return "default";
+    case Capacity::Medium: return "medium";
+    case Capacity::Small: return "small";
+    default: return "?";
+  }
+}
+
 planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o) {
   planner::PlannerSettings ps;
   ps.mode = m == Method::Int      ? planner::Mode::Intentions
@@ -239,9 +248,11 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   ps.tuning.solver.max_nodes = o.eta_nodes;
   ps.budget = o.budget;
   ps.weights = s.weights;
-  ps.neighbours = static_cast<std::uint8_t>(s.k);
   ps.authenticate = o.authenticate;
   ps.key = o.key;
+  if (o.capacity == Capacity::Medium) ps = planner::settings_for<planner::MediumConfig>(ps);
+  if (o.capacity == Capacity::Small) ps = planner::settings_for<planner::SmallConfig>(ps);
+  ps.neighbours = static_cast<std::uint8_t>(std::min<int>(s.k, ps.neighbours));
   if (o.exploring) ps = planner::exploring_settings(ps);
   if (o.local_explored >= 0) ps.local_explored = static_cast<std::uint8_t>(o.local_explored);
   if (o.explored_view >= 0) ps.explored_view = static_cast<planner::ExploredView>(o.explored_view);

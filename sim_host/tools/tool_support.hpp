@@ -35,7 +35,7 @@ inline std::uint64_t monotonic_us() {
 
 /// The local MILP's explored-rectangle, search and budget flags, shared by eta_sim and
 /// eta_local_vs_cbc: --preset default|exploring (planner::exploring_settings(); the other flags
-/// override it), --local-explored, --explored-view, --explored-margin, --local-explorers,
+/// override it), --capacity, --local-explored, --explored-view, --explored-margin, --local-explorers,
 /// --search-restarts, --search-restart-calls, --budget-pivots, --budget-scorings.
 inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
   const planner::PlannerSettings planner;
@@ -47,6 +47,17 @@ inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
              opt.exploring = v == "exploring";
              return std::string();
            }, "P");
+  cl.value("--capacity", "ETA methods: the robots' planner capacity: default (planner::DefaultConfig), medium or small "
+           "(MediumConfig, SmallConfig: their MILP memory and settings_for<Config>(); docs/capacity.md)",
+           "--capacity needs default, medium or small", [&opt](const std::string& v) {
+             for (std::uint8_t c = 0; c < static_cast<std::uint8_t>(Capacity::kCount); ++c) {
+               if (v == to_string(static_cast<Capacity>(c))) {
+                 opt.capacity = static_cast<Capacity>(c);
+                 return std::string();
+               }
+             }
+             return std::string("--capacity needs default, medium or small");
+           }, "C");
   cl.value("--explored-view", "ETA methods: closest (the stored rectangles closest to self; the default) or reach (the "
            "largest explored rectangles within self's reach, from the grid)",
            "--explored-view needs closest or reach", [&opt](const std::string& v) {

@@ -388,16 +388,38 @@ class PlannerCore {
   std::uint8_t rx_[wire::kMaxFrameBytes] = {};  ///< any frame up to the largest MTU the format allows
 };
 
-/// Grid: cells per side of the explored grid (0: none, ExploredView::Reach unsupported;
-/// 64: 512 B, cells of box / 64).
-template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes, std::size_t Grid = 0>
+/// A planner's capacity: the local MILP's rows, columns, nonzeros and branch-and-bound node pool,
+/// the explored grid's cells per side (Grid 0: none, ExploredView::Reach unsupported; 64: 512 B,
+/// cells of box / 64), and the local problem that capacity is sized for (settings_for<Config>()):
+/// k neighbours, targets and explored rectangles. A local problem that does not fit anyway is
+/// shrunk (Telemetry::shrinks), never refused.
+template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes, std::size_t Grid = 0,
+          std::size_t Neighbours = kMaxNeighbours, std::size_t LocalTargets = 4, std::size_t LocalExplored = 2>
 struct Config {
   static constexpr std::size_t kRows = Rows, kCols = Cols, kNnz = Nnz, kNodes = Nodes, kGrid = Grid;
+  static constexpr std::size_t kNeighbours = Neighbours, kLocalTargets = LocalTargets, kLocalExplored = LocalExplored;
+  static_assert(Neighbours >= 1 && Neighbours <= kMaxNeighbours, "k: 1..ETA_MAX_NEIGHBOURS");
+  static_assert(LocalTargets <= kMaxTargets && LocalExplored <= kMaxExplored, "local caps within the stores");
 };
-/// The MCU default: the capacities of config.hpp, no explored grid.
+/// The capacity ladder (docs/capacity.md measures each rung: RAM, flash, stack, instructions and
+/// what the team covers with it).
+/// The default: the capacities of config.hpp, self + 4 neighbours, 4 targets, 2 explored rectangles.
 using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+/// Self + 3 neighbours, 3 targets, 2 explored rectangles.
+using MediumConfig = Config<320, 160, 1088, 60, 0, (kMaxNeighbours < 3 ? kMaxNeighbours : 3), 3, 2>;
+/// Self + 2 neighbours, 2 targets, 1 explored rectangle: fits a 64 KiB-SRAM part beside its application.
+using SmallConfig = Config<160, 80, 544, 24, 0, (kMaxNeighbours < 2 ? kMaxNeighbours : 2), 2, 1>;
 /// DefaultConfig with the 64 x 64 explored grid (512 B) that exploring_settings() needs.
 using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
+
+/// `base` with the local problem Cfg is sized for (neighbours, local_targets, local_explored).
+template <typename Cfg>
+constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{}) noexcept {
+  base.neighbours = static_cast<std::uint8_t>(Cfg::kNeighbours);
+  base.local_targets = static_cast<std::uint8_t>(Cfg::kLocalTargets);
+  base.local_explored = static_cast<std::uint8_t>(Cfg::kLocalExplored);
+  return base;
+}
 
 /// `base` with the opt-in that explores most: the local MILP's explored rectangles are the
 /// largest explored ground within self's reach (the grid: a Config with Grid > 0 such as

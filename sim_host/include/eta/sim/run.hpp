@@ -37,6 +37,11 @@ std::string parse_auth_key(const std::string& hex, wire::AuthKey& out);
 /// The simulation's team key when none is given: derived from the seed (a test key, not a secret).
 wire::AuthKey simulation_key(std::uint64_t seed);
 
+/// The capacity rung every simulated robot plans in (planner::DefaultConfig, MediumConfig or
+/// SmallConfig: its MILP memory and settings_for<Config>(); docs/capacity.md).
+enum class Capacity : std::uint8_t { Default = 0, Medium, Small, kCount };
+const char* to_string(Capacity c);
+
 struct SimOptions {
   int steps = 5;
   std::uint64_t seed = 1;
@@ -50,6 +55,7 @@ struct SimOptions {
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
   bool exploring = false;          ///< ETA: planner::exploring_settings() first (the fields here override it)
+  Capacity capacity = Capacity::Default;  ///< ETA: the robots' planner capacity (k is the scenario's, at most the rung's)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
   int search_restart_calls = -1;   ///< ETA: PlannerSettings::search_restart_calls (-1: the planner's default)
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)

@@ -33,7 +33,9 @@ struct LocalMemory {
 inline constexpr std::size_t kSimGrid = 64;
 /// What Planner<DefaultConfig> has on the MCU: every simulated robot plans in that capacity
 /// (plus its own kSimGrid explored grid, which the default ExploredView does not read).
-using RobotMemory = LocalMemory<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+template <typename Cfg>
+using MemoryFor = LocalMemory<Cfg::kRows, Cfg::kCols, Cfg::kNnz, Cfg::kNodes>;
+using RobotMemory = MemoryFor<planner::DefaultConfig>;
 
 /// The planner's solves so far that gave no answer (milp::has_solution false), from its telemetry.
 std::uint32_t solves_without_answer(const planner::Telemetry& t);
