@@ -68,7 +68,33 @@ test: test-host-release test-mcu test-determinism test-fuzz test-max-config test
 clean:
 	rm -rf build
 
-.PHONY: bench bench-m4 record-m4 loss-sweep quality stress
+.PHONY: bench bench-m4 record-m4 loss-sweep quality stress results
+# Every published figure (scripts/results.py): builds the host and the MCU targets, measures them
+# (footprint, stack, replays per capacity rung, the paper run, the solver's instances, host
+# timing, the quality and capacity benchmarks, the loss sweep, the stress worlds) into
+# docs/results/*.json, then writes the tables of README.md and docs/*.md from them. About 40
+# minutes. ctest checks the deterministic ones.
+RESULT_MCUS = cortex-m4f cortex-m7 rv32imac
+results: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS)
+	for p in $(RESULT_MCUS); do cmake --preset $$p >/dev/null && cmake --build --preset $$p -j $(JOBS) || exit 1; done
+	mkdir -p docs/results
+	for p in $(RESULT_MCUS); do python3 scripts/results.py measure-mcu $$p build/$$p docs/results/$$p.json || exit 1; done
+	python3 scripts/results.py measure-host build/host-release docs/results/host.json
+	python3 scripts/results.py bench build/host-release docs/results/host-timing.json
+	python3 sim_host/tools/quality.py build/host-release/bin/eta_sim build/host-release/quality
+	cp build/host-release/quality/quality.json docs/results/quality.json
+	cp build/host-release/quality/quality.svg docs/quality.svg
+	python3 scripts/results.py capacity-quality build/host-release/bin/eta_sim docs/results/capacity-quality.json
+	python3 sim_host/tools/loss_sweep.py build/host-release/bin/eta_sim build/host-release/loss_sweep --steps 5 --seeds 3
+	cp build/host-release/loss_sweep/loss_sweep.json docs/results/loss-sweep.json
+	cp build/host-release/loss_sweep/loss_sweep.svg docs/loss_sweep.svg
+	python3 sim_host/tools/stress.py build/host-release/bin/eta_sim build/host-release/stress --seeds 3
+	cp build/host-release/stress/stress.json docs/results/stress.json
+	python3 scripts/results.py solver-stages build/host-release docs/results/solver-stages.json
+	python3 scripts/results.py render
+
 # World stress under the default trap handler: worlds past every capacity, 3 seeds each, and
 # teams of 256 and 1,024 robots (table in build/host-release/stress/stress.md; a report).
 stress: deps
@@ -102,7 +128,7 @@ bench: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)
 	build/host-release/bin/eta_bench_milp
-	build/host-release/bin/eta_bench --json build/host-release/bench.json $$( [ -x build/cortex-m4f/bin/eta_mcu_bench_planner ] && echo --m4-build build/cortex-m4f )
+	build/host-release/bin/eta_bench --json build/host-release/bench.json
 
 bench-m4: deps
 	cmake --preset cortex-m4f >/dev/null

@@ -6,7 +6,6 @@ eta_strict_warnings(eta_bench_milp)
 
 add_executable(eta_bench bench.cpp)
 target_link_libraries(eta_bench PRIVATE eta::sim_host)
-target_compile_definitions(eta_bench PRIVATE ETA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 eta_strict_warnings(eta_bench)
 
 # The MCU planner replay (benchmarks/mcu/bench_planner.cpp) on the host: wall ns per call, for

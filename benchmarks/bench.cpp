@@ -18,7 +18,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -141,17 +140,16 @@ void write_scaling_svg(const std::string& path, const std::vector<std::pair<int,
 }
 
 const char* kUsage =
-    "usage: eta_bench [--json FILE] [--m4-build DIR] [--quick] [--scaling-svg FILE]\n"
-    "  --json FILE         the figures as JSON (keys in the README)\n"
-    "  --m4-build DIR      a cortex-m4f build directory: runs its planner replay under QEMU and reads\n"
-    "                      the production image's size and the stack analysis\n"
+    "usage: eta_bench [--json FILE] [--quick] [--scaling-svg FILE]\n"
+    "  --json FILE         the figures as JSON (scripts/results.py bench reads it)\n"
+
     "  --quick             fewer periods and no 512/1024-robot scaling runs (smoke test)\n"
     "  --scaling-svg FILE  the scaling plot (default: scaling.svg next to the JSON, else none)\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string json_file, m4_dir, svg_file;
+  std::string json_file, svg_file;
   bool quick = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -160,8 +158,6 @@ int main(int argc, char** argv) {
       return 0;
     } else if (a == "--json" && i + 1 < argc) {
       json_file = argv[++i];
-    } else if (a == "--m4-build" && i + 1 < argc) {
-      m4_dir = argv[++i];
     } else if (a == "--scaling-svg" && i + 1 < argc) {
       svg_file = argv[++i];
     } else if (a == "--quick") {
@@ -249,37 +245,6 @@ int main(int argc, char** argv) {
   }
   std::system(("rm -rf " + tmp).c_str());
 
-  // ---- the emulated Cortex-M4 ----
-  std::optional<double> m4_med, m4_max, m4_text, m4_data, m4_bss, m4_stack;
-  double planner_bytes = static_cast<double>(sizeof(eta::planner::Planner<eta::planner::DefaultConfig>));  // host
-  if (!m4_dir.empty()) {
-    const std::string root = std::string(ETA_SOURCE_DIR);
-    const std::string rep = run_capture(root + "/scripts/qemu-mcu-icount.sh m4 " + m4_dir + "/bin/eta_mcu_bench_planner 2>&1");
-    std::smatch mt;
-    if (std::regex_search(rep, mt, std::regex("planning call \\(plan \\+ exchange \\+ update\\): median (\\d+) p90 (\\d+) max (\\d+)"))) {
-      m4_med = std::stod(mt[1]);
-      m4_max = std::stod(mt[3]);
-    }
-    if (std::regex_search(rep, mt, std::regex("sizeof\\(Planner<DefaultConfig>\\) (\\d+) bytes"))) planner_bytes = std::stod(mt[1]);  // on the M4
-    std::printf("emulated Cortex-M4 (QEMU mps2-an386, -icount shift=0), Planner<DefaultConfig> replaying the paper scenario:\n%s",
-                rep.substr(rep.find("planning calls") == std::string::npos ? 0 : rep.find("planning calls")).c_str());
-    const std::string size = run_capture("arm-none-eabi-size " + m4_dir + "/bin/eta_mcu_image 2>&1");
-    if (std::regex_search(size, mt, std::regex("\\n\\s*(\\d+)\\s+(\\d+)\\s+(\\d+)"))) {
-      m4_text = std::stod(mt[1]);
-      m4_data = std::stod(mt[2]);
-      m4_bss = std::stod(mt[3]);
-    }
-    const std::string stack = run_capture("cd " + m4_dir + " && ctest -R stack_depth -V 2>&1");
-    const std::regex bytes_re("(\\d+) bytes: ");
-    std::sregex_iterator it(stack.begin(), stack.end(), bytes_re);
-    double worst = 0;
-    for (; it != std::sregex_iterator(); ++it) worst = std::max(worst, std::stod((*it)[1]));
-    if (worst > 0) m4_stack = worst;
-    if (m4_med) std::printf("  at 168 MHz, assuming 1 instruction per cycle (no wait states): median %.1f ms, max %.1f ms\n", *m4_med / 168e3, *m4_max / 168e3);
-    if (m4_text) std::printf("  production image: text %.0f B, data %.0f B, bss %.0f B; worst-case stack %.0f B\n\n", *m4_text, *m4_data, *m4_bss,
-                             m4_stack ? *m4_stack : 0.0);
-  }
-
   // ---- scaling at constant density ----
   std::printf("scaling (generated scenarios, constant density, Planner<DefaultConfig> capacity, %s):\n", quick ? "3 periods" : "5 periods");
   std::printf("%8s %16s %16s %12s %14s\n", "robots", "eta_us_median", "frames/robot", "cgo_us", "wall_s");
@@ -339,10 +304,7 @@ int main(int argc, char** argv) {
       << ",\n  \"cgo_over_eta\": " << num_or_null(cgo_over_eta) << ",\n  \"cbc_over_eta_solver\": " << num_or_null(cbc_ratio)
       << ",\n  \"cbc_instances\": " << cbc_total
       << ",\n  \"cbc_both_optimal\": " << cbc_compared << ",\n  \"cbc_same_optimum\": " << cbc_agree
-      << ",\n  \"m4_instructions_median\": " << num_or_null(m4_med, 0) << ",\n  \"m4_instructions_max\": " << num_or_null(m4_max, 0)
-      << ",\n  \"footprint\": {\"planner_bytes\": " << planner_bytes
-      << ", \"m4_text\": " << num_or_null(m4_text, 0) << ", \"m4_data\": " << num_or_null(m4_data, 0) << ", \"m4_bss\": "
-      << num_or_null(m4_bss, 0) << ", \"m4_stack_max\": " << num_or_null(m4_stack, 0) << "},\n  \"scaling\": [";
+      << ",\n  \"scaling\": [";
     for (std::size_t k = 0; k < scale.size(); ++k) {
       const auto& s = scale[k];
       f << (k ? ", " : "") << "{\"robots\": " << s.robots << ", \"eta_plan_us_median\": " << num_or_null(s.eta_us)

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Worst-case stack depth from GCC's -fcallgraph-info=su output (.ci files, VCG format).
 
-usage: stack_depth.py ROOTS FILE.ci [FILE.ci ...]   (ROOTS: substrings separated by '|')
+usage: stack_depth.py ROOTS FILE.ci [FILE.ci ...]   (ROOTS: substrings separated by '|', or
+       "library": the library's entry points, LIBRARY_ROOTS, as ctest and scripts/results.py use them)
 Prints the deepest call chain below every function whose demangled label contains
 ROOT_SUBSTRING, with the bytes of each frame. Exits 1 if the graph has a cycle (recursion makes
 the depth unbounded) or a frame of dynamic size; calls to functions outside the given files
@@ -10,6 +11,10 @@ the depth unbounded) or a frame of dynamic size; calls to functions outside the 
 import re
 import sys
 
+# The entry points of eta_core whose stack is bounded (ctest eta.<mcu>.stack_depth_bounded) and
+# published (docs/benchmarks.md).
+LIBRARY_ROOTS = ("eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|"
+                 "eta::model::add_explored(|eta::planner::PlannerCore::|eta::model::complete_lp_positions")
 NODE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
 EDGE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
 
@@ -23,6 +28,8 @@ def main(argv):
         print(__doc__)
         return 2
     root_text, files = argv[1], argv[2:]
+    if root_text == "library":
+        root_text = LIBRARY_ROOTS
     size, label, dynamic, calls = {}, {}, set(), {}
     for path in files:
         text = open(path, encoding="utf-8", errors="replace").read()

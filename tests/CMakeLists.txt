@@ -118,8 +118,15 @@ if(CMAKE_CROSSCOMPILING)
   endforeach()
   add_test(NAME eta.${ETA_MCU}.stack_depth_bounded
     COMMAND ${CMAKE_COMMAND} -E env ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/stack_depth.py
-            "eta::milp::solve(|eta::model::rectilinear_distance(|eta::model::evaluate(|eta::model::validate(|eta::model::add_explored(|eta::planner::PlannerCore::|eta::model::complete_lp_positions"
-            ${eta_core_callgraphs})
+            library ${eta_core_callgraphs})
+  # The published figures of this target (docs/results/<preset>.json: image sizes, stack, replay
+  # instructions per capacity rung) are what this build measures.
+  get_filename_component(eta_build_name ${CMAKE_BINARY_DIR} NAME)
+  if(eta_build_name MATCHES "^(cortex-m4f|cortex-m7|rv32imac)$")
+    add_test(NAME eta.${ETA_MCU}.documented_results_match_this_build
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/results.py check-build ${eta_build_name} ${CMAKE_BINARY_DIR})
+    set_tests_properties(eta.${ETA_MCU}.documented_results_match_this_build PROPERTIES TIMEOUT 900)
+  endif()
   # A firmware project consuming the installed cross build (examples/minimal_firmware).
   if(ETA_MCU STREQUAL "m4")
     add_test(NAME eta.package.cortex_m4f_example_against_installed_cross_build
@@ -373,6 +380,20 @@ if(NOT CMAKE_CROSSCOMPILING AND UNIX)
               -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package_${mode} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_package.cmake)
     set_tests_properties(eta.package.host_example_${mode} PROPERTIES TIMEOUT 600)
   endforeach()
+  # The published figures (scripts/results.py): every generated block of README.md and docs/*.md
+  # is what docs/results/*.json gives, and this build measures what docs/results/host.json says
+  # (the paper run's trace hashes and frames, the solver's nodes and pivots on the shared instances).
+  get_filename_component(eta_build_name ${CMAKE_BINARY_DIR} NAME)
+  add_test(NAME eta.docs.pages_match_the_results
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/results.py render --check)
+  add_test(NAME eta.docs.hand_edited_figure_fails_the_check
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_results_tamper.py ${CMAKE_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/results_tamper)
+  if(eta_build_name STREQUAL "host-release")
+    add_test(NAME eta.docs.host_results_match_this_build
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/results.py check-build host ${CMAKE_BINARY_DIR})
+    set_tests_properties(eta.docs.host_results_match_this_build PROPERTIES TIMEOUT 600)
+  endif()
   # lib/ includes only lib/include, the allowed standard headers and Eigen (no port, no sim_host).
   add_test(NAME eta.lib.includes_stay_inside_lib
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_includes.py ${CMAKE_SOURCE_DIR})

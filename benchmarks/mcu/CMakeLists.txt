@@ -1,4 +1,4 @@
-# The MCU solver benchmark image (semihosted). Run it with scripts/qemu-mcu-icount.sh; see README.
+# The MCU solver benchmark image (semihosted). Run it with scripts/qemu-mcu-icount.sh; see docs/benchmarks.md.
 add_executable(eta_mcu_bench bench_solver.cpp)
 target_include_directories(eta_mcu_bench PRIVATE ${CMAKE_SOURCE_DIR}/sim_host/include)
 target_link_libraries(eta_mcu_bench PRIVATE eta::core)

@@ -6,10 +6,6 @@
 // add_subdirectory, cross-compiled for cortex-m4f against an installed cross build), and it is
 // eta's own production image on the MCU targets (nosys, NDEBUG, no heap: its size, stack use and
 // the absence of any allocator are checked at build time).
-#include "eta/containers/fixed_vector.hpp"
-#include "eta/milp/solver.hpp"
-#include "eta/model/evaluator.hpp"
-#include "eta/model/geometry.hpp"
 #include "eta/planner/planner.hpp"
 #include "eta/port/null_port.hpp"
 
@@ -31,9 +27,8 @@ int main() {
   const eta::model::Robot<Scalar> self{0, {1, 3}, 2, Scalar(1.5), 4};
   if (g_planner.init(radio, eta::planner::settings_for<FirmwareConfig>()) != eta::Status::Ok) return 2;
   if (g_planner.begin_period(1, self, box, 4) != eta::Status::Ok) return 3;
-  // Every phase's result is checked, as firmware should: a distinct exit code per failure. The
-  // null port refuses every frame (NotSupported), so share() and exchange() say Full, as they would
-  // on a radio that refused a frame; anything else is a failure.
+  // A distinct exit code per failure. The null port refuses every frame, so share() and
+  // exchange() say Full, as on a radio that refused a frame: a lost frame, not a failure.
   auto sent = [](eta::Status st) { return st == eta::Status::Ok || st == eta::Status::Full; };
   if (g_planner.observe_target(eta::model::Target<Scalar>{0, {1, 7}, 1}) != eta::Status::Ok) return 4;
   if (g_planner.observe_obstacle(eta::model::Rect<Scalar>{{0, 4}, {5, 6}}) != eta::Status::Ok) return 5;

@@ -1,7 +1,7 @@
 // eta_fil_robot: the robot firmware of the firmware-in-the-loop team (one image, one QEMU
 // netduinoplus2 per robot). It plans with a static Planner<DefaultConfig> on its own radio port:
 // SerialLink over USART1, to the medium (sim_host's eta_team --port m4), which is also its world
-// and its clock (eta/port/sitl.hpp). The period loop is the README's planner section, one step
+// and its clock (eta/port/sitl.hpp). The period loop is docs/porting.md's schedule, one step
 // per phase boundary the medium announces:
 //   Begin + Observe     begin_period(), observe_*()
 //   Go share            share()

@@ -17,7 +17,7 @@ Within a period (the most rounds, --cgo-reference): the team objective of the pl
 after each round, against CGO's plan for the same world.
 
 usage: quality.py ETA_SIM OUTDIR [--seeds N] [--periods N] [--rounds-max R] [--cgo-nodes N]
-writes OUTDIR/quality.json, OUTDIR/quality.md (the README's tables) and OUTDIR/quality.svg"""
+writes OUTDIR/quality.json, OUTDIR/quality.md (docs/benchmarks.md's tables, through scripts/results.py) and OUTDIR/quality.svg"""
 import argparse
 import json
 import os
@@ -46,6 +46,44 @@ def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=Fa
         d = json.load(fh)
     b = d["box"]
     return d["methods"][0], r.stderr.count("warning:"), (b[2] - b[0]) * (b[3] - b[1])
+
+
+def tables(result):
+    """The markdown tables of a quality.json (docs/benchmarks.md includes them through scripts/results.py)."""
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | team objective of CGO's | known | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+             % (result["seeds"], result["periods"]), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for m in METHODS:
+        t = result["methods"][m]
+        st = t["status"]
+        lines.append("| %s | %d | %s | %s | %d | %.1f%% | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
+            LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-",
+            "%.3f" % t["objective_vs_cgo"] if t["objective_vs_cgo"] is not None else "-", t["known"],
+            100.0 * t["covered"] / t["known"] if t["known"] else 0,
+            t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
+            100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
+            ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
+            st.get("optimal", 0), sum(st.values()), st.get("invalid_input", 0)))
+    lines.append("")
+    c = result["cgo"]
+    lines.append("CGO (%d nodes per group solve) proved %d of its %d group solves optimal; on %d of them (%.1f%%) the covered-target "
+                 "term is proven (no solution covers more targets); %d ended without an incumbent; relative gap of the unproven ones: median %s, max %s."
+                 % (c["nodes"], c["proven"], c["solves"], c["t_proven"], 100.0 * c["t_proven"] / max(1, c["solves"]), c["no_incumbent"],
+                    "%.2g" % c["gap_median"] if c["gap_median"] is not None else "-",
+                    "%.2g" % c["gap_max"] if c["gap_max"] is not None else "-"))
+    lines.append("")
+    lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) |")
+    lines.append("|---|---|---|---|")
+    for r in result["rounds"]:
+        lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
+    lines.append("")
+    ap = result["after_plan"]
+    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) | of CGO's on the same world (after plan(): %.3f) | periods below 95%% of CGO's (after plan(): %d) |"
+                 % (result["periods_measured"], result["rounds_max"], ap["mean_objective"], ap["of_cgo"], ap["below_95_of_cgo"]))
+    lines.append("|---|---|---|---|---|---|---|---|")
+    for c in result["convergence"]:
+        lines.append("| %d | %d | %d | %d | %d | %.0f | %.3f | %d |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"],
+                                                             c["mean_objective"], c["of_cgo"], c["below_95_of_cgo"]))
+    return lines
 
 
 def main():
@@ -146,43 +184,13 @@ def main():
     result["cgo"] = {"nodes": a.cgo_nodes, "solves": cgo_solves, "proven": cgo_proven, "t_proven": cgo_t_proven,
                      "no_incumbent": cgo_no_incumbent,
                      "gap_median": cgo_gaps[len(cgo_gaps) // 2] if cgo_gaps else None, "gap_max": cgo_gaps[-1] if cgo_gaps else None}
+    result["after_plan"] = {"mean_objective": statistics.mean(x[0] for x in within) if within else 0,
+                            "of_cgo": sum(x[0] for x in within) / sum(reference) if reference else 0,
+                            "below_95_of_cgo": sum(1 for x, c in zip(within, reference) if x[0] < 0.95 * c)}
+    result["rounds_max"] = a.rounds_max
     with open(os.path.join(a.out, "quality.json"), "w") as fh:
         json.dump(result, fh, indent=1)
-    # Tables.
-    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | team objective of CGO's | known | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
-             % (a.seeds, a.periods), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for m in METHODS:
-        t = result["methods"][m]
-        st = t["status"]
-        lines.append("| %s | %d | %s | %s | %d | %.1f%% | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
-            LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-",
-            "%.3f" % t["objective_vs_cgo"] if t["objective_vs_cgo"] is not None else "-", t["known"],
-            100.0 * t["covered"] / t["known"] if t["known"] else 0,
-            t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
-            100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
-            ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
-            st.get("optimal", 0), sum(st.values()), st.get("invalid_input", 0)))
-    lines.append("")
-    c = result["cgo"]
-    lines.append("CGO (%d nodes per group solve) proved %d of its %d group solves optimal; on %d of them (%.1f%%) the covered-target "
-                 "term is proven (no solution covers more targets); %d ended without an incumbent; relative gap of the unproven ones: median %s, max %s."
-                 % (c["nodes"], c["proven"], c["solves"], c["t_proven"], 100.0 * c["t_proven"] / max(1, c["solves"]), c["no_incumbent"],
-                    "%.2g" % c["gap_median"] if c["gap_median"] is not None else "-",
-                    "%.2g" % c["gap_max"] if c["gap_max"] is not None else "-"))
-    lines.append("")
-    lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) |")
-    lines.append("|---|---|---|---|")
-    for r in rounds:
-        lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
-    lines.append("")
-    plan_of_cgo = sum(x[0] for x in within) / sum(reference) if reference else 0
-    plan_below = sum(1 for x, c in zip(within, reference) if x[0] < 0.95 * c)
-    lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) | of CGO's on the same world (after plan(): %.3f) | periods below 95%% of CGO's (after plan(): %d) |"
-                 % (len(within), a.rounds_max, statistics.mean(x[0] for x in within) if within else 0, plan_of_cgo, plan_below))
-    lines.append("|---|---|---|---|---|---|---|---|")
-    for c in conv:
-        lines.append("| %d | %d | %d | %d | %d | %.0f | %.3f | %d |" % (c["round"], c["better"], c["equal"], c["worse"], c["two_cycles"],
-                                                             c["mean_objective"], c["of_cgo"], c["below_95_of_cgo"]))
+    lines = tables(result)
     with open(os.path.join(a.out, "quality.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))

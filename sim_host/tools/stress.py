@@ -106,6 +106,29 @@ def overflow_text(o):
     return ", ".join(f"{k} {o[k]}" for k in keys if o.get(k))
 
 
+def tables(rows):
+    """The summary of a stress.json: per world and method, over its seeds (docs/reliability.md shows it
+    through scripts/results.py)."""
+    summary = ["| world | robots | method | seeds x periods | violations | failed runs | covered / known | overflows counted (min-max per run) |",
+               "|---|---|---|---|---|---|---|---|"]
+    for name in WORLDS:
+        mine = [r for r in rows if r["world"] == name]
+        if not mine:
+            continue
+        robots = WORLDS[name][0].split("robots=")[1].split(",")[0] if "robots=" in WORLDS[name][0] else \
+            WORLDS[name][0].split(":")[1]
+        for method in ["int", "dir", "intdir", "intdirtgt", "cgo"]:
+            ms = [m for r in mine for m in r["methods"] if m["name"] == method]
+            if not ms:
+                continue
+            totals = [m["overflow"]["total"] for m in ms]
+            bad = sum(1 for r in mine if r["problems"])
+            summary.append(f"| {name} | {robots} | {method} | {len(ms)} x {ms[0]['periods']} | {sum(m['violations'] for m in ms)} | "
+                           f"{bad} | {sum(m['covered'] for m in ms):,} / {sum(m['known'] for m in ms):,} | "
+                           f"{min(totals):,}-{max(totals):,} |")
+    return summary
+
+
 def main():
     args = sys.argv[1:]
     if len(args) < 2:
@@ -141,24 +164,7 @@ def main():
             lines.append(f"| {r['world']} | {r['seed']} | {m['name']} | {m['periods']} | {m['violations']} | "
                          f"{m['covered']} / {m['known']} | {m['unsolved']} | {m['overflow']['total']} | {r['seconds']} |")
     failed = [r for r in rows if r["problems"]]
-    # The summary: per world and method, over its seeds.
-    summary = ["| world | robots | method | seeds x periods | violations | failed runs | covered / known | overflows counted (min-max per run) |",
-               "|---|---|---|---|---|---|---|---|"]
-    for name in WORLDS:
-        mine = [r for r in rows if r["world"] == name]
-        if not mine:
-            continue
-        robots = WORLDS[name][0].split("robots=")[1].split(",")[0] if "robots=" in WORLDS[name][0] else \
-            WORLDS[name][0].split(":")[1]
-        for method in ["int", "dir", "intdir", "intdirtgt", "cgo"]:
-            ms = [m for r in mine for m in r["methods"] if m["name"] == method]
-            if not ms:
-                continue
-            totals = [m["overflow"]["total"] for m in ms]
-            bad = sum(1 for r in mine if r["problems"])
-            summary.append(f"| {name} | {robots} | {method} | {len(ms)} x {ms[0]['periods']} | {sum(m['violations'] for m in ms)} | "
-                           f"{bad} | {sum(m['covered'] for m in ms):,} / {sum(m['known'] for m in ms):,} | "
-                           f"{min(totals):,}-{max(totals):,} |")
+    summary = tables(rows)
     lines = summary + ["", "Every run:", ""] + lines
     lines.append("")
     lines.append(f"{len(rows)} runs, {len(failed)} failed" + "".join(

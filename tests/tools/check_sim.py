@@ -62,7 +62,7 @@ for name, m in methods.items():
     check(len(m["covered"]) == 5 and len(m["known"]) == 5, "%s: five steps" % name)
 # The paper's Table II: with target assignment, and centrally, every known target is covered.
 # (Which targets become known depends on each method's own moves: ETA and CGO are compared on
-# coverage in the README, over many scenarios, not asserted step by step on one.)
+# coverage in docs/benchmarks.md, over many scenarios, not asserted step by step on one.)
 for name in ("intdirtgt", "cgo"):
     cov, known = methods[name]["covered"], methods[name]["known"]
     check(cov == known, "%s covers every target it knows at every step (%s of %s)" % (name, cov, known))

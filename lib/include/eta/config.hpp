@@ -22,7 +22,7 @@
 #endif
 // The local MILP of self + 4 neighbours, 4 targets, 2 explored rectangles and every known
 // obstacle: the paper's scenario needs up to 434 rows, 210 columns, 1,382 nonzeros; generated
-// scenarios of the same density up to about 500 / 230 / 1,600 (README, planner section).
+// scenarios of the same density up to about 500 / 230 / 1,600 (docs/model.md, "Local problem sizes").
 #ifndef ETA_MILP_MAX_ROWS         // rows of the local MILP
 #define ETA_MILP_MAX_ROWS 512
 #endif

@@ -58,7 +58,7 @@ template <typename T>
 const SearchExtensions<T>* extended_search() noexcept;
 
 /// How solve() searches. Limits first, then tolerances, then the search's stages. Defaults suit
-/// a general MILP; README ("Solver numbers") gives what each stage measured on MIPLIB 3 and the planner.
+/// a general MILP; docs/solver.md ("Solver numbers") gives what each stage measured on MIPLIB 3 and the planner.
 template <typename T>
 struct Settings {
   // Limits: whichever is reached first stops the search with an ...Feasible / ...NoIncumbent status.

@@ -45,7 +45,7 @@ enum class ExploredView : std::uint8_t {
   Closest = 0,
   /// The largest rectangles of explored ground within self's reach this period, from the
   /// explored grid (never full; needs Config's Grid > 0, else init() says NotSupported), largest
-  /// first. exploring_settings() uses it; README ("Why the teams explore little") gives what it costs and gains.
+  /// first. exploring_settings() uses it; docs/simulator.md ("Why the teams explore little") gives what it costs and gains.
   Reach,
   kCount
 };
@@ -57,7 +57,7 @@ inline constexpr std::uint8_t kEveryCall = 255;
 
 /// The solver settings every local solve starts from: milp::Settings with 20 nodes, 200,000
 /// pivots, the heuristic every 5 nodes, incumbent improvement on, the dives' and the
-/// improvement's pivots at most 10% of the tree's; no opt-in stage (README, "The local optimum", measures them).
+/// improvement's pivots at most 10% of the tree's; no opt-in stage (docs/simulator.md measures them).
 constexpr milp::Settings<Scalar> local_solver_settings() noexcept {
   milp::Settings<Scalar> s;
   s.max_nodes = 20;
@@ -135,7 +135,7 @@ struct PlannerSettings {
   PlannerTuning tuning{};
 };
 
-/// What the planner's full stores did, per store, since init() (README, "Reliability"). A busy
+/// What the planner's full stores did, per store, since init() (docs/reliability.md). A busy
 /// world fills them; none of this is an error, and nothing halts.
 struct OverflowCounts {
   std::uint32_t targets_replaced = 0;    ///< a known target evicted for an arriving one: the stalest (not
@@ -423,7 +423,7 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
 
 /// `base` with the opt-in that explores most: the local MILP's explored rectangles are the
 /// largest explored ground within self's reach (the grid: a Config with Grid > 0 such as
-/// ExploringConfig), grown by the sensing square, E of every local robot (README, "Why the teams explore little").
+/// ExploringConfig), grown by the sensing square, E of every local robot (docs/simulator.md, "Why the teams explore little").
 constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
   base.explored_view = ExploredView::Reach;
   base.explored_margin_percent = 100;
