@@ -23,6 +23,9 @@ set(ETA_CONFIG_DEFINES "" CACHE STRING "Capacity overrides, e.g. ETA_MILP_MAX_RO
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(EtaTargetOptions)
+# __FILE__ (the assert messages) relative to the source tree, in every target eta builds: an
+# image's bytes do not depend on where the checkout lies (docs/results compares sizes across clones).
+add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
 
 # Eigen: the tests, the simulator and eta::eigen use it; eta::core does not.
 if(ETA_BUILD_TESTS OR ETA_BUILD_SIM OR ETA_BUILD_BENCHMARKS)

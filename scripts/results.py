@@ -95,7 +95,11 @@ def stack(build):
     (complete_lp_positions<float>, which the call graph does not see); and a bound on a planner
     phase with it: the phase's chain down to build_and_solve_local, plus solve's deepest chain,
     plus the position search's."""
-    ci = sorted(glob.glob(os.path.join(build, "lib", "CMakeFiles", "eta_core.dir", "**", "*.ci"), recursive=True))
+    # One .ci file per source of eta_core that still exists (a build tree keeps the files of
+    # sources that were removed since; ctest takes the same list from eta_core's SOURCES).
+    objdir = os.path.join(build, "lib", "CMakeFiles", "eta_core.dir")
+    ci = sorted(c for c in glob.glob(os.path.join(objdir, "**", "*.ci"), recursive=True)
+                if os.path.exists(os.path.join(ROOT, "lib", os.path.relpath(c, objdir)[:-3])))
     out = run([sys.executable, os.path.join(ROOT, "scripts", "stack_depth.py"), "library"] + ci)
     roots, chains, current = {}, {}, None
     for line in out.splitlines():
