@@ -96,11 +96,14 @@ if(CMAKE_CROSSCOMPILING)
     add_test(NAME eta.${ETA_MCU}.production_image${suffix}_runs_a_period
       COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-mcu.sh ${ETA_MCU} $<TARGET_FILE:eta_mcu_image${suffix}_check>)
   endforeach()
-  # SmallConfig's promise: the small image's RAM (data + bss) leaves a 64 KiB-SRAM part at least
-  # 24 KiB for the application's own data and the stack.
-  add_test(NAME eta.${ETA_MCU}.small_image_fits_64k_sram_with_24k_to_spare
-    COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_MCU_SIZE} -DIMAGE=$<TARGET_FILE:eta_mcu_image_small> -DMAX_DATA=256 -DMAX_RAM=40960
-            -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)
+  # SmallConfig's promise, in the default configuration (float, config.hpp's capacities): the
+  # small image's RAM (data + bss) leaves a 64 KiB-SRAM part at least 24 KiB for the
+  # application's own data and the stack. (A double-scalar planner holds twice the bytes.)
+  if(ETA_CONFIG_DEFINES STREQUAL "")
+    add_test(NAME eta.${ETA_MCU}.small_image_fits_64k_sram_with_24k_to_spare
+      COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_MCU_SIZE} -DIMAGE=$<TARGET_FILE:eta_mcu_image_small> -DMAX_DATA=256 -DMAX_RAM=40960
+              -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)
+  endif()
   add_test(NAME eta.${ETA_MCU}.static_planner_is_bss
     COMMAND ${CMAKE_COMMAND} -DSIZE=${ETA_MCU_SIZE} -DIMAGE=$<TARGET_FILE:eta_mcu_image> -DMAX_DATA=256
             -P ${CMAKE_SOURCE_DIR}/cmake/check_image_data.cmake)
