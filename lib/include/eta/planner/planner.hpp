@@ -45,7 +45,7 @@ enum class ExploredView : std::uint8_t {
   Closest = 0,
   /// The largest rectangles of explored ground within self's reach this period, from the
   /// explored grid (never full; needs Config's Grid > 0, else init() says NotSupported), largest
-  /// first. exploring_settings() uses it; docs/simulator.md ("Why the teams explore little") gives what it costs and gains.
+  /// first. exploring_settings() uses it (docs/simulator.md, "Exploration settings").
   Reach,
   kCount
 };
@@ -57,7 +57,7 @@ inline constexpr std::uint8_t kEveryCall = 255;
 
 /// The solver settings every local solve starts from: milp::Settings with 20 nodes, 200,000
 /// pivots, the heuristic every 5 nodes, incumbent improvement on, the dives' and the
-/// improvement's pivots at most 10% of the tree's; no opt-in stage (docs/simulator.md measures them).
+/// improvement's pivots at most 10% of the tree's; no opt-in stage (docs/solver.md measures the stages).
 constexpr milp::Settings<Scalar> local_solver_settings() noexcept {
   milp::Settings<Scalar> s;
   s.max_nodes = 20;
@@ -407,7 +407,8 @@ struct Config {
 using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
 /// Self + 3 neighbours, 3 targets, 2 explored rectangles.
 using MediumConfig = Config<320, 160, 1088, 60, 0, (kMaxNeighbours < 3 ? kMaxNeighbours : 3), 3, 2>;
-/// Self + 2 neighbours, 2 targets, 1 explored rectangle: fits a 64 KiB-SRAM part beside its application.
+/// Self + 2 neighbours, 2 targets, 1 explored rectangle: with float, fits a 64 KiB-SRAM part beside
+/// its application.
 using SmallConfig = Config<160, 80, 544, 24, 0, (kMaxNeighbours < 2 ? kMaxNeighbours : 2), 2, 1>;
 /// DefaultConfig with the 64 x 64 explored grid (512 B) that exploring_settings() needs.
 using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
@@ -423,7 +424,7 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
 
 /// `base` with the opt-in that explores most: the local MILP's explored rectangles are the
 /// largest explored ground within self's reach (the grid: a Config with Grid > 0 such as
-/// ExploringConfig), grown by the sensing square, E of every local robot (docs/simulator.md, "Why the teams explore little").
+/// ExploringConfig), grown by the sensing square, E of every local robot (docs/simulator.md, "Exploration settings").
 constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
   base.explored_view = ExploredView::Reach;
   base.explored_margin_percent = 100;
