@@ -12,11 +12,8 @@ eta_strict_warnings(eta_bench)
 # profilers (`valgrind --tool=callgrind build/host-release/bin/eta_bench_planner_replay`). With the
 # default configuration (float, config.hpp's capacities: what `make record-m4` recorded) each
 # must reproduce the recorded outputs bit for bit, as the M4 image does.
-foreach(rung IN ITEMS default medium small)
-  set(suffix "")
-  if(NOT rung STREQUAL "default")
-    set(suffix "_${rung}")
-  endif()
+foreach(rung IN LISTS ETA_CAPACITY_RUNGS)
+  eta_rung_suffix(${rung} suffix)
   add_executable(eta_bench_planner_replay${suffix} mcu/bench_planner.cpp)
   target_link_libraries(eta_bench_planner_replay${suffix} PRIVATE eta::core)
   target_compile_definitions(eta_bench_planner_replay${suffix} PRIVATE ETA_REPLAY_CALLS="paper_calls${suffix}.inc")

@@ -23,3 +23,17 @@ function(eta_embedded_profile target)
     target_compile_options(${target} PRIVATE -fstack-usage -fcallgraph-info=su)
   endif()
 endfunction()
+
+# The capacity ladder (lib/include/eta/planner/planner.hpp): one production image, one recording
+# (benchmarks/mcu/paper_calls<suffix>.inc) and one replay per rung, named by eta_rung_suffix().
+set(ETA_CAPACITY_RUNGS DefaultConfig MediumConfig SmallConfig)
+# The suffix of a rung's targets and files: "" for DefaultConfig, "_medium" for MediumConfig, ...
+function(eta_rung_suffix config out)
+  if(config STREQUAL "DefaultConfig")
+    set(${out} "" PARENT_SCOPE)
+  else()
+    string(REPLACE "Config" "" name ${config})
+    string(TOLOWER ${name} name)
+    set(${out} "_${name}" PARENT_SCOPE)
+  endif()
+endfunction()

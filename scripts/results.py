@@ -300,6 +300,14 @@ def block_footprint(r):
     return lines
 
 
+def local_problem(suffix):
+    """A rung's local problem "k, targets, explored", as its recording (benchmarks/mcu) says."""
+    with open(os.path.join(ROOT, "benchmarks", "mcu", "paper_calls%s.inc" % suffix)) as f:
+        text = f.read()
+    return ", ".join(re.search(r"constexpr unsigned %s = (\d+);" % key, text).group(1)
+                     for key in ("kNeighbours", "kLocalTargets", "kLocalExplored"))
+
+
 def block_capacity(r):
     m4 = r["cortex-m4f"]["measured"]
     q = r["capacity-quality"]["measured"]
@@ -308,12 +316,11 @@ def block_capacity(r):
              "stack bound | M4 instructions per planning call: median / max | covered (%d scenarios x %d periods) | of DefaultConfig's | "
              "known | team objective of DefaultConfig's | local MILPs shrunk to fit |" % (q["seeds"], q["periods"]),
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    caps = {"DefaultConfig": "4, 4, 2", "MediumConfig": "3, 3, 2", "SmallConfig": "2, 2, 1"}
-    for name, _, _ in RUNGS:
+    for name, suffix, _ in RUNGS:
         g = m4["rungs"][name]
         t = q["rungs"][name]
         lines.append("| %s | %s | %s B | %s B | %s B | %s B | %s / %s | %d | %.2f | %d | %.3f | %d |" % (
-            name, caps[name], num(g["replay"]["sizeof_planner"]), num(g["image"]["text"]),
+            name, local_problem(suffix), num(g["replay"]["sizeof_planner"]), num(g["image"]["text"]),
             num(g["image"]["data"] + g["image"]["bss"]), num(m4["stack"]["planner_with_search_bound"]),
             mega(g["replay"]["instructions_median"]), mega(g["replay"]["instructions_max"]), t["covered"],
             t["covered"] / base["covered"] if base["covered"] else 0, t["known"],

@@ -92,7 +92,8 @@ if(CMAKE_CROSSCOMPILING)
   # The production image's start-up (static constructors, then main) runs one planner period on
   # the null port to a plan: exit 0 (a start-up that skipped the static constructors would leave
   # the planner's views null, and the image would fault in plan()).
-  foreach(suffix IN ITEMS "" _medium _small)  # one production image per capacity rung
+  foreach(rung IN LISTS ETA_CAPACITY_RUNGS)  # one production image per capacity rung
+    eta_rung_suffix(${rung} suffix)
     add_test(NAME eta.${ETA_MCU}.production_image${suffix}_runs_a_period
       COMMAND ${CMAKE_COMMAND} -E env ETA_QEMU_TIMEOUT=120 ${CMAKE_SOURCE_DIR}/scripts/qemu-mcu.sh ${ETA_MCU} $<TARGET_FILE:eta_mcu_image${suffix}_check>)
   endforeach()

@@ -11,11 +11,8 @@ target_link_options(eta_mcu_bench PRIVATE -u _printf_float)  # newlib-nano print
 # a bit-identity check against the host.
 # The recordings are of the default configuration (float, config.hpp's capacities): other
 # configurations (the cortex-m7-double preset) run the replays as benchmarks only.
-foreach(rung IN ITEMS default medium small)
-  set(suffix "")
-  if(NOT rung STREQUAL "default")
-    set(suffix "_${rung}")
-  endif()
+foreach(rung IN LISTS ETA_CAPACITY_RUNGS)
+  eta_rung_suffix(${rung} suffix)
   add_executable(eta_mcu_bench_planner${suffix} bench_planner.cpp)
   target_link_libraries(eta_mcu_bench_planner${suffix} PRIVATE eta::core)
   target_compile_definitions(eta_mcu_bench_planner${suffix} PRIVATE ETA_REPLAY_CALLS="paper_calls${suffix}.inc")
