@@ -13,6 +13,7 @@ add_library(eta_core STATIC
   src/milp/extended_search.cpp
   src/model/world.cpp
   src/model/explored.cpp
+  src/model/frontier.cpp
   src/model/geometry.cpp
   src/model/evaluator.cpp
   src/model/linearize.cpp

@@ -278,6 +278,12 @@ void write_json(const RunReport& r, std::ostream& os) {
   if (r.scenario != nullptr) {
     const auto& b = r.scenario->box;
     j["box"] = {b.lo.x, b.lo.y, b.hi.x, b.hi.y};
+    // Targets existing, summed over the periods run: what "known" counts against.
+    long periods = 0;
+    for (int step = 1; step <= r.options.steps; ++step) {
+      for (const auto& t : r.scenario->targets) periods += t.exists(step) ? 1 : 0;
+    }
+    j["target_periods"] = periods;
   }
   j["trace_hash"] = hex(r.trace_hash);
   bool partial = false;

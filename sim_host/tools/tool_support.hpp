@@ -40,11 +40,15 @@ inline std::uint64_t monotonic_us() {
 inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
   const planner::PlannerSettings planner;
   const auto d = [](long v) { return " (default: the planner's, " + std::to_string(v) + ")"; };
-  cl.value("--preset", "ETA methods: default, or exploring (planner::exploring_settings(): the grid's rectangles in reach, "
-           "grown by the sensing square, E of every local robot; the flags below override it)",
-           "--preset needs default or exploring", [&opt](const std::string& v) {
-             if (v != "default" && v != "exploring") return std::string("--preset needs default or exploring");
+  cl.value("--preset", "ETA methods: default, exploring (planner::exploring_settings(): the grid's rectangles in reach, "
+           "grown by the sensing square, E of every local robot) or new-ground (planner::new_ground_settings(): E rewards "
+           "what an end position newly senses, by the ground's age; CGO then uses the same E); the flags below override it",
+           "--preset needs default, exploring or new-ground", [&opt](const std::string& v) {
+             if (v != "default" && v != "exploring" && v != "new-ground") {
+               return std::string("--preset needs default, exploring or new-ground");
+             }
              opt.exploring = v == "exploring";
+             opt.new_ground = v == "new-ground";
              return std::string();
            }, "P");
   cl.value("--capacity", "ETA methods: the robots' planner capacity: default (planner::DefaultConfig), medium or small "

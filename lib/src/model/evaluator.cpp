@@ -9,19 +9,32 @@ T dist2(const Point<T>& a, const Point<T>& b) noexcept {
 }
 }  // namespace
 
-Weights lexicographic_weights(std::size_t robots, std::size_t explored) noexcept {
+Weights lexicographic_weights(std::size_t robots, std::size_t explored, std::size_t frontier_most) noexcept {
   const auto n = static_cast<std::int64_t>(robots);
   const auto pairs = n * (n - 1) / 2;
   Weights w;
   w.delta = 1;
-  w.gamma = n * static_cast<std::int64_t>(explored) + 1;
+  w.gamma = n * static_cast<std::int64_t>(explored) + static_cast<std::int64_t>(frontier_most) + 1;
   w.beta = w.gamma * (pairs + 1);
   w.alpha = w.beta * (pairs + 1);
   return w;
 }
 
-Weights resolve_weights(const Weights& w, std::size_t robots, std::size_t explored) noexcept {
-  return w.automatic() ? lexicographic_weights(robots, explored) : w;
+Weights resolve_weights(const Weights& w, std::size_t robots, std::size_t explored, std::size_t frontier_most) noexcept {
+  return w.automatic() ? lexicographic_weights(robots, explored, frontier_most) : w;
+}
+
+template <typename T>
+std::size_t frontier_most(const WorldView<T>& w) noexcept {
+  std::size_t most = 0;
+  for (std::size_t i = 0; i < w.robots.size(); ++i) {
+    std::uint8_t best = 0;
+    for (const Frontier<T>& f : w.frontiers) {
+      if (f.robot == i && f.value > best) best = f.value;
+    }
+    most += best;
+  }
+  return most;
 }
 
 template <typename T>
@@ -89,13 +102,23 @@ Score evaluate(const WorldView<T>& w, Span<const Point<T>> positions, const Weig
   const std::size_t explorers = w.explorer_count() < n ? w.explorer_count() : n;  // never past the positions given
   for (std::size_t i = 0; i < explorers; ++i) {
     for (const Rect<T>& e : w.explored) {
-      if (!e.interior_contains(positions[i])) ++s.outside;
+      if (!e.interior_contains(positions[i])) ++s.explore;
     }
   }
-  s.weighted = wt.sum(s.covered, s.connected, s.apart, s.outside);
+  // E, new ground: the frontiers whose robot ends in their square (their robot must be placed).
+  for (const Frontier<T>& f : w.frontiers) {
+    if (f.robot >= n) continue;
+    const Point<T>& q = positions[f.robot];
+    const T dx = q.x - f.pos.x, dy = q.y - f.pos.y;
+    if (dx <= f.half && -dx <= f.half && dy <= f.half && -dy <= f.half) s.new_ground += f.value;
+  }
+  s.explore += s.new_ground;
+  s.weighted = wt.sum(s.covered, s.connected, s.apart, s.explore);
   return s;
 }
 
+template std::size_t frontier_most(const WorldView<float>&) noexcept;
+template std::size_t frontier_most(const WorldView<double>&) noexcept;
 template std::size_t link_components(Span<const Robot<float>>, Span<const Point<float>>, std::uint8_t*) noexcept;
 template std::size_t link_components(Span<const Robot<double>>, Span<const Point<double>>, std::uint8_t*) noexcept;
 template Score evaluate(const WorldView<float>&, Span<const Point<float>>, const Weights&) noexcept;

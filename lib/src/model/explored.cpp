@@ -104,6 +104,9 @@ template <typename T>
 void grid_reset(GridView<T> g, const Rect<T>& box) noexcept {
   if (g.n == 0 || g.box == nullptr || g.bits == nullptr) return;  // no grid
   for (std::size_t k = 0; k < (g.n * g.n + 7) / 8; ++k) g.bits[k] = 0;
+  if (g.ages != nullptr) {
+    for (std::size_t k = 0; k < (g.n * g.n + 1) / 2; ++k) g.ages[k] = static_cast<std::uint8_t>(kMaxCellAge * 17u);
+  }
   *g.box = proper(box) ? box : Rect<T>{};
 }
 
@@ -122,6 +125,7 @@ ExploreResult grid_mark(GridView<T> g, const Rect<T>& r) noexcept {
       const std::uint8_t m = static_cast<std::uint8_t>(1u << (k & 7));
       added = added || (g.bits[k >> 3] & m) == 0;
       g.bits[k >> 3] = static_cast<std::uint8_t>(g.bits[k >> 3] | m);
+      if (g.ages != nullptr) g.ages[k >> 1] = static_cast<std::uint8_t>(g.ages[k >> 1] & ((k & 1) != 0 ? 0x0Fu : 0xF0u));
     }
   }
   return added ? ExploreResult::Added : ExploreResult::Covered;
@@ -142,6 +146,22 @@ bool grid_explored_at(GridView<T> g, const Point<T>& p) noexcept {
   const std::size_t x = fx >= static_cast<T>(g.n) ? g.n - 1 : static_cast<std::size_t>(fx);
   const std::size_t y = fy >= static_cast<T>(g.n) ? g.n - 1 : static_cast<std::size_t>(fy);
   return bit(g, x, y);
+}
+
+template <typename T>
+void grid_age(GridView<T> g) noexcept {
+  if (!laid(g) || g.ages == nullptr) return;
+  for (std::size_t k = 0; k < (g.n * g.n + 1) / 2; ++k) {
+    const unsigned lo = g.ages[k] & 0x0Fu, hi = g.ages[k] >> 4;
+    g.ages[k] = static_cast<std::uint8_t>((lo < kMaxCellAge ? lo + 1 : lo) | ((hi < kMaxCellAge ? hi + 1 : hi) << 4));
+  }
+}
+
+template <typename T>
+std::uint8_t grid_age_at(GridView<T> g, std::size_t x, std::size_t y) noexcept {
+  if (g.ages == nullptr || g.n == 0 || x >= g.n || y >= g.n) return kMaxCellAge;
+  const std::size_t k = y * g.n + x;
+  return static_cast<std::uint8_t>((k & 1) != 0 ? g.ages[k >> 1] >> 4 : g.ages[k >> 1] & 0x0Fu);
 }
 
 template <typename T>
@@ -201,6 +221,8 @@ std::size_t grid_extract(GridView<T> g, const Rect<T>& window, std::size_t max, 
   template ExploreResult grid_mark(GridView<T>, const Rect<T>&) noexcept;               \
   template std::size_t grid_explored_cells(GridView<T>) noexcept;                       \
   template bool grid_explored_at(GridView<T>, const Point<T>&) noexcept;                \
+  template void grid_age(GridView<T>) noexcept;                                         \
+  template std::uint8_t grid_age_at(GridView<T>, std::size_t, std::size_t) noexcept;    \
   template std::size_t grid_extract(GridView<T>, const Rect<T>&, std::size_t, Rect<T>*) noexcept;
 ETA_GRID_INSTANTIATE(float)
 ETA_GRID_INSTANTIATE(double)

@@ -65,6 +65,7 @@ struct Build {
   void add_targets() noexcept;       ///< 3.
   void add_apart() noexcept;         ///< 4.
   void add_explored() noexcept;      ///< 5.
+  void add_frontiers() noexcept;     ///< 5b.
   Status add_connectivity(std::uint8_t max_hops, Formulation& out) noexcept;  ///< 6.
 };
 
@@ -163,6 +164,37 @@ void Build<T>::add_explored() noexcept {
   }
 }
 
+/// 5b. E, new ground: robot i ends in frontier q's square (one indicator each); a robot's squares
+/// are disjoint (validate()), so its indicators sum to at most 1, a row that tightens the LP.
+template <typename T>
+void Build<T>::add_frontiers() noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    Entry<T> row[kFrontiersPerRobot * kMaxRobots];
+    std::size_t len = 0;
+    bool always = false;
+    for (const Frontier<T>& f : w.frontiers) {
+      if (f.robot != i) continue;
+      ++naive;
+      const Encoded e = encode_inside(p, pt[i], f.square());
+      const T value = delta * static_cast<T>(f.value);
+      if (e.decided == Decided::AlwaysTrue) {
+        offset += value;
+        always = true;
+      }
+      if (e.decided == Decided::Open) {
+        (void)add_cost(p, e.binary, value);
+        row[len++] = Entry<T>{e.binary, T(1)};
+      }
+    }
+    // In one square for sure: the others are out of reach (disjoint); else at most one of them.
+    if (always) {
+      for (std::size_t q = 0; q < len; ++q) (void)p.set_col_bounds(row[q].col, T(0), T(0));
+    } else if (len >= 2) {
+      (void)p.add_row(Span<const Entry<T>>(row, len), -milp::infinity<T>(), T(1));
+    }
+  }
+}
+
 /// 6. C: direct links, then hop-indexed reachability. W^1 = L; W^h_ij <= W^(h-1)_ij +
 template <typename T>
 Status Build<T>::add_connectivity(std::uint8_t max_hops, Formulation& out) noexcept {
@@ -247,7 +279,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   p.clear();
   p.set_sense(milp::Sense::Maximize);
   out = Formulation{};
-  const Weights wt = resolve_weights(weights_in, n, w.explored.size());
+  const Weights wt = resolve_weights(weights_in, n, w.explored.size(), frontier_most(w));
   out.weights = wt;
   Build<T> build{p, w, n, static_cast<T>(wt.alpha), static_cast<T>(wt.beta), static_cast<T>(wt.gamma), static_cast<T>(wt.delta), {}, 0, 0};
   build.add_positions();
@@ -255,6 +287,7 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights_in, milp:
   build.add_targets();
   build.add_apart();
   build.add_explored();
+  build.add_frontiers();
   if (const Status s = build.add_connectivity(max_hops, out); s != Status::Ok) return s;
   for (std::size_t i = 0; i < n; ++i) {
     out.x[i] = build.pt[i].x;

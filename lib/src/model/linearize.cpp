@@ -274,6 +274,53 @@ Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rec
 }
 
 template <typename T>
+Encoded encode_inside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect_true) noexcept {
+  const Range<T> ax = range_x(p, a), ay = range_y(p, a);
+  const Rect<T> rect = inside_region(rect_true);
+  if (!(rect.lo.x <= rect.hi.x && rect.lo.y <= rect.hi.y)) return Encoded{Decided::AlwaysFalse};
+  if (ax.hi < rect.lo.x || ax.lo > rect.hi.x || ay.hi < rect.lo.y || ay.lo > rect.hi.y) return Encoded{Decided::AlwaysFalse};
+  // Sides: x >= lo.x, x <= hi.x, y >= lo.y, y <= hi.y; one the bounds imply gets no row.
+  const bool needed[4] = {ax.lo < rect.lo.x, ax.hi > rect.hi.x, ay.lo < rect.lo.y, ay.hi > rect.hi.y};
+  if (!needed[0] && !needed[1] && !needed[2] && !needed[3]) return Encoded{Decided::AlwaysTrue};
+  Encoded out{Decided::Open};
+  out.binary = p.add_col(0, 1, 0, milp::ColType::Binary);
+  if (out.binary == kNoIndex) return kRefused;
+  out.binaries = 1;
+  const T inf = milp::infinity<T>();
+  for (int s = 0; s < 4; ++s) {
+    if (!needed[s]) continue;
+    const bool on_x = s < 2;
+    RowBuilder<T> row;
+    row.add(on_x ? a.x : a.y, 1, on_x ? a.constant.x : a.constant.y);
+    const Range<T> rg = on_x ? ax : ay;
+    Index r = kNoIndex;
+    if (s == 0 || s == 2) {  // x >= lo - M (1 - z):  x - M z >= lo - M, M = lo - lb
+      const T edge = s == 0 ? rect.lo.x : rect.lo.y, big_m = edge - rg.lo;
+      row.add(out.binary, -big_m, 0);
+      r = p.add_row(row.span(), edge - big_m - row.constant, inf);
+    } else {  // x <= hi + M (1 - z):  x + M z <= hi + M, M = ub - hi
+      const T edge = s == 1 ? rect.hi.x : rect.hi.y, big_m = rg.hi - edge;
+      row.add(out.binary, big_m, 0);
+      r = p.add_row(row.span(), -inf, edge + big_m - row.constant);
+    }
+    if (!counted(r, out)) return kRefused;
+  }
+  return out;
+}
+
+template <typename T>
+Rect<T> inside_region(const Rect<T>& r) noexcept {
+  const T m = kRelationMargin<T>;
+  return Rect<T>{{r.lo.x + m, r.lo.y + m}, {r.hi.x - m, r.hi.y - m}};
+}
+
+template <typename T>
+T inside_excess(const Point<T>& a, const Rect<T>& rect) noexcept {
+  const Rect<T> r = inside_region(rect);
+  return detail::max_of(detail::max_of(r.lo.x - a.x, a.x - r.hi.x), detail::max_of(r.lo.y - a.y, a.y - r.hi.y));
+}
+
+template <typename T>
 T within_excess(const Point<T>& a, const Point<T>& b, T r_true) noexcept {
   const T r = r_true - kRelationMargin<T>;
   if (!(r > T(0))) return milp::infinity<T>();
@@ -304,6 +351,12 @@ T outside_depth(const Point<T>& a, const Rect<T>& rect, bool require) noexcept {
   return detail::min_of(detail::min_of(a.x - r.lo.x, r.hi.x - a.x), detail::min_of(a.y - r.lo.y, r.hi.y - a.y));
 }
 
+template Encoded encode_inside(milp::ProblemView<float>&, const PointTerm<float>&, const Rect<float>&) noexcept;
+template Encoded encode_inside(milp::ProblemView<double>&, const PointTerm<double>&, const Rect<double>&) noexcept;
+template Rect<float> inside_region(const Rect<float>&) noexcept;
+template Rect<double> inside_region(const Rect<double>&) noexcept;
+template float inside_excess(const Point<float>&, const Rect<float>&) noexcept;
+template double inside_excess(const Point<double>&, const Rect<double>&) noexcept;
 template float within_excess(const Point<float>&, const Point<float>&, float) noexcept;
 template double within_excess(const Point<double>&, const Point<double>&, double) noexcept;
 template float apart_shortfall(const Point<float>&, const Point<float>&, float) noexcept;

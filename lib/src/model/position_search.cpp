@@ -73,6 +73,9 @@ void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const 
     rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], a.sensing + b.sensing);
   }
   for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = outside_depth(at[i], w.explored[r], false);
+  for (std::size_t q = 0; q < w.frontiers.size(); ++q) {
+    if (w.frontiers[q].robot == i) rel.inside[q] = inside_excess(at[i], w.frontiers[q].square());
+  }
 }
 
 /// The values fill_robot() writes for robot i, saved to undo a rejected move.
@@ -82,6 +85,7 @@ struct SavedRobot {
   T link[kMaxRobots];
   T apart[kMaxRobots];
   T depth[kMaxExplored];
+  T inside[kFrontiersPerRobot * kMaxRobots];
   void save(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
     for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = rel.cover[i * rel.max_targets + k];
     for (std::size_t j = 0; j < n; ++j) {
@@ -89,6 +93,7 @@ struct SavedRobot {
       apart[j] = rel.apart[i * rel.max_robots + j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) depth[r] = rel.depth[i * rel.max_explored + r];
+    for (std::size_t q = 0; q < w.frontiers.size(); ++q) inside[q] = rel.inside[q];
   }
   void restore(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
     for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = cover[k];
@@ -98,6 +103,7 @@ struct SavedRobot {
       rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart[j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = depth[r];
+    for (std::size_t q = 0; q < w.frontiers.size(); ++q) rel.inside[q] = inside[q];
   }
 };
 
@@ -210,6 +216,30 @@ std::int64_t outside_term(const WorldView<T>& w, std::size_t n, const RelationVi
   return outside;
 }
 
+/// E, new ground: the values of the frontiers whose robot ends in them; a robot in none adds
+/// delta times its least excess.
+template <typename T>
+std::int64_t frontier_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T delta, T* shortfall) noexcept {
+  std::int64_t gained = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool in = false, any = false;
+    T least = 0;
+    for (std::size_t q = 0; q < w.frontiers.size(); ++q) {
+      if (w.frontiers[q].robot != i) continue;
+      const T e = rel.inside[q];
+      if (e <= T(0)) {
+        gained += w.frontiers[q].value;
+        in = true;
+      } else if (!any || e < least) {
+        least = e;
+        any = true;
+      }
+    }
+    if (!in && any) *shortfall += delta * least;
+  }
+  return gained;
+}
+
 /// The score from the relation values of n robots (the shortfall summed in the order T, A, C, E).
 template <typename T>
 PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t n, const RelationView<T>& rel) noexcept {
@@ -218,7 +248,8 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
   const std::int64_t covered = covered_term(w, n, rel, static_cast<T>(wt.alpha), &shortfall);
   const std::int64_t apart = apart_term(n, rel, static_cast<T>(wt.gamma), &shortfall);
   const std::int64_t connected = connected_term(n, f.hops, rel, static_cast<T>(wt.beta), &shortfall);
-  const std::int64_t outside = outside_term(w, n, rel, static_cast<T>(wt.delta), &shortfall);
+  const std::int64_t outside = outside_term(w, n, rel, static_cast<T>(wt.delta), &shortfall) +
+                               frontier_term(w, n, rel, static_cast<T>(wt.delta), &shortfall);
   PositionScore<T> s;
   s.weighted = wt.sum(covered, connected, apart, outside);
   s.shortfall = shortfall;
@@ -228,7 +259,8 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
 template <typename T>
 bool fits(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel) noexcept {
   return n <= rel.max_robots && n <= kMaxRobots && w.targets.size() <= rel.max_targets &&
-         w.explored.size() <= rel.max_explored;
+         w.explored.size() <= rel.max_explored && w.frontiers.size() <= rel.max_frontiers &&
+         w.frontiers.size() <= kFrontiersPerRobot * kMaxRobots;
 }
 
 }  // namespace
@@ -358,6 +390,9 @@ bool PositionDescent<T>::single_moves(std::size_t i, bool staged, int* level, bo
   if (!(r.budget > T(0)) || (r.x0 >= r.x1 && r.y0 >= r.y1)) return true;
   for (const Target<T>& t : w_.targets) {
     if (!attempt(i, r.clip(t.pos))) return false;
+  }
+  for (const Frontier<T>& f : w_.frontiers) {
+    if (f.robot == i && !attempt(i, r.clip(f.pos))) return false;
   }
   if (!repairs(i, r)) return false;
   T step = r.budget;

@@ -33,6 +33,7 @@ const char* to_string(WorldStatus s) noexcept {
     case WorldStatus::InsideObstacle: return "inside_obstacle";
     case WorldStatus::DuplicateId: return "duplicate_id";
     case WorldStatus::TooMany: return "too_many";
+    case WorldStatus::BadFrontier: return "bad_frontier";
     case WorldStatus::kCount: break;
   }
   return "unknown";
@@ -46,6 +47,7 @@ WorldStatus validate(const WorldView<T>& w) noexcept {
   for (const Target<T>& t : w.targets) ok = ok && finite(t.pos);
   for (const Rect<T>& o : w.obstacles) ok = ok && finite(o);
   for (const Rect<T>& e : w.explored) ok = ok && finite(e);
+  for (const Frontier<T>& f : w.frontiers) ok = ok && finite(f.pos) && finite(f.half);
   if (!ok) return WorldStatus::NotFinite;
   // 2. Shapes and ranges.
   if (!proper(w.box)) return WorldStatus::BadBox;
@@ -84,6 +86,22 @@ WorldStatus validate(const WorldView<T>& w) noexcept {
   for (std::size_t i = 0; i < w.targets.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (w.targets[i].id == w.targets[j].id) return WorldStatus::DuplicateId;
+    }
+  }
+  // 5. Frontiers (checked last: a status added after the others keeps their order).
+  for (const Frontier<T>& f : w.frontiers) {
+    if (f.robot >= w.robots.size() || !(f.half > T(0)) || !w.box.contains(f.pos) || f.value == 0 ||
+        f.value > kMaxFrontierValue) {
+      return WorldStatus::BadFrontier;
+    }
+  }
+  for (std::size_t a = 0; a < w.frontiers.size(); ++a) {  // one robot's squares are disjoint
+    for (std::size_t b = 0; b < a; ++b) {
+      const Frontier<T>& f = w.frontiers[a];
+      const Frontier<T>& g = w.frontiers[b];
+      const T dx = f.pos.x > g.pos.x ? f.pos.x - g.pos.x : g.pos.x - f.pos.x;
+      const T dy = f.pos.y > g.pos.y ? f.pos.y - g.pos.y : g.pos.y - f.pos.y;
+      if (f.robot == g.robot && dx <= f.half + g.half && dy <= f.half + g.half) return WorldStatus::BadFrontier;
     }
   }
   return WorldStatus::Ok;

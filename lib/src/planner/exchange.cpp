@@ -97,7 +97,7 @@ Status PlannerCore::plan() noexcept {
   at[0] = plan_;
   for (std::size_t i = 1; i < local_.robots.size(); ++i) at[i] = sol_[i];
   own_score_ = model::evaluate(model::view(local_), Span<const Point<T>>(at, local_.robots.size()),
-                               compare_weights(settings_.weights));
+                               compare_weights(settings_.weights, settings_.exploration));
   info_.chosen_from = self_.id;
   compute_claims(local_);
   return phase_status(st);
@@ -125,7 +125,7 @@ Status PlannerCore::exchange() noexcept {
   }
   if (has_directives(settings_.mode) && directive_count_ > 0) {
     const wire::ScoreTag tag{sat8(own_score_.covered), sat8(own_score_.connected), sat8(own_score_.apart),
-                             sat8(own_score_.outside)};
+                             sat8(own_score_.explore)};
     std::size_t next = 0;
     while (next < directive_count_) {
       w.begin(header(wire::MsgType::Directive));
@@ -211,7 +211,7 @@ Status PlannerCore::update() noexcept {
   // Candidates: own plan and every neighbour's directive. With directives alone the sender's own
   // score decides (ours is the local solution's) in the world plan() solved; otherwise every
   // candidate is scored in the scoring world, neighbours at their intentions.
-  const model::Weights w = compare_weights(settings_.weights);
+  const model::Weights w = compare_weights(settings_.weights, settings_.exploration);
   const model::World<T, kMaxLocalRobots>& world = mode == Mode::Directives ? local_ : scoring_;
   if (mode != Mode::Directives) build_local(scoring_, true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
   // With target assignment a claim binds: the targets this robot claimed and no higher-priority
@@ -223,7 +223,7 @@ Status PlannerCore::update() noexcept {
   Point<T> best = plan_;
   std::uint16_t best_from = self_.id;
   std::int64_t best_score = mode == Mode::Directives
-                                ? w.sum(own_score_.covered, own_score_.connected, own_score_.apart, own_score_.outside)
+                                ? w.sum(own_score_.covered, own_score_.connected, own_score_.apart, own_score_.explore)
                                 : score(plan_, claims);
   for (std::size_t k = 0; k < nbr_count_; ++k) {
     const Peer* p = &peers_[nbr_idx_[k]];

@@ -18,9 +18,19 @@ const char* to_string(Mode m) noexcept {
   return "unknown";
 }
 
+const char* to_string(Exploration e) noexcept {
+  switch (e) {
+    case Exploration::Rectangles: return "rectangles";
+    case Exploration::NewGround: return "new-ground";
+    case Exploration::kCount: break;
+  }
+  return "unknown";
+}
+
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
       settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount ||
+      settings.exploration >= Exploration::kCount || settings.frontiers.per_robot > model::kFrontiersPerRobot ||
       settings.tuning.solver.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours ||
       settings.tuning.search_restarts > kMaxSearchRestarts || settings.local_targets > kMaxTargets ||
       settings.local_explored > kMaxExplored) {
@@ -33,6 +43,7 @@ Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noe
   }
   if (settings.authenticate && !kWireAuth) return Status::NotSupported;
   if (settings.explored_view == ExploredView::Reach && mem_.grid.n == 0) return Status::NotSupported;
+  if (settings.exploration == Exploration::NewGround && mem_.grid.n == 0) return Status::NotSupported;
   if (settings.authenticate && kMtu < wire::kMinMtuAuth) return Status::InvalidArgument;
   radio_ = radio;
   settings_ = settings;
@@ -94,6 +105,7 @@ Status PlannerCore::begin_period(std::uint16_t round, const model::Robot<T>& sel
     if (laid.lo.x != box.lo.x || laid.lo.y != box.lo.y || laid.hi.x != box.hi.x || laid.hi.y != box.hi.y) {
       model::grid_reset(mem_.grid, box);
     }
+    model::grid_age(mem_.grid);  // a period passed: what was sensed is a period older
   }
   if (valid_rect(my_square_)) {
     (void)model::add_explored(explored_.view(), my_square_);  // own square: a drop is not counted

@@ -18,6 +18,23 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
   add_local_obstacles(out);
   add_local_explored(out, explored);
   out.explorers = settings_.local_explorers;
+  if (settings_.exploration == Exploration::NewGround) add_local_frontiers(out);
+}
+
+void PlannerCore::add_local_frontiers(model::World<T, kMaxLocalRobots>& out) noexcept {
+  // Peers heard this period that are not in the local world claim the ground at their intentions.
+  model::Disc<T> claimed[kMaxRobots];
+  std::size_t nc = 0;
+  for (const Peer& p : peers_) {
+    if (!p.used || !p.heard.intention || nc >= kMaxRobots) continue;
+    bool local = false;
+    for (const model::Robot<T>& r : out.robots) local = local || r.id == p.id;
+    if (!local) claimed[nc++] = model::Disc<T>{p.intention, p.state.sensing};
+  }
+  model::Frontier<T> got[model::kFrontiersPerRobot * kMaxLocalRobots];
+  const std::size_t n = model::choose_frontiers(mem_.grid, model::view(out), Span<const model::Disc<T>>(claimed, nc),
+                                                settings_.frontiers, got, model::kFrontiersPerRobot * kMaxLocalRobots);
+  for (std::size_t q = 0; q < n; ++q) (void)out.frontiers.push_back(got[q]);
 }
 
 void PlannerCore::add_local_robots(model::World<T, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept {
@@ -246,14 +263,14 @@ std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   Point<T> at[kMaxLocalRobots];
   at[0] = me;
   for (std::size_t i = 1; i < scoring_.robots.size(); ++i) at[i] = scoring_.robots[i].pos;
-  const model::Weights w = compare_weights(settings_.weights);
+  const model::Weights w = compare_weights(settings_.weights, settings_.exploration);
   const model::Score s = model::evaluate(model::view(scoring_), Span<const Point<T>>(at, scoring_.robots.size()), w);
   if (!claims) return s.weighted;
   std::uint32_t mine = 0;
   for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
     if (s.senses(0, k) && scoring_.targets[k].required <= 1) ++mine;
   }
-  return w.sum(mine, s.connected, s.apart, s.outside);
+  return w.sum(mine, s.connected, s.apart, s.explore);
 }
 
 }  // namespace eta::planner

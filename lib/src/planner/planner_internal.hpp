@@ -50,8 +50,9 @@ inline Point<T> from_wire(const wire::Pt& p) noexcept { return Point<T>{static_c
 inline std::uint8_t sat8(std::uint32_t v) noexcept { return v > 255 ? 255 : static_cast<std::uint8_t>(v); }
 
 /// Weights for comparing scores of different local problems (their sizes differ).
-inline model::Weights compare_weights(const model::Weights& user) noexcept {
-  return model::resolve_weights(user, kMaxLocalRobots, kMaxExplored);
+inline model::Weights compare_weights(const model::Weights& user, Exploration e) noexcept {
+  return model::resolve_weights(user, kMaxLocalRobots, kMaxExplored,
+                                e == Exploration::NewGround ? kMaxLocalRobots * model::kMaxFrontierValue : 0);
 }
 /// A phase's result from its solve's outcome: Ok with an answer (or with the plan kept after a
 /// limit); InvalidArgument when the local world was refused (info().world says why);

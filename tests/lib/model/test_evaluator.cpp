@@ -37,7 +37,7 @@ TEST_SUITE("model") {
     // Apart (>= 2): 0-1 yes, 0-2 yes, 1-2 no.
     CHECK(s.apart == 2);
     // Outside the interior of [0,2]^2: robots 1 and 2, and robot 0 on its side y = 0.
-    CHECK(s.outside == 3);
+    CHECK(s.explore == 3);
     CHECK(s.weighted == 2 * wt.alpha + 1 * wt.beta + 2 * wt.gamma + 3 * wt.delta);
     // Move robot 0 to (2.5,0): the chain 0-1-2 closes (0-1 distance 2.55 <= 4), but target 0
     // (distance 1.5 > 1) is lost.
@@ -49,8 +49,8 @@ TEST_SUITE("model") {
     CHECK(s.weighted > s2.weighted);
     // E of the first robots only (World::explorers), and never past the positions given.
     w.explorers = 1;
-    CHECK(eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 3), wt).outside == 1);  // robot 0, on the side
+    CHECK(eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 3), wt).explore == 1);  // robot 0, on the side
     w.explorers = 0;
-    CHECK(eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 2), wt).outside == 2);  // robots 0 and 1 placed
+    CHECK(eta::model::evaluate(view(w), eta::Span<const Point<T>>(pos, 2), wt).explore == 2);  // robots 0 and 1 placed
   }
 }

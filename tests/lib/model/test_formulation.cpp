@@ -135,7 +135,7 @@ TEST_SUITE("model") {
       CHECK(static_cast<double>(exact.weighted) >= r.objective - 1e-6);
       if (static_cast<double>(exact.weighted) < r.objective - 1e-6) {
         MESSAGE("claimed " << r.objective << " exact T " << exact.covered << " C " << exact.connected << " A " << exact.apart
-                << " E " << exact.outside << " weights " << f.weights.alpha << "/" << f.weights.beta << "/" << f.weights.gamma
+                << " E " << exact.explore << " weights " << f.weights.alpha << "/" << f.weights.beta << "/" << f.weights.gamma
                 << "/" << f.weights.delta << " offset " << p.objective_offset());
         for (int i = 0; i < robots; ++i) MESSAGE("robot " << i << " from " << w.robots[static_cast<std::size_t>(i)].pos.x << "," << w.robots[static_cast<std::size_t>(i)].pos.y << " to " << at[i].x << "," << at[i].y << " s " << w.robots[static_cast<std::size_t>(i)].sensing << " c " << w.robots[static_cast<std::size_t>(i)].comm);
         for (const auto& t : w.targets) MESSAGE("target " << t.pos.x << "," << t.pos.y << " req " << int(t.required));

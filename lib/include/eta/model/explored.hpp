@@ -12,7 +12,9 @@
 // fills and never forgets. Rectangles are extracted from it for a MILP: the largest rectangles of
 // explored cells inside a window (the ground a robot can reach this period), disjoint, largest
 // first. An extracted rectangle claims at most half a cell (box / N per axis) beyond explored
-// ground on each side.
+// ground on each side. Each cell also keeps its age: periods since it was last sensed (a nibble,
+// 0..kMaxCellAge; never sensed: kMaxCellAge), which grid_age() advances once per period and
+// grid_mark() resets; the new-ground term (model/frontier.hpp) values ground by it.
 #pragma once
 #include "eta/model/world.hpp"
 
@@ -33,20 +35,26 @@ ExploreResult add_explored(VectorView<Rect<T>> set, const Rect<T>& r) noexcept;
 extern template ExploreResult add_explored(VectorView<Rect<float>>, const Rect<float>&) noexcept;
 extern template ExploreResult add_explored(VectorView<Rect<double>>, const Rect<double>&) noexcept;
 
+/// The age a cell never sensed has, and where ages stop [periods].
+inline constexpr std::uint8_t kMaxCellAge = 15;
+
 /// A grid of cells, capacity-erased: `n` cells per side over `box`, one bit per cell (row-major,
-/// bit (y * n + x)); an invalid box (the default) means no grid yet, n 0 (or null pointers) no
-/// grid at all.
+/// bit (y * n + x)) and one age nibble per cell (cell k in the low nibble of byte k / 2 when k is
+/// even); an invalid box (the default) means no grid yet, n 0 (or null pointers) no grid at all;
+/// null ages: no ages (every cell reads kMaxCellAge).
 template <typename T>
 struct GridView {
   Rect<T>* box;
   std::uint8_t* bits;
   std::size_t n;
+  std::uint8_t* ages = nullptr;
 };
 
 /// Forgets everything and lays the grid over `box` (a valid box; else the grid stays empty).
 template <typename T>
 void grid_reset(GridView<T> g, const Rect<T>& box) noexcept;
-/// Marks every cell whose centre lies in r (closed). Invalid for a bad rectangle or no grid.
+/// Marks every cell whose centre lies in r (closed) explored, age 0. Invalid for a bad rectangle
+/// or no grid.
 template <typename T>
 ExploreResult grid_mark(GridView<T> g, const Rect<T>& r) noexcept;
 /// Explored cells.
@@ -55,6 +63,12 @@ std::size_t grid_explored_cells(GridView<T> g) noexcept;
 /// Whether the cell holding p (a point of the box) is explored; false outside the box.
 template <typename T>
 bool grid_explored_at(GridView<T> g, const Point<T>& p) noexcept;
+/// One period passes: every cell's age grows by one, up to kMaxCellAge.
+template <typename T>
+void grid_age(GridView<T> g) noexcept;
+/// The age of cell (x, y) (kMaxCellAge outside the grid or without ages).
+template <typename T>
+std::uint8_t grid_age_at(GridView<T> g, std::size_t x, std::size_t y) noexcept;
 /// Up to `max` disjoint rectangles of explored cells inside `window` (cells whose centre lies
 /// in it), each the largest (in cells; the first found on ties, scanning rows upward) among the
 /// cells the earlier ones left. Written to out[0..); @return how many.
@@ -66,19 +80,21 @@ std::size_t grid_extract(GridView<T> g, const Rect<T>& window, std::size_t max, 
   extern template ExploreResult grid_mark(GridView<T>, const Rect<T>&) noexcept;                   \
   extern template std::size_t grid_explored_cells(GridView<T>) noexcept;                           \
   extern template bool grid_explored_at(GridView<T>, const Point<T>&) noexcept;                    \
+  extern template void grid_age(GridView<T>) noexcept;                                             \
+  extern template std::uint8_t grid_age_at(GridView<T>, std::size_t, std::size_t) noexcept;         \
   extern template std::size_t grid_extract(GridView<T>, const Rect<T>&, std::size_t, Rect<T>*) noexcept;
 ETA_GRID_EXTERN(float)
 ETA_GRID_EXTERN(double)
 #undef ETA_GRID_EXTERN
 
-/// Explored ground as N x N cells over the box (N * N / 8 bytes); N = 0: no grid (view().n == 0,
+/// Explored ground as N x N cells over the box (N * N / 8 bytes, and N * N / 2 of ages); N = 0: no grid (view().n == 0,
 /// every call on it a no-op: Invalid, 0 cells, nothing extracted).
 template <typename T, std::size_t N>
 class ExploredGrid {
   static_assert(N <= 255, "cells are indexed by 8 bits per axis");
 
  public:
-  GridView<T> view() noexcept { return GridView<T>{&box_, bits_, N}; }
+  GridView<T> view() noexcept { return GridView<T>{&box_, bits_, N, ages_}; }
   const Rect<T>& box() const noexcept { return box_; }
   bool laid() const noexcept { return N > 0 && box_.lo.x < box_.hi.x && box_.lo.y < box_.hi.y; }
   std::size_t explored_cells() const noexcept { return grid_explored_cells(const_cast<ExploredGrid*>(this)->view()); }
@@ -89,6 +105,7 @@ class ExploredGrid {
  private:
   Rect<T> box_{};
   std::uint8_t bits_[N > 0 ? (N * N + 7) / 8 : 1] = {};
+  std::uint8_t ages_[N > 0 ? (N * N + 1) / 2 : 1] = {};
 };
 
 }  // namespace eta::model

@@ -49,9 +49,11 @@ Status build_formulation(const WorldView<T>& w, const Weights& weights, milp::Pr
 /// Workspace of this size never run out on such a world. Sections as build_formulation() adds
 /// them: positions (2 columns, 4 diamond rows), obstacles, T (per target: within per robot, the
 /// covered binary and its row), A, E, C's links, then per hop level beyond the first, per pair,
-/// a column and two rows per intermediate robot and the pair's reach column and row.
+/// a column and two rows per intermediate robot and the pair's reach column and row; per
+/// frontier (new ground) an inside indicator, per robot with two or more a sum row.
 constexpr milp::ProblemSize formulation_size(std::size_t robots, std::size_t targets, std::size_t obstacles,
-                                             std::size_t explored, std::size_t max_hops = 0) noexcept {
+                                             std::size_t explored, std::size_t max_hops = 0,
+                                             std::size_t frontiers = 0) noexcept {
   const std::size_t n = robots, pairs = n * (n - (n > 0 ? 1 : 0)) / 2;
   const std::size_t hops = max_hops == 0 || max_hops >= n ? (n > 0 ? n - 1 : 0) : max_hops;
   const std::size_t levels = hops >= 2 ? hops - 1 : 0;
@@ -60,7 +62,8 @@ constexpr milp::ProblemSize formulation_size(std::size_t robots, std::size_t tar
   const milp::ProblemSize target = within_size(false) * n + milp::ProblemSize{1, 1, n + 1};
   const milp::ProblemSize level = (milp::ProblemSize{2, 1, 4} * via + milp::ProblemSize{1, 1, n}) * pairs;
   return positions * n + outside_size(true) * (n * obstacles) + target * targets + kApartSize * pairs +
-         outside_size(false) * (n * explored) + within_size(true) * pairs + level * levels;
+         outside_size(false) * (n * explored) + within_size(true) * pairs + level * levels + kInsideSize * frontiers +
+         milp::ProblemSize{1, 0, 0} * (frontiers / 2 < n ? frontiers / 2 : n) + milp::ProblemSize{0, 0, frontiers};
 }
 
 /// Replaces every position that fails the exact reachability check (rectilinear path among all

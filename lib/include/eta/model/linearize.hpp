@@ -51,6 +51,8 @@ constexpr milp::ProblemSize within_size(bool two_points) noexcept {
   return {kPolygonSides, 1, kPolygonSides * (two_points ? 5 : 3)};
 }
 inline constexpr milp::ProblemSize kApartSize{5, 5, 4 * 3 + 5};
+/// inside: the indicator and a row (coordinate, indicator) per side.
+inline constexpr milp::ProblemSize kInsideSize{4, 1, 4 * 2};
 constexpr milp::ProblemSize outside_size(bool require) noexcept {
   return require ? milp::ProblemSize{5, 4, 4 * 2 + 4} : milp::ProblemSize{5, 5, 4 * 2 + 5};
 }
@@ -72,6 +74,11 @@ template <typename T>
 Encoded encode_apart(milp::ProblemView<T>& p, const PointTerm<T>& a, const PointTerm<T>& b, T dist) noexcept;
 template <typename T>
 Encoded encode_outside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect, bool require) noexcept;
+/// "a ends in rect" as an indicator (a frontier's square): one binary and a big-M row per side the
+/// bounds do not already imply; the square shrunk by the relation margin, so the claim holds for
+/// the receiver of a plan.
+template <typename T>
+Encoded encode_inside(milp::ProblemView<T>& p, const PointTerm<T>& a, const Rect<T>& rect) noexcept;
 
 /// The same relations on fixed points, with the same polygon and margins as the encodings (a
 /// relation holds exactly when its value is <= 0; the value says by how far it misses) [m]:
@@ -84,6 +91,12 @@ template <typename T>
 T apart_shortfall(const Point<T>& a, const Point<T>& b, T dist) noexcept;
 template <typename T>
 T outside_depth(const Point<T>& a, const Rect<T>& rect, bool require) noexcept;
+/// inside: how far (L-infinity) a lies outside rect shrunk as inside(rect) shrinks it.
+template <typename T>
+T inside_excess(const Point<T>& a, const Rect<T>& rect) noexcept;
+/// The rectangle inside(rect) keeps a point in (rect shrunk by the relation margin).
+template <typename T>
+Rect<T> inside_region(const Rect<T>& rect) noexcept;
 /// The rectangle outside(rect, require) keeps a point out of (rect grown by its margin).
 template <typename T>
 Rect<T> outside_region(const Rect<T>& rect, bool require) noexcept;

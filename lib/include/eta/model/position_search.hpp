@@ -5,7 +5,7 @@
 // outside, within) rarely leads the tree to an integer point, while the geometry does.
 //
 // Moves: one robot at a time, towards each compass direction in steps of its motion budget
-// (b, b/2, ... b/16) and straight towards each target, clipped to the box and the L1 budget,
+// (b, b/2, ... b/16) and straight towards each target and each of its frontiers, clipped to the box and the L1 budget,
 // never inside a known obstacle (with the MILP's clearance). A move is kept when it raises the
 // weighted score (Weights::sum), or keeps it and shrinks the weighted
 // shortfall (how far the unmet relations are from holding), which leads across plateaus.
@@ -46,7 +46,8 @@ struct RelationView {
   T* link = nullptr;   ///< [robots x max_robots] within_excess of robots i and j at min(c_i, c_j)
   T* apart = nullptr;  ///< [robots x max_robots] apart_shortfall of i and j at s_i + s_j
   T* depth = nullptr;  ///< [robots x max_explored] outside_depth of robot i and rectangle r
-  std::size_t max_robots = 0, max_targets = 0, max_explored = 0;
+  T* inside = nullptr; ///< [max_frontiers] inside_excess of frontier q's robot and its square
+  std::size_t max_robots = 0, max_targets = 0, max_explored = 0, max_frontiers = 0;
 };
 template <typename T, std::size_t Robots>
 struct RelationWorkspace {
@@ -54,12 +55,15 @@ struct RelationWorkspace {
   T link[Robots * Robots];
   T apart[Robots * Robots];
   T depth[Robots * kMaxExplored];
+  T inside[Robots * kFrontiersPerRobot];
   constexpr RelationView<T> view() noexcept {
     RelationView<T> v{};
     v.cover = cover;
     v.link = link;
     v.apart = apart;
     v.depth = depth;
+    v.inside = inside;
+    v.max_frontiers = Robots * kFrontiersPerRobot;
     v.max_robots = Robots;
     v.max_targets = kMaxTargets;
     v.max_explored = kMaxExplored;

@@ -51,6 +51,22 @@ struct Target {
   std::uint8_t required = 1;  ///< rho: robots needed to cover it, >= 1
 };
 
+/// New ground one robot can sense this period (the new-ground E term, model/frontier.hpp): E
+/// gains `value` when robot `robot` (its index in the world) ends in the square of half-width
+/// `half` [m] around `pos`. A robot's frontiers are disjoint squares, so it earns at most one.
+template <typename T>
+struct Frontier {
+  Point<T> pos;              ///< [m]
+  T half = 0;                ///< half-width of the square [m], > 0
+  std::uint8_t robot = 0;    ///< index into the world's robots
+  std::uint8_t value = 0;    ///< 1..kMaxFrontierValue
+  Rect<T> square() const noexcept { return Rect<T>{{pos.x - half, pos.y - half}, {pos.x + half, pos.y + half}}; }
+};
+/// The most a frontier is worth (E per robot, the new-ground term).
+inline constexpr std::uint8_t kMaxFrontierValue = 15;
+/// Frontiers a world holds per robot.
+inline constexpr std::size_t kFrontiersPerRobot = 2;
+
 /// Distinct reasons a world state is rejected.
 enum class [[nodiscard]] WorldStatus : std::uint8_t {
   Ok = 0,
@@ -65,6 +81,7 @@ enum class [[nodiscard]] WorldStatus : std::uint8_t {
   InsideObstacle,   ///< a robot strictly inside a known obstacle
   DuplicateId,      ///< two robots or two targets with one id
   TooMany,          ///< more items than the compile-time capacity (reported by the builders)
+  BadFrontier,      ///< a frontier of no robot, half-width <= 0 or outside the box, value 0 or over kMaxFrontierValue
   kCount
 };
 
@@ -79,6 +96,7 @@ struct World {
   FixedVector<Rect<T>, kMaxObstacles> obstacles;
   FixedVector<Rect<T>, kMaxExplored> explored;
   std::uint8_t explorers = 0;  ///< E counts robots [0, explorers) only (0: every robot)
+  FixedVector<Frontier<T>, kFrontiersPerRobot * Robots> frontiers;  ///< new ground (E; explorers do not limit it)
 };
 
 /// A capacity-erased, read-only view of a world, which the algorithms take.
@@ -91,6 +109,7 @@ struct WorldView {
   Span<const Rect<T>> obstacles;
   Span<const Rect<T>> explored;
   std::uint8_t explorers = 0;  ///< as World::explorers
+  Span<const Frontier<T>> frontiers{};
   /// The robots whose E counts: [0, explorer_count()).
   std::size_t explorer_count() const noexcept {
     return explorers == 0 || explorers > robots.size() ? robots.size() : std::size_t{explorers};
@@ -99,7 +118,8 @@ struct WorldView {
 
 template <typename T, std::size_t Robots>
 WorldView<T> view(const World<T, Robots>& w) noexcept {
-  return WorldView<T>{w.box, w.tau, w.robots.span(), w.targets.span(), w.obstacles.span(), w.explored.span(), w.explorers};
+  return WorldView<T>{w.box, w.tau, w.robots.span(), w.targets.span(), w.obstacles.span(), w.explored.span(), w.explorers,
+                      w.frontiers.span()};
 }
 
 /// Checks a state; the first problem found decides the status (order as in WorldStatus).

@@ -20,6 +20,7 @@
 #include "eta/milp/solver.hpp"
 #include "eta/model/evaluator.hpp"
 #include "eta/model/explored.hpp"
+#include "eta/model/frontier.hpp"
 #include "eta/model/heuristic.hpp"
 #include "eta/port/radio.hpp"
 #include "eta/wire/codec.hpp"
@@ -49,6 +50,20 @@ enum class ExploredView : std::uint8_t {
   Reach,
   kCount
 };
+
+/// What E, the lowest term of the local MILP, rewards.
+enum class Exploration : std::uint8_t {
+  /// The paper's: each explored rectangle of the local MILP (local_explored of them, as
+  /// explored_view picks them) that a robot ends outside of.
+  Rectangles = 0,
+  /// New ground: what a robot's end position would newly sense, valued by how long ago the team
+  /// sensed it (the explored grid's ages), each robot's best ground claimed in id order and the
+  /// ground other peers announced left out (model/frontier.hpp). Needs Config's Grid > 0, else
+  /// init() says NotSupported. new_ground_settings() uses it.
+  NewGround,
+  kCount
+};
+const char* to_string(Exploration e) noexcept;
 
 /// The most PlannerTuning::search_restarts.
 inline constexpr std::uint8_t kMaxSearchRestarts = 32;
@@ -125,6 +140,8 @@ struct PlannerSettings {
   std::uint8_t explored_margin_percent = 0;
   /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
   std::uint8_t local_explorers = 0;
+  Exploration exploration = Exploration::Rectangles;
+  model::FrontierSettings frontiers{};  ///< how Exploration::NewGround chooses its frontiers
   /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
   /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
   /// used. Needs ETA_WIRE_AUTH and ETA_MTU >= wire::kMinMtuAuth. Off: tags are neither written
@@ -312,6 +329,9 @@ class PlannerCore {
   void add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
   /// Every known obstacle, a neighbour's copy trimmed back to a robot just inside it.
   void add_local_obstacles(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
+  /// Exploration::NewGround: the local robots' frontiers, the peers outside `out` claiming the
+  /// ground at their intentions.
+  void add_local_frontiers(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
   /// Up to `explored` rectangles (ExploredView), grown by the margin.
   void add_local_explored(model::World<Scalar, kMaxLocalRobots>& out, std::size_t explored) noexcept;
   /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot:
@@ -429,6 +449,14 @@ constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSetti
   base.explored_view = ExploredView::Reach;
   base.explored_margin_percent = 100;
   base.local_explorers = 0;
+  return base;
+}
+
+/// `base` with E rewarding new ground (Exploration::NewGround; a Config with Grid > 0 such as
+/// ExploringConfig) instead of explored rectangles (local_explored 0).
+constexpr PlannerSettings new_ground_settings(PlannerSettings base = PlannerSettings{}) noexcept {
+  base.exploration = Exploration::NewGround;
+  base.local_explored = 0;
   return base;
 }
 

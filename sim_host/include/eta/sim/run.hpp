@@ -55,6 +55,9 @@ struct SimOptions {
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
   bool exploring = false;          ///< ETA: planner::exploring_settings() first (the fields here override it)
+  /// ETA: planner::new_ground_settings() first (the fields here override it); CGO: the same
+  /// new-ground E over the group's united memory (Truth::sensed), instead of cgo_explored rectangles.
+  bool new_ground = false;
   Capacity capacity = Capacity::Default;  ///< ETA: the robots' planner capacity (k is the scenario's, at most the rung's)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
   int search_restart_calls = -1;   ///< ETA: PlannerSettings::search_restart_calls (-1: the planner's default)

@@ -51,6 +51,9 @@ struct Truth {
   std::vector<Point2d> pos;
   std::vector<std::vector<bool>> knows_obstacle;   ///< [robot][obstacle]
   std::vector<model::World<double, 1>> explored;   ///< per robot: its explored rectangles (bounded)
+  /// Per robot: the ages of what it sensed itself (the scenario's explored rectangles, its start
+  /// and every end position; one period older at each mark_explored()): CGO's new-ground memory.
+  std::vector<model::ExploredGrid<Scalar, kSimGrid>> sensed;
   model::PathWorkspace<double> paths;
   /// Ground truth of the area explored: a raster of the box (cell side `cell` m, at most 2,000
   /// cells a side) marking every cell whose centre any robot's sensing square has covered (the
@@ -92,6 +95,9 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
 /// team is larger than one model world (ETA_MAX_ROBOTS).
 bool team_objective(const Truth& tr, int step, const std::vector<bool>& known, const std::vector<Point2d>& at,
                     std::int64_t* objective, int* connected);
+
+/// The group's united new-ground memory (each cell's youngest age among members' Truth::sensed).
+void unite_sensed(const Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out);
 
 /// Claims beyond each target's requirement, from how many robots claim each target id.
 int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers);
