@@ -177,6 +177,7 @@ int main() {
   settings.neighbours = static_cast<std::uint8_t>(kNeighbours);
   settings.local_targets = static_cast<std::uint8_t>(kLocalTargets);
   settings.local_explored = static_cast<std::uint8_t>(kLocalExplored);
+  settings.exploration = static_cast<eta::planner::Exploration>(kExploration);
   std::printf("robot step instructions_plan_update instructions_period match\n");
   ReplayResult full;
   if (!replay(settings, true, &full)) return 2;

@@ -15,6 +15,7 @@ constexpr int kCapacity = 0;  // sim::Capacity: default
 constexpr unsigned kNeighbours = 4;
 constexpr unsigned kLocalTargets = 4;
 constexpr unsigned kLocalExplored = 2;
+constexpr int kExploration = 0;  // planner::Exploration: rectangles
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},
   {1, 0x1.333334p+0f, 0x1.ccccccp+0f, 0x1p+2f},

@@ -15,6 +15,7 @@ constexpr int kCapacity = 2;  // sim::Capacity: small
 constexpr unsigned kNeighbours = 2;
 constexpr unsigned kLocalTargets = 2;
 constexpr unsigned kLocalExplored = 1;
+constexpr int kExploration = 0;  // planner::Exploration: rectangles
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},
   {1, 0x1.333334p+0f, 0x1.ccccccp+0f, 0x1p+2f},

@@ -127,11 +127,11 @@ model::World<T> group_world(const Scenario& s, const Truth& tr, int step, const 
     by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
   }
   std::stable_sort(by_distance.begin(), by_distance.end());
-  if (o.new_ground) {  // the planner's new-ground E over the group's united memory
+  if (o.preset == Preset::Default) {  // the planner's new-ground E over the group's united memory
     auto memory = std::make_unique<model::ExploredGrid<T, kSimGrid>>();
-    unite_sensed(tr, members, *memory);
+    const model::GridView<T> united = unite_sensed(const_cast<Truth&>(tr), members, *memory);
     model::Frontier<T> got[model::kFrontiersPerRobot * kMaxRobots];
-    const std::size_t n = model::choose_frontiers(memory->view(), model::view(gw), Span<const model::Disc<T>>(),
+    const std::size_t n = model::choose_frontiers(united, model::view(gw), Span<const model::Disc<T>>(),
                                                   planner::PlannerSettings{}.frontiers, got, model::kFrontiersPerRobot * kMaxRobots);
     for (std::size_t q = 0; q < n; ++q) (void)gw.frontiers.push_back(got[q]);
     return gw;

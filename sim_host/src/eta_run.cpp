@@ -59,6 +59,7 @@ class EtaRun {
         planner::PlannerMemory m = mem_->view();
         grids_.push_back(std::make_unique<model::ExploredGrid<Scalar, kSimGrid>>());
         m.grid = grids_.back()->view();  // a robot's explored grid is its own (knowledge, not scratch)
+        m.grid.n = grid_cells(ps_);
         robots_.push_back(std::make_unique<planner::PlannerCore>(m));
       } else {
         robots_.push_back((*remote_)(i));

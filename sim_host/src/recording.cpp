@@ -27,11 +27,14 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
     << static_cast<int>(ps.explored_margin_percent) << ";\nconstexpr int kLocalExplorers = " << static_cast<int>(ps.local_explorers)
     << ";\nconstexpr int kSearchRestarts = " << static_cast<int>(ps.tuning.search_restarts)
     << ";\nconstexpr int kSearchRestartCalls = " << static_cast<int>(ps.tuning.search_restart_calls)
-    << ";\nconstexpr unsigned kGrid = " << (ps.explored_view == planner::ExploredView::Reach ? kSimGrid : 0)
+    << ";\nconstexpr unsigned kGrid = " << (ps.explored_view == planner::ExploredView::Reach || ps.exploration == planner::Exploration::NewGround
+                                          ? grid_cells(ps) : 0)
     << ";\nconstexpr int kCapacity = " << static_cast<int>(o.capacity) << ";  // sim::Capacity: " << to_string(o.capacity)
     << "\nconstexpr unsigned kNeighbours = " << static_cast<int>(ps.neighbours)
     << ";\nconstexpr unsigned kLocalTargets = " << static_cast<int>(ps.local_targets)
-    << ";\nconstexpr unsigned kLocalExplored = " << static_cast<int>(ps.local_explored) << ";\n";
+    << ";\nconstexpr unsigned kLocalExplored = " << static_cast<int>(ps.local_explored)
+    << ";\nconstexpr int kExploration = " << static_cast<int>(ps.exploration) << ";  // planner::Exploration: "
+    << planner::to_string(ps.exploration) << "\n";
   f << "constexpr RecRobot kRobots[] = {\n";
   for (const auto& r : s.robots) f << "  {" << r.id << ", " << hf(r.speed) << ", " << hf(r.sensing) << ", " << hf(r.comm) << "},\n";
   f << "};\n";

@@ -35,12 +35,12 @@ Truth::Truth(const Scenario& sc) : s(sc) {
   }
   sensed.resize(sc.robots.size());
   for (std::size_t i = 0; i < sensed.size(); ++i) {
-    model::grid_reset(sensed[i].view(), to_scalar(sc.box));
-    for (const auto& r : sc.explored) (void)model::grid_mark(sensed[i].view(), to_scalar(r));
+    model::grid_reset(sensed_view(i), to_scalar(sc.box));
+    for (const auto& r : sc.explored) (void)model::grid_mark(sensed_view(i), to_scalar(r));
     const double q = sc.robots[i].sensing * 0.70710678;
     const Point2d p = sc.robots[i].start;
-    (void)model::grid_mark(sensed[i].view(), to_scalar(Rect2d{{std::max(sc.box.lo.x, p.x - q), std::max(sc.box.lo.y, p.y - q)},
-                                                              {std::min(sc.box.hi.x, p.x + q), std::min(sc.box.hi.y, p.y + q)}}));
+    (void)model::grid_mark(sensed_view(i), to_scalar(Rect2d{{std::max(sc.box.lo.x, p.x - q), std::max(sc.box.lo.y, p.y - q)},
+                                                            {std::min(sc.box.hi.x, p.x + q), std::min(sc.box.hi.y, p.y + q)}}));
   }
   const double w = sc.box.hi.x - sc.box.lo.x, h = sc.box.hi.y - sc.box.lo.y;
   cell = std::max(0.1, std::max(w, h) / 2000);
@@ -87,21 +87,34 @@ void Truth::mark_explored(std::size_t i) {
        {std::min(s.box.hi.x, pos[i].x + h), std::min(s.box.hi.y, pos[i].y + h)}};
   if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::add_explored(explored[i].explored.view(), sq);
   sweep(sq);
-  model::grid_age(sensed[i].view());
-  if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::grid_mark(sensed[i].view(), to_scalar(sq));
+  model::grid_age(sensed_view(i));
+  if (sq.lo.x < sq.hi.x && sq.lo.y < sq.hi.y) (void)model::grid_mark(sensed_view(i), to_scalar(sq));
 }
 
-void unite_sensed(const Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out) {
+model::GridView<Scalar> Truth::sensed_view(std::size_t i) {
+  model::GridView<Scalar> g = sensed[i].view();
+  g.n = kNewGroundGrid;
+  return g;
+}
+
+std::size_t grid_cells(const planner::PlannerSettings& ps) {
+  if (ps.explored_view == planner::ExploredView::Reach) return kSimGrid;
+  return ps.exploration == planner::Exploration::NewGround ? kNewGroundGrid : kSimGrid;
+}
+
+model::GridView<Scalar> unite_sensed(Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out) {
   model::GridView<Scalar> o = out.view();
+  o.n = kNewGroundGrid;
   model::grid_reset(o, to_scalar(tr.s.box));
   for (std::size_t i : members) {
-    model::GridView<Scalar> g = const_cast<model::ExploredGrid<Scalar, kSimGrid>&>(tr.sensed[i]).view();
-    for (std::size_t k = 0; k < (kSimGrid * kSimGrid + 1) / 2; ++k) {
+    const model::GridView<Scalar> g = tr.sensed_view(i);
+    for (std::size_t k = 0; k < (kNewGroundGrid * kNewGroundGrid + 1) / 2; ++k) {
       const unsigned lo = std::min<unsigned>(o.ages[k] & 0x0Fu, g.ages[k] & 0x0Fu), hi = std::min<unsigned>(o.ages[k] >> 4u, g.ages[k] >> 4u);
       o.ages[k] = static_cast<std::uint8_t>(lo | (hi << 4));
     }
-    for (std::size_t k = 0; k < (kSimGrid * kSimGrid + 7) / 8; ++k) o.bits[k] = static_cast<std::uint8_t>(o.bits[k] | g.bits[k]);
+    for (std::size_t k = 0; k < (kNewGroundGrid * kNewGroundGrid + 7) / 8; ++k) o.bits[k] = static_cast<std::uint8_t>(o.bits[k] | g.bits[k]);
   }
+  return o;
 }
 
 Span<const Rect2d> Truth::obstacles_near(const Point2d& from, double reach) {
@@ -262,6 +275,15 @@ const char* to_string(Capacity c) {
   }
 }
 
+const char* to_string(Preset p) {
+  switch (p) {
+    case Preset::Default: return "default";
+    case Preset::Paper: return "paper";
+    case Preset::Exploring: return "exploring";
+    default: return "?";
+  }
+}
+
 planner::PlannerSettings planner_settings(const Scenario& s, Method m, const SimOptions& o) {
   planner::PlannerSettings ps;
   ps.mode = m == Method::Int      ? planner::Mode::Intentions
@@ -277,8 +299,8 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   if (o.capacity == Capacity::Medium) ps = planner::settings_for<planner::MediumConfig>(ps);
   if (o.capacity == Capacity::Small) ps = planner::settings_for<planner::SmallConfig>(ps);
   ps.neighbours = static_cast<std::uint8_t>(std::min<int>(s.k, ps.neighbours));
-  if (o.exploring) ps = planner::exploring_settings(ps);
-  if (o.new_ground) ps = planner::new_ground_settings(ps);
+  if (o.preset == Preset::Paper) ps = planner::paper_settings(ps);
+  if (o.preset == Preset::Exploring) ps = planner::exploring_settings(ps);
   if (o.local_explored >= 0) ps.local_explored = static_cast<std::uint8_t>(o.local_explored);
   if (o.explored_view >= 0) ps.explored_view = static_cast<planner::ExploredView>(o.explored_view);
   if (o.explored_margin >= 0) ps.explored_margin_percent = static_cast<std::uint8_t>(o.explored_margin);

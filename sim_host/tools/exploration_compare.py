@@ -56,7 +56,7 @@ def main():
                 for p in presets:
                     jobs[(layout, seed, p)] = ex.submit(one, a.sim, seed, layout, p, a.periods, a.rounds, tmp)
         res = {k: f.result() for k, f in jobs.items()}
-    print("| layout | preset | TA covered | CGO covered | TA of default CGO | TA of own CGO | TA known | CGO known | violations |")
+    print("| layout | preset | TA covered | CGO covered | TA of the first preset.s CGO | TA of own CGO | TA known | CGO known | violations |")
     print("|---|---|---|---|---|---|---|---|---|")
     for layout in a.layouts.split(","):
         seeds = range(a.first_seed, a.first_seed + a.seeds)

@@ -33,7 +33,7 @@
 #define ETA_MILP_MAX_NNZ 1664
 #endif
 #ifndef ETA_MILP_MAX_NODES        // branch-and-bound node pool
-#define ETA_MILP_MAX_NODES 100
+#define ETA_MILP_MAX_NODES 64
 #endif
 #ifndef ETA_MTU                   // radio frame payload [bytes] (nRF24L01+: 32)
 #define ETA_MTU 32

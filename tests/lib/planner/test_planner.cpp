@@ -558,13 +558,22 @@ TEST_SUITE("planner") {
     s.explored_view = eta::planner::ExploredView::Reach;
     CHECK(g_planners[0].init(eta::port::Radio{nullptr, nullptr}, s) == eta::Status::InvalidArgument);
     {
-      static eta::planner::Planner<eta::planner::DefaultConfig> no_grid;  // DefaultConfig: no explored grid
+      // A Config without a grid: neither the Reach view nor the new-ground E (the default).
+      using NoGrid = eta::planner::Config<eta::kMilpMaxRows, eta::kMilpMaxCols, eta::kMilpMaxNnz, eta::kMilpMaxNodes>;
+      static eta::planner::Planner<NoGrid> no_grid;
       CHECK(no_grid.init(g_bus.radio(0), s) == eta::Status::NotSupported);
       CHECK(no_grid.explored_grid().n == 0);
-      // The exploring preset: the grid's rectangles in reach, grown by the sensing square, E of
-      // every robot; the rest of the base kept; a grid Config accepts it, DefaultConfig not.
-      static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == 0);
+      CHECK(no_grid.init(g_bus.radio(0), eta::planner::PlannerSettings{}) == eta::Status::NotSupported);
+      CHECK(no_grid.init(g_bus.radio(0), eta::planner::paper_settings()) == eta::Status::Ok);
+      s.exploration = eta::planner::Exploration::kCount;
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+      s.exploration = eta::planner::Exploration::NewGround;
+      // The exploring preset: the paper's E over the grid's rectangles in reach, grown by the
+      // sensing square, E of every robot; the rest of the base kept; a grid Config accepts it.
+      static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == eta::planner::kLadderGrid);
       static_assert(eta::planner::exploring_settings().explored_view == eta::planner::ExploredView::Reach);
+      static_assert(eta::planner::exploring_settings().exploration == eta::planner::Exploration::Rectangles);
+      static_assert(eta::planner::paper_settings().local_explored == 2 && eta::planner::PlannerSettings{}.local_explored == 0);
       eta::planner::PlannerSettings base;
       base.rounds = 3;
       base.local_explorers = 1;

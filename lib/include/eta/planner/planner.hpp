@@ -54,12 +54,12 @@ enum class ExploredView : std::uint8_t {
 /// What E, the lowest term of the local MILP, rewards.
 enum class Exploration : std::uint8_t {
   /// The paper's: each explored rectangle of the local MILP (local_explored of them, as
-  /// explored_view picks them) that a robot ends outside of.
+  /// explored_view picks them) that a robot ends outside of. paper_settings() uses it.
   Rectangles = 0,
   /// New ground: what a robot's end position would newly sense, valued by how long ago the team
   /// sensed it (the explored grid's ages), each robot's best ground claimed in id order and the
-  /// ground other peers announced left out (model/frontier.hpp). Needs Config's Grid > 0, else
-  /// init() says NotSupported. new_ground_settings() uses it.
+  /// ground other peers announced left out (model/frontier.hpp). Needs Config's Grid > 0 (every
+  /// rung of the capacity ladder has one), else init() says NotSupported. The default.
   NewGround,
   kCount
 };
@@ -130,9 +130,9 @@ struct PlannerSettings {
   std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
                               ///< (0: any path). Neighbours all link to self, so 2 sees the star.
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP (<= ETA_MAX_TARGETS)
-  std::uint8_t local_explored = 2;  ///< at most this many explored rectangles in the MILP (<= ETA_MAX_EXPLORED; see
-                                    ///< explored_view); E is the lowest priority, and each costs up
-                                    ///< to 5 binaries per robot
+  std::uint8_t local_explored = 0;  ///< Exploration::Rectangles: at most this many explored rectangles in the MILP
+                                    ///< (<= ETA_MAX_EXPLORED; see explored_view); each costs up to 5
+                                    ///< binaries per robot. paper_settings() has 2.
   ExploredView explored_view = ExploredView::Closest;
   /// The MILP's rectangles are grown by this percentage of self's sensing-square half-width: at
   /// 100 a robot is outside one only when the square it will mark there does not overlap it; at 0
@@ -140,7 +140,7 @@ struct PlannerSettings {
   std::uint8_t explored_margin_percent = 0;
   /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
   std::uint8_t local_explorers = 0;
-  Exploration exploration = Exploration::Rectangles;
+  Exploration exploration = Exploration::NewGround;
   model::FrontierSettings frontiers{};  ///< how Exploration::NewGround chooses its frontiers
   /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
   /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
@@ -409,8 +409,8 @@ class PlannerCore {
 };
 
 /// A planner's capacity: the local MILP's rows, columns, nonzeros and branch-and-bound node pool,
-/// the explored grid's cells per side (Grid 0: none, ExploredView::Reach unsupported; 64: 512 B,
-/// cells of box / 64), and the local problem that capacity is sized for (settings_for<Config>()):
+/// the explored grid's cells per side (Grid 0: none, Exploration::NewGround and ExploredView::Reach
+/// unsupported; N: N * N * 5 / 8 bytes of bits and ages, cells of box / N), and the local problem that capacity is sized for (settings_for<Config>()):
 /// k neighbours, targets and explored rectangles. A local problem that does not fit anyway is
 /// shrunk (Telemetry::shrinks), never refused.
 template <std::size_t Rows, std::size_t Cols, std::size_t Nnz, std::size_t Nodes, std::size_t Grid = 0,
@@ -423,15 +423,17 @@ struct Config {
 };
 /// The capacity ladder (docs/capacity.md measures each rung: RAM, flash, stack, instructions and
 /// what the team covers with it).
-/// The default: the capacities of config.hpp, self + 4 neighbours, 4 targets, 2 explored rectangles.
-using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
-/// Self + 3 neighbours, 3 targets, 2 explored rectangles.
-using MediumConfig = Config<320, 160, 1088, 60, 0, (kMaxNeighbours < 3 ? kMaxNeighbours : 3), 3, 2>;
-/// Self + 2 neighbours, 2 targets, 1 explored rectangle: with float, fits a 64 KiB-SRAM part beside
-/// its application.
-using SmallConfig = Config<160, 80, 544, 24, 0, (kMaxNeighbours < 2 ? kMaxNeighbours : 2), 2, 1>;
-/// DefaultConfig with the 64 x 64 explored grid (512 B) that exploring_settings() needs.
-using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
+/// Cells per side of the explored grid of the capacity ladder's rungs (640 B).
+inline constexpr std::size_t kLadderGrid = 32;
+/// The default: the capacities of config.hpp, self + 4 neighbours, 4 targets, new ground on a
+/// 32 x 32 grid.
+using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, kLadderGrid, kMaxNeighbours, 4, 0>;
+/// Self + 3 neighbours, 3 targets.
+using MediumConfig = Config<320, 160, 1088, 60, kLadderGrid, (kMaxNeighbours < 3 ? kMaxNeighbours : 3), 3, 0>;
+/// Self + 2 neighbours, 2 targets: with float, fits a 64 KiB-SRAM part beside its application.
+using SmallConfig = Config<160, 80, 544, 24, kLadderGrid, (kMaxNeighbours < 2 ? kMaxNeighbours : 2), 2, 0>;
+/// DefaultConfig with the 64 x 64 explored grid that exploring_settings() reads.
+using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64, kMaxNeighbours, 4, 0>;
 
 /// `base` with the local problem Cfg is sized for (neighbours, local_targets, local_explored).
 template <typename Cfg>
@@ -442,21 +444,24 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
   return base;
 }
 
-/// `base` with the opt-in that explores most: the local MILP's explored rectangles are the
-/// largest explored ground within self's reach (the grid: a Config with Grid > 0 such as
-/// ExploringConfig), grown by the sensing square, E of every local robot (docs/simulator.md, "Exploration settings").
-constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
-  base.explored_view = ExploredView::Reach;
-  base.explored_margin_percent = 100;
-  base.local_explorers = 0;
+/// `base` with the paper's E (Exploration::Rectangles over the 2 stored explored rectangles
+/// closest to self): the planner of eta 0.4 and earlier, with which Table II of the paper is
+/// reproduced.
+constexpr PlannerSettings paper_settings(PlannerSettings base = PlannerSettings{}) noexcept {
+  base.exploration = Exploration::Rectangles;
+  base.local_explored = 2;
+  base.explored_view = ExploredView::Closest;
   return base;
 }
 
-/// `base` with E rewarding new ground (Exploration::NewGround; a Config with Grid > 0 such as
-/// ExploringConfig) instead of explored rectangles (local_explored 0).
-constexpr PlannerSettings new_ground_settings(PlannerSettings base = PlannerSettings{}) noexcept {
-  base.exploration = Exploration::NewGround;
-  base.local_explored = 0;
+/// `base` with the paper's E over the grid's rectangles: the local MILP's explored rectangles
+/// are the largest explored ground within self's reach (the grid: ExploringConfig has 64 cells a
+/// side), grown by the sensing square, E of every local robot (docs/simulator.md, "Exploration settings").
+constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
+  base = paper_settings(base);
+  base.explored_view = ExploredView::Reach;
+  base.explored_margin_percent = 100;
+  base.local_explorers = 0;
   return base;
 }
 

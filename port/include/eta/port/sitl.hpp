@@ -34,7 +34,7 @@ namespace eta::port::sitl {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "fields travel in the byte order of both ends: little-endian");
 
-inline constexpr std::uint8_t kVersion = 3;  ///< 3: Hello carries the PlanningBudget's pivots and scorings
+inline constexpr std::uint8_t kVersion = 4;  ///< 4: Hello carries PlannerSettings::exploration
 
 /// The compile-time configuration both ends must share to plan the same (capacities, MTU, scalar).
 constexpr std::uint32_t config_fingerprint() noexcept {
@@ -185,7 +185,7 @@ template <typename IO> void fields(IO& io, Hello& m) {
   milp::Settings<Scalar>& solver = s.tuning.solver;
   io(s.mode); io(s.rounds); io(s.neighbours); io(solver.max_nodes); io(solver.max_iterations);
   io(s.tuning.search_evaluations); io(solver.dive_period); io(solver.heuristic_pivot_percent);
-  io(solver.improve_incumbent); io(s.local_targets); io(s.local_explored);
+  io(solver.improve_incumbent); io(s.local_targets); io(s.local_explored); io(s.exploration);
   io(s.budget.pivots); io(s.budget.scorings);
   io(s.weights.alpha); io(s.weights.beta); io(s.weights.gamma); io(s.weights.delta); io(s.max_hops); io(s.authenticate);
   for (auto& b : s.key.bytes) io(b);

@@ -42,6 +42,10 @@ wire::AuthKey simulation_key(std::uint64_t seed);
 enum class Capacity : std::uint8_t { Default = 0, Medium, Small, kCount };
 const char* to_string(Capacity c);
 
+/// The planner settings a run starts from (--preset).
+enum class Preset : std::uint8_t { Default = 0, Paper, Exploring, kCount };
+const char* to_string(Preset p);
+
 struct SimOptions {
   int steps = 5;
   std::uint64_t seed = 1;
@@ -54,10 +58,10 @@ struct SimOptions {
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
-  bool exploring = false;          ///< ETA: planner::exploring_settings() first (the fields here override it)
-  /// ETA: planner::new_ground_settings() first (the fields here override it); CGO: the same
-  /// new-ground E over the group's united memory (Truth::sensed), instead of cgo_explored rectangles.
-  bool new_ground = false;
+  /// ETA: the planner settings the fields here override (PlannerSettings{}, paper_settings() or
+  /// exploring_settings()); CGO: E as the robots' (Default: new ground over the group's united
+  /// memory, Truth::sensed; else the cgo_explored rectangles).
+  Preset preset = Preset::Default;
   Capacity capacity = Capacity::Default;  ///< ETA: the robots' planner capacity (k is the scenario's, at most the rung's)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
   int search_restart_calls = -1;   ///< ETA: PlannerSettings::search_restart_calls (-1: the planner's default)

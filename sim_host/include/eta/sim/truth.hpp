@@ -31,6 +31,13 @@ struct LocalMemory {
 };
 /// Cells per side of each simulated robot's explored grid (ExploredView::Reach; DefaultConfig has none).
 inline constexpr std::size_t kSimGrid = 64;
+/// Cells per side of the grid the new-ground term reads (Exploration::NewGround), as the
+/// planner's Config has it; CGO's new-ground memory (Truth::sensed) has the same cells.
+inline constexpr std::size_t kNewGroundGrid = planner::DefaultConfig::kGrid;
+static_assert(kNewGroundGrid <= kSimGrid, "one storage serves both");
+/// A robot's grid view for settings ps in kSimGrid storage: kSimGrid cells for ExploredView::Reach,
+/// kNewGroundGrid for Exploration::NewGround (Reach wins when both), none read otherwise.
+std::size_t grid_cells(const planner::PlannerSettings& ps);
 /// What Planner<DefaultConfig> has on the MCU: every simulated robot plans in that capacity
 /// (plus its own kSimGrid explored grid, which the default ExploredView does not read).
 template <typename Cfg>
@@ -54,6 +61,7 @@ struct Truth {
   /// Per robot: the ages of what it sensed itself (the scenario's explored rectangles, its start
   /// and every end position; one period older at each mark_explored()): CGO's new-ground memory.
   std::vector<model::ExploredGrid<Scalar, kSimGrid>> sensed;
+  model::GridView<Scalar> sensed_view(std::size_t i);  ///< robot i's, kNewGroundGrid cells
   model::PathWorkspace<double> paths;
   /// Ground truth of the area explored: a raster of the box (cell side `cell` m, at most 2,000
   /// cells a side) marking every cell whose centre any robot's sensing square has covered (the
@@ -96,8 +104,9 @@ void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord&
 bool team_objective(const Truth& tr, int step, const std::vector<bool>& known, const std::vector<Point2d>& at,
                     std::int64_t* objective, int* connected);
 
-/// The group's united new-ground memory (each cell's youngest age among members' Truth::sensed).
-void unite_sensed(const Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out);
+/// The group's united new-ground memory (each cell's youngest age among members' Truth::sensed),
+/// in out's storage. @return its view (kNewGroundGrid cells).
+model::GridView<Scalar> unite_sensed(Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out);
 
 /// Claims beyond each target's requirement, from how many robots claim each target id.
 int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers);
