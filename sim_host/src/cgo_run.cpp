@@ -169,7 +169,7 @@ GroupSolve group_solve(const Scenario& s, int step, std::size_t g, const std::ve
 std::string unsolved_warning(int step, std::size_t g, std::size_t robots, const model::World<T>& gw, milp::MilpStatus status,
                              const milp::ProblemView<T>& pv, const SimOptions& o) {
   const milp::ProblemSize need = model::formulation_size(robots, gw.targets.size(), gw.obstacles.size(), gw.explored.size(),
-                                                         static_cast<std::size_t>(o.cgo_hops));
+                                                         static_cast<std::size_t>(o.cgo_hops), gw.frontiers.size());
   return "CGO step " + std::to_string(step) + " group " + std::to_string(g) + " (" + std::to_string(robots) +
          " robots): " + milp::to_string(status) +
          (status == milp::MilpStatus::CapacityExceeded

@@ -31,7 +31,7 @@ constexpr bool solver_addresses(const milp::ProblemSize& s) {
   return s.rows < milp::kKernelBit && s.rows + s.cols < milp::kNoIndex && s.nnz <= milp::kNoIndex;
 }
 constexpr milp::ProblemSize cgo_size(std::size_t hops) {
-  return model::formulation_size(kMaxRobots, kMaxTargets, kMaxObstacles, kMaxExplored, hops);
+  return model::formulation_size(kMaxRobots, kMaxTargets, kMaxObstacles, kMaxExplored, hops, model::kFrontiersPerRobot * kMaxRobots);
 }
 constexpr std::size_t largest_cgo_hops() {
   std::size_t h = 1;

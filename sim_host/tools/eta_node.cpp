@@ -139,7 +139,9 @@ class NodeRun {
  public:
   NodeRun(const NodeArgs& a, const eta::sim::Scenario& sc, std::size_t self, eta::port::Radio radio)
       : a_(a), sc_(sc), self_(self), me_(static_cast<std::uint16_t>(a.id)), tr_(sc), mem_(std::make_unique<eta::sim::RobotMemory>()),
-        planner_(mem_->view()), phases_(radio, a.flags.range_gate),
+        grid_(std::make_unique<eta::model::ExploredGrid<eta::Scalar, eta::sim::kSimGrid>>()),
+        planner_(memory(*mem_, *grid_, eta::sim::planner_settings(sc, a.flags.method_id, a.flags.opt))),
+        phases_(radio, a.flags.range_gate),
         sched_{static_cast<std::uint64_t>(a.start_us), static_cast<std::uint64_t>(a.flags.period_ms) * 1000u, a.flags.opt.rounds} {
     phases_.set_links(a.flags.opt.loss, a.flags.opt.seed, me_);
   }
@@ -303,12 +305,23 @@ class NodeRun {
     return totals;
   }
 
+  /// The planner's memory: the shared solver storage and this robot's explored grid, laid out
+  /// as the simulator gives its robots theirs (eta::sim::grid_cells).
+  static eta::planner::PlannerMemory memory(eta::sim::RobotMemory& m, eta::model::ExploredGrid<eta::Scalar, eta::sim::kSimGrid>& g,
+                                            const eta::planner::PlannerSettings& ps) {
+    eta::planner::PlannerMemory v = m.view();
+    v.grid = g.view();
+    v.grid.n = eta::sim::grid_cells(ps);
+    return v;
+  }
+
   const NodeArgs& a_;
   const eta::sim::Scenario& sc_;
   std::size_t self_;
   std::uint16_t me_;
   eta::sim::Truth tr_;
   std::unique_ptr<eta::sim::RobotMemory> mem_;
+  std::unique_ptr<eta::model::ExploredGrid<eta::Scalar, eta::sim::kSimGrid>> grid_;
   eta::planner::PlannerCore planner_;
   eta::sim::PhaseRadio phases_;
   eta::sim::Schedule sched_;

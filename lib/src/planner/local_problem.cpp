@@ -9,7 +9,7 @@ namespace eta::planner {
 using namespace internal;
 
 void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots,
-                              std::size_t targets, std::size_t explored) noexcept {
+                              std::size_t targets, std::size_t explored, std::size_t frontiers) noexcept {
   out = model::World<T, kMaxLocalRobots>{};
   out.box = box_;
   out.tau = tau_;
@@ -18,10 +18,10 @@ void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed,
   add_local_obstacles(out);
   add_local_explored(out, explored);
   out.explorers = settings_.local_explorers;
-  if (settings_.exploration == Exploration::NewGround) add_local_frontiers(out);
+  if (settings_.exploration == Exploration::NewGround) add_local_frontiers(out, frontiers);
 }
 
-void PlannerCore::add_local_frontiers(model::World<T, kMaxLocalRobots>& out) noexcept {
+void PlannerCore::add_local_frontiers(model::World<T, kMaxLocalRobots>& out, std::size_t most) noexcept {
   // Peers heard this period that are not in the local world claim the ground at their intentions.
   model::Disc<T> claimed[kMaxRobots];
   std::size_t nc = 0;
@@ -34,7 +34,11 @@ void PlannerCore::add_local_frontiers(model::World<T, kMaxLocalRobots>& out) noe
   model::Frontier<T> got[model::kFrontiersPerRobot * kMaxLocalRobots];
   const std::size_t n = model::choose_frontiers(mem_.grid, model::view(out), Span<const model::Disc<T>>(claimed, nc),
                                                 settings_.frontiers, got, model::kFrontiersPerRobot * kMaxLocalRobots);
-  for (std::size_t q = 0; q < n; ++q) (void)out.frontiers.push_back(got[q]);
+  for (int pass = 0; pass < 2; ++pass) {  // self's (robot 0) first, then the neighbours' in id order
+    for (std::size_t q = 0; q < n && out.frontiers.size() < most; ++q) {
+      if ((got[q].robot == 0) == (pass == 0)) (void)out.frontiers.push_back(got[q]);
+    }
+  }
 }
 
 void PlannerCore::add_local_robots(model::World<T, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept {
@@ -158,9 +162,10 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
   std::size_t robots = std::size_t{nbr_count_} + 1;
   std::size_t targets = settings_.local_targets;
   std::size_t explored = settings_.local_explored;
+  std::size_t frontiers = kAllFrontiers;
   for (std::size_t i = 0; i < kMaxLocalRobots; ++i) sol_[i] = Point<T>{};
   for (;;) {
-    build_local(local_, fixed, claims, robots, targets, explored);
+    build_local(local_, fixed, claims, robots, targets, explored, frontiers);
     for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
     model::Formulation f;
     const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
@@ -206,11 +211,13 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       if (r.status != milp::MilpStatus::CapacityExceeded) return r.status;
     }
     // CapacityExceeded: leave out what matters least first (lexicographic order): the farthest
-    // explored rectangle, then the farthest neighbour down to one, then the farthest target,
-    // then the last neighbour.
+    // explored rectangle, the neighbours' frontiers from the last, then self's, then the
+    // farthest neighbour down to one, then the farthest target, then the last neighbour.
     ++tel_.shrinks;
     if (explored > 0 && local_.explored.size() > 0) {
       explored = local_.explored.size() - 1;
+    } else if (local_.frontiers.size() > 0) {
+      frontiers = local_.frontiers.size() - 1;
     } else if (local_.robots.size() > 2) {
       robots = local_.robots.size() - 1;
     } else if (targets > 0 && local_.targets.size() > 0) {

@@ -51,6 +51,19 @@ World random_world(eta::sim::SplitMix64& rng, int robots) {
     const double x = rng.range(0, 4), y = rng.range(0, 4);
     (void)w.explored.push_back(Rect<double>{{x, y}, {x + 2, y + 2}});
   }
+  if (rng.range(0, 1) == 1) {  // new ground: up to two disjoint squares per robot
+    for (int i = 0; i < robots; ++i) {
+      const double half = rng.range(2, 4) / 8.0;
+      for (int q = 0; q < rng.range(0, 2); ++q) {
+        const Point<double> c{rng.range(0, 12) / 2.0, rng.range(0, 12) / 2.0};
+        bool apart = true;
+        for (const auto& f : w.frontiers) {
+          apart = apart && (f.robot != i || std::fmax(std::fabs(f.pos.x - c.x), std::fabs(f.pos.y - c.y)) > f.half + half);
+        }
+        if (apart) (void)w.frontiers.push_back({c, half, static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(rng.range(1, 15))});
+      }
+    }
+  }
   return w;
 }
 
@@ -81,12 +94,17 @@ std::int64_t conservative_score(const World& w, const Point<double>* at, const e
       apart += linf >= w.robots[i].sensing + w.robots[j].sensing;
     }
     const std::size_t explorers = w.explorers == 0 || w.explorers > n ? n : w.explorers;
-    for (const auto& e : w.explored) outside += i < explorers && !e.interior_contains(at[i]);
+    for (const auto& e : w.explored) outside += i < explorers && !(eta::model::outside_depth(at[i], e, false) > 0);  // the MILP's margin
+  }
+  for (const auto& f : w.frontiers) {  // the MILP's square: shrunk by the 1 cm relation margin
+    const double h = f.half - 0.01;
+    if (f.robot < n && std::fabs(at[f.robot].x - f.pos.x) <= h && std::fabs(at[f.robot].y - f.pos.y) <= h) outside += f.value;
   }
   return wt.alpha * covered + wt.beta * connected + wt.gamma * apart + wt.delta * outside;
 }
 
-/// Grid candidates the MILP admits for robot i: in the box, L1 budget, outside obstacles.
+/// Grid candidates the MILP admits for robot i: in the box, L1 budget, outside obstacles with
+/// the MILP's clearance (a point on an obstacle's side is free space, but not an end point).
 int candidates(const World& w, std::size_t i, double step, Point<double>* out) {
   const auto& r = w.robots[i];
   const double b = r.speed * w.tau;
@@ -96,7 +114,7 @@ int candidates(const World& w, std::size_t i, double step, Point<double>* out) {
       const Point<double> q{r.pos.x + dx, r.pos.y + dy};
       if (std::fabs(dx) + std::fabs(dy) > b + 1e-9 || !w.box.contains(q)) continue;
       bool ok = true;
-      for (const auto& o : w.obstacles) ok = ok && !o.interior_contains(q);
+      for (const auto& o : w.obstacles) ok = ok && !(eta::model::outside_depth(q, o, true) > 0);
       if (ok) out[n++] = q;
     }
   }
@@ -385,8 +403,13 @@ TEST_SUITE("model") {
       (void)w.explored.push_back(Rect<double>{{55, 45}, {56, 46}});
       (void)w.targets.push_back({1, {50, 56}, 1});
       (void)w.targets.push_back({2, {44, 50}, 2});
+      for (int i = 0; i < 5; ++i) {  // two new-ground squares per robot, each in reach, none certain
+        const auto& r = w.robots[static_cast<std::size_t>(i)];
+        (void)w.frontiers.push_back({{r.pos.x + 3, r.pos.y}, 0.5, static_cast<std::uint8_t>(i), 4});
+        (void)w.frontiers.push_back({{r.pos.x - 3, r.pos.y + 1}, 0.5, static_cast<std::uint8_t>(i), 9});
+      }
       REQUIRE(eta::model::validate(eta::model::view(w)) == eta::model::WorldStatus::Ok);
-      const eta::milp::ProblemSize bound = eta::model::formulation_size(5, 2, 2, 3, hops);
+      const eta::milp::ProblemSize bound = eta::model::formulation_size(5, 2, 2, 3, hops, 10);
       auto p = big.view();
       eta::model::Formulation f;
       CAPTURE(hops);
@@ -409,7 +432,8 @@ TEST_SUITE("model") {
       const auto wv = eta::model::view(w);
       const std::size_t hops = static_cast<std::size_t>(trial % 3);
       const eta::milp::ProblemSize bound =
-          eta::model::formulation_size(w.robots.size(), w.targets.size(), w.obstacles.size(), w.explored.size(), hops);
+          eta::model::formulation_size(w.robots.size(), w.targets.size(), w.obstacles.size(), w.explored.size(), hops,
+                                       w.frontiers.size());
       auto p = big.view(static_cast<eta::milp::Index>(bound.rows), static_cast<eta::milp::Index>(bound.cols),
                         static_cast<std::uint32_t>(bound.nnz));
       eta::model::Formulation f;

@@ -215,4 +215,52 @@ TEST_SUITE("model") {
     }
     CHECK(open > 20);
   }
+  TEST_CASE("inside a square (new ground): sound with its margin, complete on the shrunk square, presolve agrees with sampling") {
+    eta::sim::SplitMix64 rng{31};
+    int open = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+      const Box ba = random_box(rng);
+      const double cx = uniform(rng, 0, 10), cy = uniform(rng, 0, 10), h = uniform(rng, 0.2, 2);
+      const eta::model::Rect<double> sq{{cx - h, cy - h}, {cx + h, cy + h}};
+      const eta::model::Rect<double> in = eta::model::inside_region(sq);
+      bool some_in = false, all_in = true;
+      for (int s = 0; s < 300; ++s) {
+        const eta::model::Point<double> q{uniform(rng, ba.x0, ba.x1), uniform(rng, ba.y0, ba.y1)};
+        some_in = some_in || in.contains(q);
+        all_in = all_in && sq.contains(q);
+      }
+      auto p = Fixture::fresh();
+      const auto a = add_point(p, ba, uniform(rng, -1, 1), uniform(rng, -1, 1));
+      const auto enc = eta::model::encode_inside(p, a, sq);
+      REQUIRE(p.build_status() == eta::Status::Ok);
+      CAPTURE(trial);
+      if (enc.decided == Decided::AlwaysFalse) {
+        CHECK_FALSE(some_in);
+        continue;
+      }
+      if (enc.decided == Decided::AlwaysTrue) {
+        CHECK(all_in);
+        CHECK(enc.rows == 0);
+        continue;
+      }
+      ++open;
+      CHECK(enc.binaries == 1);
+      CHECK(enc.rows <= eta::model::kInsideSize.rows);
+      const auto r1 = solve_with(p, enc.binary, true);  // sound: the indicator at 1 puts the point in the square
+      if (r1.status == eta::milp::MilpStatus::Optimal) {
+        const eta::model::Point<double> q{r1.x[a.x], r1.x[a.y]};
+        CHECK(sq.contains(q));
+        CHECK(eta::model::inside_excess(q, sq) <= 1e-9);
+      } else {
+        CHECK(r1.status == eta::milp::MilpStatus::Infeasible);
+        CHECK_FALSE(some_in);
+      }
+      if (some_in) {  // complete: a point of the shrunk square lets the indicator be 1
+        const auto r2 = solve_with(p, enc.binary, false);
+        REQUIRE(r2.status == eta::milp::MilpStatus::Optimal);
+        CHECK(r2.objective == doctest::Approx(1.0));
+      }
+    }
+    CHECK(open > 20);
+  }
 }

@@ -73,6 +73,27 @@ TEST_SUITE("model") {
     w = paper_like<T>();
     (void)w.targets.push_back(eta::model::Target<T>{0, {1, 1}, 2});
     CHECK(validate(view(w)) == WorldStatus::DuplicateId);
+    w = paper_like<T>();  // new ground: of a robot, in the box, a square, a value in 1..15, disjoint per robot
+    (void)w.frontiers.push_back(eta::model::Frontier<T>{{3, 1}, T(0.5), 0, 4});
+    (void)w.frontiers.push_back(eta::model::Frontier<T>{{3.5f, 1}, T(0.5), 1, 4});  // overlaps robot 0's: fine
+    CHECK(validate(view(w)) == WorldStatus::Ok);
+    w.frontiers[1].robot = 2;
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1].robot = 0;  // robot 0's squares overlap
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1] = eta::model::Frontier<T>{{5, 1}, T(0.5), 0, 16};
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1].value = 0;
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1].value = 15;
+    CHECK(validate(view(w)) == WorldStatus::Ok);
+    w.frontiers[1].half = 0;
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1].half = T(0.5);
+    w.frontiers[1].pos.x = 13;
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1].pos.x = nan;
+    CHECK(validate(view(w)) == WorldStatus::NotFinite);
     for (int i = 0; i < static_cast<int>(WorldStatus::kCount); ++i) {
       CHECK_FALSE(eta::test::same_text(to_string(static_cast<WorldStatus>(i)), "unknown"));
     }

@@ -219,7 +219,7 @@ TEST_SUITE("planner") {
     Team team;
     team.robots[0] = Robot{0, {1, 1}, 2, 1, 4};  // reach 2 m a period, sensing square 1.41 m wide
     team.n = 1;
-    eta::planner::PlannerSettings s;
+    eta::planner::PlannerSettings s = eta::planner::paper_settings();
     s.explored_view = eta::planner::ExploredView::Reach;
     s.explored_margin_percent = 100;
     s.local_explorers = 1;
@@ -415,10 +415,10 @@ TEST_SUITE("planner") {
   }
 
   TEST_CASE_TEMPLATE("rows that run out anywhere, obstacles included, make the planner shrink, not refuse the world", Cfg,
-                     eta::planner::Config<10, 96, 512, 50>, eta::planner::Config<12, 96, 512, 50>,
-                     eta::planner::Config<14, 96, 512, 50>, eta::planner::Config<16, 96, 512, 50>,
-                     eta::planner::Config<18, 96, 512, 50>, eta::planner::Config<20, 96, 512, 50>,
-                     eta::planner::Config<24, 96, 512, 50>, eta::planner::Config<28, 96, 512, 50>) {
+                     eta::planner::Config<10, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<12, 96, 512, 50, eta::planner::kLadderGrid>,
+                     eta::planner::Config<14, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<16, 96, 512, 50, eta::planner::kLadderGrid>,
+                     eta::planner::Config<18, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<20, 96, 512, 50, eta::planner::kLadderGrid>,
+                     eta::planner::Config<24, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<28, 96, 512, 50, eta::planner::kLadderGrid>) {
     // Two robots between two obstacles, in row budgets from one robot's positions up: the builder
     // runs out in every section in turn (obstacles among them). Before, running out while an
     // obstacle was encoded read as "this robot can never end outside the obstacle" and the solve

@@ -320,8 +320,10 @@ class PlannerCore {
   void select_neighbours(bool with_intentions) noexcept;
   /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
+  /// `frontiers`: at most this many new-ground frontiers (Exploration::NewGround), self's first.
   void build_local(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots, std::size_t targets,
-                   std::size_t explored) noexcept;
+                   std::size_t explored, std::size_t frontiers = kAllFrontiers) noexcept;
+  static constexpr std::size_t kAllFrontiers = model::kFrontiersPerRobot * kMaxLocalRobots;
   // build_local()'s parts, in this order.
   /// Self, then up to robots - 1 selected neighbours (those whose report is consistent).
   void add_local_robots(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept;
@@ -329,9 +331,9 @@ class PlannerCore {
   void add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
   /// Every known obstacle, a neighbour's copy trimmed back to a robot just inside it.
   void add_local_obstacles(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
-  /// Exploration::NewGround: the local robots' frontiers, the peers outside `out` claiming the
-  /// ground at their intentions.
-  void add_local_frontiers(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
+  /// Exploration::NewGround: up to `most` of the local robots' frontiers (self's first), the
+  /// peers outside `out` claiming the ground at their intentions.
+  void add_local_frontiers(model::World<Scalar, kMaxLocalRobots>& out, std::size_t most) noexcept;
   /// Up to `explored` rectangles (ExploredView), grown by the margin.
   void add_local_explored(model::World<Scalar, kMaxLocalRobots>& out, std::size_t explored) noexcept;
   /// Builds and solves local_; shrinks the view until it fits. Fills sol_ (one point per robot:
