@@ -19,6 +19,7 @@ const char* to_string(MilpStatus s) noexcept {
     case MilpStatus::Infeasible: return "infeasible";
     case MilpStatus::Unbounded: return "unbounded";
     case MilpStatus::Numerical: return "numerical";
+    case MilpStatus::NumericalFeasible: return "numerical_feasible";
     case MilpStatus::CapacityExceeded: return "capacity_exceeded";
     case MilpStatus::InvalidInput: return "invalid_input";
     case MilpStatus::kCount: break;
@@ -72,7 +73,7 @@ bool BranchAndBound<T>::try_incumbent(const T* x) noexcept {
 template <typename T>
 Result<T> BranchAndBound<T>::finish(MilpStatus st, T bound) noexcept {
   // LPs lost because a basis factorization did not fit the factor pool: a capacity verdict.
-  if (st == MilpStatus::Numerical && lp_.factor_full()) st = MilpStatus::CapacityExceeded;
+  if ((st == MilpStatus::Numerical || st == MilpStatus::NumericalFeasible) && lp_.factor_full()) st = MilpStatus::CapacityExceeded;
   res_.status = st;
   if (lp_.factor_peak() > res_.factor_nnz_max) res_.factor_nnz_max = lp_.factor_peak();
   if (has_incumbent_) {
@@ -288,7 +289,7 @@ Result<T> BranchAndBound<T>::run() noexcept {
     if (gap_closed(&done, &bound)) return finish(done, bound);
   }
   if (!has_incumbent_) return finish(lost_nodes_ ? MilpStatus::Numerical : MilpStatus::Infeasible, infinity<T>());
-  if (lost_nodes_) return finish(MilpStatus::Numerical, incumbent_z_);
+  if (lost_nodes_) return finish(MilpStatus::NumericalFeasible, incumbent_z_);
   return finish(gap_pruned_ ? MilpStatus::GapLimit : MilpStatus::Optimal, incumbent_z_);
 }
 

@@ -28,6 +28,7 @@ enum class MilpStatus : std::uint8_t {
   Infeasible,                 ///< no integer-feasible point exists
   Unbounded,                  ///< the LP relaxation is unbounded
   Numerical,                  ///< numerical trouble (singular basis that could not be repaired, stalls)
+  NumericalFeasible,          ///< the search ended with nodes lost to numerical trouble; incumbent valid, not proven
   CapacityExceeded,           ///< the problem is larger than the workspace, or the builder overflowed
   InvalidInput,               ///< NaN/inf data, inconsistent bounds, malformed problem
   kCount                      ///< number of statuses (sentinel)
@@ -39,7 +40,7 @@ const char* to_string(MilpStatus s) noexcept;
 constexpr bool has_solution(MilpStatus s) noexcept {
   return s == MilpStatus::Optimal || s == MilpStatus::GapLimit ||
          s == MilpStatus::NodeLimitFeasible || s == MilpStatus::IterationLimitFeasible ||
-         s == MilpStatus::TimeLimitFeasible;
+         s == MilpStatus::TimeLimitFeasible || s == MilpStatus::NumericalFeasible;
 }
 
 /// Monotonic clock for the optional wall-clock limit [us]; ctx is passed back unchanged.
