@@ -210,12 +210,12 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_rounds.py $<TARGET_FILE:eta_sim> 40)
     set_tests_properties(eta.sim.rounds_never_worsen_the_team_objective_on_average PROPERTIES TIMEOUT 600
       PASS_REGULAR_EXPRESSION "PASS")
-    # The default (new-ground) E and the opt-in exploring settings explore: on 20 generated
-    # scenarios x 20 periods each ends with at least 5 points more of the box explored, knows and
-    # covers more targets than the paper's E (tests/tools/check_explore.py, ~40 s).
-    add_test(NAME eta.sim.new_ground_and_exploring_explore_more_and_cover_more_than_the_papers_e
+    # The opt-in new-ground E and exploring settings explore: on 20 generated scenarios x 20
+    # periods each ends with at least 5 points more of the box explored, knows and covers more
+    # targets than the default (tests/tools/check_explore.py, ~60 s).
+    add_test(NAME eta.sim.new_ground_and_exploring_explore_more_and_cover_more
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_explore.py $<TARGET_FILE:eta_sim> 20 5)
-    set_tests_properties(eta.sim.new_ground_and_exploring_explore_more_and_cover_more_than_the_papers_e PROPERTIES TIMEOUT 600
+    set_tests_properties(eta.sim.new_ground_and_exploring_explore_more_and_cover_more PROPERTIES TIMEOUT 600
       PASS_REGULAR_EXPRESSION "PASS")
     # Every local MILP of the paper run against CBC in the same process: the planner's answer
     # has CBC's T on every one and CBC's optimum on at least 90% (36 of 40 measured).

@@ -127,7 +127,7 @@ model::World<T> group_world(const Scenario& s, const Truth& tr, int step, const 
     by_distance.emplace_back(dist_to_rect(centre, Rect2d{to_double(r.lo), to_double(r.hi)}), q);
   }
   std::stable_sort(by_distance.begin(), by_distance.end());
-  if (o.preset == Preset::Default) {  // the planner's new-ground E over the group's united memory
+  if (o.preset == Preset::NewGround) {  // the planner's new-ground E over the group's united memory
     auto memory = std::make_unique<model::ExploredGrid<T, kSimGrid>>();
     const model::GridView<T> united = unite_sensed(const_cast<Truth&>(tr), members, *memory);
     model::Frontier<T> got[model::kFrontiersPerRobot * kMaxRobots];

@@ -40,18 +40,18 @@ inline std::uint64_t monotonic_us() {
 inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
   const planner::PlannerSettings planner;
   const auto d = [](long v) { return " (default: the planner's, " + std::to_string(v) + ")"; };
-  cl.value("--preset", "ETA methods and CGO: default (E rewards what an end position newly senses, by the ground's age; "
-           "CGO over the group's united memory), paper (planner::paper_settings(): the paper's E, the explored rectangles "
-           "a robot ends outside of; eta 0.4's default) or exploring (planner::exploring_settings(): the paper's E over the "
-           "grid's rectangles in reach, grown by the sensing square); the flags below override it",
-           "--preset needs default, paper or exploring", [&opt](const std::string& v) {
+  cl.value("--preset", "ETA methods and CGO: default (the paper's E: the explored rectangles a robot ends outside of), "
+           "new-ground (planner::new_ground_settings(): E rewards what an end position newly senses, by the ground's age, "
+           "and CGO uses the same E over the group's united memory) or exploring (planner::exploring_settings(): the paper's "
+           "E over the grid's rectangles in reach, grown by the sensing square); the flags below override it",
+           "--preset needs default, new-ground or exploring", [&opt](const std::string& v) {
              for (std::uint8_t p = 0; p < static_cast<std::uint8_t>(Preset::kCount); ++p) {
                if (v == to_string(static_cast<Preset>(p))) {
                  opt.preset = static_cast<Preset>(p);
                  return std::string();
                }
              }
-             return std::string("--preset needs default, paper or exploring");
+             return std::string("--preset needs default, new-ground or exploring");
            }, "P");
   cl.value("--capacity", "ETA methods: the robots' planner capacity: default (planner::DefaultConfig), medium or small "
            "(MediumConfig, SmallConfig: their MILP memory and settings_for<Config>(); docs/capacity.md)",

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""The default (new-ground) E and the exploring settings explore: on generated scenarios (eta_sim
---scenario random:SEED, target assignment, 20 periods), each ends with more of the box explored
-(mean share, by at least MIN_POINTS percentage points), knows more targets and covers more than
-the paper's E (--preset paper: the closest stored squares), with no violation in any. The
-exploring settings are the quality benchmark's exploring row (sim_host/tools/quality.py: the
+"""The new-ground E and the exploring settings explore: on generated scenarios (eta_sim --scenario
+random:SEED, target assignment, 20 periods), each ends with more of the box explored (mean share,
+by at least MIN_POINTS percentage points), knows more targets and covers more than the default
+(the paper's E over the closest stored squares), with no violation in any. They are the quality
+benchmark's new-ground and exploring rows (sim_host/tools/quality.py: --preset new-ground; the
 paper's E over the explored grid's largest rectangles in reach, grown by the sensing square).
 Deterministic: the same binary gives the same verdict on an idle and on a busy machine.
 
@@ -26,12 +26,12 @@ def main():
     sim = sys.argv[1]
     seeds = int(sys.argv[2]) if len(sys.argv) > 2 else 20
     min_points = float(sys.argv[3]) if len(sys.argv) > 3 else 5.0
-    rows = {"paper": [], "default": [], "exploring": []}
+    rows = {"default": [], "new-ground": [], "exploring": []}
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "run.json")
         for seed in range(1, seeds + 1):  # a failing run exits with quality's message (no PASS)
-            rows["paper"].append(totals(sim, seed, ["--preset", "paper"], out))
             rows["default"].append(totals(sim, seed, [], out))
+            rows["new-ground"].append(totals(sim, seed, ["--preset", "new-ground"], out))
             rows["exploring"].append(totals(sim, seed, RUN["intdirtgt-explore"][1], out))
     total = {}
     for name, rs in rows.items():
@@ -39,22 +39,22 @@ def main():
                            share=100.0 * sum(r["share"] for r in rs) / len(rs),
                            violations=sum(r["violations"] for r in rs))
         t = total[name]
-        print("%-9s %d scenarios x 20 periods: covered %d known %d explored at the end %.1f%% of the box, violations %d"
+        print("%-10s %d scenarios x 20 periods: covered %d known %d explored at the end %.1f%% of the box, violations %d"
               % (name, len(rs), t["covered"], t["known"], t["share"], t["violations"]))
-    d = total["paper"]
+    d = total["default"]
     problems = []
-    for name in ("default", "exploring"):
+    for name in ("new-ground", "exploring"):
         e = total[name]
         if e["share"] < d["share"] + min_points:
-            problems.append("%s explored %.1f%% is not %.1f points above the paper's E's %.1f%%" % (name, e["share"], min_points, d["share"]))
+            problems.append("%s explored %.1f%% is not %.1f points above the default's %.1f%%" % (name, e["share"], min_points, d["share"]))
         if e["known"] <= d["known"]:
-            problems.append("%s knows %d targets, the paper's E %d" % (name, e["known"], d["known"]))
+            problems.append("%s knows %d targets, the default %d" % (name, e["known"], d["known"]))
         if e["covered"] <= d["covered"]:
-            problems.append("%s covers %d targets, the paper's E %d" % (name, e["covered"], d["covered"]))
+            problems.append("%s covers %d targets, the default %d" % (name, e["covered"], d["covered"]))
         if e["violations"]:
             problems.append("%s: violations" % name)
     if d["violations"]:
-        problems.append("paper: violations")
+        problems.append("default: violations")
     print("PASS" if not problems else "FAIL: " + "; ".join(problems))
     return 0 if not problems else 1
 

@@ -62,19 +62,21 @@ for name, m in methods.items():
     check(len(m["covered"]) == 5 and len(m["known"]) == 5, "%s: five steps" % name)
 # The paper's Table II: with target assignment, and centrally, every known target is covered.
 # (Which targets become known depends on each method's own moves: ETA and CGO are compared on
-# coverage in docs/benchmarks.md, over many scenarios, not asserted step by step on one.) With
-# the default (new-ground) E the robots go where nobody has been, so a move may be cut short by
-# an obstacle nobody knew: CGO then misses at most one known target per move cut short.
-cov, known = methods["intdirtgt"]["covered"], methods["intdirtgt"]["known"]
-check(cov == known, "intdirtgt covers every target it knows at every step (%s of %s)" % (cov, known))
-cov, known = methods["cgo"]["covered"], methods["cgo"]["known"]
-check(sum(known) - sum(cov) <= methods["cgo"]["blocked"],
-      "cgo covers every target it knows but where a move was cut short (%s of %s, %d cut short)" % (cov, known, methods["cgo"]["blocked"]))
-# With the paper's E (--preset paper), Table II as the paper has it: both cover all they know.
-jp = os.path.join(WORK, "paper_e.json")
-sim(["--scenario", "paper", "--method", "intdirtgt,cgo", "--steps", "5", "--preset", "paper", "--json", jp, "--quiet"])
-for m in load(jp)["methods"]:
-    check(m["covered"] == m["known"], "paper's E: %s covers every target it knows at every step (%s of %s)" % (m["name"], m["covered"], m["known"]))
+# coverage in docs/benchmarks.md, over many scenarios, not asserted step by step on one.)
+for name in ("intdirtgt", "cgo"):
+    cov, known = methods[name]["covered"], methods[name]["known"]
+    check(cov == known, "%s covers every target it knows at every step (%s of %s)" % (name, cov, known))
+# With the new-ground E (--preset new-ground) target assignment also covers all it knows; the
+# robots go where nobody has been, so a CGO move may be cut short by an obstacle nobody knew:
+# CGO then misses at most one known target per move cut short.
+jn = os.path.join(WORK, "new_ground.json")
+sim(["--scenario", "paper", "--method", "intdirtgt,cgo", "--steps", "5", "--preset", "new-ground", "--json", jn, "--quiet"])
+ng = {m["name"]: m for m in load(jn)["methods"]}
+check(ng["intdirtgt"]["covered"] == ng["intdirtgt"]["known"],
+      "new ground: intdirtgt covers every target it knows at every step (%s of %s)" % (ng["intdirtgt"]["covered"], ng["intdirtgt"]["known"]))
+check(sum(ng["cgo"]["known"]) - sum(ng["cgo"]["covered"]) <= ng["cgo"]["blocked"],
+      "new ground: cgo covers every target it knows but where a move was cut short (%s of %s, %d cut short)"
+      % (ng["cgo"]["covered"], ng["cgo"]["known"], ng["cgo"]["blocked"]))
 groups = methods["cgo"]["solves"]
 check(len(groups) >= 5 and all(g["status"] in ("optimal", "gap_limit", "node_limit_feasible") for g in groups),
       "CGO has an incumbent for every group (%s)" % sorted(set(g["status"] for g in groups)))

@@ -191,6 +191,26 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
         for (std::size_t i = 0; i < n; ++i) at[i] = here[i];
         s = h;
       }
+      // A start that spreads the team: each robot at its most valuable frontier (new ground;
+      // the frontiers were chosen so that the robots claim different ground), the others where
+      // they are.
+      if (sv->world.frontiers.size() > 0 && allowance() >= 2) {
+        std::uint8_t best[kMaxRobots] = {};
+        for (std::size_t i = 0; i < n; ++i) here[i] = sv->world.robots[i].pos;
+        for (const Frontier<T>& fr : sv->world.frontiers) {
+          if (fr.robot < n && fr.value > best[fr.robot]) {
+            best[fr.robot] = fr.value;
+            here[fr.robot] = fr.pos;
+          }
+        }
+        clip_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n));
+        const PositionScore<T> g = improve_positions(sv->world, f, *sv->problem, Span<Point<T>>(here, n), allowance(),
+                                                     sv->relations, descent, &sv->scorings);
+        if (better(g, s)) {
+          for (std::size_t i = 0; i < n; ++i) at[i] = here[i];
+          s = g;
+        }
+      }
     }
     // Restarts only where the node's LP bound leaves room above the positions found.
     if (sv->search_restarts > 0 && sv->heuristic_calls < sv->restart_calls && s.weighted != kUnscored) {

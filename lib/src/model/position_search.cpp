@@ -278,9 +278,16 @@ template <typename T>
 void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, const T* lp_x,
                         Span<Point<T>> at) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
+  for (std::size_t i = 0; i < n; ++i) at[i] = Point<T>{lp_x[f.x[i]], lp_x[f.y[i]]};
+  clip_positions(w, f, p, at);
+}
+
+template <typename T>
+void clip_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, Span<Point<T>> at) noexcept {
+  const std::size_t n = min_of(at.size(), w.robots.size());
   for (std::size_t i = 0; i < n; ++i) {
     const Reach<T> r = reach_of(w, f, p, i);
-    const Point<T> q = r.clip(Point<T>{lp_x[f.x[i]], lp_x[f.y[i]]});
+    const Point<T> q = r.clip(at[i]);
     at[i] = clear_of_obstacles(w, q) ? q : r.pos;
   }
 }
@@ -377,6 +384,18 @@ bool PositionDescent<T>::repairs(std::size_t i, const Reach<T>& r) noexcept {
     const Rect<T> g = outside_region(e, false);
     const Point<T> q[4] = {{g.lo.x - kPast<T>, at_[i].y}, {g.hi.x + kPast<T>, at_[i].y},
                            {at_[i].x, g.lo.y - kPast<T>}, {at_[i].x, g.hi.y + kPast<T>}};
+    for (const Point<T>& c : q) {
+      if (!attempt(i, r.clip(c))) return false;
+    }
+  }
+  // New ground: the nearest point of each frontier square robot i is not in, and its corners
+  // (1 mm inside): the least move into it, and the ones that keep most room for the others.
+  for (const Frontier<T>& f : w_.frontiers) {
+    if (f.robot != i || !(inside_excess(at_[i], f.square()) > T(0))) continue;
+    const Rect<T> g = inside_region(f.square());
+    const T x0 = g.lo.x + kPast<T>, x1 = g.hi.x - kPast<T>, y0 = g.lo.y + kPast<T>, y1 = g.hi.y - kPast<T>;
+    const Point<T> q[5] = {{max_of(x0, min_of(x1, at_[i].x)), max_of(y0, min_of(y1, at_[i].y))},
+                           {x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
     for (const Point<T>& c : q) {
       if (!attempt(i, r.clip(c))) return false;
     }
@@ -552,6 +571,10 @@ template PositionScore<double> restart_positions(const WorldView<double>&, const
                                                  const milp::ProblemView<double>&, Span<Point<double>>, PositionScore<double>,
                                                  std::uint32_t, std::uint32_t, std::uint32_t, const RelationView<double>&,
                                                  std::uint32_t, std::uint32_t*) noexcept;
+template void clip_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
+                             Span<Point<float>>) noexcept;
+template void clip_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,
+                             Span<Point<double>>) noexcept;
 template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                  const float*, Span<Point<float>>) noexcept;
 template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

@@ -34,9 +34,12 @@ void PlannerCore::add_local_frontiers(model::World<T, kMaxLocalRobots>& out, std
   model::Frontier<T> got[model::kFrontiersPerRobot * kMaxLocalRobots];
   const std::size_t n = model::choose_frontiers(mem_.grid, model::view(out), Span<const model::Disc<T>>(claimed, nc),
                                                 settings_.frontiers, got, model::kFrontiersPerRobot * kMaxLocalRobots);
-  for (int pass = 0; pass < 2; ++pass) {  // self's (robot 0) first, then the neighbours' in id order
+  // Self's (robot 0) first, then the neighbours' in id order; only the explorers' (local_explorers:
+  // every robot still claims its best ground, so self's frontiers avoid what the others go for).
+  const std::size_t explorers = model::view(out).explorer_count();
+  for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t q = 0; q < n && out.frontiers.size() < most; ++q) {
-      if ((got[q].robot == 0) == (pass == 0)) (void)out.frontiers.push_back(got[q]);
+      if ((got[q].robot == 0) == (pass == 0) && got[q].robot < explorers) (void)out.frontiers.push_back(got[q]);
     }
   }
 }

@@ -219,7 +219,7 @@ TEST_SUITE("planner") {
     Team team;
     team.robots[0] = Robot{0, {1, 1}, 2, 1, 4};  // reach 2 m a period, sensing square 1.41 m wide
     team.n = 1;
-    eta::planner::PlannerSettings s = eta::planner::paper_settings();
+    eta::planner::PlannerSettings s;
     s.explored_view = eta::planner::ExploredView::Reach;
     s.explored_margin_percent = 100;
     s.local_explorers = 1;
@@ -415,10 +415,10 @@ TEST_SUITE("planner") {
   }
 
   TEST_CASE_TEMPLATE("rows that run out anywhere, obstacles included, make the planner shrink, not refuse the world", Cfg,
-                     eta::planner::Config<10, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<12, 96, 512, 50, eta::planner::kLadderGrid>,
-                     eta::planner::Config<14, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<16, 96, 512, 50, eta::planner::kLadderGrid>,
-                     eta::planner::Config<18, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<20, 96, 512, 50, eta::planner::kLadderGrid>,
-                     eta::planner::Config<24, 96, 512, 50, eta::planner::kLadderGrid>, eta::planner::Config<28, 96, 512, 50, eta::planner::kLadderGrid>) {
+                     eta::planner::Config<10, 96, 512, 50, eta::planner::kNewGroundGrid>, eta::planner::Config<12, 96, 512, 50, eta::planner::kNewGroundGrid>,
+                     eta::planner::Config<14, 96, 512, 50, eta::planner::kNewGroundGrid>, eta::planner::Config<16, 96, 512, 50, eta::planner::kNewGroundGrid>,
+                     eta::planner::Config<18, 96, 512, 50, eta::planner::kNewGroundGrid>, eta::planner::Config<20, 96, 512, 50, eta::planner::kNewGroundGrid>,
+                     eta::planner::Config<24, 96, 512, 50, eta::planner::kNewGroundGrid>, eta::planner::Config<28, 96, 512, 50, eta::planner::kNewGroundGrid>) {
     // Two robots between two obstacles, in row budgets from one robot's positions up: the builder
     // runs out in every section in turn (obstacles among them). Before, running out while an
     // obstacle was encoded read as "this robot can never end outside the obstacle" and the solve
@@ -432,7 +432,8 @@ TEST_SUITE("planner") {
     team.obstacles[0] = Rc{{3, 4}, {4, 6}};
     team.obstacles[1] = Rc{{7, 4}, {8, 6}};
     team.no = 2;
-    eta::planner::PlannerSettings s;
+    for (const eta::planner::PlannerSettings& s : {eta::planner::PlannerSettings{}, eta::planner::new_ground_settings()}) {
+    CAPTURE(static_cast<int>(s.exploration));
     for (std::size_t i = 0; i < 2; ++i) {
       g_bus.place(i, team.robots[i].id,
                   eta::model::Point<float>{static_cast<float>(team.robots[i].pos.x), static_cast<float>(team.robots[i].pos.y)},
@@ -454,6 +455,7 @@ TEST_SUITE("planner") {
       if (eta::milp::has_solution(st) && small[i].info().local_robots < 2) CHECK(small[i].telemetry().shrinks >= 1);
       const Pt p = small[i].next_position();
       for (std::size_t k = 0; k < team.no; ++k) CHECK_FALSE(team.obstacles[k].interior_contains(p));
+    }
     }
   }
 
@@ -563,17 +565,21 @@ TEST_SUITE("planner") {
       static eta::planner::Planner<NoGrid> no_grid;
       CHECK(no_grid.init(g_bus.radio(0), s) == eta::Status::NotSupported);
       CHECK(no_grid.explored_grid().n == 0);
-      CHECK(no_grid.init(g_bus.radio(0), eta::planner::PlannerSettings{}) == eta::Status::NotSupported);
-      CHECK(no_grid.init(g_bus.radio(0), eta::planner::paper_settings()) == eta::Status::Ok);
+      CHECK(no_grid.init(g_bus.radio(0), eta::planner::new_ground_settings()) == eta::Status::NotSupported);
+      CHECK(no_grid.init(g_bus.radio(0), eta::planner::PlannerSettings{}) == eta::Status::Ok);
+      static eta::planner::Planner<eta::planner::NewGroundConfig> new_ground;
+      CHECK(new_ground.init(g_bus.radio(0), eta::planner::new_ground_settings()) == eta::Status::Ok);
+      CHECK(new_ground.explored_grid().n == eta::planner::kNewGroundGrid);
       s.exploration = eta::planner::Exploration::kCount;
       CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
-      s.exploration = eta::planner::Exploration::NewGround;
+      s.exploration = eta::planner::Exploration::Rectangles;
       // The exploring preset: the paper's E over the grid's rectangles in reach, grown by the
       // sensing square, E of every robot; the rest of the base kept; a grid Config accepts it.
-      static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == eta::planner::kLadderGrid);
+      static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == 0);
       static_assert(eta::planner::exploring_settings().explored_view == eta::planner::ExploredView::Reach);
       static_assert(eta::planner::exploring_settings().exploration == eta::planner::Exploration::Rectangles);
-      static_assert(eta::planner::paper_settings().local_explored == 2 && eta::planner::PlannerSettings{}.local_explored == 0);
+      static_assert(eta::planner::new_ground_settings().local_explored == 0 && eta::planner::PlannerSettings{}.local_explored == 2);
+      static_assert(eta::planner::new_ground_settings().exploration == eta::planner::Exploration::NewGround);
       eta::planner::PlannerSettings base;
       base.rounds = 3;
       base.local_explorers = 1;

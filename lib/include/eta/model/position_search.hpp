@@ -116,6 +116,9 @@ PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, 
 template <typename T>
 void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, const T* lp_x,
                         Span<Point<T>> at) noexcept;
+/// The same for positions `at` (in place).
+template <typename T>
+void clip_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, Span<Point<T>> at) noexcept;
 
 extern template PositionScore<float> score_positions(const WorldView<float>&, const Formulation&,
                                                      Span<const Point<float>>, const RelationView<float>&) noexcept;
@@ -136,6 +139,10 @@ extern template PositionScore<double> restart_positions(const WorldView<double>&
                                                         const milp::ProblemView<double>&, Span<Point<double>>,
                                                         PositionScore<double>, std::uint32_t, std::uint32_t, std::uint32_t,
                                                         const RelationView<double>&, std::uint32_t, std::uint32_t*) noexcept;
+extern template void clip_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
+                                    Span<Point<float>>) noexcept;
+extern template void clip_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,
+                                    Span<Point<double>>) noexcept;
 extern template void feasible_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                         const float*, Span<Point<float>>) noexcept;
 extern template void feasible_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

@@ -54,12 +54,12 @@ enum class ExploredView : std::uint8_t {
 /// What E, the lowest term of the local MILP, rewards.
 enum class Exploration : std::uint8_t {
   /// The paper's: each explored rectangle of the local MILP (local_explored of them, as
-  /// explored_view picks them) that a robot ends outside of. paper_settings() uses it.
+  /// explored_view picks them) that a robot ends outside of. The default.
   Rectangles = 0,
   /// New ground: what a robot's end position would newly sense, valued by how long ago the team
   /// sensed it (the explored grid's ages), each robot's best ground claimed in id order and the
-  /// ground other peers announced left out (model/frontier.hpp). Needs Config's Grid > 0 (every
-  /// rung of the capacity ladder has one), else init() says NotSupported. The default.
+  /// ground other peers announced left out (model/frontier.hpp). Needs Config's Grid > 0 (such
+  /// as NewGroundConfig), else init() says NotSupported. new_ground_settings() uses it.
   NewGround,
   kCount
 };
@@ -130,9 +130,9 @@ struct PlannerSettings {
   std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
                               ///< (0: any path). Neighbours all link to self, so 2 sees the star.
   std::uint8_t local_targets = 4;   ///< at most this many targets (closest to self first) in the MILP (<= ETA_MAX_TARGETS)
-  std::uint8_t local_explored = 0;  ///< Exploration::Rectangles: at most this many explored rectangles in the MILP
+  std::uint8_t local_explored = 2;  ///< Exploration::Rectangles: at most this many explored rectangles in the MILP
                                     ///< (<= ETA_MAX_EXPLORED; see explored_view); each costs up to 5
-                                    ///< binaries per robot. paper_settings() has 2.
+                                    ///< binaries per robot. new_ground_settings() has 0.
   ExploredView explored_view = ExploredView::Closest;
   /// The MILP's rectangles are grown by this percentage of self's sensing-square half-width: at
   /// 100 a robot is outside one only when the square it will mark there does not overlap it; at 0
@@ -140,7 +140,7 @@ struct PlannerSettings {
   std::uint8_t explored_margin_percent = 0;
   /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
   std::uint8_t local_explorers = 0;
-  Exploration exploration = Exploration::NewGround;
+  Exploration exploration = Exploration::Rectangles;
   model::FrontierSettings frontiers{};  ///< how Exploration::NewGround chooses its frontiers
   /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
   /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
@@ -425,17 +425,20 @@ struct Config {
 };
 /// The capacity ladder (docs/capacity.md measures each rung: RAM, flash, stack, instructions and
 /// what the team covers with it).
-/// Cells per side of the explored grid of the capacity ladder's rungs (640 B).
-inline constexpr std::size_t kLadderGrid = 32;
-/// The default: the capacities of config.hpp, self + 4 neighbours, 4 targets, new ground on a
-/// 32 x 32 grid.
-using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, kLadderGrid, kMaxNeighbours, 4, 0>;
-/// Self + 3 neighbours, 3 targets.
-using MediumConfig = Config<320, 160, 1088, 60, kLadderGrid, (kMaxNeighbours < 3 ? kMaxNeighbours : 3), 3, 0>;
-/// Self + 2 neighbours, 2 targets: with float, fits a 64 KiB-SRAM part beside its application.
-using SmallConfig = Config<160, 80, 544, 24, kLadderGrid, (kMaxNeighbours < 2 ? kMaxNeighbours : 2), 2, 0>;
-/// DefaultConfig with the 64 x 64 explored grid that exploring_settings() reads.
-using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64, kMaxNeighbours, 4, 0>;
+/// The default: the capacities of config.hpp, self + 4 neighbours, 4 targets, 2 explored rectangles.
+using DefaultConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes>;
+/// Self + 3 neighbours, 3 targets, 2 explored rectangles.
+using MediumConfig = Config<320, 160, 1088, 60, 0, (kMaxNeighbours < 3 ? kMaxNeighbours : 3), 3, 2>;
+/// Self + 2 neighbours, 2 targets, 1 explored rectangle: with float, fits a 64 KiB-SRAM part beside
+/// its application.
+using SmallConfig = Config<160, 80, 544, 24, 0, (kMaxNeighbours < 2 ? kMaxNeighbours : 2), 2, 1>;
+/// DefaultConfig with the 64 x 64 explored grid (2,560 B of bits and ages) that exploring_settings() reads.
+using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
+/// Cells per side of NewGroundConfig's explored grid (640 B of bits and ages).
+inline constexpr std::size_t kNewGroundGrid = 32;
+/// DefaultConfig with the 32 x 32 grid of ages that new_ground_settings() reads, sized for it (no
+/// explored rectangles).
+using NewGroundConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, kNewGroundGrid, kMaxNeighbours, 4, 0>;
 
 /// `base` with the local problem Cfg is sized for (neighbours, local_targets, local_explored).
 template <typename Cfg>
@@ -446,13 +449,12 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
   return base;
 }
 
-/// `base` with the paper's E (Exploration::Rectangles over the 2 stored explored rectangles
-/// closest to self): the planner of eta 0.4 and earlier, with which Table II of the paper is
-/// reproduced.
-constexpr PlannerSettings paper_settings(PlannerSettings base = PlannerSettings{}) noexcept {
-  base.exploration = Exploration::Rectangles;
-  base.local_explored = 2;
-  base.explored_view = ExploredView::Closest;
+/// `base` with E rewarding new ground (Exploration::NewGround; a Config with Grid > 0 such as
+/// NewGroundConfig) instead of explored rectangles (local_explored 0). CGO in the simulator then
+/// uses the same E (docs/simulator.md, "Exploration settings").
+constexpr PlannerSettings new_ground_settings(PlannerSettings base = PlannerSettings{}) noexcept {
+  base.exploration = Exploration::NewGround;
+  base.local_explored = 0;
   return base;
 }
 
@@ -460,7 +462,8 @@ constexpr PlannerSettings paper_settings(PlannerSettings base = PlannerSettings{
 /// are the largest explored ground within self's reach (the grid: ExploringConfig has 64 cells a
 /// side), grown by the sensing square, E of every local robot (docs/simulator.md, "Exploration settings").
 constexpr PlannerSettings exploring_settings(PlannerSettings base = PlannerSettings{}) noexcept {
-  base = paper_settings(base);
+  base.exploration = Exploration::Rectangles;
+  base.local_explored = base.local_explored > 0 ? base.local_explored : std::uint8_t{2};
   base.explored_view = ExploredView::Reach;
   base.explored_margin_percent = 100;
   base.local_explorers = 0;

@@ -43,7 +43,7 @@ enum class Capacity : std::uint8_t { Default = 0, Medium, Small, kCount };
 const char* to_string(Capacity c);
 
 /// The planner settings a run starts from (--preset).
-enum class Preset : std::uint8_t { Default = 0, Paper, Exploring, kCount };
+enum class Preset : std::uint8_t { Default = 0, NewGround, Exploring, kCount };
 const char* to_string(Preset p);
 
 struct SimOptions {
@@ -58,9 +58,9 @@ struct SimOptions {
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
-  /// ETA: the planner settings the fields here override (PlannerSettings{}, paper_settings() or
-  /// exploring_settings()); CGO: E as the robots' (Default: new ground over the group's united
-  /// memory, Truth::sensed; else the cgo_explored rectangles).
+  /// ETA: the planner settings the fields here override (PlannerSettings{}, new_ground_settings()
+  /// or exploring_settings()); CGO: E as the robots' (NewGround: new ground over the group's
+  /// united memory, Truth::sensed; else the cgo_explored rectangles).
   Preset preset = Preset::Default;
   Capacity capacity = Capacity::Default;  ///< ETA: the robots' planner capacity (k is the scenario's, at most the rung's)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
