@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(eta VERSION 0.4.0 DESCRIPTION "Emergent task allocation for mobile robots" LANGUAGES C CXX)
+project(eta VERSION 0.5.0 DESCRIPTION "Emergent task allocation for mobile robots" LANGUAGES C CXX)
 
 include(CMakeDependentOption)
 set(CMAKE_CXX_STANDARD 17)

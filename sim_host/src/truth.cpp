@@ -1,4 +1,3 @@
-#include <cstdlib>
 #include "eta/sim/truth.hpp"
 
 #include "eta/sim/simulator.hpp"
@@ -302,10 +301,6 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   ps.neighbours = static_cast<std::uint8_t>(std::min<int>(s.k, ps.neighbours));
   if (o.preset == Preset::NewGround) ps = planner::new_ground_settings(ps);
   if (o.preset == Preset::Exploring) ps = planner::exploring_settings(ps);
-  if (const char* e = std::getenv("ETA_FR_PER")) ps.frontiers.per_robot = static_cast<std::uint8_t>(std::atoi(e));
-  if (const char* e = std::getenv("ETA_FR_HALF")) ps.frontiers.half_percent = static_cast<std::uint8_t>(std::atoi(e));
-  if (const char* e = std::getenv("ETA_FR_AHEAD")) ps.frontiers.ahead_percent = static_cast<std::uint8_t>(std::atoi(e));
-  if (const char* e = std::getenv("ETA_FR_FAR")) ps.frontiers.far_percent = static_cast<std::uint8_t>(std::atoi(e));
   if (o.local_explored >= 0) ps.local_explored = static_cast<std::uint8_t>(o.local_explored);
   if (o.explored_view >= 0) ps.explored_view = static_cast<planner::ExploredView>(o.explored_view);
   if (o.explored_margin >= 0) ps.explored_margin_percent = static_cast<std::uint8_t>(o.explored_margin);

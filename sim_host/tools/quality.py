@@ -26,14 +26,20 @@ import subprocess
 import sys
 import time
 
-METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt", "intdirtgt-explore"]
+METHODS = ["cgo", "int", "dir", "intdir", "intdirtgt", "intdirtgt-explore", "cgo-new-ground", "intdirtgt-new-ground"]
 LONG = {"cgo": "CGO", "int": "ETA w/Int.", "dir": "ETA w/Dir.", "intdir": "ETA w/Int.Dir.", "intdirtgt": "ETA w/Int.Dir.Tgt",
-        "intdirtgt-explore": "ETA w/Int.Dir.Tgt, exploring"}
+        "intdirtgt-explore": "ETA w/Int.Dir.Tgt, exploring", "cgo-new-ground": "CGO, new ground",
+        "intdirtgt-new-ground": "ETA w/Int.Dir.Tgt, new ground"}
 # eta_sim's --method and options per row: the exploring row is target assignment with the opt-in
 # that explores most, planner::exploring_settings() (the explored grid's rectangles in reach, grown
-# by the sensing square, E of every local robot: explore_sweep.py).
+# by the sensing square, E of every local robot: explore_sweep.py); the new-ground rows are CGO
+# and target assignment with the new-ground E (--preset new-ground: both solve the same objective).
 RUN = {m: (m, []) for m in METHODS}
 RUN["intdirtgt-explore"] = ("intdirtgt", ["--preset", "exploring"])
+RUN["cgo-new-ground"] = ("cgo", ["--preset", "new-ground"])
+RUN["intdirtgt-new-ground"] = ("intdirtgt", ["--preset", "new-ground"])
+# The CGO each row is compared with: the one solving the same objective.
+REFERENCE = {m: ("cgo-new-ground" if m.endswith("new-ground") else "cgo") for m in METHODS}
 
 
 def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
@@ -50,7 +56,7 @@ def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=Fa
 
 def tables(result):
     """The markdown tables of a quality.json (docs/benchmarks.md includes them through scripts/results.py)."""
-    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's | team objective of CGO's | known | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's (same E) | team objective of CGO's (same E) | known | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
              % (result["seeds"], result["periods"]), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in METHODS:
         t = result["methods"][m]
@@ -61,7 +67,7 @@ def tables(result):
             100.0 * t["covered"] / t["known"] if t["known"] else 0,
             t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
             100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
-            ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m == "cgo" else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
+            ("%.1f ms/period" % (t["plan_time_us_median"] / 1000)) if m.startswith("cgo") else ("%.2f ms/robot" % (t["plan_time_us_median"] / 1000)),
             st.get("optimal", 0), sum(st.values()), st.get("invalid_input", 0)))
     lines.append("")
     c = result["cgo"]
@@ -71,10 +77,11 @@ def tables(result):
                     "%.2g" % c["gap_median"] if c["gap_median"] is not None else "-",
                     "%.2g" % c["gap_max"] if c["gap_max"] is not None else "-"))
     lines.append("")
-    lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) |")
-    lines.append("|---|---|---|---|")
-    for r in result["rounds"]:
-        lines.append("| %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"]))
+    lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) | new ground: covered | known | team objective |")
+    lines.append("|---|---|---|---|---|---|---|")
+    for r, g in zip(result["rounds"], result["rounds_new_ground"]):
+        lines.append("| %d | %d | %d | %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"], g["covered"], g["known"],
+                                                        g["objective"]))
     lines.append("")
     ap = result["after_plan"]
     lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) | of CGO's on the same world (after plan(): %.3f) | periods below 95%% of CGO's (after plan(): %d) |"
@@ -140,6 +147,7 @@ def main():
         per_scenario.append(row)
         print("quality: %s done (%.0f s)" % (sc, time.monotonic() - t0), file=sys.stderr)
     rounds = []
+    rounds_new_ground = []  # the same with the new-ground E
     within = []  # with the most rounds: the team objective of the plans after plan() and each round, per step
     reference = []  # ... and of CGO's plan for the same world
     for rr in range(1, a.rounds_max + 1):
@@ -155,6 +163,13 @@ def main():
                         within.append(x)
                         reference.append(c)
         rounds.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
+        cov = obj = known = 0
+        for seed in range(1, a.seeds + 1):
+            r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp, a.cgo_nodes, extra=["--preset", "new-ground"])
+            cov += sum(r["covered"])
+            known += sum(r["known"])
+            obj += sum(r["objective"])
+        rounds_new_ground.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
     # Convergence within a period: after round r, better / equal / worse than after round r-1;
     # two-cycles (the objective after r equals the one after r-2 and differs from r-1).
     conv = []
@@ -169,6 +184,7 @@ def main():
                      "mean_objective": mean, "of_cgo": of_cgo, "below_95_of_cgo": below})
         print("quality: rounds %d done (%.0f s)" % (rr, time.monotonic() - t0), file=sys.stderr)
     result = {"seeds": a.seeds, "periods": a.periods, "seconds": round(time.monotonic() - t0, 1), "methods": {}, "rounds": rounds,
+              "rounds_new_ground": rounds_new_ground,
               "convergence": conv, "periods_measured": len(within),
               "per_scenario": per_scenario}
     cgo = totals["cgo"]
@@ -178,8 +194,9 @@ def main():
         t = totals[m]
         result["methods"][m] = {k: v for k, v in t.items() if k != "times"}
         result["methods"][m]["plan_time_us_median"] = statistics.median(t["times"]) if t["times"] else 0
-        result["methods"][m]["covered_vs_cgo"] = t["covered"] / cgo["covered"] if cgo["covered"] else None
-        result["methods"][m]["objective_vs_cgo"] = t["objective"] / cgo["objective"] if cgo["objective"] else None
+        ref = totals[REFERENCE[m]]
+        result["methods"][m]["covered_vs_cgo"] = t["covered"] / ref["covered"] if ref["covered"] else None
+        result["methods"][m]["objective_vs_cgo"] = t["objective"] / ref["objective"] if ref["objective"] else None
     cgo_gaps.sort()
     result["cgo"] = {"nodes": a.cgo_nodes, "solves": cgo_solves, "proven": cgo_proven, "t_proven": cgo_t_proven,
                      "no_incumbent": cgo_no_incumbent,

@@ -39,13 +39,13 @@ TEST_SUITE("model") {
     CHECK(eta::model::grid_age_at(v, 1, 2) == 3);
     CHECK(eta::model::grid_age_at(v, 2, 1) == 3);  // both nibbles of a byte age
     CHECK(eta::model::grid_age_at(v, 9, 9) == eta::model::kMaxCellAge);  // saturated, not wrapped
-    (void)eta::model::grid_mark(v, Rect<T>{{0.6f, 0}, {1.2f, 0.4f}});  // cell (2, 0) only: its neighbours keep their age
+    (void)eta::model::grid_mark(v, Rect<T>{{1.1f, 0}, {1.4f, 0.4f}});  // cell (2, 0) only (centre 1.25, 0.25): its neighbours keep their age
     CHECK(eta::model::grid_age_at(v, 2, 0) == 0);
     CHECK(eta::model::grid_age_at(v, 1, 0) == 3);
     CHECK(eta::model::grid_age_at(v, 3, 0) == 3);
     for (int p = 0; p < 40; ++p) eta::model::grid_age(v);
     CHECK(eta::model::grid_age_at(v, 2, 0) == eta::model::kMaxCellAge);
-    CHECK(eta::model::grid_explored_at(v, Point<T>{0.7f, 0.1f}));  // ages never forget that it was explored
+    CHECK(eta::model::grid_explored_at(v, Point<T>{1.2f, 0.1f}));  // ages never forget that it was explored
     CHECK(eta::model::grid_age_at(v, 32, 0) == eta::model::kMaxCellAge);  // outside: the oldest
   }
 
