@@ -93,6 +93,33 @@ def tables(result):
     return lines
 
 
+def plot(result):
+    """The bar chart of a quality.json: targets covered and known per method (SVG text)."""
+    W, H, L, B = 96 * len(METHODS) + 80, 320, 60, 56
+    hi = max(max(result["methods"][m]["known"] for m in METHODS), 1)
+    bw = (W - L - 20) / len(METHODS)
+    svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="11">' % (W, H),
+           '<rect width="100%" height="100%" fill="#fff"/>',
+           '<text x="%d" y="16" font-weight="bold">targets covered (dark) and known (light), %d scenarios x %d periods</text>'
+           % (L, result["seeds"], result["periods"]),
+           '<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="#000"/>' % (L, H - B, W - 10, H - B),
+           '<line x1="%d" y1="24" x2="%d" y2="%d" stroke="#000"/>' % (L, L, H - B),
+           '<text x="%d" y="%d" text-anchor="end">%d</text>' % (L - 4, 30, hi), '<text x="%d" y="%d" text-anchor="end">0</text>' % (L - 4, H - B)]
+    for k, m in enumerate(METHODS):
+        t = result["methods"][m]
+        x = L + 10 + k * bw
+        for value, colour, off in ((t["known"], "#c6dbef", 0), (t["covered"], "#2171b5", bw * 0.25)):
+            h = (H - B - 30) * value / hi
+            svg.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"/>' % (x + off, H - B - h, bw * 0.5, h, colour))
+        name, _, variant = LONG[m].partition(", ")  # the variant on a second line
+        svg.append('<text x="%.1f" y="%d" text-anchor="middle" font-size="10">%s</text>' % (x + bw * 0.5, H - B + 13, name))
+        if variant:
+            svg.append('<text x="%.1f" y="%d" text-anchor="middle" font-size="10">%s</text>' % (x + bw * 0.5, H - B + 25, variant))
+        svg.append('<text x="%.1f" y="%d" text-anchor="middle">%d / %d</text>' % (x + bw * 0.5, H - B + 40, t["covered"], t["known"]))
+    svg.append("</svg>")
+    return "\n".join(svg) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("sim")
@@ -211,27 +238,8 @@ def main():
     with open(os.path.join(a.out, "quality.md"), "w") as fh:
         fh.write("\n".join(lines) + "\n")
     print("\n".join(lines))
-    # Plot: covered, known and explored (scaled) per method, as bars.
-    W, H, L, B = 820, 300, 60, 40
-    hi = max(max(result["methods"][m]["known"] for m in METHODS), 1)
-    bw = (W - L - 20) / len(METHODS)
-    svg = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="11">' % (W, H),
-           '<rect width="100%" height="100%" fill="#fff"/>',
-           '<text x="%d" y="16" font-weight="bold">targets covered (dark) and known (light), %d scenarios x %d periods</text>' % (L, a.seeds, a.periods),
-           '<line x1="%d" y1="%d" x2="%d" y2="%d" stroke="#000"/>' % (L, H - B, W - 10, H - B),
-           '<line x1="%d" y1="24" x2="%d" y2="%d" stroke="#000"/>' % (L, L, H - B),
-           '<text x="%d" y="%d" text-anchor="end">%d</text>' % (L - 4, 30, hi), '<text x="%d" y="%d" text-anchor="end">0</text>' % (L - 4, H - B)]
-    for k, m in enumerate(METHODS):
-        t = result["methods"][m]
-        x = L + 10 + k * bw
-        for value, colour, off in ((t["known"], "#c6dbef", 0), (t["covered"], "#2171b5", bw * 0.25)):
-            h = (H - B - 30) * value / hi
-            svg.append('<rect x="%.1f" y="%.1f" width="%.1f" height="%.1f" fill="%s"/>' % (x + off, H - B - h, bw * 0.5, h, colour))
-        svg.append('<text x="%.1f" y="%d" text-anchor="middle" font-size="10">%s</text>' % (x + bw * 0.5, H - B + 14, LONG[m]))
-        svg.append('<text x="%.1f" y="%d" text-anchor="middle">%d / %d</text>' % (x + bw * 0.5, H - B + 28, t["covered"], t["known"]))
-    svg.append("</svg>")
     with open(os.path.join(a.out, "quality.svg"), "w") as fh:
-        fh.write("\n".join(svg) + "\n")
+        fh.write(plot(result))
     print("quality: %.0f s; tables in %s/quality.md, plot %s/quality.svg" % (time.monotonic() - t0, a.out, a.out), file=sys.stderr)
 
 
