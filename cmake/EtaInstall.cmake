@@ -1,5 +1,5 @@
 # `cmake --install`: the headers, eta::core, the port API and the ports built here, and the
-# CMake package (find_package(eta 0.4)). eta::port_cyclonedds is not installed: it links the
+# CMake package (find_package(eta 0.5)). eta::port_cyclonedds is not installed: it links the
 # idlc-generated type support privately (a consumer of DDS builds eta from source).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

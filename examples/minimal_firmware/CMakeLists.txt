@@ -16,7 +16,7 @@ elseif(ETA_FETCH)
   FetchContent_Declare(eta GIT_REPOSITORY ${ETA_GIT_REPOSITORY} GIT_TAG ${ETA_GIT_TAG})
   FetchContent_MakeAvailable(eta)
 else()
-  find_package(eta 0.4 REQUIRED)
+  find_package(eta 0.5 REQUIRED)
 endif()
 
 add_executable(minimal_firmware main.cpp)

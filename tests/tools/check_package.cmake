@@ -1,5 +1,5 @@
 # Builds examples/minimal_firmware as a consumer project would, then runs it where it can run.
-#   -DMODE=installed     cmake --install BUILD into WORK/prefix, then find_package(eta 0.4)
+#   -DMODE=installed     cmake --install BUILD into WORK/prefix, then find_package(eta 0.5)
 #   -DMODE=subdirectory  add_subdirectory of SOURCE (nothing of eta's tests, tools or benchmarks)
 #   -DTOOLCHAIN=FILE     a cross build (the image is linked and sized, not run)
 # Required: -DSOURCE=<eta's source> -DBUILD=<eta's build tree> -DWORK=<scratch folder>
