@@ -72,7 +72,9 @@ elseif(NOT ETA_MCU_SMALL_RAM)
   eta_mcu_semihosted_executable(eta_tests)
   # Runs under QEMU through CMAKE_CROSSCOMPILING_EMULATOR.
   add_test(NAME eta.${ETA_MCU}.unit_tests COMMAND eta_tests)  # no --duration: no usable clock here
-  set_tests_properties(eta.${ETA_MCU}.unit_tests PROPERTIES TIMEOUT 900)
+  # qemu-mcu.sh's own limit (600 s by default) just under ctest's: the double build (software
+  # double on the M7's single-precision FPU) runs the suite in most of it.
+  set_tests_properties(eta.${ETA_MCU}.unit_tests PROPERTIES TIMEOUT 900 ENVIRONMENT "ETA_QEMU_TIMEOUT=870")
 
   # The host/target determinism check (make test-determinism compares with eta_digest).
   add_executable(eta_mcu_digest determinism/digest.cpp)

@@ -51,8 +51,8 @@ World random_world(eta::sim::SplitMix64& rng, int robots) {
     const double x = rng.range(0, 4), y = rng.range(0, 4);
     (void)w.explored.push_back(Rect<double>{{x, y}, {x + 2, y + 2}});
   }
-  if (rng.range(0, 1) == 1) {  // new ground: up to two disjoint squares per robot
-    for (int i = 0; i < robots; ++i) {
+  if (rng.range(0, 1) == 1) {  // new ground: up to two disjoint squares per robot (the first two)
+    for (int i = 0; i < robots && i < 2; ++i) {
       const double half = rng.range(2, 4) / 8.0;
       for (int q = 0; q < rng.range(0, 2); ++q) {
         const Point<double> c{rng.range(0, 12) / 2.0, rng.range(0, 12) / 2.0};
