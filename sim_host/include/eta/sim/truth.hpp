@@ -31,9 +31,9 @@ struct LocalMemory {
 };
 /// Cells per side of each simulated robot's explored grid (ExploredView::Reach; DefaultConfig has none).
 inline constexpr std::size_t kSimGrid = 64;
-/// Cells per side of the grid the new-ground term reads (Exploration::NewGround), as the
-/// planner's Config has it; CGO's new-ground memory (Truth::sensed) has the same cells.
-inline constexpr std::size_t kNewGroundGrid = planner::NewGroundConfig::kGrid;
+/// The new-ground term's grid (planner::NewGroundConfig's); CGO's new-ground memory
+/// (Truth::sensed) has the same cells.
+using planner::kNewGroundGrid;
 static_assert(kNewGroundGrid <= kSimGrid, "one storage serves both");
 /// A robot's grid view for settings ps in kSimGrid storage: kSimGrid cells for ExploredView::Reach,
 /// kNewGroundGrid for Exploration::NewGround (Reach wins when both), none read otherwise.
