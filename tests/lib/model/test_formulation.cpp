@@ -1,6 +1,6 @@
 // The task-allocation MILP on tiny instances against brute force over a grid of positions.
 //  - optimal: the MILP's objective is at least the best grid configuration under the same
-//    conservative geometry (inscribed discs, L-inf apart), which the MILP can represent;
+//    geometry (its polygons, L-inf apart and 1 cm margins), which the MILP can represent;
 //  - sound: the exact evaluator scores the MILP's positions at least as high as it claims;
 //  - presolve: fewer binaries than the naive count; every returned position passes the exact
 //    reachability check after verify_positions.
@@ -20,8 +20,13 @@ using eta::model::Rect;
 namespace {
 using World = eta::model::World<double>;
 eta::model::PathWorkspace<double> g_paths;
-eta::milp::Problem<double, 160, 160, 2048> g_problem;
-eta::milp::Workspace<double, 160, 160, 2048, 4096> g_workspace;
+// The largest world random_world() draws (4 robots, 3 targets, an obstacle, an explored
+// rectangle, every hop level, 4 frontiers), whatever the bounds decide.
+constexpr eta::milp::ProblemSize kLargest = eta::model::formulation_size(4, 3, 1, 1, 0, 4);
+constexpr eta::milp::Index kRows = kLargest.rows, kCols = kLargest.cols;
+constexpr std::uint32_t kNnz = kLargest.nnz;
+eta::milp::Problem<double, kRows, kCols, kNnz> g_problem;
+eta::milp::Workspace<double, kRows, kCols, kNnz, 4096> g_workspace;
 
 World random_world(eta::sim::SplitMix64& rng, int robots) {
   World w;
@@ -67,14 +72,13 @@ World random_world(eta::sim::SplitMix64& rng, int robots) {
   return w;
 }
 
-/// The conservative score the MILP can represent exactly (inscribed discs, L-inf apart).
+/// The score under the MILP's own geometry (its polygons, L-inf apart and margins: linearize.hpp).
 std::int64_t conservative_score(const World& w, const Point<double>* at, const eta::model::Weights& wt) {
-  const double a = eta::model::polygon().apothem;
   const std::size_t n = w.robots.size();
   std::int64_t covered = 0, connected = 0, apart = 0, outside = 0;
   for (const auto& t : w.targets) {
     int c = 0;
-    for (std::size_t i = 0; i < n; ++i) c += std::hypot(at[i].x - t.pos.x, at[i].y - t.pos.y) <= a * w.robots[i].sensing;
+    for (std::size_t i = 0; i < n; ++i) c += eta::model::within_excess(at[i], t.pos, w.robots[i].sensing) <= 0;
     covered += c >= t.required;
   }
   int comp[8];
@@ -82,23 +86,21 @@ std::int64_t conservative_score(const World& w, const Point<double>* at, const e
   for (std::size_t pass = 0; pass < n; ++pass) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < n; ++j) {
-        const double c = a * std::fmin(w.robots[i].comm, w.robots[j].comm);
-        if (i != j && std::hypot(at[i].x - at[j].x, at[i].y - at[j].y) <= c) comp[i] = comp[j] = std::min(comp[i], comp[j]);
+        const double c = std::fmin(w.robots[i].comm, w.robots[j].comm);
+        if (i != j && eta::model::within_excess(at[i], at[j], c) <= 0) comp[i] = comp[j] = std::min(comp[i], comp[j]);
       }
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       connected += comp[i] == comp[j];
-      const double linf = std::fmax(std::fabs(at[i].x - at[j].x), std::fabs(at[i].y - at[j].y));
-      apart += linf >= w.robots[i].sensing + w.robots[j].sensing;
+      apart += eta::model::apart_shortfall(at[i], at[j], w.robots[i].sensing + w.robots[j].sensing) <= 0;
     }
     const std::size_t explorers = w.explorers == 0 || w.explorers > n ? n : w.explorers;
     for (const auto& e : w.explored) outside += i < explorers && !(eta::model::outside_depth(at[i], e, false) > 0);  // the MILP's margin
   }
-  for (const auto& f : w.frontiers) {  // the MILP's square: shrunk by the 1 cm relation margin
-    const double h = f.half - 0.01;
-    if (f.robot < n && std::fabs(at[f.robot].x - f.pos.x) <= h && std::fabs(at[f.robot].y - f.pos.y) <= h) outside += f.value;
+  for (const auto& f : w.frontiers) {
+    if (f.robot < n && eta::model::inside_excess(at[f.robot], f.square()) <= 0) outside += f.value;
   }
   return wt.alpha * covered + wt.beta * connected + wt.gamma * apart + wt.delta * outside;
 }
@@ -195,7 +197,7 @@ TEST_SUITE("model") {
   }
 
   TEST_CASE("position search: scores as the MILP counts, only improves, stays where robots may end") {
-    static eta::model::StartWorkspace<double, 160, 2048, 4> start;
+    static eta::model::StartWorkspace<double, kCols, kNnz, 4> start;
     eta::sim::SplitMix64 rng{77};
     int improved = 0, restarts_gained = 0, restart_calls_gained = 0;
     for (int trial = 0; trial < 60; ++trial) {
@@ -287,8 +289,8 @@ TEST_SUITE("model") {
       // The heuristic restarts at the first restart_calls calls of a solve only: a later call
       // gives what a solve without restarts gives there, an earlier one no less. The LP point:
       // the random positions, every other column at its upper bound (a bound that leaves room).
-      static double lp[160];  // the StartWorkspace's columns
-      REQUIRE(p.cols() <= 160);
+      static double lp[kCols];  // the StartWorkspace's columns
+      REQUIRE(p.cols() <= kCols);
       for (eta::milp::Index j = 0; j < p.cols(); ++j) lp[j] = p.col_ub(j);
       for (std::size_t i = 0; i < n; ++i) {
         lp[f.x[i]] = at[i].x;
@@ -367,16 +369,16 @@ TEST_SUITE("model") {
       ++with_obstacle;
       CAPTURE(trial);
       for (eta::milp::Index r = 0; r < rows; ++r) {
-        auto p = g_problem.view(r, 160, 2048);
+        auto p = g_problem.view(r, kCols, kNnz);
         CHECK(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::CapacityExceeded);
         ++sweeps;
       }
       for (eta::milp::Index c = 0; c < cols; ++c) {
-        auto p = g_problem.view(160, c, 2048);
+        auto p = g_problem.view(kRows, c, kNnz);
         CHECK(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::CapacityExceeded);
       }
       for (std::uint32_t z = 0; z < nnz; z += 7) {
-        auto p = g_problem.view(160, 160, z);
+        auto p = g_problem.view(kRows, kCols, z);
         CHECK(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::CapacityExceeded);
       }
     }
