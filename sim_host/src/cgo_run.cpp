@@ -129,7 +129,7 @@ model::World<T> group_world(const Scenario& s, const Truth& tr, int step, const 
   std::stable_sort(by_distance.begin(), by_distance.end());
   if (o.preset == Preset::NewGround) {  // the planner's new-ground E over the group's united memory
     auto memory = std::make_unique<model::ExploredGrid<T, kSimGrid>>();
-    const model::GridView<T> united = unite_sensed(const_cast<Truth&>(tr), members, *memory);
+    const model::GridView<T> united = unite_sensed(tr, members, *memory);
     model::Frontier<T> got[model::kFrontiersPerRobot * kMaxRobots];
     const std::size_t n = model::choose_frontiers(united, model::view(gw), Span<const model::Disc<T>>(),
                                                   planner::PlannerSettings{}.frontiers, got, model::kFrontiersPerRobot * kMaxRobots);

@@ -102,17 +102,18 @@ std::size_t grid_cells(const planner::PlannerSettings& ps) {
   return ps.exploration == planner::Exploration::NewGround ? kNewGroundGrid : kSimGrid;
 }
 
-model::GridView<Scalar> unite_sensed(Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out) {
+model::GridView<Scalar> unite_sensed(const Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out) {
   model::GridView<Scalar> o = out.view();
   o.n = kNewGroundGrid;
   model::grid_reset(o, to_scalar(tr.s.box));
   for (std::size_t i : members) {
-    const model::GridView<Scalar> g = tr.sensed_view(i);
+    const std::uint8_t* ages = tr.sensed[i].ages();
+    const std::uint8_t* bits = tr.sensed[i].bits();
     for (std::size_t k = 0; k < (kNewGroundGrid * kNewGroundGrid + 1) / 2; ++k) {
-      const unsigned lo = std::min<unsigned>(o.ages[k] & 0x0Fu, g.ages[k] & 0x0Fu), hi = std::min<unsigned>(o.ages[k] >> 4u, g.ages[k] >> 4u);
+      const unsigned lo = std::min<unsigned>(o.ages[k] & 0x0Fu, ages[k] & 0x0Fu), hi = std::min<unsigned>(o.ages[k] >> 4u, ages[k] >> 4u);
       o.ages[k] = static_cast<std::uint8_t>(lo | (hi << 4));
     }
-    for (std::size_t k = 0; k < (kNewGroundGrid * kNewGroundGrid + 7) / 8; ++k) o.bits[k] = static_cast<std::uint8_t>(o.bits[k] | g.bits[k]);
+    for (std::size_t k = 0; k < (kNewGroundGrid * kNewGroundGrid + 7) / 8; ++k) o.bits[k] = static_cast<std::uint8_t>(o.bits[k] | bits[k]);
   }
   return o;
 }

@@ -13,22 +13,18 @@ usage: exploration_compare.py ETA_SIM [--seeds N] [--first-seed S] [--periods N]
 prints a markdown table."""
 import argparse
 import concurrent.futures
-import json
 import os
-import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import quality  # noqa: E402
 
 
 def one(sim, seed, layout, preset, periods, rounds, tmp):
     out = os.path.join(tmp, "%s_%d_%s_%d.json" % (layout, seed, preset, rounds))
-    cmd = [sim, "--scenario", "random:%d:layout=%s" % (seed, layout), "--method", "cgo,intdirtgt", "--steps",
-           str(periods), "--rounds", str(rounds), "--preset", preset, "--json", out, "--quiet"]
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit("exploration_compare: %s failed: %s" % (" ".join(cmd), r.stderr.strip()[-300:]))
-    with open(out) as fh:
-        d = json.load(fh)
+    d, _ = quality.run_document(sim, "random:%d:layout=%s" % (seed, layout), "cgo,intdirtgt", periods, rounds, out,
+                                extra=["--preset", preset])
     res = {}
     for m in d["methods"]:
         res[m["name"]] = {"covered": sum(m["covered"]), "known": sum(m["known"]), "violations": m["violations"],

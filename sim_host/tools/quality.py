@@ -42,16 +42,23 @@ RUN["intdirtgt-new-ground"] = ("intdirtgt", ["--preset", "new-ground"])
 REFERENCE = {m: ("cgo-new-ground" if m.endswith("new-ground") else "cgo") for m in METHODS}
 
 
-def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
-    cmd = [sim, "--scenario", scenario, "--method", method, "--steps", str(periods), "--rounds", str(rounds),
+def run_document(sim, scenario, methods, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
+    """One eta_sim run of `methods` (comma-separated) on `scenario`: its whole --json document and
+    the number of warnings it printed. Exits with eta_sim's error when the run fails."""
+    cmd = [sim, "--scenario", scenario, "--method", methods, "--steps", str(periods), "--rounds", str(rounds),
            "--cgo-nodes", str(cgo_nodes), "--json", out, "--quiet"] + (["--cgo-reference"] if reference else []) + list(extra)
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("quality: %s failed (%d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()[-400:]))
     with open(out) as fh:
-        d = json.load(fh)
+        return json.load(fh), r.stderr.count("warning:")
+
+
+def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
+    """One method's run: its result, the warnings printed and the box's area [m^2]."""
+    d, warnings = run_document(sim, scenario, method, periods, rounds, out, cgo_nodes, reference, extra)
     b = d["box"]
-    return d["methods"][0], r.stderr.count("warning:"), (b[2] - b[0]) * (b[3] - b[1])
+    return d["methods"][0], warnings, (b[2] - b[0]) * (b[3] - b[1])
 
 
 def tables(result):

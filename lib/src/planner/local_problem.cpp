@@ -166,9 +166,11 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
   std::size_t targets = settings_.local_targets;
   std::size_t explored = settings_.local_explored;
   std::size_t frontiers = kAllFrontiers;
+  bool rebuild = true;  // false: the last shrink dropped the world's last explored rectangle or frontier
   for (std::size_t i = 0; i < kMaxLocalRobots; ++i) sol_[i] = Point<T>{};
   for (;;) {
-    build_local(local_, fixed, claims, robots, targets, explored, frontiers);
+    if (rebuild) build_local(local_, fixed, claims, robots, targets, explored, frontiers);
+    rebuild = true;
     for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
     model::Formulation f;
     const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
@@ -214,13 +216,19 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       if (r.status != milp::MilpStatus::CapacityExceeded) return r.status;
     }
     // CapacityExceeded: leave out what matters least first (lexicographic order): the farthest
-    // explored rectangle, the neighbours' frontiers from the last, then self's, then the
-    // farthest neighbour down to one, then the farthest target, then the last neighbour.
+    // explored rectangle, the neighbours' frontiers from the last, then self's (both the last
+    // the world holds: dropped in place, the rest of the world unchanged; a rebuild would choose
+    // the same), then the farthest neighbour down to one, then the farthest target, then the
+    // last neighbour.
     ++tel_.shrinks;
-    if (explored > 0 && local_.explored.size() > 0) {
-      explored = local_.explored.size() - 1;
+    if (local_.explored.size() > 0) {
+      (void)local_.explored.pop_back();
+      explored = local_.explored.size();
+      rebuild = false;
     } else if (local_.frontiers.size() > 0) {
-      frontiers = local_.frontiers.size() - 1;
+      (void)local_.frontiers.pop_back();
+      frontiers = local_.frontiers.size();
+      rebuild = false;
     } else if (local_.robots.size() > 2) {
       robots = local_.robots.size() - 1;
     } else if (targets > 0 && local_.targets.size() > 0) {

@@ -96,6 +96,9 @@ class ExploredGrid {
  public:
   GridView<T> view() noexcept { return GridView<T>{&box_, bits_, N, ages_}; }
   const Rect<T>& box() const noexcept { return box_; }
+  /// Read-only cells, laid out as GridView's bits and ages.
+  const std::uint8_t* bits() const noexcept { return bits_; }
+  const std::uint8_t* ages() const noexcept { return ages_; }
   bool laid() const noexcept { return N > 0 && box_.lo.x < box_.hi.x && box_.lo.y < box_.hi.y; }
   std::size_t explored_cells() const noexcept { return grid_explored_cells(const_cast<ExploredGrid*>(this)->view()); }
   bool explored_at(const Point<T>& p) const noexcept { return grid_explored_at(const_cast<ExploredGrid*>(this)->view(), p); }

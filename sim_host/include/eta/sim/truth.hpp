@@ -106,7 +106,7 @@ bool team_objective(const Truth& tr, int step, const std::vector<bool>& known, c
 
 /// The group's united new-ground memory (each cell's youngest age among members' Truth::sensed),
 /// in out's storage. @return its view (kNewGroundGrid cells).
-model::GridView<Scalar> unite_sensed(Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out);
+model::GridView<Scalar> unite_sensed(const Truth& tr, const std::vector<std::size_t>& members, model::ExploredGrid<Scalar, kSimGrid>& out);
 
 /// Claims beyond each target's requirement, from how many robots claim each target id.
 int claim_conflicts(const Scenario& s, const std::map<int, int>& claimers);
