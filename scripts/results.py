@@ -93,8 +93,9 @@ def stack(build):
     """Worst-case stack [bytes] from scripts/stack_depth.py: the deepest planner phase in the call
     graph; milp::solve<float>; the position search the solver calls through a pointer
     (complete_lp_positions<float>, which the call graph does not see); and a bound on a planner
-    phase with it: the phase's chain down to build_and_solve_local, plus solve's deepest chain,
-    plus the position search's."""
+    phase with it: the phase's chain down to build_and_solve_local, plus solve's deepest chain down
+    to the one place that calls Settings::heuristic (BranchAndBound::node_heuristics), plus the
+    position search's."""
     # One .ci file per source of eta_core that still exists (a build tree keeps the files of
     # sources that were removed since; ctest takes the same list from eta_core's SOURCES).
     objdir = os.path.join(build, "lib", "CMakeFiles", "eta_core.dir")
@@ -112,6 +113,11 @@ def stack(build):
         f = re.match(r"^\s+(\d+)\s+(.*)$", line)
         if f and current is not None:
             chains[current].append((int(f.group(1)), f.group(2)))
+    # The heuristic is called through a pointer from node_heuristics only (milp/search.cpp).
+    to_heuristic = run([sys.executable, os.path.join(ROOT, "scripts", "stack_depth.py"), "--to",
+                        "BranchAndBound<T>::node_heuristics() [with T = float]", "eta::milp::solve("] + ci)
+    solve_to_heuristic = max((int(m.group(1)) for m in re.finditer(r"^(\d+) bytes: .*\[with T = float\]$", to_heuristic, re.M)),
+                             default=0)
     def worst(pred):
         return max((n for label, n in roots.items() if pred(label)), default=0)
     planner = worst(lambda l: "eta::planner::PlannerCore::" in l.split("(")[0])
@@ -126,8 +132,8 @@ def stack(build):
                 if "build_and_solve_local" in frame:
                     prefix = max(prefix, depth)
                     break
-    return {"planner_phase_max": planner, "solve_float": solve, "position_search_float": heuristic,
-            "planner_with_search_bound": prefix + solve + heuristic}
+    return {"planner_phase_max": planner, "solve_float": solve, "solve_to_heuristic_float": solve_to_heuristic,
+            "position_search_float": heuristic, "planner_with_search_bound": prefix + solve_to_heuristic + heuristic}
 
 
 def measure_mcu(preset, build):
@@ -289,14 +295,15 @@ def block_footprint(r):
                 num(g["image"]["bss"]), num(g["replay"]["instructions_median"]), num(g["replay"]["instructions_p90"]),
                 num(g["replay"]["instructions_max"])))
     lines.append("")
-    lines.append("| target | worst-case stack: deepest planner phase (call graph) | milp::solve (float) | position search "
-                 "(called through a pointer) | a planner phase with the position search (bound) |")
-    lines.append("|---|---|---|---|---|")
+    lines.append("| target | worst-case stack: deepest planner phase (call graph) | milp::solve (float) | milp::solve down to "
+                 "its heuristic call | position search (called through a pointer) | a planner phase with the position search (bound) |")
+    lines.append("|---|---|---|---|---|---|")
     for preset, (_, label) in MCUS.items():
         if r.get(preset) is not None:
             s = r[preset]["measured"]["stack"]
-            lines.append("| %s | %s B | %s B | %s B | %s B |" % (label, num(s["planner_phase_max"]), num(s["solve_float"]),
-                                                            num(s["position_search_float"]), num(s["planner_with_search_bound"])))
+            lines.append("| %s | %s B | %s B | %s B | %s B | %s B |" % (label, num(s["planner_phase_max"]), num(s["solve_float"]),
+                                                                 num(s["solve_to_heuristic_float"]), num(s["position_search_float"]),
+                                                                 num(s["planner_with_search_bound"])))
     return lines
 
 

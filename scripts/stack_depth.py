@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """Worst-case stack depth from GCC's -fcallgraph-info=su output (.ci files, VCG format).
 
-usage: stack_depth.py ROOTS FILE.ci [FILE.ci ...]   (ROOTS: substrings separated by '|', or
-       "library": the library's entry points, LIBRARY_ROOTS, as ctest and scripts/results.py use them)
+usage: stack_depth.py [--to CALLEE] ROOTS FILE.ci [FILE.ci ...]   (ROOTS: substrings separated by
+       '|', or "library": the library's entry points, LIBRARY_ROOTS, as ctest and scripts/results.py
+       use them)
 Prints the deepest call chain below every function whose demangled label contains
-ROOT_SUBSTRING, with the bytes of each frame. Exits 1 if the graph has a cycle (recursion makes
+ROOT_SUBSTRING, with the bytes of each frame. With --to, the deepest chain from each root down to
+a function whose label contains CALLEE, that function's frame included (the stack in use when it
+makes a call the graph cannot follow, such as one through a function pointer); a root that never
+reaches it is printed as "0 bytes ... (does not reach CALLEE)". Exits 1 if the graph has a cycle (recursion makes
 the depth unbounded) or a frame of dynamic size; calls to functions outside the given files
 (compiler helpers, libc) count as 0 bytes and are listed.
 """
@@ -24,6 +28,9 @@ def key(title):
 
 
 def main(argv):
+    callee = None
+    if len(argv) >= 3 and argv[1] == "--to":
+        callee, argv = argv[2], [argv[0]] + argv[3:]
     if len(argv) < 3:
         print(__doc__)
         return 2
@@ -66,6 +73,25 @@ def main(argv):
         best[f] = (size[f] + deepest, [f] + chain)
         return best[f]
 
+    reach = {}
+
+    def depth_to(f, stack):
+        """The deepest chain from f down to a function labelled with `callee` (None: none)."""
+        if f in stack or f not in size:
+            return None
+        if f in reach:
+            return reach[f]
+        if callee in label.get(f, ""):
+            reach[f] = (size[f], [f])
+            return reach[f]
+        deepest = None
+        for g in sorted(calls.get(f, ())):
+            d = depth_to(g, stack + [f])
+            if d is not None and (deepest is None or d[0] > deepest[0]):
+                deepest = d
+        reach[f] = None if deepest is None else (size[f] + deepest[0], [f] + deepest[1])
+        return reach[f]
+
     roots = [f for f in size if any(r in label.get(f, "") for r in root_text.split("|"))]
     if not roots:
         print("no function matches", root_text)
@@ -73,6 +99,12 @@ def main(argv):
     status = 0
     for r in sorted(roots, key=lambda f: label[f]):
         total, chain = depth(r, [])
+        if callee is not None:
+            found = depth_to(r, [])
+            if found is None:
+                print(f"0 bytes: {label[r]} (does not reach {callee})")
+                continue
+            total, chain = found
         print(f"{total} bytes: {label[r]}")
         for f in chain:
             print(f"  {size[f]:6d}  {label[f]}")

@@ -85,7 +85,7 @@ struct SavedRobot {
   T link[kMaxRobots];
   T apart[kMaxRobots];
   T depth[kMaxExplored];
-  T inside[kFrontiersPerRobot * kMaxRobots];
+  T inside[kFrontiersPerRobot];  ///< robot i's frontiers', in the world's order
   void save(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
     for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = rel.cover[i * rel.max_targets + k];
     for (std::size_t j = 0; j < n; ++j) {
@@ -93,7 +93,10 @@ struct SavedRobot {
       apart[j] = rel.apart[i * rel.max_robots + j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) depth[r] = rel.depth[i * rel.max_explored + r];
-    for (std::size_t q = 0; q < w.frontiers.size(); ++q) inside[q] = rel.inside[q];
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < w.frontiers.size() && k < kFrontiersPerRobot; ++q) {
+      if (w.frontiers[q].robot == i) inside[k++] = rel.inside[q];
+    }
   }
   void restore(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
     for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = cover[k];
@@ -103,7 +106,10 @@ struct SavedRobot {
       rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart[j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = depth[r];
-    for (std::size_t q = 0; q < w.frontiers.size(); ++q) rel.inside[q] = inside[q];
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < w.frontiers.size() && k < kFrontiersPerRobot; ++q) {
+      if (w.frontiers[q].robot == i) rel.inside[q] = inside[k++];
+    }
   }
 };
 

@@ -95,8 +95,11 @@ WorldStatus validate(const WorldView<T>& w) noexcept {
       return WorldStatus::BadFrontier;
     }
   }
-  for (std::size_t a = 0; a < w.frontiers.size(); ++a) {  // one robot's squares are disjoint
+  for (std::size_t a = 0; a < w.frontiers.size(); ++a) {  // one robot's squares: disjoint, kFrontiersPerRobot at most
+    std::size_t same = 0;
     for (std::size_t b = 0; b < a; ++b) {
+      same += w.frontiers[a].robot == w.frontiers[b].robot ? 1u : 0u;
+      if (same >= kFrontiersPerRobot) return WorldStatus::BadFrontier;
       const Frontier<T>& f = w.frontiers[a];
       const Frontier<T>& g = w.frontiers[b];
       const T dx = f.pos.x > g.pos.x ? f.pos.x - g.pos.x : g.pos.x - f.pos.x;

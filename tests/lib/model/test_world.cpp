@@ -92,6 +92,15 @@ TEST_SUITE("model") {
     w.frontiers[1].half = T(0.5);
     w.frontiers[1].pos.x = 13;
     CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers[1].pos.x = 5;
+    CHECK(validate(view(w)) == WorldStatus::Ok);
+    // A robot holds kFrontiersPerRobot disjoint squares at most.
+    for (std::size_t k = w.frontiers.size(); k <= eta::model::kFrontiersPerRobot; ++k) {
+      (void)w.frontiers.push_back(eta::model::Frontier<T>{{static_cast<T>(1 + 2 * k), 8}, T(0.5), 0, 4});
+    }
+    CHECK(validate(view(w)) == WorldStatus::BadFrontier);
+    w.frontiers.back().robot = 1;
+    CHECK(validate(view(w)) == WorldStatus::Ok);
     w.frontiers[1].pos.x = nan;
     CHECK(validate(view(w)) == WorldStatus::NotFinite);
     for (int i = 0; i < static_cast<int>(WorldStatus::kCount); ++i) {

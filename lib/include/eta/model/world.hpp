@@ -81,7 +81,8 @@ enum class [[nodiscard]] WorldStatus : std::uint8_t {
   InsideObstacle,   ///< a robot strictly inside a known obstacle
   DuplicateId,      ///< two robots or two targets with one id
   TooMany,          ///< more items than the compile-time capacity (reported by the builders)
-  BadFrontier,      ///< a frontier of no robot, half-width <= 0 or outside the box, value 0 or over kMaxFrontierValue
+  BadFrontier,      ///< a frontier of no robot, half-width <= 0 or outside the box, value 0 or over kMaxFrontierValue,
+                    ///< overlapping another of its robot's, or a robot's (kFrontiersPerRobot + 1)-th
   kCount
 };
 
