@@ -124,6 +124,8 @@ record-m4: deps
 	  --record benchmarks/mcu/paper_calls.inc
 	for rung in medium small; do build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --quiet \
 	  --capacity $$rung --record benchmarks/mcu/paper_calls_$$rung.inc || exit 1; done
+	build/host-release/bin/eta_sim --scenario paper --method intdirtgt --steps 5 --quiet --preset new-ground \
+	  --record benchmarks/mcu/paper_calls_new_ground.inc
 bench: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS)

@@ -144,6 +144,8 @@ def measure_mcu(preset, build):
         image = sizes(size_tool, os.path.join(build, "bin", "eta_mcu_image" + suffix))
         rep = replay(mcu, os.path.join(build, "bin", "eta_mcu_bench_planner" + suffix))
         measured["rungs"][name] = {"image": image, "replay": rep}
+    # The paper run planned with new_ground_settings() on Planner<NewGroundConfig>.
+    measured["new_ground"] = {"replay": replay(mcu, os.path.join(build, "bin", "eta_mcu_bench_planner_new_ground"))}
     return {"measured": measured}
 
 
@@ -294,6 +296,21 @@ def block_footprint(r):
                 label, name, num(g["replay"]["sizeof_planner"]), num(g["image"]["text"]), num(g["image"]["data"]),
                 num(g["image"]["bss"]), num(g["replay"]["instructions_median"]), num(g["replay"]["instructions_p90"]),
                 num(g["replay"]["instructions_max"])))
+    lines.append("")
+    lines.append("| target | new ground (`new_ground_settings()`): sizeof(Planner<NewGroundConfig>) | instructions per planning "
+                 "call: median | p90 | max | the same with 500 pivots and 1,000 scorings per period: median / max | outputs "
+                 "bit-identical to the host |")
+    lines.append("|---|---|---|---|---|---|---|")
+    for preset, (_, label) in MCUS.items():
+        if r.get(preset) is None or "new_ground" not in r[preset]["measured"]:
+            continue
+        g = r[preset]["measured"]["new_ground"]["replay"]
+        small = [b for b in g["budgets"] if b["pivots"] == 500]
+        lines.append("| %s | %s B | %s | %s | %s | %s | %d of %d |" % (
+            label, num(g["sizeof_planner"]), num(g["instructions_median"]), num(g["instructions_p90"]),
+            num(g["instructions_max"]),
+            "%s / %s" % (num(small[0]["instructions_median"]), num(small[0]["instructions_max"])) if small else "-",
+            g["bit_identical"], g["calls"]))
     lines.append("")
     lines.append("| target | worst-case stack: deepest planner phase (call graph) | milp::solve (float) | milp::solve down to "
                  "its heuristic call | position search (called through a pointer) | a planner phase with the position search (bound) |")

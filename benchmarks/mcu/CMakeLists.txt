@@ -7,12 +7,18 @@ eta_mcu_semihosted_executable(eta_mcu_bench)
 target_link_options(eta_mcu_bench PRIVATE -u _printf_float)  # newlib-nano prints floats only on request
 
 # The planner replaying the paper scenario's recorded planning calls, one image per capacity rung
+# and one of the paper run planned with new_ground_settings() on Planner<NewGroundConfig>
 # (benchmarks/mcu/paper_calls*.inc, `make record-m4` regenerates them): instructions per call, and
 # a bit-identity check against the host.
 # The recordings are of the default configuration (float, config.hpp's capacities): other
 # configurations (the cortex-m7-double preset) run the replays as benchmarks only.
+set(ETA_REPLAY_SUFFIXES "")
 foreach(rung IN LISTS ETA_CAPACITY_RUNGS)
   eta_rung_suffix(${rung} suffix)
+  list(APPEND ETA_REPLAY_SUFFIXES "${suffix}")
+endforeach()
+list(APPEND ETA_REPLAY_SUFFIXES _new_ground)
+foreach(suffix IN LISTS ETA_REPLAY_SUFFIXES)
   add_executable(eta_mcu_bench_planner${suffix} bench_planner.cpp)
   target_link_libraries(eta_mcu_bench_planner${suffix} PRIVATE eta::core)
   target_compile_definitions(eta_mcu_bench_planner${suffix} PRIVATE ETA_REPLAY_CALLS="paper_calls${suffix}.inc")

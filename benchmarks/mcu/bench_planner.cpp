@@ -67,11 +67,17 @@ std::uint64_t replay_now(void*) { return 0; }
 eta::port::RadioCaps replay_caps(void*) { return eta::port::RadioCaps{0, 1}; }
 constexpr eta::port::RadioOps kReplayOps{nullptr, &replay_send, &replay_recv, &replay_now, &replay_caps};
 
-// The recording's capacity rung (sim::Capacity), with the explored grid a recording made with
-// ExploredView::Reach needs.
-using Rung = std::conditional_t<kCapacity == 1, eta::planner::MediumConfig,
-                                std::conditional_t<kCapacity == 2, eta::planner::SmallConfig, eta::planner::DefaultConfig>>;
-constexpr const char* kRungName = kCapacity == 1 ? "MediumConfig" : kCapacity == 2 ? "SmallConfig" : "DefaultConfig";
+// The recording's capacity rung (sim::Capacity; NewGroundConfig for a new-ground recording), with
+// the explored grid the recording names (ExploredView::Reach and new ground need one).
+constexpr bool kNewGround = kExploration == static_cast<int>(eta::planner::Exploration::NewGround);
+using Rung = std::conditional_t<kNewGround, eta::planner::NewGroundConfig,
+                                std::conditional_t<kCapacity == 1, eta::planner::MediumConfig,
+                                                   std::conditional_t<kCapacity == 2, eta::planner::SmallConfig,
+                                                                      eta::planner::DefaultConfig>>>;
+constexpr const char* kRungName = kNewGround      ? "NewGroundConfig"
+                                  : kCapacity == 1 ? "MediumConfig"
+                                  : kCapacity == 2 ? "SmallConfig"
+                                                   : "DefaultConfig";
 using BenchConfig = eta::planner::Config<Rung::kRows, Rung::kCols, Rung::kNnz, Rung::kNodes, kGrid, Rung::kNeighbours,
                                          Rung::kLocalTargets, Rung::kLocalExplored>;
 eta::planner::Planner<BenchConfig> g_planner;
