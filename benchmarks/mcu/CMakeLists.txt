@@ -12,13 +12,7 @@ target_link_options(eta_mcu_bench PRIVATE -u _printf_float)  # newlib-nano print
 # a bit-identity check against the host.
 # The recordings are of the default configuration (float, config.hpp's capacities): other
 # configurations (the cortex-m7-double preset) run the replays as benchmarks only.
-set(ETA_REPLAY_SUFFIXES "")
-foreach(rung IN LISTS ETA_CAPACITY_RUNGS)
-  eta_rung_suffix(${rung} suffix)
-  list(APPEND ETA_REPLAY_SUFFIXES "${suffix}")
-endforeach()
-list(APPEND ETA_REPLAY_SUFFIXES _new_ground)
-foreach(suffix IN LISTS ETA_REPLAY_SUFFIXES)
+function(eta_replay_image suffix)  # eta_mcu_bench_planner<suffix> replays paper_calls<suffix>.inc
   add_executable(eta_mcu_bench_planner${suffix} bench_planner.cpp)
   target_link_libraries(eta_mcu_bench_planner${suffix} PRIVATE eta::core)
   target_compile_definitions(eta_mcu_bench_planner${suffix} PRIVATE ETA_REPLAY_CALLS="paper_calls${suffix}.inc")
@@ -30,4 +24,9 @@ foreach(suffix IN LISTS ETA_REPLAY_SUFFIXES)
     set_tests_properties(eta.${ETA_MCU}.planner_replay${suffix}_matches_host PROPERTIES TIMEOUT 600
       PASS_REGULAR_EXPRESSION "mismatches 0")
   endif()
+endfunction()
+foreach(rung IN LISTS ETA_CAPACITY_RUNGS)
+  eta_rung_suffix(${rung} suffix)
+  eta_replay_image("${suffix}")
 endforeach()
+eta_replay_image(_new_ground)
