@@ -97,7 +97,7 @@ struct World {
   FixedVector<Rect<T>, kMaxObstacles> obstacles;
   FixedVector<Rect<T>, kMaxExplored> explored;
   std::uint8_t explorers = 0;  ///< E counts robots [0, explorers) only (0: every robot)
-  FixedVector<Frontier<T>, kFrontiersPerRobot * Robots> frontiers;  ///< new ground (E; explorers do not limit it)
+  FixedVector<Frontier<T>, kFrontiersPerRobot * Robots> frontiers;  ///< E's new-ground frontiers (explorers do not limit them)
 };
 
 /// A capacity-erased, read-only view of a world, which the algorithms take.
