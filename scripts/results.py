@@ -89,6 +89,23 @@ def replay(mcu, image):
     return r
 
 
+def check_heuristic_call_site():
+    """Stops unless lib/src/milp calls Settings::heuristic at exactly one place, inside
+    BranchAndBound::node_heuristics (the depth stack() adds the position search at)."""
+    sites = []
+    for path in sorted(glob.glob(os.path.join(ROOT, "lib", "src", "milp", "*.[ch]pp"))):
+        function = None
+        for number, line in enumerate(open(path, encoding="utf-8"), 1):
+            m = re.match(r"^\S.*BranchAndBound<T>::(\w+)\(", line)
+            if m:
+                function = m.group(1)
+            if re.search(r"\bheuristic\(", line.split("//")[0]):
+                sites.append((os.path.relpath(path, ROOT), number, function))
+    if len(sites) != 1 or sites[0][2] != "node_heuristics":
+        sys.exit("results.py: Settings::heuristic must be called once, in BranchAndBound::node_heuristics; found "
+                 + ", ".join("%s:%d (in %s)" % site for site in sites))
+
+
 def stack(build):
     """Worst-case stack [bytes] from scripts/stack_depth.py: the deepest planner phase in the call
     graph; milp::solve<float>; the position search the solver calls through a pointer
@@ -113,16 +130,25 @@ def stack(build):
         f = re.match(r"^\s+(\d+)\s+(.*)$", line)
         if f and current is not None:
             chains[current].append((int(f.group(1)), f.group(2)))
-    # The heuristic is called through a pointer from node_heuristics only (milp/search.cpp).
+    # The heuristic is called through a pointer from node_heuristics only: the bound below adds the
+    # position search at that call's depth, so a second call site would make it too low.
+    check_heuristic_call_site()
     to_heuristic = run([sys.executable, os.path.join(ROOT, "scripts", "stack_depth.py"), "--to",
                         "BranchAndBound<T>::node_heuristics() [with T = float]", "eta::milp::solve("] + ci)
-    solve_to_heuristic = max((int(m.group(1)) for m in re.finditer(r"^(\d+) bytes: .*\[with T = float\]$", to_heuristic, re.M)),
-                             default=0)
-    def worst(pred):
-        return max((n for label, n in roots.items() if pred(label)), default=0)
-    planner = worst(lambda l: "eta::planner::PlannerCore::" in l.split("(")[0])
-    solve = worst(lambda l: "eta::milp::solve(" in l and "[with T = float]" in l)
-    heuristic = worst(lambda l: "eta::model::complete_lp_positions(" in l and "[with T = float]" in l)
+    depths = [int(m.group(1)) for m in re.finditer(r"^(\d+) bytes: .*\[with T = float\]$", to_heuristic, re.M)]
+    if not depths:
+        sys.exit("results.py: stack_depth.py --to finds no chain from milp::solve<float> to node_heuristics "
+                 "(renamed or inlined?); the stack bound needs it")
+    solve_to_heuristic = max(depths)
+    def worst(pred, what):
+        found = [n for label, n in roots.items() if pred(label)]
+        if not found:
+            sys.exit("results.py: stack_depth.py reports no " + what)
+        return max(found)
+    planner = worst(lambda l: "eta::planner::PlannerCore::" in l.split("(")[0], "planner phase")
+    solve = worst(lambda l: "eta::milp::solve(" in l and "[with T = float]" in l, "milp::solve<float>")
+    heuristic = worst(lambda l: "eta::model::complete_lp_positions(" in l and "[with T = float]" in l,
+                      "complete_lp_positions<float>")
     prefix = 0
     for label, chain in chains.items():
         if "PlannerCore::plan()" in label or "PlannerCore::update()" in label:

@@ -51,6 +51,7 @@ bool to_double(const std::string& v, double lo, double hi, bool lo_open, double*
 struct Tally {
   std::size_t exported = 0;
   int crashed = 0, solved = 0, proven = 0, same_t = 0, optimal = 0, generic_proven = 0, generic_same = 0;
+  int missed_c = 0, missed_a = 0, missed_e = 0;  ///< proven misses by the first term below CBC's after T
   double cbc_total = 0, generic_total = 0;
   std::vector<double> losses;  ///< relative loss of the planner's objective on each MILP CBC proved
 };
@@ -94,6 +95,23 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
   const double alpha = static_cast<double>(std::max<std::int64_t>(g.alpha, 1));
   const long eta_t = static_cast<long>(std::floor(g.objective / alpha + 1e-9));
   const long cbc_t = have_cbc ? static_cast<long>(std::floor(c.objective / alpha + 1e-9)) : -1;
+  // The lexicographic weights (model::lexicographic_weights): alpha = gamma (pairs + 1)^2 and
+  // beta = gamma (pairs + 1), so each objective splits into its C, A and E parts.
+  const auto pairs = static_cast<std::int64_t>(g.robots) * (g.robots - 1) / 2;
+  const double gamma = std::max(1.0, alpha / static_cast<double>((pairs + 1) * (pairs + 1)));
+  const double beta = gamma * static_cast<double>(pairs + 1);
+  const auto split = [&](double obj, long tt, long* c_part, long* a_part, long* e_part) {
+    const double rest = obj - static_cast<double>(tt) * alpha;
+    const double c_count = std::floor(rest / beta + 1e-9);
+    *c_part = static_cast<long>(c_count);
+    const double after_c = rest - c_count * beta;
+    const double a = std::floor(after_c / gamma + 1e-9);
+    *a_part = static_cast<long>(a);
+    *e_part = std::lround(after_c - a * gamma);
+  };
+  long eta_c = 0, eta_a = 0, eta_e = 0, cbc_c = -1, cbc_a = -1, cbc_e = -1;
+  split(g.objective, eta_t, &eta_c, &eta_a, &eta_e);
+  if (have_cbc) split(c.objective, cbc_t, &cbc_c, &cbc_a, &cbc_e);
   double loss = 0;
   if (have_cbc) {
     ++t.solved;
@@ -104,7 +122,17 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
       const double scale = std::max(1.0, std::fabs(c.objective));
       loss = (c.objective - g.objective) / scale;
       t.losses.push_back(loss);
-      t.optimal += std::fabs(c.objective - g.objective) <= 1e-6 * scale ? 1 : 0;
+      const bool same = std::fabs(c.objective - g.objective) <= 1e-6 * scale;
+      t.optimal += same ? 1 : 0;
+      if (!same && eta_t == cbc_t) {
+        if (eta_c < cbc_c) {
+          ++t.missed_c;
+        } else if (eta_a < cbc_a) {
+          ++t.missed_a;
+        } else {
+          ++t.missed_e;
+        }
+      }
       if (r.status == eta::milp::MilpStatus::Optimal && std::fabs(r.objective - c.objective) <= 1e-6 * scale) ++t.generic_same;
       if (r.status == eta::milp::MilpStatus::Optimal) {
         ++t.generic_proven;
@@ -114,8 +142,9 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
     }
   }
   const char* cbc_status = c.crashed ? "crashed" : c.optimal ? "optimal" : c.infeasible ? "infeasible" : "stopped";
-  std::printf("%s %.1f %.1f %s %.2f %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective, c.objective, cbc_status, c.seconds,
-              eta_t, cbc_t, loss, eta::milp::to_string(r.status), generic_s);
+  std::printf("%s %.1f %.1f %s %.2f %ld %ld %ld %ld %ld %ld %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective,
+              c.objective, cbc_status, c.seconds, eta_t, cbc_t, eta_c, cbc_c, eta_a, cbc_a, eta_e, cbc_e, loss,
+              eta::milp::to_string(r.status), generic_s);
   return "";
 }
 
@@ -128,6 +157,8 @@ bool summarize(Tally& t, double cbc_seconds, double min_percent, long generic_no
   std::printf("planner has CBC's T: %d of %d\n", t.same_t, t.solved);
   std::printf("planner has CBC's optimum: %d of %d proven (%.1f%%), loss median %.5f worst %.5f\n", t.optimal, t.proven, pct,
               t.losses.empty() ? 0.0 : t.losses[t.losses.size() / 2], t.losses.empty() ? 0.0 : t.losses.back());
+  std::printf("misses with CBC's T, by the first term below CBC's: C %d, A %d, E %d\n", t.missed_c, t.missed_a,
+              t.missed_e);
   if (generic_nodes > 0) {
     std::printf("generic eta solver proves %d of %d within %ld nodes, %d at CBC's optimum (eta %.2f s, CBC %.2f s on those)\n",
                 t.generic_proven, t.proven, generic_nodes, t.generic_same, t.generic_total, t.cbc_total);
@@ -196,7 +227,9 @@ int main(int argc, char** argv) {
     std::cerr << "eta_local_vs_cbc: the run stopped early (" << res.stop_reason << ")\n";
     return eta::sim::kExitStopped;
   }
-  std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T loss generic_status generic_s\n");
+  std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T eta_C cbc_C eta_A cbc_A eta_E cbc_E loss "
+              "generic_status "
+              "generic_s\n");
   Tally tally;
   for (const auto& g : res.solves) {
     if (g.round != 0) continue;  // update()'s re-solves are not exported

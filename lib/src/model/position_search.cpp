@@ -262,11 +262,20 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
   return s;
 }
 
+/// The world fits the relation scratch, and no robot has more than kFrontiersPerRobot frontiers
+/// (what validate() requires, and what SavedRobot keeps to undo a move).
 template <typename T>
 bool fits(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel) noexcept {
-  return n <= rel.max_robots && n <= kMaxRobots && w.targets.size() <= rel.max_targets &&
-         w.explored.size() <= rel.max_explored && w.frontiers.size() <= rel.max_frontiers &&
-         w.frontiers.size() <= kFrontiersPerRobot * kMaxRobots;
+  if (!(n <= rel.max_robots && n <= kMaxRobots && w.targets.size() <= rel.max_targets &&
+        w.explored.size() <= rel.max_explored && w.frontiers.size() <= rel.max_frontiers &&
+        w.frontiers.size() <= kFrontiersPerRobot * kMaxRobots)) {
+    return false;
+  }
+  std::uint8_t per_robot[kMaxRobots] = {};
+  for (const Frontier<T>& fr : w.frontiers) {
+    if (fr.robot < n && ++per_robot[fr.robot] > kFrontiersPerRobot) return false;
+  }
+  return true;
 }
 
 }  // namespace

@@ -347,6 +347,40 @@ TEST_SUITE("model") {
     for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
   }
 
+  TEST_CASE("position search: a robot with more frontiers than kFrontiersPerRobot is refused, positions untouched") {
+    // validate() refuses such a world; the search, which may be handed an unvalidated view, must
+    // refuse it too (its undo keeps kFrontiersPerRobot frontier relations per robot).
+    static eta::model::RelationWorkspace<double, 4> relations;
+    eta::sim::SplitMix64 rng{6};
+    World w = random_world(rng, 3);
+    w.frontiers.clear();
+    const auto wv = eta::model::view(w);
+    auto p = g_problem.view();
+    eta::model::Formulation f;
+    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
+    Point<double> at[3];
+    for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
+    const auto searched = [&](std::size_t frontiers_of_robot_0) {
+      w.frontiers.clear();
+      for (std::size_t k = 0; k < frontiers_of_robot_0; ++k) {
+        eta::model::Frontier<double> fr;
+        fr.pos = Point<double>{w.robots[0].pos.x + 0.2 * static_cast<double>(k), w.robots[0].pos.y};
+        fr.half = 0.05;
+        fr.robot = 0;
+        fr.value = 3;
+        REQUIRE(w.frontiers.push_back(fr) == eta::Status::Ok);
+      }
+      for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
+      return eta::model::improve_positions(eta::model::view(w), f, p, eta::Span<Point<double>>(at, 3), 100,
+                                           relations.view());
+    };
+    CHECK(searched(eta::model::kFrontiersPerRobot).weighted != INT64_MIN);
+    const auto s = searched(eta::model::kFrontiersPerRobot + 1);
+    CHECK(s.weighted == INT64_MIN);
+    for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
+    CHECK(eta::model::validate(eta::model::view(w)) == eta::model::WorldStatus::BadFrontier);
+  }
+
   TEST_CASE("formulation: running out of room anywhere is capacity_exceeded, never a verdict on the world") {
     // Every valid world, built into every smaller budget of rows (then columns, then nonzeros):
     // the builder runs out in each section of the formulation in turn (positions, obstacles,

@@ -83,7 +83,8 @@ enum class Descent : std::uint8_t {
 };
 
 /// Scores positions `at` (one per robot of w) as formulation f counts them, filling rel.
-/// weighted == kUnscored when w does not fit rel.
+/// weighted == kUnscored when w does not fit rel or a robot has more than kFrontiersPerRobot
+/// frontiers (validate() refuses such a world; the searches below refuse it the same way).
 template <typename T>
 PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at,
                                  const RelationView<T>& rel) noexcept;
