@@ -158,8 +158,9 @@ std::int64_t apart_term(std::size_t n, const RelationView<T>& rel, T gamma, T* s
   return apart;
 }
 
-/// C: pairs connected through at most `hops` direct links (link sets as bit words, from each
-/// robot `hops` levels of breadth-first search); the others add beta times their link excess.
+/// C: pairs connected through at most `hops` direct links (link sets as bit words; hops <= 2,
+/// the planner's default: a link or a common neighbour, one AND per pair; else from each robot
+/// `hops` levels of breadth-first search); the others add beta times their link excess.
 template <typename T>
 std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<T>& rel, T beta, T* shortfall) noexcept {
   std::int64_t connected = 0;
@@ -172,6 +173,21 @@ std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<
         adj[j][i / 64] |= std::uint64_t{1} << (i % 64);
       }
     }
+  }
+  if (hops <= 2) {  // linked, or both linked to a third robot: one AND per pair
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        bool reached = (adj[i][j / 64] >> (j % 64) & 1u) != 0;
+        for (std::size_t wd = 0; hops == 2 && wd < kWords && !reached; ++wd) reached = (adj[i][wd] & adj[j][wd]) != 0;
+        const T e = rel.link[i * rel.max_robots + j];
+        if (reached) {
+          ++connected;
+        } else if (e < milp::infinity<T>()) {
+          *shortfall += beta * e;
+        }
+      }
+    }
+    return connected;
   }
   for (std::size_t i = 0; i < n; ++i) {
     std::uint64_t reached[kWords] = {}, frontier[kWords] = {};
