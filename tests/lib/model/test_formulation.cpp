@@ -332,53 +332,56 @@ TEST_SUITE("model") {
     CHECK(improved >= 30);
   }
 
+  /// A 3-robot world (rng seed), its formulation in g_problem, and the position search of it from
+  /// the robots' positions: refused checks that it says kUnscored and leaves them where they are.
+  struct SearchCase {
+    World w;
+    eta::milp::ProblemView<double> p = g_problem.view();
+    eta::model::Formulation f;
+    Point<double> at[3];
+    explicit SearchCase(std::uint64_t seed) {
+      eta::sim::SplitMix64 rng{seed};
+      w = random_world(rng, 3);
+      w.frontiers.clear();
+      REQUIRE(eta::model::build_formulation(eta::model::view(w), eta::model::Weights{}, p, f) == eta::Status::Ok);
+    }
+    eta::model::PositionScore<double> search(const eta::model::RelationView<double>& rel) {
+      for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
+      return eta::model::improve_positions(eta::model::view(w), f, p, eta::Span<Point<double>>(at, 3), 100, rel);
+    }
+    void check_refused(const eta::model::RelationView<double>& rel) {
+      CHECK(search(rel).weighted == INT64_MIN);
+      for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
+    }
+  };
+
   TEST_CASE("position search: a world larger than the relation scratch is refused, positions untouched") {
     static eta::model::RelationWorkspace<double, 2> small;
-    eta::sim::SplitMix64 rng{5};
-    const World w = random_world(rng, 3);
-    const auto wv = eta::model::view(w);
-    auto p = g_problem.view();
-    eta::model::Formulation f;
-    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
-    Point<double> at[3];
-    for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
-    const auto s = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, 3), 100, small.view());
-    CHECK(s.weighted == INT64_MIN);
-    for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
+    SearchCase c(5);
+    c.check_refused(small.view());
   }
 
   TEST_CASE("position search: a robot with more frontiers than kFrontiersPerRobot is refused, positions untouched") {
     // validate() refuses such a world; the search, which may be handed an unvalidated view, must
     // refuse it too (its undo keeps kFrontiersPerRobot frontier relations per robot).
     static eta::model::RelationWorkspace<double, 4> relations;
-    eta::sim::SplitMix64 rng{6};
-    World w = random_world(rng, 3);
-    w.frontiers.clear();
-    const auto wv = eta::model::view(w);
-    auto p = g_problem.view();
-    eta::model::Formulation f;
-    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
-    Point<double> at[3];
-    for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
-    const auto searched = [&](std::size_t frontiers_of_robot_0) {
-      w.frontiers.clear();
-      for (std::size_t k = 0; k < frontiers_of_robot_0; ++k) {
+    SearchCase c(6);
+    const auto give_robot_0 = [&c](std::size_t frontiers) {
+      c.w.frontiers.clear();
+      for (std::size_t k = 0; k < frontiers; ++k) {
         eta::model::Frontier<double> fr;
-        fr.pos = Point<double>{w.robots[0].pos.x + 0.2 * static_cast<double>(k), w.robots[0].pos.y};
+        fr.pos = Point<double>{c.w.robots[0].pos.x + 0.2 * static_cast<double>(k), c.w.robots[0].pos.y};
         fr.half = 0.05;
         fr.robot = 0;
         fr.value = 3;
-        REQUIRE(w.frontiers.push_back(fr) == eta::Status::Ok);
+        REQUIRE(c.w.frontiers.push_back(fr) == eta::Status::Ok);
       }
-      for (std::size_t i = 0; i < 3; ++i) at[i] = w.robots[i].pos;
-      return eta::model::improve_positions(eta::model::view(w), f, p, eta::Span<Point<double>>(at, 3), 100,
-                                           relations.view());
     };
-    CHECK(searched(eta::model::kFrontiersPerRobot).weighted != INT64_MIN);
-    const auto s = searched(eta::model::kFrontiersPerRobot + 1);
-    CHECK(s.weighted == INT64_MIN);
-    for (std::size_t i = 0; i < 3; ++i) CHECK((at[i].x == w.robots[i].pos.x && at[i].y == w.robots[i].pos.y));
-    CHECK(eta::model::validate(eta::model::view(w)) == eta::model::WorldStatus::BadFrontier);
+    give_robot_0(eta::model::kFrontiersPerRobot);
+    CHECK(c.search(relations.view()).weighted != INT64_MIN);
+    give_robot_0(eta::model::kFrontiersPerRobot + 1);
+    c.check_refused(relations.view());
+    CHECK(eta::model::validate(eta::model::view(c.w)) == eta::model::WorldStatus::BadFrontier);
   }
 
   TEST_CASE("formulation: running out of room anywhere is capacity_exceeded, never a verdict on the world") {
