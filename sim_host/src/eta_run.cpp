@@ -344,7 +344,10 @@ std::string run_eta(const Scenario& s, Method m, const SimOptions& o, MethodResu
   switch (o.capacity) {
     case Capacity::Medium: return EtaRun<MemoryFor<planner::MediumConfig>>(s, m, o, out).run();
     case Capacity::Small: return EtaRun<MemoryFor<planner::SmallConfig>>(s, m, o, out).run();
-    default: return EtaRun<RobotMemory>(s, m, o, out).run();
+    default:
+      // The new-ground preset plans in NewGroundConfig's MILP memory, as on the MCU.
+      if (o.preset == Preset::NewGround) return EtaRun<MemoryFor<planner::NewGroundConfig>>(s, m, o, out).run();
+      return EtaRun<RobotMemory>(s, m, o, out).run();
   }
 }
 

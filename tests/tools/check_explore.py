@@ -2,7 +2,8 @@
 """The new-ground E and the exploring settings explore: on generated scenarios (eta_sim --scenario
 random:SEED, target assignment, 20 periods), each ends with more of the box explored (mean share,
 by at least MIN_POINTS percentage points), knows more targets and covers more than the default
-(the paper's E over the closest stored squares), with no violation in any. They are the quality
+(the paper's E over the closest stored squares), with no violation in any; every new-ground
+local MILP fits NewGroundConfig's capacity (no shrink). They are the quality
 benchmark's new-ground and exploring rows (sim_host/tools/quality.py: --preset new-ground; the
 paper's E over the explored grid's largest rectangles in reach, grown by the sensing square).
 Deterministic: the same binary gives the same verdict on an idle and on a busy machine.
@@ -19,7 +20,7 @@ from quality import RUN, run  # noqa: E402  (the quality benchmark's exploring r
 def totals(sim, seed, extra, out):
     m, _, box = run(sim, "random:%d" % seed, "intdirtgt", 20, 1, out, extra=extra)
     return dict(covered=sum(m["covered"]), known=sum(m["known"]), share=m["explored_area"][-1] / box,
-                violations=m["violations"])
+                violations=m["violations"], shrinks=m["shrinks"])
 
 
 def main():
@@ -37,10 +38,10 @@ def main():
     for name, rs in rows.items():
         total[name] = dict(covered=sum(r["covered"] for r in rs), known=sum(r["known"] for r in rs),
                            share=100.0 * sum(r["share"] for r in rs) / len(rs),
-                           violations=sum(r["violations"] for r in rs))
+                           violations=sum(r["violations"] for r in rs), shrinks=sum(r["shrinks"] for r in rs))
         t = total[name]
-        print("%-10s %d scenarios x 20 periods: covered %d known %d explored at the end %.1f%% of the box, violations %d"
-              % (name, len(rs), t["covered"], t["known"], t["share"], t["violations"]))
+        print("%-10s %d scenarios x 20 periods: covered %d known %d explored at the end %.1f%% of the box, violations %d, local MILPs shrunk %d"
+              % (name, len(rs), t["covered"], t["known"], t["share"], t["violations"], t["shrinks"]))
     d = total["default"]
     problems = []
     for name in ("new-ground", "exploring"):
@@ -53,6 +54,10 @@ def main():
             problems.append("%s covers %d targets, the default %d" % (name, e["covered"], d["covered"]))
         if e["violations"]:
             problems.append("%s: violations" % name)
+    # The new-ground preset plans in NewGroundConfig's MILP memory (fewer columns): every local
+    # MILP fits it.
+    if total["new-ground"]["shrinks"]:
+        problems.append("new-ground: %d local MILPs shrunk to fit NewGroundConfig" % total["new-ground"]["shrinks"])
     if d["violations"]:
         problems.append("default: violations")
     print("PASS" if not problems else "FAIL: " + "; ".join(problems))

@@ -436,9 +436,14 @@ using SmallConfig = Config<160, 80, 544, 24, 0, (kMaxNeighbours < 2 ? kMaxNeighb
 using ExploringConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, 64>;
 /// Cells per side of NewGroundConfig's explored grid (640 B of bits and ages).
 inline constexpr std::size_t kNewGroundGrid = 32;
+/// Columns of NewGroundConfig's local MILP. Without explored rectangles (4-5 binaries per local
+/// robot and rectangle) and with at most two frontier indicators per robot, its local MILPs need
+/// up to about 200 columns (generated scenarios, docs/model.md, "Local problem sizes"), against
+/// up to 240 for the paper's E.
+inline constexpr std::size_t kNewGroundCols = kMilpMaxCols < 224 ? kMilpMaxCols : 224;
 /// DefaultConfig with the 32 x 32 grid of ages that new_ground_settings() reads, sized for it (no
-/// explored rectangles).
-using NewGroundConfig = Config<kMilpMaxRows, kMilpMaxCols, kMilpMaxNnz, kMilpMaxNodes, kNewGroundGrid, kMaxNeighbours, 4, 0>;
+/// explored rectangles, kNewGroundCols columns).
+using NewGroundConfig = Config<kMilpMaxRows, kNewGroundCols, kMilpMaxNnz, kMilpMaxNodes, kNewGroundGrid, kMaxNeighbours, 4, 0>;
 
 /// `base` with the local problem Cfg is sized for (neighbours, local_targets, local_explored).
 template <typename Cfg>

@@ -38,7 +38,8 @@ std::string parse_auth_key(const std::string& hex, wire::AuthKey& out);
 wire::AuthKey simulation_key(std::uint64_t seed);
 
 /// The capacity rung every simulated robot plans in (planner::DefaultConfig, MediumConfig or
-/// SmallConfig: its MILP memory and settings_for<Config>(); docs/capacity.md).
+/// SmallConfig: its MILP memory and settings_for<Config>(); docs/capacity.md). Default with
+/// Preset::NewGround plans in NewGroundConfig's MILP memory.
 enum class Capacity : std::uint8_t { Default = 0, Medium, Small, kCount };
 const char* to_string(Capacity c);
 
