@@ -320,12 +320,34 @@ T inside_excess(const Point<T>& a, const Rect<T>& rect) noexcept {
   return detail::max_of(detail::max_of(r.lo.x - a.x, a.x - r.hi.x), detail::max_of(r.lo.y - a.y, a.y - r.hi.y));
 }
 
+/// True when the polygon's normals in T are (+-c, +-s) and (+-s, +-c) for c = nx[0], s = ny[0]
+/// (the octagon in float: the double table's last bits differ by facet). Then the largest n . d
+/// over the facets is c |dx| + s |dy| or s |dx| + c |dy|, with the same rounding as the facet loop
+/// (a product's rounding is symmetric in sign, and a sum's is monotone).
+template <typename T>
+constexpr bool symmetric_octagon() noexcept {
+  if (kPolygonSides != 8) return false;
+  const T c = static_cast<T>(kPolygon.nx[0]), s = static_cast<T>(kPolygon.ny[0]);
+  if (!(c > T(0) && s > T(0))) return false;
+  const T want_x[8] = {c, s, -s, -c, -c, -s, s, c};
+  const T want_y[8] = {s, c, c, s, -s, -c, -c, -s};
+  for (std::size_t f = 0; f < 8 && f < kPolygonSides; ++f) {
+    if (static_cast<T>(kPolygon.nx[f]) != want_x[f] || static_cast<T>(kPolygon.ny[f]) != want_y[f]) return false;
+  }
+  return true;
+}
+
 template <typename T>
 T within_excess(const Point<T>& a, const Point<T>& b, T r_true) noexcept {
   const T r = r_true - kRelationMargin<T>;
   if (!(r > T(0))) return milp::infinity<T>();
   const T h = static_cast<T>(kPolygon.apothem) * r;
   const T dx = a.x - b.x, dy = a.y - b.y;
+  if constexpr (symmetric_octagon<T>()) {
+    constexpr T c = static_cast<T>(kPolygon.nx[0]), s = static_cast<T>(kPolygon.ny[0]);
+    const T ax = detail::abs_of(dx), ay = detail::abs_of(dy);
+    return detail::max_of(c * ax + s * ay, s * ax + c * ay) - h;
+  }
   T most = -milp::infinity<T>();
   for (std::size_t f = 0; f < kPolygonSides; ++f) {
     most = detail::max_of(most, static_cast<T>(kPolygon.nx[f]) * dx + static_cast<T>(kPolygon.ny[f]) * dy);

@@ -73,8 +73,9 @@ void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const 
     rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], a.sensing + b.sensing);
   }
   for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = outside_depth(at[i], w.explored[r], false);
-  for (std::size_t q = 0; q < w.frontiers.size(); ++q) {
-    if (w.frontiers[q].robot == i) rel.inside[q] = inside_excess(at[i], w.frontiers[q].square());
+  const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
+  for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) {
+    rel.inside[mine[k]] = inside_excess(at[i], w.frontiers[mine[k]].square());
   }
 }
 
@@ -93,10 +94,8 @@ struct SavedRobot {
       apart[j] = rel.apart[i * rel.max_robots + j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) depth[r] = rel.depth[i * rel.max_explored + r];
-    std::size_t k = 0;
-    for (std::size_t q = 0; q < w.frontiers.size() && k < kFrontiersPerRobot; ++q) {
-      if (w.frontiers[q].robot == i) inside[k++] = rel.inside[q];
-    }
+    const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
+    for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) inside[k] = rel.inside[mine[k]];
   }
   void restore(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
     for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = cover[k];
@@ -106,10 +105,8 @@ struct SavedRobot {
       rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart[j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = depth[r];
-    std::size_t k = 0;
-    for (std::size_t q = 0; q < w.frontiers.size() && k < kFrontiersPerRobot; ++q) {
-      if (w.frontiers[q].robot == i) rel.inside[q] = inside[k++];
-    }
+    const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
+    for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) rel.inside[mine[k]] = inside[k];
   }
 };
 
@@ -246,8 +243,9 @@ std::int64_t frontier_term(const WorldView<T>& w, std::size_t n, const RelationV
   for (std::size_t i = 0; i < n; ++i) {
     bool in = false, any = false;
     T least = 0;
-    for (std::size_t q = 0; q < w.frontiers.size(); ++q) {
-      if (w.frontiers[q].robot != i) continue;
+    const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
+    for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) {
+      const std::size_t q = mine[k];
       const T e = rel.inside[q];
       if (e <= T(0)) {
         gained += w.frontiers[q].value;
@@ -279,17 +277,22 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
 }
 
 /// The world fits the relation scratch, and no robot has more than kFrontiersPerRobot frontiers
-/// (what validate() requires, and what SavedRobot keeps to undo a move).
+/// (what validate() requires, and what SavedRobot keeps to undo a move); then rel.frontiers_of
+/// lists each robot's frontiers.
 template <typename T>
-bool fits(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel) noexcept {
+bool fits_and_index(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel) noexcept {
   if (!(n <= rel.max_robots && n <= kMaxRobots && w.targets.size() <= rel.max_targets &&
         w.explored.size() <= rel.max_explored && w.frontiers.size() <= rel.max_frontiers &&
-        w.frontiers.size() <= kFrontiersPerRobot * kMaxRobots)) {
+        w.frontiers.size() <= kFrontiersPerRobot * kMaxRobots && w.frontiers.size() < kNoFrontier)) {
     return false;
   }
+  for (std::size_t k = 0; k < n * kFrontiersPerRobot; ++k) rel.frontiers_of[k] = kNoFrontier;
   std::uint8_t per_robot[kMaxRobots] = {};
-  for (const Frontier<T>& fr : w.frontiers) {
-    if (fr.robot < n && ++per_robot[fr.robot] > kFrontiersPerRobot) return false;
+  for (std::size_t q = 0; q < w.frontiers.size(); ++q) {
+    const std::size_t i = w.frontiers[q].robot;
+    if (i >= n) continue;
+    if (per_robot[i] == kFrontiersPerRobot) return false;
+    rel.frontiers_of[i * kFrontiersPerRobot + per_robot[i]++] = static_cast<std::uint8_t>(q);
   }
   return true;
 }
@@ -300,7 +303,7 @@ template <typename T>
 PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at,
                                  const RelationView<T>& rel) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
-  if (!fits(w, n, rel)) return PositionScore<T>{kUnscored, T(0)};
+  if (!fits_and_index(w, n, rel)) return PositionScore<T>{kUnscored, T(0)};
   for (std::size_t i = 0; i < n; ++i) fill_robot(w, at.data(), n, rel, i);
   return total(w, f, n, rel);
 }

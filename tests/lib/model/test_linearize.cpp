@@ -3,7 +3,9 @@
 // relation is not lost), and presolve decisions that agree with sampling.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../../support/milp_fixture.hpp"
 #include "eta/model/linearize.hpp"
@@ -54,6 +56,43 @@ TEST_SUITE("model") {
       CHECK(poly.nx[f] * poly.nx[f] + poly.ny[f] * poly.ny[f] == doctest::Approx(1.0).epsilon(1e-15));
     }
     CHECK(poly.apothem == doctest::Approx(std::cos(3.14159265358979323846 / eta::kPolygonSides)).epsilon(1e-15));
+  }
+
+  TEST_CASE("within_excess: the largest facet value minus the apothem, bit for bit as the facet loop") {
+    // within_excess() may take a short cut for the octagon's symmetric normals: its value must be
+    // the facet loop's, to the bit (the position search and the replays rely on it).
+    eta::sim::SplitMix64 rng{29};
+    const auto& poly = eta::model::polygon();
+    auto check = [&](auto zero) {
+      using T = decltype(zero);
+      const T margin = static_cast<T>(0.01);  // the relation margin, kRelationMargin (linearize.cpp)
+      for (int trial = 0; trial < 20000; ++trial) {
+        const double scale = trial % 4 == 0 ? 1e-4 : trial % 4 == 1 ? 1.0 : trial % 4 == 2 ? 30.0 : 1e4;
+        eta::model::Point<T> a{static_cast<T>(uniform(rng, -scale, scale)), static_cast<T>(uniform(rng, -scale, scale))};
+        eta::model::Point<T> b{static_cast<T>(uniform(rng, -scale, scale)), static_cast<T>(uniform(rng, -scale, scale))};
+        if (trial % 7 == 0) b.x = a.x;
+        if (trial % 11 == 0) b.y = a.y;
+        if (trial % 13 == 0) b = a;
+        const T r = static_cast<T>(uniform(rng, 0.5, 20.0));
+        const T dx = a.x - b.x, dy = a.y - b.y;
+        T most = -std::numeric_limits<T>::infinity();
+        for (std::size_t f = 0; f < eta::kPolygonSides; ++f) {
+          most = std::max(most, static_cast<T>(poly.nx[f]) * dx + static_cast<T>(poly.ny[f]) * dy);
+        }
+        const T want = most - static_cast<T>(poly.apothem) * (r - margin);
+        const T got = eta::model::within_excess(a, b, r);
+        if (got != want) {
+          MESSAGE("within_excess differs from the facet loop at trial " << trial << ": " << static_cast<double>(got)
+                                                                         << " against " << static_cast<double>(want));
+          CHECK(got == want);
+          return;
+        }
+      }
+    };
+    check(0.0f);
+    check(0.0);
+    CHECK(eta::model::within_excess(eta::model::Point<float>{0, 0}, eta::model::Point<float>{1, 0}, 0.0005f) ==
+          std::numeric_limits<float>::infinity());
   }
 
   TEST_CASE("within r: sound, complete on the inscribed disc, presolve agrees with sampling") {

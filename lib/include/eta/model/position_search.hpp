@@ -40,6 +40,9 @@ constexpr bool better(const PositionScore<T>& a, const PositionScore<T>& b) noex
 
 /// The relations' values of a position set, per robot (so that a move of one robot rescores in
 /// O(targets + robots + explored) relation tests). Caller-owned; capacities in the view.
+/// RelationView::frontiers_of: no further frontier of that robot.
+inline constexpr std::uint8_t kNoFrontier = 0xFF;
+
 template <typename T>
 struct RelationView {
   T* cover = nullptr;  ///< [robots x max_targets] within_excess of robot i and target k
@@ -47,6 +50,9 @@ struct RelationView {
   T* apart = nullptr;  ///< [robots x max_robots] apart_shortfall of i and j at s_i + s_j
   T* depth = nullptr;  ///< [robots x max_explored] outside_depth of robot i and rectangle r
   T* inside = nullptr; ///< [max_frontiers] inside_excess of frontier q's robot and its square
+  /// [max_robots x kFrontiersPerRobot] robot i's frontiers as indices in w.frontiers, in the
+  /// world's order, kNoFrontier (>= any frontier count) after the last (written by score_positions()).
+  std::uint8_t* frontiers_of = nullptr;
   std::size_t max_robots = 0, max_targets = 0, max_explored = 0, max_frontiers = 0;
 };
 template <typename T, std::size_t Robots>
@@ -56,6 +62,7 @@ struct RelationWorkspace {
   T apart[Robots * Robots];
   T depth[Robots * kMaxExplored];
   T inside[Robots * kFrontiersPerRobot];
+  std::uint8_t frontiers_of[Robots * kFrontiersPerRobot];
   constexpr RelationView<T> view() noexcept {
     RelationView<T> v{};
     v.cover = cover;
@@ -63,6 +70,7 @@ struct RelationWorkspace {
     v.apart = apart;
     v.depth = depth;
     v.inside = inside;
+    v.frontiers_of = frontiers_of;
     v.max_frontiers = Robots * kFrontiersPerRobot;
     v.max_robots = Robots;
     v.max_targets = kMaxTargets;
