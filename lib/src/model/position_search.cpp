@@ -358,6 +358,12 @@ class PositionDescent {
   /// Pairs: two robots step apart (or together) along an axis at once, where one alone cannot
   /// without losing a relation it holds.
   bool pairs() noexcept;
+  /// Runs block b of the moves (body() returns false once the budget is spent). A block whose
+  /// last run accepted nothing, at the same level and with no move accepted since, would score
+  /// the same position sets and reject them all: its scorings are counted, not repeated (the
+  /// same positions, score and evaluations as running it).
+  template <typename Body>
+  bool block(std::size_t b, int level, Body&& body) noexcept;
 
   const WorldView<T>& w_;
   const Formulation& f_;
@@ -367,6 +373,7 @@ class PositionDescent {
   std::size_t n_, explorers_;
   std::uint32_t max_evaluations_;
   std::uint32_t evaluations_ = 1;  ///< the start's scoring counts
+  std::uint32_t accepted_ = 0;     ///< moves kept so far
   PositionScore<T> best_;
   SavedRobot<T> saved_[2];
 };
@@ -388,6 +395,7 @@ bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t
   const PositionScore<T> s = total(w_, f_, n_, rel_);
   if (better(s, best_)) {
     best_ = s;
+    ++accepted_;
   } else {  // undo in reverse order: j's saved values hold i's moved ones
     if (pair) {
       at_[j] = oj;
@@ -441,23 +449,33 @@ template <typename T>
 bool PositionDescent<T>::single_moves(std::size_t i, bool staged, int* level, bool* level_moved) noexcept {
   const Reach<T> r = reach_of(w_, f_, p_, i);
   if (!(r.budget > T(0)) || (r.x0 >= r.x1 && r.y0 >= r.y1)) return true;
-  for (const Target<T>& t : w_.targets) {
-    if (!attempt(i, r.clip(t.pos))) return false;
-  }
-  for (const Frontier<T>& f : w_.frontiers) {
-    if (f.robot == i && !attempt(i, r.clip(f.pos))) return false;
-  }
-  if (!repairs(i, r)) return false;
-  T step = r.budget;
-  const int first = staged ? level[i] : 0, last = staged ? level[i] + 1 : kSteps;
-  for (int s = 0; s < first; ++s) step *= T(0.5);
-  const PositionScore<T> before_compass = best_;
-  for (int s = first; s < last && s < kSteps; ++s, step *= T(0.5)) {
-    for (int d = 0; d < 8; ++d) {
-      const Point<T> q{at_[i].x + step * static_cast<T>(kDirX[d]), at_[i].y + step * static_cast<T>(kDirY[d])};
-      if (!attempt(i, r.clip(q))) return false;
+  // The moves that do not depend on the compass level (a Staged descent tries them again at
+  // each level): block 2i.
+  const bool go = block(2 * i, -1, [&] {
+    for (const Target<T>& t : w_.targets) {
+      if (!attempt(i, r.clip(t.pos))) return false;
     }
-  }
+    for (const Frontier<T>& f : w_.frontiers) {
+      if (f.robot == i && !attempt(i, r.clip(f.pos))) return false;
+    }
+    return repairs(i, r);
+  });
+  if (!go) return false;
+  const int first = staged ? level[i] : 0, last = staged ? level[i] + 1 : kSteps;
+  const PositionScore<T> before_compass = best_;
+  // The compass steps at this level (Sweep: at every level): block 2i + 1.
+  const bool compass = block(2 * i + 1, staged ? level[i] : -1, [&] {
+    T step = r.budget;
+    for (int s = 0; s < first; ++s) step *= T(0.5);
+    for (int s = first; s < last && s < kSteps; ++s, step *= T(0.5)) {
+      for (int d = 0; d < 8; ++d) {
+        const Point<T> q{at_[i].x + step * static_cast<T>(kDirX[d]), at_[i].y + step * static_cast<T>(kDirY[d])};
+        if (!attempt(i, r.clip(q))) return false;
+      }
+    }
+    return true;
+  });
+  if (!compass) return false;
   if (staged && level[i] < kSteps && !better(best_, before_compass)) {
     ++level[i];
     *level_moved = true;
@@ -514,9 +532,36 @@ bool PositionDescent<T>::pairs() noexcept {
 }
 
 template <typename T>
+template <typename Body>
+bool PositionDescent<T>::block(std::size_t b, int level, Body&& body) noexcept {
+  BlockMemo* memo = rel_.blocks == nullptr ? nullptr : rel_.blocks + b;
+  if (memo != nullptr && memo->valid && memo->accepted == accepted_ && memo->level == level) {
+    // Every move scored again and rejected: the budget ends the block where it would.
+    if (evaluations_ + memo->scored >= max_evaluations_) {
+      evaluations_ = max_evaluations_;
+      return false;
+    }
+    evaluations_ += memo->scored;
+    return true;
+  }
+  const std::uint32_t accepted = accepted_, evaluations = evaluations_;
+  const bool go = body();
+  if (memo != nullptr) {
+    memo->valid = go && accepted_ == accepted;
+    memo->accepted = accepted;
+    memo->scored = evaluations_ - evaluations;
+    memo->level = static_cast<std::int8_t>(level);
+  }
+  return go;
+}
+
+template <typename T>
 void PositionDescent<T>::run(Descent descent) noexcept {
   const bool staged = descent == Descent::Staged;
   int level[kMaxRobots] = {};  // Staged: each robot's compass step is its budget / 2^level
+  if (rel_.blocks != nullptr) {
+    for (std::size_t b = 0; b < 2 * n_ + 2; ++b) rel_.blocks[b].valid = false;
+  }
   bool improved = true;
   while (improved) {
     improved = false;
@@ -530,12 +575,12 @@ void PositionDescent<T>::run(Descent descent) noexcept {
       continue;
     }
     const PositionScore<T> before_chains = best_;
-    if (!chains()) return;
+    if (!block(2 * n_, -1, [&] { return chains(); })) return;
     if (staged && better(best_, before_chains)) {
       improved = true;
       continue;
     }
-    if (!pairs()) return;
+    if (!block(2 * n_ + 1, -1, [&] { return pairs(); })) return;
     improved = better(best_, before);
   }
 }

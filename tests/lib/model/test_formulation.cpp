@@ -267,6 +267,37 @@ TEST_SUITE("model") {
       const auto twice = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(again, n), 400, sv.relations);
       CHECK(twice.weighted == after.weighted);
       for (std::size_t i = 0; i < n; ++i) CHECK((again[i].x == at[i].x && again[i].y == at[i].y));
+      // A descent skips a block of moves that would repeat with nothing kept since (the relation
+      // scratch's block memos): without the memos it ends with the same positions, score and
+      // scorings, for each descent, for restarts, and with budgets that end it within a block.
+      {
+        auto no_memo = sv.relations;
+        no_memo.blocks = nullptr;
+        for (const auto descent : {eta::model::Descent::Sweep, eta::model::Descent::Staged}) {
+          for (const std::uint32_t budget : {37u, 150u, 400u}) {
+            Point<double> memo_at[4], plain_at[4];
+            for (std::size_t i = 0; i < n; ++i) memo_at[i] = plain_at[i] = again[i];
+            std::uint32_t memo_scorings = 0, plain_scorings = 0;
+            const auto m = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(memo_at, n), budget,
+                                                         sv.relations, descent, &memo_scorings);
+            const auto q = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(plain_at, n), budget, no_memo,
+                                                         descent, &plain_scorings);
+            CHECK(m.weighted == q.weighted);
+            CHECK(m.shortfall == q.shortfall);
+            CHECK(memo_scorings == plain_scorings);
+            for (std::size_t i = 0; i < n; ++i) CHECK((memo_at[i].x == plain_at[i].x && memo_at[i].y == plain_at[i].y));
+            std::uint32_t memo_spent = 0, plain_spent = 0;
+            const auto mr = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(memo_at, n), m, 4, budget / 2,
+                                                          static_cast<std::uint32_t>(trial), sv.relations, budget, &memo_spent);
+            const auto qr = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(plain_at, n), q, 4, budget / 2,
+                                                          static_cast<std::uint32_t>(trial), no_memo, budget, &plain_spent);
+            CHECK(mr.weighted == qr.weighted);
+            CHECK(mr.shortfall == qr.shortfall);
+            CHECK(memo_spent == plain_spent);
+            for (std::size_t i = 0; i < n; ++i) CHECK((memo_at[i].x == plain_at[i].x && memo_at[i].y == plain_at[i].y));
+          }
+        }
+      }
       // The Staged descent and the restarts after it keep the same contract; restarts never
       // return less than they were given, and repeat bit for bit.
       const auto staged = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(staged_at, n), 200,

@@ -43,6 +43,17 @@ constexpr bool better(const PositionScore<T>& a, const PositionScore<T>& b) noex
 /// RelationView::frontiers_of: no further frontier of that robot.
 inline constexpr std::uint8_t kNoFrontier = 0xFF;
 
+/// What a descent remembers of a block of its moves (a robot's level-free single moves or its
+/// compass steps, the chains, the pairs): its last run accepted nothing, started after `accepted` accepted moves of the descent
+/// at compass level `level`, and scored `scored` position sets. Run again with no move accepted
+/// since, it would try the same moves and reject them all again.
+struct BlockMemo {
+  std::uint32_t accepted = 0;
+  std::uint32_t scored = 0;
+  std::int8_t level = 0;
+  bool valid = false;
+};
+
 template <typename T>
 struct RelationView {
   T* cover = nullptr;  ///< [robots x max_targets] within_excess of robot i and target k
@@ -53,6 +64,9 @@ struct RelationView {
   /// [max_robots x kFrontiersPerRobot] robot i's frontiers as indices in w.frontiers, in the
   /// world's order, kNoFrontier (>= any frontier count) after the last (written by score_positions()).
   std::uint8_t* frontiers_of = nullptr;
+  /// [2 max_robots + 2] the descent's blocks: per robot its level-free single moves and its
+  /// compass steps, then the chains and the pairs.
+  BlockMemo* blocks = nullptr;
   std::size_t max_robots = 0, max_targets = 0, max_explored = 0, max_frontiers = 0;
 };
 template <typename T, std::size_t Robots>
@@ -63,6 +77,7 @@ struct RelationWorkspace {
   T depth[Robots * kMaxExplored];
   T inside[Robots * kFrontiersPerRobot];
   std::uint8_t frontiers_of[Robots * kFrontiersPerRobot];
+  BlockMemo blocks[2 * Robots + 2];
   constexpr RelationView<T> view() noexcept {
     RelationView<T> v{};
     v.cover = cover;
@@ -71,6 +86,7 @@ struct RelationWorkspace {
     v.depth = depth;
     v.inside = inside;
     v.frontiers_of = frontiers_of;
+    v.blocks = blocks;
     v.max_frontiers = Robots * kFrontiersPerRobot;
     v.max_robots = Robots;
     v.max_targets = kMaxTargets;
