@@ -3,7 +3,8 @@
 number): every method on SEEDS generated scenarios (`eta_sim --scenario random:SEED`) for PERIODS
 periods, then target assignment with 1..5 exchange rounds on the same scenarios.
 
-Per method, summed over scenarios and periods: targets covered and known, robot pairs connected
+Per method, summed over scenarios and periods: targets covered and known (also as a share of the
+target-periods: targets present summed over the periods), robot pairs connected
 (C) and apart (A), robot-rectangle pairs outside the explored union (E), the area any robot's
 sensing square has covered (eta_sim's ground-truth raster) as a share of the box, conflicts, violations, planning time (median per robot and period;
 CGO: per period), solves by status. Coverage is also given as a fraction of CGO's, with CGO's
@@ -13,6 +14,8 @@ CGO is the baseline: its group solves get --cgo-nodes (default 300, as eta_sim);
 proved, on how many the covered-target term T is proven (the bound's T level equals the
 incumbent's: with lexicographic weights no solution covers more targets), and its remaining gaps.
 Each method's team objective (exact evaluator, summed over periods) is also given as a fraction of CGO's.
+The rounds table also counts, paired over the scenarios, those where a number of rounds covers
+more / fewer targets, and reaches a higher / lower team objective, than one round.
 Within a period (the most rounds, --cgo-reference): the team objective of the plans after plan() and
 after each round, against CGO's plan for the same world.
 
@@ -55,22 +58,31 @@ def run_document(sim, scenario, methods, periods, rounds, out, cgo_nodes=300, re
 
 
 def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=False, extra=()):
-    """One method's run: its result, the warnings printed and the box's area [m^2]."""
+    """One method's run: its result (with the scenario's target_periods: targets present summed
+    over the periods), the warnings printed and the box's area [m^2]."""
     d, warnings = run_document(sim, scenario, method, periods, rounds, out, cgo_nodes, reference, extra)
     b = d["box"]
-    return d["methods"][0], warnings, (b[2] - b[0]) * (b[3] - b[1])
+    m = d["methods"][0]
+    m["target_periods"] = d["target_periods"]
+    return m, warnings, (b[2] - b[0]) * (b[3] - b[1])
+
+
+def paired(per, base):
+    """Scenarios where `per` is above / below `base` (lists over the same scenarios)."""
+    return sum(1 for a, b in zip(per, base) if a > b), sum(1 for a, b in zip(per, base) if a < b)
 
 
 def tables(result):
     """The markdown tables of a quality.json (docs/benchmarks.md includes them through scripts/results.py)."""
-    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's (same E) | team objective of CGO's (same E) | known | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
-             % (result["seeds"], result["periods"]), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| method (%d scenarios x %d periods) | covered | of CGO's (same E) | team objective of CGO's (same E) | known | known of the target-periods | covered of known | connected (C) | apart (A) | outside (E) | explored: mean over the periods / at the end (share of the box) | conflicts | violations | plan time median | solves (optimal / all) | invalid_input |"
+             % (result["seeds"], result["periods"]), "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for m in METHODS:
         t = result["methods"][m]
         st = t["status"]
-        lines.append("| %s | %d | %s | %s | %d | %.1f%% | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
+        lines.append("| %s | %d | %s | %s | %d | %.1f%% | %.1f%% | %d | %d | %d | %.1f%% / %.1f%% | %d | %d | %s | %d / %d | %d |" % (
             LONG[m], t["covered"], "%.2f" % t["covered_vs_cgo"] if t["covered_vs_cgo"] is not None else "-",
             "%.3f" % t["objective_vs_cgo"] if t["objective_vs_cgo"] is not None else "-", t["known"],
+            100.0 * t["known"] / t["target_periods"] if t["target_periods"] else 0,
             100.0 * t["covered"] / t["known"] if t["known"] else 0,
             t["connected"], t["apart"], t["outside"], 100 * t["area"] / t["box"] if t["box"] else 0,
             100 * statistics.mean(t["final"]) if t["final"] else 0, t["conflicts"], t["violations"],
@@ -84,11 +96,17 @@ def tables(result):
                     "%.2g" % c["gap_median"] if c["gap_median"] is not None else "-",
                     "%.2g" % c["gap_max"] if c["gap_max"] is not None else "-"))
     lines.append("")
-    lines.append("| exchange rounds (target assignment) | covered | known | team objective (exact evaluator, sum) | new ground: covered | known | team objective |")
-    lines.append("|---|---|---|---|---|---|---|")
+    lines.append("| exchange rounds (target assignment) | covered | scenarios covering more / fewer than with 1 round | known | team objective (exact evaluator, sum) | scenarios higher / lower than with 1 round | new ground: covered | more / fewer | known | team objective | higher / lower |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    one, one_g = result["rounds"][0], result["rounds_new_ground"][0]
+
+    def cells(r, base):
+        more, fewer = paired(r["per_scenario_covered"], base["per_scenario_covered"])
+        higher, lower = paired(r["per_scenario_objective"], base["per_scenario_objective"])
+        return "%d | %d / %d | %d | %d | %d / %d" % (r["covered"], more, fewer, r["known"], r["objective"], higher, lower)
+
     for r, g in zip(result["rounds"], result["rounds_new_ground"]):
-        lines.append("| %d | %d | %d | %d | %d | %d | %d |" % (r["rounds"], r["covered"], r["known"], r["objective"], g["covered"], g["known"],
-                                                        g["objective"]))
+        lines.append("| %d | %s | %s |" % (r["rounds"], cells(r, one), cells(g, one_g)))
     lines.append("")
     ap = result["after_plan"]
     lines.append("| within a period (%d periods, %d rounds): after round | better than before | equal | worse | back to two rounds before | team objective, mean over the periods (after plan(): %.0f) | of CGO's on the same world (after plan(): %.3f) | periods below 95%% of CGO's (after plan(): %d) |"
@@ -139,7 +157,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     tmp = os.path.join(a.out, "run.json")
     t0 = time.monotonic()
-    totals = {m: dict(covered=0, known=0, connected=0, apart=0, outside=0, objective=0, area=0.0, box=0.0, final=[], conflicts=0,
+    totals = {m: dict(covered=0, known=0, target_periods=0, connected=0, apart=0, outside=0, objective=0, area=0.0, box=0.0, final=[], conflicts=0,
                       violations=0, warnings=0, status={}, times=[]) for m in METHODS}
     cgo_gaps = []        # relative gap of every CGO group solve with an incumbent, not proven
     cgo_t_proven = 0     # ... whose covered-target level is proven
@@ -153,6 +171,7 @@ def main():
             t = totals[m]
             t["covered"] += sum(r["covered"])
             t["known"] += sum(r["known"])
+            t["target_periods"] += r["target_periods"]
             t["connected"] += sum(r["connected"])
             t["apart"] += sum(r["apart"])
             t["outside"] += sum(r["outside"])
@@ -185,25 +204,23 @@ def main():
     within = []  # with the most rounds: the team objective of the plans after plan() and each round, per step
     reference = []  # ... and of CGO's plan for the same world
     for rr in range(1, a.rounds_max + 1):
-        cov = obj = known = 0
-        for seed in range(1, a.seeds + 1):
-            r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp, a.cgo_nodes, rr == a.rounds_max)
-            cov += sum(r["covered"])
-            known += sum(r["known"])
-            obj += sum(r["objective"])
-            if rr == a.rounds_max:
-                for x, c in zip(r["round_objective"], r["cgo_objective"]):
-                    if len(x) == rr + 1 and c > 0:
-                        within.append(x)
-                        reference.append(c)
-        rounds.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
-        cov = obj = known = 0
-        for seed in range(1, a.seeds + 1):
-            r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp, a.cgo_nodes, extra=["--preset", "new-ground"])
-            cov += sum(r["covered"])
-            known += sum(r["known"])
-            obj += sum(r["objective"])
-        rounds_new_ground.append({"rounds": rr, "covered": cov, "known": known, "objective": obj})
+        for preset, out_rows in ((None, rounds), ("new-ground", rounds_new_ground)):
+            entry = {"rounds": rr, "covered": 0, "known": 0, "objective": 0, "per_scenario_covered": [], "per_scenario_objective": []}
+            for seed in range(1, a.seeds + 1):
+                measure_within = preset is None and rr == a.rounds_max
+                r, _, _ = run(a.sim, "random:%d" % seed, "intdirtgt", a.periods, rr, tmp, a.cgo_nodes, measure_within,
+                              extra=["--preset", preset] if preset else ())
+                entry["covered"] += sum(r["covered"])
+                entry["known"] += sum(r["known"])
+                entry["objective"] += sum(r["objective"])
+                entry["per_scenario_covered"].append(sum(r["covered"]))
+                entry["per_scenario_objective"].append(sum(r["objective"]))
+                if measure_within:
+                    for x, c in zip(r["round_objective"], r["cgo_objective"]):
+                        if len(x) == rr + 1 and c > 0:
+                            within.append(x)
+                            reference.append(c)
+            out_rows.append(entry)
     # Convergence within a period: after round r, better / equal / worse than after round r-1;
     # two-cycles (the objective after r equals the one after r-2 and differs from r-1).
     conv = []

@@ -79,15 +79,22 @@ void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const 
   }
 }
 
-/// The values fill_robot() writes for robot i, saved to undo a rejected move.
+/// The values fill_robot() writes for robot i, saved to undo a rejected move: a view of one of
+/// the two slots of rel.undo (cover, link, apart, depth, then inside, at the view's capacities).
 template <typename T>
 struct SavedRobot {
-  T cover[kMaxTargets];
-  T link[kMaxRobots];
-  T apart[kMaxRobots];
-  T depth[kMaxExplored];
-  T inside[kFrontiersPerRobot];  ///< robot i's frontiers', in the world's order
-  void save(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
+  T* cover = nullptr;
+  T* link = nullptr;
+  T* apart = nullptr;
+  T* depth = nullptr;
+  T* inside = nullptr;  ///< robot i's frontiers', in the world's order
+  SavedRobot(const RelationView<T>& rel, std::size_t slot) noexcept
+      : cover(rel.undo + slot * undo_stride(rel.max_robots, rel.max_targets, rel.max_explored)),
+        link(cover + rel.max_targets),
+        apart(link + rel.max_robots),
+        depth(apart + rel.max_robots),
+        inside(depth + rel.max_explored) {}
+  void save(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
     for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = rel.cover[i * rel.max_targets + k];
     for (std::size_t j = 0; j < n; ++j) {
       link[j] = rel.link[i * rel.max_robots + j];
@@ -281,7 +288,8 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
 /// lists each robot's frontiers.
 template <typename T>
 bool fits_and_index(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel) noexcept {
-  if (!(n <= rel.max_robots && n <= kMaxRobots && w.targets.size() <= rel.max_targets &&
+  if (!(rel.undo != nullptr && rel.frontiers_of != nullptr && n <= rel.max_robots && n <= kMaxRobots &&
+        w.targets.size() <= rel.max_targets &&
         w.explored.size() <= rel.max_explored && w.frontiers.size() <= rel.max_frontiers &&
         w.frontiers.size() <= kFrontiersPerRobot * kMaxRobots && w.frontiers.size() < kNoFrontier)) {
     return false;
@@ -336,7 +344,7 @@ class PositionDescent {
   PositionDescent(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, Span<Point<T>> at,
                   std::uint32_t max_evaluations, const RelationView<T>& rel, PositionScore<T> start) noexcept
       : w_(w), f_(f), p_(p), at_(at), rel_(rel), n_(min_of(at.size(), w.robots.size())), explorers_(w.explorer_count()),
-        max_evaluations_(max_evaluations), best_(start) {}
+        max_evaluations_(max_evaluations), best_(start), saved_{SavedRobot<T>(rel, 0), SavedRobot<T>(rel, 1)} {}
 
   /// Passes of every move until a pass improves nothing (or the budget is spent).
   void run(Descent descent) noexcept;
@@ -375,7 +383,7 @@ class PositionDescent {
   std::uint32_t evaluations_ = 1;  ///< the start's scoring counts
   std::uint32_t accepted_ = 0;     ///< moves kept so far
   PositionScore<T> best_;
-  SavedRobot<T> saved_[2];
+  SavedRobot<T> saved_[2];  ///< views of rel.undo's two slots
 };
 
 template <typename T>

@@ -392,6 +392,18 @@ TEST_SUITE("model") {
     c.check_refused(small.view());
   }
 
+  TEST_CASE("position search: a relation view without its undo or frontier table is refused, positions untouched") {
+    static eta::model::RelationWorkspace<double, 4> relations;
+    SearchCase c(7);
+    CHECK(c.search(relations.view()).weighted != INT64_MIN);
+    auto no_undo = relations.view();
+    no_undo.undo = nullptr;
+    c.check_refused(no_undo);
+    auto no_table = relations.view();
+    no_table.frontiers_of = nullptr;
+    c.check_refused(no_table);
+  }
+
   TEST_CASE("position search: a robot with more frontiers than kFrontiersPerRobot is refused, positions untouched") {
     // validate() refuses such a world; the search, which may be handed an unvalidated view, must
     // refuse it too (its undo keeps kFrontiersPerRobot frontier relations per robot).

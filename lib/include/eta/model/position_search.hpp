@@ -54,6 +54,12 @@ struct BlockMemo {
   bool valid = false;
 };
 
+/// Values one saved robot takes in RelationView::undo (its cover, link, apart, depth and frontier
+/// values at the view's capacities).
+constexpr std::size_t undo_stride(std::size_t robots, std::size_t targets, std::size_t explored) noexcept {
+  return targets + 2 * robots + explored + kFrontiersPerRobot;
+}
+
 template <typename T>
 struct RelationView {
   T* cover = nullptr;  ///< [robots x max_targets] within_excess of robot i and target k
@@ -67,6 +73,7 @@ struct RelationView {
   /// [2 max_robots + 2] the descent's blocks: per robot its level-free single moves and its
   /// compass steps, then the chains and the pairs.
   BlockMemo* blocks = nullptr;
+  T* undo = nullptr;  ///< [2 undo_stride()] a move's two robots' values, kept to undo it
   std::size_t max_robots = 0, max_targets = 0, max_explored = 0, max_frontiers = 0;
 };
 template <typename T, std::size_t Robots>
@@ -78,6 +85,7 @@ struct RelationWorkspace {
   T inside[Robots * kFrontiersPerRobot];
   std::uint8_t frontiers_of[Robots * kFrontiersPerRobot];
   BlockMemo blocks[2 * Robots + 2];
+  T undo[2 * undo_stride(Robots, kMaxTargets, kMaxExplored)];
   constexpr RelationView<T> view() noexcept {
     RelationView<T> v{};
     v.cover = cover;
@@ -87,6 +95,7 @@ struct RelationWorkspace {
     v.inside = inside;
     v.frontiers_of = frontiers_of;
     v.blocks = blocks;
+    v.undo = undo;
     v.max_frontiers = Robots * kFrontiersPerRobot;
     v.max_robots = Robots;
     v.max_targets = kMaxTargets;
