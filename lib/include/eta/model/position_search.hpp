@@ -38,15 +38,13 @@ constexpr bool better(const PositionScore<T>& a, const PositionScore<T>& b) noex
   return a.shortfall < b.shortfall * (T(1) - T(1e-6)) - T(1e-9);
 }
 
-/// The relations' values of a position set, per robot (so that a move of one robot rescores in
-/// O(targets + robots + explored) relation tests). Caller-owned; capacities in the view.
 /// RelationView::frontiers_of: no further frontier of that robot.
 inline constexpr std::uint8_t kNoFrontier = 0xFF;
 
 /// What a descent remembers of a block of its moves (a robot's level-free single moves or its
-/// compass steps, the chains, the pairs): its last run accepted nothing, started after `accepted` accepted moves of the descent
-/// at compass level `level`, and scored `scored` position sets. Run again with no move accepted
-/// since, it would try the same moves and reject them all again.
+/// compass steps, the chains, the pairs): its last run accepted nothing, started after `accepted`
+/// accepted moves of the descent at compass level `level`, and scored `scored` position sets. Run
+/// again with no move accepted since, it would try the same moves and reject them all again.
 struct BlockMemo {
   std::uint32_t accepted = 0;
   std::uint32_t scored = 0;
@@ -60,6 +58,9 @@ constexpr std::size_t undo_stride(std::size_t robots, std::size_t targets, std::
   return targets + 2 * robots + explored + kFrontiersPerRobot;
 }
 
+/// The relations' values of a position set, per robot (so that a move of one robot rescores in
+/// O(targets + robots + explored) relation tests), and the search's scratch. Caller-owned;
+/// capacities in the view.
 template <typename T>
 struct RelationView {
   T* cover = nullptr;  ///< [robots x max_targets] within_excess of robot i and target k
