@@ -31,6 +31,9 @@ SECTIONS
     __data_end__ = .;
   } > RAM
 
+  /* Its own load address in RAM: else .bss shares .data's program header, whose physical
+   * address is .data's copy in FLASH, and a loader that places segments by physical address
+   * (QEMU's -kernel) reserves .data + .bss bytes in FLASH from there. */
   .bss (NOLOAD) :
   {
     __bss_start__ = .;
@@ -38,7 +41,7 @@ SECTIONS
     *(COMMON)
     . = ALIGN(4);
     __bss_end__ = .;
-  } > RAM
+  } > RAM AT > RAM
 
   . = ALIGN(8);
   end = .;
