@@ -14,7 +14,13 @@ endforeach()
 target_compile_definitions(eta_mcu_start_semihost PRIVATE ETA_START_NEWLIB)
 target_compile_definitions(eta_mcu_start_bare_exit PRIVATE ETA_EXIT_SEMIHOSTING)  # the production start-up, reporting main's result
 
+# An image relinks when the board's linker script or sections.ld changes.
+function(eta_mcu_link_depends target)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${ETA_BOARD_LDSCRIPT_PATH} ${ETA_BOARD_LINK_DIR}/sections.ld)
+endfunction()
+
 function(eta_mcu_semihosted_executable target)
+  eta_mcu_link_depends(${target})
   target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_mcu_start_semihost>)
   target_compile_definitions(${target} PRIVATE ETA_MCU_INSTR_PER_TICK=${ETA_MCU_INSTR_PER_TICK}
     ETA_MCU_INSTR_PER_TICK_DEN=${ETA_MCU_INSTR_PER_TICK_DEN})
@@ -26,6 +32,7 @@ endfunction()
 # symbol, so any use of the heap fails the link.
 function(eta_mcu_production_executable target)
   cmake_parse_arguments(ARG "EXIT_SEMIHOSTING" "" "" ${ARGN})
+  eta_mcu_link_depends(${target})
   set(ETA_HEAP_WRAP "-Wl,--wrap=malloc,--wrap=_malloc_r,--wrap=calloc,--wrap=_calloc_r,--wrap=realloc,--wrap=_realloc_r,--wrap=free,--wrap=_free_r,--wrap=_sbrk,--wrap=_sbrk_r")
   if(ARG_EXIT_SEMIHOSTING)
     target_sources(${target} PRIVATE $<TARGET_OBJECTS:eta_mcu_start_bare_exit>)
