@@ -180,6 +180,7 @@ int main() {
   settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);
   settings.tuning.search_restarts = static_cast<std::uint8_t>(kSearchRestarts);
   settings.tuning.search_restart_calls = static_cast<std::uint8_t>(kSearchRestartCalls);
+  settings.tuning.solver.improve_incumbent = kImproveIncumbent;
   settings.neighbours = static_cast<std::uint8_t>(kNeighbours);
   settings.local_targets = static_cast<std::uint8_t>(kLocalTargets);
   settings.local_explored = static_cast<std::uint8_t>(kLocalExplored);

@@ -10,6 +10,7 @@ constexpr int kExploredMargin = 0;
 constexpr int kLocalExplorers = 0;
 constexpr int kSearchRestarts = 8;
 constexpr int kSearchRestartCalls = 2;
+constexpr bool kImproveIncumbent = true;
 constexpr unsigned kGrid = 0;
 constexpr int kCapacity = 1;  // sim::Capacity: medium
 constexpr unsigned kNeighbours = 3;

@@ -29,6 +29,7 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
     << static_cast<int>(ps.explored_margin_percent) << ";\nconstexpr int kLocalExplorers = " << static_cast<int>(ps.local_explorers)
     << ";\nconstexpr int kSearchRestarts = " << static_cast<int>(ps.tuning.search_restarts)
     << ";\nconstexpr int kSearchRestartCalls = " << static_cast<int>(ps.tuning.search_restart_calls)
+    << ";\nconstexpr bool kImproveIncumbent = " << (ps.tuning.solver.improve_incumbent ? "true" : "false")
     << ";\nconstexpr unsigned kGrid = " << (ps.explored_view == planner::ExploredView::Reach || ps.exploration == planner::Exploration::NewGround
                                           ? grid_cells(ps) : 0)
     << ";\nconstexpr int kCapacity = " << static_cast<int>(o.capacity) << ";  // sim::Capacity: " << to_string(o.capacity)

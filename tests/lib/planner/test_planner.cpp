@@ -582,6 +582,10 @@ TEST_SUITE("planner") {
       static_assert(eta::planner::exploring_settings().exploration == eta::planner::Exploration::Rectangles);
       static_assert(eta::planner::new_ground_settings().local_explored == 0 && eta::planner::PlannerSettings{}.local_explored == 2);
       static_assert(eta::planner::new_ground_settings().exploration == eta::planner::Exploration::NewGround);
+      // New ground solves without the solver's incumbent improvement (its dives never gave a
+      // new-ground solve its answer); the default keeps it.
+      static_assert(!eta::planner::new_ground_settings().tuning.solver.improve_incumbent);
+      static_assert(eta::planner::PlannerSettings{}.tuning.solver.improve_incumbent);
       eta::planner::PlannerSettings base;
       base.rounds = 3;
       base.local_explorers = 1;

@@ -455,11 +455,14 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
 }
 
 /// `base` with E rewarding new ground (Exploration::NewGround; a Config with Grid > 0 such as
-/// NewGroundConfig) instead of explored rectangles (local_explored 0). CGO in the simulator then
-/// uses the same E (docs/simulator.md, "Exploration settings").
+/// NewGroundConfig) instead of explored rectangles (local_explored 0), and without the solver's
+/// incumbent improvement (tuning.solver.improve_incumbent): its dives never gave a new-ground
+/// solve its answer (the position search did), and they took a sixth of the work (docs/simulator.md,
+/// "Exploration settings"). CGO in the simulator then uses the same E.
 constexpr PlannerSettings new_ground_settings(PlannerSettings base = PlannerSettings{}) noexcept {
   base.exploration = Exploration::NewGround;
   base.local_explored = 0;
+  base.tuning.solver.improve_incumbent = false;
   return base;
 }
 
