@@ -23,8 +23,9 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
   f << "// Regenerate with `make record-m4` after changing the planner; the M4 replay checks the outputs.\n";
   f << "constexpr float kBox[4] = {" << hf(s.box.lo.x) << ", " << hf(s.box.lo.y) << ", " << hf(s.box.hi.x) << ", " << hf(s.box.hi.y) << "};\n";
   f << "constexpr float kTau = " << hf(s.tau) << ";\nconstexpr int kMode = " << static_cast<int>(m) - 1 << ";\nconstexpr int kRounds = "
-    << o.rounds << ";\nconstexpr unsigned kNodes = " << o.eta_nodes << ";\n";
+    << o.rounds << ";\n";
   const planner::PlannerSettings ps = planner_settings(s, m, o);
+  f << "constexpr unsigned kNodes = " << ps.tuning.solver.max_nodes << ";\n";
   f << "constexpr int kExploredView = " << static_cast<int>(ps.explored_view) << ";\nconstexpr int kExploredMargin = "
     << static_cast<int>(ps.explored_margin_percent) << ";\nconstexpr int kLocalExplorers = " << static_cast<int>(ps.local_explorers)
     << ";\nconstexpr int kSearchRestarts = " << static_cast<int>(ps.tuning.search_restarts)

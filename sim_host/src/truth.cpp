@@ -292,7 +292,6 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
             : m == Method::IntDir ? planner::Mode::IntentionsDirectives
                                   : planner::Mode::IntentionsDirectivesTargets;
   ps.rounds = static_cast<std::uint8_t>(o.rounds);
-  ps.tuning.solver.max_nodes = o.eta_nodes;
   ps.budget = o.budget;
   ps.weights = s.weights;
   ps.authenticate = o.authenticate;
@@ -306,6 +305,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   if (o.explored_view >= 0) ps.explored_view = static_cast<planner::ExploredView>(o.explored_view);
   if (o.explored_margin >= 0) ps.explored_margin_percent = static_cast<std::uint8_t>(o.explored_margin);
   if (o.local_explorers >= 0) ps.local_explorers = static_cast<std::uint8_t>(o.local_explorers);
+  if (o.eta_nodes >= 0) ps.tuning.solver.max_nodes = static_cast<std::uint32_t>(o.eta_nodes);
   if (o.search_restarts >= 0) ps.tuning.search_restarts = static_cast<std::uint8_t>(o.search_restarts);
   if (o.search_restart_calls >= 0) ps.tuning.search_restart_calls = static_cast<std::uint8_t>(o.search_restart_calls);
   return ps;

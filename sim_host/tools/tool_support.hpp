@@ -103,9 +103,12 @@ struct TeamFlags {
   /// The same flags as arguments (what eta_team passes to each node).
   std::vector<std::string> args() const {
     std::vector<std::string> a = {"--scenario", scenario, "--port", port, "--method", method, "--steps", std::to_string(opt.steps),
-                                  "--rounds", std::to_string(opt.rounds), "--eta-nodes", std::to_string(opt.eta_nodes),
-                                  "--period-ms", std::to_string(period_ms), "--udp-base",
+                                  "--rounds", std::to_string(opt.rounds), "--period-ms", std::to_string(period_ms), "--udp-base",
                                   std::to_string(udp_base), "--dds-domain", std::to_string(dds_domain)};
+    if (opt.eta_nodes >= 0) {
+      a.push_back("--eta-nodes");
+      a.push_back(std::to_string(opt.eta_nodes));
+    }
     if (!range_gate) a.push_back("--no-range-gate");
     if (lockstep) a.push_back("--lockstep");
     for (const std::string& l : loss) {
@@ -144,7 +147,8 @@ inline void add_team_options(cli::CommandLine& cl, TeamFlags& f) {
   cl.integer("--steps", &f.opt.steps, 1, 100000, "periods (default: " + std::to_string(f.opt.steps) + ")");
   cl.integer("--rounds", &f.opt.rounds, 1, 255, "exchange rounds per period (default: " + std::to_string(f.opt.rounds) + ")");
   cl.integer("--eta-nodes", &f.opt.eta_nodes, 1, 10000000,
-             "node limit of each local MILP (default: " + std::to_string(f.opt.eta_nodes) + ")");
+             "node limit of each local MILP (default: PlannerTuning's, " +
+                 std::to_string(planner::PlannerSettings{}.tuning.solver.max_nodes) + ")");
   cl.integer("--period-ms", &f.period_ms, 10, 3600000, "real-time period [ms] (default: " + std::to_string(f.period_ms) + ")");
   cl.integer("--udp-base", &f.udp_base, 1024, 65000,
              "UDP: the robot at scenario index j uses 127.0.0.1:PORT+j (default: " + std::to_string(f.udp_base) + ")", "a port");

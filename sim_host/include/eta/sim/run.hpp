@@ -52,7 +52,7 @@ struct SimOptions {
   std::uint64_t seed = 1;
   int rounds = 1;
   LossModel loss;
-  std::uint32_t eta_nodes = planner::PlannerSettings{}.tuning.solver.max_nodes;  ///< node limit of each ETA local solve
+  int eta_nodes = -1;              ///< ETA: node limit of each local solve (-1: the preset's tuning.solver.max_nodes)
   std::uint32_t cgo_nodes = 300;   ///< node limit of each CGO group solve
   planner::PlanningBudget budget{};  ///< ETA: PlannerSettings::budget (pivots, scorings per period; no clock)
   int local_explored = -1;         ///< ETA: PlannerSettings::local_explored (-1: the planner's default)
