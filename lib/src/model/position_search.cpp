@@ -361,6 +361,10 @@ class PositionDescent {
   /// Repairs: the smallest move along an axis that makes one unmet relation hold (discs apart
   /// from robot j, outside an explored rectangle), just past its boundary.
   bool repairs(std::size_t i, const Reach<T>& r) noexcept;
+  /// Robot i to qi (in one of its frontier squares) together with one robot j whose sensing
+  /// square it would overlap there, j pushed away from qi just clear of it, along x or along y
+  /// (the pair moves that make room; A outranks E, so robot i alone never goes in).
+  bool make_room(std::size_t i, const Point<T>& qi) noexcept;
   /// Chains: robot i takes an uncovered target and robot j takes over a target i leaves.
   bool chains() noexcept;
   /// Pairs: two robots step apart (or together) along an axis at once, where one alone cannot
@@ -448,6 +452,26 @@ bool PositionDescent<T>::repairs(std::size_t i, const Reach<T>& r) noexcept {
                            {x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}};
     for (const Point<T>& c : q) {
       if (!attempt(i, r.clip(c))) return false;
+    }
+    if (inside_excess(at_[i], f.square()) > T(0) && !make_room(i, r.clip(q[0]))) return false;
+  }
+  return true;
+}
+
+template <typename T>
+bool PositionDescent<T>::make_room(std::size_t i, const Point<T>& qi) noexcept {
+  for (std::size_t j = 0; j < n_; ++j) {
+    if (j == i) continue;
+    const T need = apart_shortfall(qi, at_[j], w_.robots[i].sensing + w_.robots[j].sensing);
+    if (!(need > T(0))) continue;
+    const Reach<T> rj = reach_of(w_, f_, p_, j);
+    if (!(rj.budget > T(0))) continue;
+    // Away from qi along each axis, just clear of it.
+    const T dist = need + max_of(abs_of(qi.x - at_[j].x), abs_of(qi.y - at_[j].y)) + kPast<T>;
+    const Point<T> qj[2] = {{at_[j].x >= qi.x ? qi.x + dist : qi.x - dist, at_[j].y},
+                            {at_[j].x, at_[j].y >= qi.y ? qi.y + dist : qi.y - dist}};
+    for (const Point<T>& c : qj) {
+      if (!attempt2(i, qi, j, rj.clip(c))) return false;
     }
   }
   return true;

@@ -386,6 +386,35 @@ TEST_SUITE("model") {
     }
   };
 
+  TEST_CASE("position search: a robot enters its frontier square where a neighbour makes room") {
+    // Robot 0's frontier square lies where its sensing square would overlap robot 1's: no move of
+    // one robot gains (robot 0 in breaks A, robot 1 away alone changes nothing), a pair move of
+    // the two does: robot 0 in, robot 1 pushed just clear of it, still linked.
+    static eta::model::RelationWorkspace<double, 4> relations;
+    World w;
+    w.box = Rect<double>{{0, 0}, {20, 20}};
+    w.tau = 1;
+    REQUIRE(w.robots.push_back({0, {5, 5}, 2, 1, 10}) == eta::Status::Ok);
+    REQUIRE(w.robots.push_back({1, {7.2, 5}, 2, 1, 10}) == eta::Status::Ok);
+    REQUIRE(w.frontiers.push_back({{6.5, 5}, 0.3, 0, 10}) == eta::Status::Ok);
+    const auto wv = eta::model::view(w);
+    auto p = g_problem.view();
+    eta::model::Formulation f;
+    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
+    const eta::model::Weights& wt = f.weights;
+    for (const eta::model::Descent d : {eta::model::Descent::Sweep, eta::model::Descent::Staged}) {
+      Point<double> at[2] = {w.robots[0].pos, w.robots[1].pos};
+      const auto start = eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, 2), relations.view());
+      CHECK(start.weighted == wt.sum(0, 1, 1, 0));  // linked and apart, outside the square
+      const auto s = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, 2), 500, relations.view(), d);
+      CAPTURE(static_cast<int>(d));
+      CHECK(s.weighted == wt.sum(0, 1, 1, 10));
+      CHECK(eta::model::inside_excess(at[0], w.frontiers[0].square()) <= 0);
+      CHECK(eta::model::apart_shortfall(at[0], at[1], 2.0) <= 0);
+      CHECK(s.weighted == eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, 2), relations.view()).weighted);
+    }
+  }
+
   TEST_CASE("position search: a world larger than the relation scratch is refused, positions untouched") {
     static eta::model::RelationWorkspace<double, 2> small;
     SearchCase c(5);

@@ -6,7 +6,8 @@
 //
 // Moves: one robot at a time, towards each compass direction in steps of its motion budget
 // (b, b/2, ... b/16) and straight towards each target and each of its frontiers, clipped to the box and the L1 budget,
-// never inside a known obstacle (with the MILP's clearance). A move is kept when it raises the
+// never inside a known obstacle (with the MILP's clearance); pairs of robots: a robot into its
+// frontier square with a neighbour pushed clear of it, chains over targets, steps apart. A move is kept when it raises the
 // weighted score (Weights::sum), or keeps it and shrinks the weighted
 // shortfall (how far the unmet relations are from holding), which leads across plateaus.
 // Deterministic; no allocation; cost O(evaluations x (targets x robots + robots^2) x sides).
