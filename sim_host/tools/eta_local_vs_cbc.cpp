@@ -196,9 +196,7 @@ int main(int argc, char** argv) {
              "the generic solver without a time limit but this node limit; it must prove CBC's optimum on every MILP CBC "
              "proved");
   cl.integer("--eta-nodes", &opt.eta_nodes, 1, 10000000,
-             "node limit of each local MILP (default: the preset's: PlannerTuning's " +
-                 std::to_string(eta::planner::PlannerSettings{}.tuning.solver.max_nodes) + ", new ground's " +
-                 std::to_string(eta::planner::new_ground_settings().tuning.solver.max_nodes) + ")");
+             "node limit of each local MILP (default: " + eta::sim::tools::preset_nodes() + ")");
   eta::sim::tools::add_local_milp_options(cl, opt);
   cl.footer("Exit codes: 0 the planner has CBC's T on every MILP CBC solved and CBC's optimum on at least P percent of "
             "those CBC proved (and the generic solver proved each of those under --generic-node-limit); 1 otherwise; 2 "

@@ -67,9 +67,7 @@ void declare_options(eta::sim::cli::CommandLine& cl, SimArgs& a) {
            "--attack needs forge:P, replay:P or spoof:ID",
            [&a](const std::string& v) { return eta::sim::parse_attack(v, a.opt.attack); }, "A");
   cl.integer("--eta-nodes", &a.opt.eta_nodes, 1, 10000000,
-             "node limit of each ETA local MILP (default: the preset's: PlannerTuning's " +
-                 std::to_string(eta::planner::PlannerSettings{}.tuning.solver.max_nodes) + ", new ground's " +
-                 std::to_string(eta::planner::new_ground_settings().tuning.solver.max_nodes) + ")");
+             "node limit of each ETA local MILP (default: " + eta::sim::tools::preset_nodes() + ")");
   cl.integer("--cgo-nodes", &a.opt.cgo_nodes, 1, 10000000,
              "node limit of each CGO MILP (default: " + std::to_string(a.opt.cgo_nodes) + ")");
   eta::sim::tools::add_local_milp_options(cl, a.opt);

@@ -125,6 +125,12 @@ struct TeamFlags {
   }
 };
 
+/// What --eta-nodes defaults to: the node limit of the preset's settings.
+inline std::string preset_nodes() {
+  return "the preset's: PlannerTuning's " + std::to_string(planner::PlannerSettings{}.tuning.solver.max_nodes) +
+         ", new ground's " + std::to_string(planner::new_ground_settings().tuning.solver.max_nodes);
+}
+
 /// The team flags (TeamFlags) on a command line.
 inline void add_team_options(cli::CommandLine& cl, TeamFlags& f) {
   cl.text("--scenario", &f.scenario, "the team's scenario (default: paper); every node reads the same one",
