@@ -12,8 +12,13 @@ eta_strict_warnings(eta_bench)
 # profilers (`valgrind --tool=callgrind build/host-release/bin/eta_bench_planner_replay`). With the
 # default configuration (float, config.hpp's capacities: what `make record-m4` recorded) each
 # must reproduce the recorded outputs bit for bit, as the M4 image does.
+# eta_bench_planner_replay_new_ground replays the paper run planned with new_ground_settings().
+set(_replay_suffixes _new_ground)
 foreach(rung IN LISTS ETA_CAPACITY_RUNGS)
   eta_rung_suffix(${rung} suffix)
+  list(APPEND _replay_suffixes "${suffix}")
+endforeach()
+foreach(suffix IN LISTS _replay_suffixes)
   add_executable(eta_bench_planner_replay${suffix} mcu/bench_planner.cpp)
   target_link_libraries(eta_bench_planner_replay${suffix} PRIVATE eta::core)
   target_compile_definitions(eta_bench_planner_replay${suffix} PRIVATE ETA_REPLAY_CALLS="paper_calls${suffix}.inc")

@@ -219,6 +219,12 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_explore.py $<TARGET_FILE:eta_sim> 20 5)
     set_tests_properties(eta.sim.new_ground_and_exploring_explore_more_and_cover_more PROPERTIES TIMEOUT 600
       PASS_REGULAR_EXPRESSION "PASS")
+    # Paired comparisons (eta_local_vs_cbc --compare-*, planner::solve_local_world() on each
+    # plan() solve's local world): the run's own tuning as the variant reproduces every answer and
+    # its work exactly; fewer restarts spend fewer scorings (tests/tools/check_paired.py, ~1 s).
+    add_test(NAME eta.sim.paired_comparison_is_exact_and_sees_a_tuning_change
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_paired.py $<TARGET_FILE:eta_local_vs_cbc>)
+    set_tests_properties(eta.sim.paired_comparison_is_exact_and_sees_a_tuning_change PROPERTIES PASS_REGULAR_EXPRESSION "PASS")
     # Every local MILP of the paper run against CBC in the same process: the planner's answer
     # has CBC's T on every one and CBC's optimum on at least 90% (36 of 40 measured).
     if(ETA_HAVE_CBC)

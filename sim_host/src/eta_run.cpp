@@ -185,6 +185,10 @@ class EtaRun {
     gs.binaries_naive = info.stats.binaries_naive;
     gs.time_us = us;
     gs.robot_ids.push_back(s_.robots[i].id);
+    gs.period_scorings = info.period_scorings;
+    if constexpr (kLocal) {
+      if (round == 0 && o_.compare_tuning) gs.compare = solve_again(i);
+    }
     out_.solves.push_back(gs);
     const std::uint32_t failed = solves_without_answer(t) - failed_before;
     if (failed > 0) {
@@ -195,6 +199,28 @@ class EtaRun {
                               (info.status == milp::MilpStatus::InvalidInput ? std::string(", world ") + model::to_string(info.world) : "") +
                               (round == 0 ? "): it stays where it is" : "): it keeps its plan"));
     }
+  }
+
+  /// SimOptions::compare_tuning: robot i's last local world solved with the changed tuning.
+  GroupSolve::Compare solve_again(std::size_t i) {
+    if (!compare_mem_) compare_mem_ = std::make_unique<Memory>();
+    const planner::PlannerSettings& ps = robots_[i]->settings();
+    planner::PlannerTuning tuning = ps.tuning;
+    o_.compare_tuning(tuning);
+    planner::PlannerMemory m = compare_mem_->view();
+    planner::LocalSolve ls;
+    GroupSolve::Compare c;
+    if (planner::solve_local_world(model::view(robots_[i]->local_world()), ps.weights, ps.max_hops, tuning, tuning.solver,
+                                   model::kNoScoringLimit, m, ls) != Status::Ok) {
+      return c;
+    }
+    c.solved = true;
+    c.status = ls.result.status;
+    c.objective = static_cast<double>(ls.result.objective);
+    c.nodes = ls.result.nodes;
+    c.pivots = ls.result.iterations;
+    c.scorings = ls.scorings;
+    return c;
   }
 
   /// A planner call whose solves are recorded and whose time counts for the robot.
@@ -323,6 +349,7 @@ class EtaRun {
   Truth tr_;
   const std::size_t n_;
   std::unique_ptr<Memory> mem_;
+  std::unique_ptr<Memory> compare_mem_;  ///< SimOptions::compare_tuning's solves
   std::vector<std::unique_ptr<model::ExploredGrid<Scalar, kSimGrid>>> grids_;  ///< one per robot (ExploredView::Reach)
   std::vector<std::unique_ptr<Robot>> robots_;
   Medium medium_;

@@ -4,7 +4,11 @@
 // process, preprocessing off) and with eta's generic solver (double, no planner heuristic, node
 // propagation and propagating dives every 10 nodes, CBC's time as its time limit).
 //   eta_local_vs_cbc [--scenario S] [--steps N] [--cbc-seconds S] [--min-optimal-percent P]
-//                    [--generic-node-limit N]
+//                    [--generic-node-limit N] [--compare-* ...] [--no-cbc]
+// --compare-*: a paired comparison of two planner tunings on the same local MILPs: every plan()
+// solve is also solved with the run's tuning changed as these say (SimOptions::compare_tuning),
+// and the summary counts where that variant's answer is better, worse or the same, its pivots
+// and scorings, and (with CBC) its CBC optima. --no-cbc: only that comparison.
 // --generic-node-limit: the generic solver has no time limit but this node limit (a verdict
 // independent of the machine's load), and must prove CBC's optimum on every MILP CBC proved.
 // Prints one line per MILP and a summary. Exit codes: 0 the planner has CBC's T (targets
@@ -54,7 +58,49 @@ struct Tally {
   int missed_c = 0, missed_a = 0, missed_e = 0;  ///< proven misses by the first term below CBC's after T
   double cbc_total = 0, generic_total = 0;
   std::vector<double> losses;  ///< relative loss of the planner's objective on each MILP CBC proved
+  int variant_optimal = 0;     ///< --compare-*: the variant has CBC's proven optimum
 };
+
+/// --compare-*: the tuning changes, and the variant against the run on the plan() solves.
+struct Variant {
+  int restarts = -1, restart_calls = -1, evaluations = -1, nodes = -1, improve = -1;  ///< -1: the run's
+  bool any() const { return restarts >= 0 || restart_calls >= 0 || evaluations >= 0 || nodes >= 0 || improve >= 0; }
+  void apply(eta::planner::PlannerTuning& t) const {
+    if (restarts >= 0) t.search_restarts = static_cast<std::uint8_t>(restarts);
+    if (restart_calls >= 0) t.search_restart_calls = static_cast<std::uint8_t>(restart_calls);
+    if (evaluations >= 0) t.search_evaluations = static_cast<std::uint32_t>(evaluations);
+    if (nodes >= 0) t.solver.max_nodes = static_cast<std::uint32_t>(nodes);
+    if (improve >= 0) t.solver.improve_incumbent = improve != 0;
+  }
+  int paired = 0, better = 0, worse = 0, same = 0, unsolved = 0;
+  std::uint64_t pivots = 0, variant_pivots = 0, scorings = 0, variant_scorings = 0, nodes_run = 0, variant_nodes = 0;
+};
+
+/// The planner's objective a and the variant's b agree (the scale of CBC's check).
+bool same_objective(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(a)); }
+
+/// One plan() solve into the variant's tally.
+void pair_one(const eta::sim::GroupSolve& g, Variant& v) {
+  const bool run_has = eta::milp::has_solution(g.status), variant_has = g.compare.solved && eta::milp::has_solution(g.compare.status);
+  if (!run_has || !variant_has) {
+    ++v.unsolved;
+    return;
+  }
+  ++v.paired;
+  if (same_objective(g.objective, g.compare.objective)) {
+    ++v.same;
+  } else if (g.compare.objective > g.objective) {
+    ++v.better;
+  } else {
+    ++v.worse;
+  }
+  v.pivots += g.pivots;
+  v.variant_pivots += g.compare.pivots;
+  v.scorings += g.period_scorings;
+  v.variant_scorings += g.compare.scorings;
+  v.nodes_run += g.nodes;
+  v.variant_nodes += g.compare.nodes;
+}
 
 /// The generic configuration (eta_milp --propagate --dive-period 10): a node limit, else CBC's
 /// time on this MILP as its time limit.
@@ -124,6 +170,10 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
       t.losses.push_back(loss);
       const bool same = std::fabs(c.objective - g.objective) <= 1e-6 * scale;
       t.optimal += same ? 1 : 0;
+      if (g.compare.solved && eta::milp::has_solution(g.compare.status) &&
+          std::fabs(c.objective - g.compare.objective) <= 1e-6 * scale) {
+        ++t.variant_optimal;
+      }
       if (!same && eta_t == cbc_t) {
         if (eta_c < cbc_c) {
           ++t.missed_c;
@@ -142,10 +192,25 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
     }
   }
   const char* cbc_status = c.crashed ? "crashed" : c.optimal ? "optimal" : c.infeasible ? "infeasible" : "stopped";
-  std::printf("%s %.1f %.1f %s %.2f %ld %ld %ld %ld %ld %ld %ld %ld %.5f %s %.2f\n", name.c_str(), g.objective,
+  std::printf("%s %.1f %.1f %s %.2f %ld %ld %ld %ld %ld %ld %ld %ld %.5f %s %.2f", name.c_str(), g.objective,
               c.objective, cbc_status, c.seconds, eta_t, cbc_t, eta_c, cbc_c, eta_a, cbc_a, eta_e, cbc_e, loss,
               eta::milp::to_string(r.status), generic_s);
+  if (g.compare.solved) std::printf(" %.1f", g.compare.objective);
+  std::printf("\n");
   return "";
+}
+
+/// The paired comparison's lines (--compare-*).
+void summarize_variant(const Variant& v, const Tally& t, bool cbc) {
+  const auto ratio = [](std::uint64_t a, std::uint64_t b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
+  std::printf("variant against the run on %d plan() solves (%d without an answer from either): better %d, worse %d, same %d\n",
+              v.paired, v.unsolved, v.better, v.worse, v.same);
+  std::printf("variant work on those: pivots %llu against %llu (x%.3f), scorings %llu against %llu (x%.3f), nodes %llu against %llu\n",
+              static_cast<unsigned long long>(v.variant_pivots), static_cast<unsigned long long>(v.pivots), ratio(v.variant_pivots, v.pivots),
+              static_cast<unsigned long long>(v.variant_scorings), static_cast<unsigned long long>(v.scorings),
+              ratio(v.variant_scorings, v.scorings), static_cast<unsigned long long>(v.variant_nodes),
+              static_cast<unsigned long long>(v.nodes_run));
+  if (cbc) std::printf("variant has CBC's optimum: %d of %d proven (the run: %d)\n", t.variant_optimal, t.proven, t.optimal);
 }
 
 /// Prints the summary. @return the verdict (see the exit codes above).
@@ -198,12 +263,26 @@ int main(int argc, char** argv) {
   cl.integer("--eta-nodes", &opt.eta_nodes, 1, 10000000,
              "node limit of each local MILP (default: " + eta::sim::tools::preset_nodes() + ")");
   eta::sim::tools::add_local_milp_options(cl, opt);
+  Variant variant;
+  cl.integer("--compare-restarts", &variant.restarts, 0, long{eta::planner::kMaxSearchRestarts},
+             "paired comparison: the variant's PlannerTuning::search_restarts");
+  cl.integer("--compare-restart-calls", &variant.restart_calls, 0, 255,
+             "paired comparison: the variant's PlannerTuning::search_restart_calls (255: every call)");
+  cl.integer("--compare-evaluations", &variant.evaluations, 0, 100000000,
+             "paired comparison: the variant's PlannerTuning::search_evaluations");
+  cl.integer("--compare-nodes", &variant.nodes, 1, 10000000, "paired comparison: the variant's node limit");
+  cl.integer("--compare-improve", &variant.improve, 0, 1,
+             "paired comparison: the variant's tuning.solver.improve_incumbent (0 or 1)");
+  bool no_cbc = false;
+  cl.flag("--no-cbc", &no_cbc, "only the paired comparison (needs a --compare-* option): no MILP export, no CBC");
   cl.footer("Exit codes: 0 the planner has CBC's T on every MILP CBC solved and CBC's optimum on at least P percent of "
             "those CBC proved (and the generic solver proved each of those under --generic-node-limit); 1 otherwise; 2 "
             "bad usage, a failed run, or CBC missing.");
   const int parsed = cl.parse(argc, argv);
   if (parsed >= 0) return parsed;
-  if (!eta::sim::cbc_available()) {
+  if (no_cbc && !variant.any()) return cl.error("--no-cbc needs a --compare-* option");
+  if (variant.any()) opt.compare_tuning = [&variant](eta::planner::PlannerTuning& t) { variant.apply(t); };
+  if (!no_cbc && !eta::sim::cbc_available()) {
     std::cerr << "eta_local_vs_cbc: built without CBC (coinor-libcbc-dev)\n";
     return 2;
   }
@@ -212,9 +291,11 @@ int main(int argc, char** argv) {
   if (!err.empty()) return cl.error(err);
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("eta_local_vs_cbc_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
   opt.steps = steps;
-  opt.export_dir = dir.string();
+  if (!no_cbc) {
+    fs::create_directories(dir);
+    opt.export_dir = dir.string();
+  }
   eta::sim::MethodResult res;
   const std::string run = eta::sim::run_method(sc, eta::sim::Method::IntDirTgt, opt, res);
   if (!run.empty()) {
@@ -227,10 +308,16 @@ int main(int argc, char** argv) {
     std::cerr << "eta_local_vs_cbc: the run stopped early (" << res.stop_reason << ")\n";
     return eta::sim::kExitStopped;
   }
-  std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T eta_C cbc_C eta_A cbc_A eta_E cbc_E loss "
-              "generic_status "
-              "generic_s\n");
   Tally tally;
+  for (const auto& g : res.solves) {
+    if (g.round == 0) pair_one(g, variant);
+  }
+  if (no_cbc) {
+    summarize_variant(variant, tally, false);
+    return 0;
+  }
+  std::printf("file eta_objective cbc_objective cbc_status cbc_s eta_T cbc_T eta_C cbc_C eta_A cbc_A eta_E cbc_E loss "
+              "generic_status generic_s%s\n", variant.any() ? " variant_objective" : "");
   for (const auto& g : res.solves) {
     if (g.round != 0) continue;  // update()'s re-solves are not exported
     const std::string e = compare_one(g, dir, cbc_seconds, generic_nodes, tally);
@@ -241,5 +328,7 @@ int main(int argc, char** argv) {
     }
   }
   fs::remove_all(dir);
-  return summarize(tally, cbc_seconds, min_percent, generic_nodes) ? 0 : 1;
+  const bool verdict = summarize(tally, cbc_seconds, min_percent, generic_nodes);
+  if (variant.any()) summarize_variant(variant, tally, true);
+  return verdict ? 0 : 1;
 }

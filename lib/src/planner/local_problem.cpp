@@ -141,6 +141,35 @@ void PlannerCore::add_local_explored(model::World<T, kMaxLocalRobots>& out, std:
   }
 }
 
+Status solve_local_world(const model::WorldView<T>& w, const model::Weights& weights, std::uint8_t max_hops,
+                         const PlannerTuning& tuning, milp::Settings<T> solver, std::uint32_t scoring_budget,
+                         PlannerMemory& mem, LocalSolve& out) noexcept {
+  out = LocalSolve{};
+  const Status b = model::build_formulation(w, weights, mem.problem, out.formulation, max_hops);
+  if (b != Status::Ok) return b;
+  // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
+  // heuristic completes the LP's positions at nodes.
+  Point<T> here[kMaxLocalRobots];
+  const std::size_t n = w.robots.size() < kMaxLocalRobots ? w.robots.size() : kMaxLocalRobots;
+  for (std::size_t i = 0; i < n; ++i) here[i] = w.robots[i].pos;
+  mem.start.search_evaluations = tuning.search_evaluations;
+  mem.start.search_restarts = tuning.search_restarts;
+  mem.start.restart_calls = tuning.search_restart_calls == kEveryCall ? 0xFFFFFFFFu : tuning.search_restart_calls;
+  const bool indexed = model::index_columns(mem.problem, out.formulation, w, mem.start);
+  mem.start.scoring_budget = scoring_budget;
+  solver.initial_solution = nullptr;
+  solver.heuristic = nullptr;
+  solver.heuristic_ctx = nullptr;
+  if (indexed) {
+    if (model::start_solution(mem.start, Span<const Point<T>>(here, n), mem.start.x)) solver.initial_solution = mem.start.x;
+    solver.heuristic = &model::complete_lp_positions<T>;
+    solver.heuristic_ctx = &mem.start;
+  }
+  out.result = milp::solve(mem.problem, mem.workspace, solver);
+  out.scorings = indexed ? mem.start.scorings : 0u;
+  return Status::Ok;
+}
+
 void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {
   tel_.nodes_total += r.nodes;
   tel_.pivots_total += r.iterations;
@@ -172,8 +201,13 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
     if (rebuild) build_local(local_, fixed, claims, robots, targets, explored, frontiers);
     rebuild = true;
     for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
-    model::Formulation f;
-    const Status b = model::build_formulation(model::view(local_), settings_.weights, mem_.problem, f, settings_.max_hops);
+    const std::uint32_t scorings = settings_.budget.scorings;
+    const std::uint32_t scoring_budget = scorings == 0 ? model::kNoScoringLimit
+                                         : info_.period_scorings < scorings ? scorings - info_.period_scorings : 0u;
+    LocalSolve ls;
+    const Status b = solve_local_world(model::view(local_), settings_.weights, settings_.max_hops, settings_.tuning,
+                                       budgeted_solver_settings(), scoring_budget, mem_, ls);
+    const model::Formulation& f = ls.formulation;
     info_.stats = f.stats;
     info_.weights = f.weights;
     if (b == Status::InvalidArgument) {
@@ -181,29 +215,9 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
       return milp::MilpStatus::InvalidInput;
     }
     if (b == Status::Ok) {
-      milp::Settings<T> s = budgeted_solver_settings();
-      // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
-      // heuristic completes the LP's positions at nodes.
-      Point<T> here[kMaxLocalRobots];
-      for (std::size_t i = 0; i < local_.robots.size(); ++i) here[i] = local_.robots[i].pos;
-      const PlannerTuning& tuning = settings_.tuning;
-      mem_.start.search_evaluations = tuning.search_evaluations;
-      mem_.start.search_restarts = tuning.search_restarts;
-      mem_.start.restart_calls = tuning.search_restart_calls == kEveryCall ? 0xFFFFFFFFu : tuning.search_restart_calls;
-      const bool indexed = model::index_columns(mem_.problem, f, model::view(local_), mem_.start);
-      const std::uint32_t scorings = settings_.budget.scorings;
-      mem_.start.scoring_budget = scorings == 0 ? model::kNoScoringLimit
-                                  : info_.period_scorings < scorings ? scorings - info_.period_scorings : 0u;
-      if (indexed) {
-        if (model::start_solution(mem_.start, Span<const Point<T>>(here, local_.robots.size()), mem_.start.x)) {
-          s.initial_solution = mem_.start.x;
-        }
-        s.heuristic = &model::complete_lp_positions<T>;
-        s.heuristic_ctx = &mem_.start;
-      }
-      const milp::Result<T> r = milp::solve(mem_.problem, mem_.workspace, s);
+      const milp::Result<T>& r = ls.result;
       info_.period_pivots += r.iterations;
-      if (indexed) info_.period_scorings += mem_.start.scorings;
+      info_.period_scorings += ls.scorings;
       count_solve(r);
       info_.objective = r.objective;
       info_.bound = r.best_bound;

@@ -266,6 +266,24 @@ struct PlannerMemory {
   model::GridView<Scalar> grid{nullptr, nullptr, 0};  ///< the explored grid (n 0: none; ExploredView::Reach needs one)
 };
 
+/// One local solve of solve_local_world(): the MILP's formulation and the solver's result (x
+/// points into the memory's workspace, valid until its next solve).
+struct LocalSolve {
+  model::Formulation formulation{};
+  milp::Result<Scalar> result{};
+  std::uint32_t scorings = 0;  ///< position-search scorings the solve spent
+};
+/// The local solve of plan() and update() on world w (self at 0): its MILP formulated into
+/// mem.problem (weights, max_hops), solved with the start incumbent where w's robots are and the
+/// position search of `tuning` as the heuristic (into mem.start), within `solver`'s limits (its
+/// start point and heuristic are replaced) and at most scoring_budget scorings. For tools that
+/// solve a planner's local_world() again, e.g. with another tuning (eta_local_vs_cbc --compare-*).
+/// @retval Ok solved (out.result says how); else build_formulation()'s status (the MILP does not
+/// fit mem.problem, or w is invalid), nothing solved.
+Status solve_local_world(const model::WorldView<Scalar>& w, const model::Weights& weights, std::uint8_t max_hops,
+                         const PlannerTuning& tuning, milp::Settings<Scalar> solver, std::uint32_t scoring_budget,
+                         PlannerMemory& mem, LocalSolve& out) noexcept;
+
 class PlannerCore {
  public:
   constexpr explicit PlannerCore(const PlannerMemory& mem) noexcept : mem_(mem) {}
@@ -306,6 +324,9 @@ class PlannerCore {
   Span<const std::uint16_t> neighbours() const noexcept { return Span<const std::uint16_t>(nbr_ids_, nbr_count_); }
   /// Targets the current plan covers (ids), as claimed in Assignment frames.
   Span<const std::uint8_t> claims() const noexcept { return Span<const std::uint8_t>(my_claims_, my_claim_count_); }
+  /// The world of the last local solve (self at index 0; after any shrink), for tools that
+  /// solve it again (solve_local_world()).
+  const model::World<Scalar, kMaxLocalRobots>& local_world() const noexcept { return local_; }
 
  private:
   /// The peer slot of `id`; with `create`, a new one for an unknown id (a free slot, else the

@@ -83,6 +83,11 @@ struct SimOptions {
   std::string record_file;         ///< non-empty (ETA): write every planner's inputs and outputs as a
                                    ///< C++ include for replay on the MCU (benchmarks/mcu)
   std::function<void(const std::string&)> progress;  ///< per-step line (nullptr: quiet)
+  /// ETA runs (planners in this process): each plan() solve is solved again on its local world
+  /// (PlannerCore::local_world(), planner::solve_local_world()) with the robot's PlannerTuning as
+  /// this changes it, without a period budget, in memory of its own: GroupSolve::compare. The run
+  /// itself does not change. nullptr: no second solve.
+  std::function<void(planner::PlannerTuning&)> compare_tuning;
   /// Tests of the stop path only: report an eta assert at the start of this step (0: never).
   int inject_assert_step = 0;
 };
@@ -126,6 +131,15 @@ struct GroupSolve {
   std::int64_t alpha = 0;  ///< the objective's weight of one covered target (T)
   std::uint32_t nodes = 0, pivots = 0, rows = 0, cols = 0, binaries = 0, binaries_naive = 0;
   std::vector<std::uint16_t> robot_ids;  ///< the robots whose positions it decided (ETA: the planning robot)
+  std::uint32_t period_scorings = 0;  ///< ETA: position-search scorings of the robot's period so far
+  /// ETA plan() solves with SimOptions::compare_tuning: the same local MILP solved with the
+  /// changed tuning (status InvalidInput and the rest 0 when it was not solved).
+  struct Compare {
+    bool solved = false;
+    milp::MilpStatus status = milp::MilpStatus::InvalidInput;
+    double objective = 0;
+    std::uint32_t nodes = 0, pivots = 0, scorings = 0;
+  } compare;
 };
 
 struct MethodResult {
