@@ -110,9 +110,10 @@ def stack(build):
     """Worst-case stack [bytes] from scripts/stack_depth.py: the deepest planner phase in the call
     graph; milp::solve<float>; the position search the solver calls through a pointer
     (complete_lp_positions<float>, which the call graph does not see); and a bound on a planner
-    phase with it: the phase's chain down to build_and_solve_local, plus solve's deepest chain down
-    to the one place that calls Settings::heuristic (BranchAndBound::node_heuristics), plus the
-    position search's."""
+    phase with it: the phase's chain down to the frame that calls milp::solve (build_and_solve_local,
+    or planner::solve_local_world where it is not inlined), plus solve's deepest chain down to the
+    one place that calls Settings::heuristic (BranchAndBound::node_heuristics), plus the position
+    search's."""
     # One .ci file per source of eta_core that still exists (a build tree keeps the files of
     # sources that were removed since; ctest takes the same list from eta_core's SOURCES).
     objdir = os.path.join(build, "lib", "CMakeFiles", "eta_core.dir")
@@ -153,11 +154,13 @@ def stack(build):
     for label, chain in chains.items():
         if "PlannerCore::plan()" in label or "PlannerCore::update()" in label:
             depth = 0
-            for n, frame in chain:
+            for n, frame in chain:  # to the deepest frame that may call milp::solve
                 depth += n
-                if "build_and_solve_local" in frame:
+                if "build_and_solve_local" in frame or "solve_local_world(" in frame:
                     prefix = max(prefix, depth)
-                    break
+    if prefix == 0:
+        sys.exit("results.py: stack_depth.py finds no chain from plan() or update() to build_and_solve_local "
+                 "(renamed?); the stack bound needs it")
     return {"planner_phase_max": planner, "solve_float": solve, "solve_to_heuristic_float": solve_to_heuristic,
             "position_search_float": heuristic, "planner_with_search_bound": prefix + solve_to_heuristic + heuristic}
 

@@ -205,20 +205,20 @@ class EtaRun {
   GroupSolve::Compare solve_again(std::size_t i) {
     if (!compare_mem_) compare_mem_ = std::make_unique<Memory>();
     const planner::PlannerSettings& ps = robots_[i]->settings();
-    planner::PlannerTuning tuning = ps.tuning;
-    o_.compare_tuning(tuning);
+    planner::PlannerSettings variant = ps;
+    o_.compare_tuning(variant.tuning);
     planner::PlannerMemory m = compare_mem_->view();
     planner::LocalSolve ls;
     GroupSolve::Compare c;
-    if (planner::solve_local_world(model::view(robots_[i]->local_world()), ps.weights, ps.max_hops, tuning, tuning.solver,
-                                   model::kNoScoringLimit, m, ls) != Status::Ok) {
-      return c;
-    }
+    milp::Settings<Scalar> solver = variant.tuning.solver;
+    const milp::Result<Scalar> r =
+        planner::solve_local_world(model::view(robots_[i]->local_world()), variant, solver, model::kNoScoringLimit, m, ls);
+    if (ls.built != Status::Ok) return c;
     c.solved = true;
-    c.status = ls.result.status;
-    c.objective = static_cast<double>(ls.result.objective);
-    c.nodes = ls.result.nodes;
-    c.pivots = ls.result.iterations;
+    c.status = r.status;
+    c.objective = static_cast<double>(r.objective);
+    c.nodes = r.nodes;
+    c.pivots = r.iterations;
     c.scorings = ls.scorings;
     return c;
   }

@@ -141,17 +141,21 @@ void PlannerCore::add_local_explored(model::World<T, kMaxLocalRobots>& out, std:
   }
 }
 
-Status solve_local_world(const model::WorldView<T>& w, const model::Weights& weights, std::uint8_t max_hops,
-                         const PlannerTuning& tuning, milp::Settings<T> solver, std::uint32_t scoring_budget,
-                         PlannerMemory& mem, LocalSolve& out) noexcept {
-  out = LocalSolve{};
-  const Status b = model::build_formulation(w, weights, mem.problem, out.formulation, max_hops);
-  if (b != Status::Ok) return b;
+namespace {
+/// solve_local_world()'s body, inlined into build_and_solve_local() so that a planner phase's
+/// stack has no frame more for it (the M4 stack bound).
+__attribute__((always_inline)) inline milp::Result<T> solve_world(const model::WorldView<T>& w, const PlannerSettings& settings,
+                                                                   milp::Settings<T>& solver, std::uint32_t scoring_budget,
+                                                                   PlannerMemory& mem, LocalSolve& out) noexcept {
+  out.scorings = 0;
+  out.built = model::build_formulation(w, settings.weights, mem.problem, out.formulation, settings.max_hops);
+  if (out.built != Status::Ok) return milp::Result<T>{};
   // Start incumbent: everybody where they are now (fixed robots: at their intentions); the
   // heuristic completes the LP's positions at nodes.
   Point<T> here[kMaxLocalRobots];
   const std::size_t n = w.robots.size() < kMaxLocalRobots ? w.robots.size() : kMaxLocalRobots;
   for (std::size_t i = 0; i < n; ++i) here[i] = w.robots[i].pos;
+  const PlannerTuning& tuning = settings.tuning;
   mem.start.search_evaluations = tuning.search_evaluations;
   mem.start.search_restarts = tuning.search_restarts;
   mem.start.restart_calls = tuning.search_restart_calls == kEveryCall ? 0xFFFFFFFFu : tuning.search_restart_calls;
@@ -165,9 +169,21 @@ Status solve_local_world(const model::WorldView<T>& w, const model::Weights& wei
     solver.heuristic = &model::complete_lp_positions<T>;
     solver.heuristic_ctx = &mem.start;
   }
-  out.result = milp::solve(mem.problem, mem.workspace, solver);
-  out.scorings = indexed ? mem.start.scorings : 0u;
-  return Status::Ok;
+  mem.start.scorings = 0;  // index_columns() resets it; not indexed: no heuristic call adds to it
+  // The result is built in the caller's storage (no copy on this frame: the M4 stack bound); the
+  // scorings are read when the solve has returned, by this guard's destructor.
+  struct ReadScorings {
+    const model::StartView<T>& start;
+    std::uint32_t& to;
+    ~ReadScorings() { to = start.scorings; }
+  } read_scorings{mem.start, out.scorings};
+  return milp::solve(mem.problem, mem.workspace, solver);
+}
+}  // namespace
+
+milp::Result<T> solve_local_world(const model::WorldView<T>& w, const PlannerSettings& settings, milp::Settings<T>& solver,
+                                  std::uint32_t scoring_budget, PlannerMemory& mem, LocalSolve& out) noexcept {
+  return solve_world(w, settings, solver, scoring_budget, mem, out);
 }
 
 void PlannerCore::count_solve(const milp::Result<T>& r) noexcept {
@@ -205,17 +221,16 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
     const std::uint32_t scoring_budget = scorings == 0 ? model::kNoScoringLimit
                                          : info_.period_scorings < scorings ? scorings - info_.period_scorings : 0u;
     LocalSolve ls;
-    const Status b = solve_local_world(model::view(local_), settings_.weights, settings_.max_hops, settings_.tuning,
-                                       budgeted_solver_settings(), scoring_budget, mem_, ls);
+    milp::Settings<T> solver = budgeted_solver_settings();
+    const milp::Result<T> r = solve_world(model::view(local_), settings_, solver, scoring_budget, mem_, ls);
     const model::Formulation& f = ls.formulation;
     info_.stats = f.stats;
     info_.weights = f.weights;
-    if (b == Status::InvalidArgument) {
+    if (ls.built == Status::InvalidArgument) {
       info_.world = model::validate(model::view(local_));
       return milp::MilpStatus::InvalidInput;
     }
-    if (b == Status::Ok) {
-      const milp::Result<T>& r = ls.result;
+    if (ls.built == Status::Ok) {
       info_.period_pivots += r.iterations;
       info_.period_scorings += ls.scorings;
       count_solve(r);

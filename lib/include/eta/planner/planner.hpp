@@ -266,23 +266,23 @@ struct PlannerMemory {
   model::GridView<Scalar> grid{nullptr, nullptr, 0};  ///< the explored grid (n 0: none; ExploredView::Reach needs one)
 };
 
-/// One local solve of solve_local_world(): the MILP's formulation and the solver's result (x
-/// points into the memory's workspace, valid until its next solve).
+/// What solve_local_world() did besides its result.
 struct LocalSolve {
+  Status built = Status::Ok;  ///< build_formulation()'s status: the MILP was solved only when Ok
   model::Formulation formulation{};
-  milp::Result<Scalar> result{};
   std::uint32_t scorings = 0;  ///< position-search scorings the solve spent
 };
 /// The local solve of plan() and update() on world w (self at 0): its MILP formulated into
-/// mem.problem (weights, max_hops), solved with the start incumbent where w's robots are and the
-/// position search of `tuning` as the heuristic (into mem.start), within `solver`'s limits (its
-/// start point and heuristic are replaced) and at most scoring_budget scorings. For tools that
-/// solve a planner's local_world() again, e.g. with another tuning (eta_local_vs_cbc --compare-*).
-/// @retval Ok solved (out.result says how); else build_formulation()'s status (the MILP does not
-/// fit mem.problem, or w is invalid), nothing solved.
-Status solve_local_world(const model::WorldView<Scalar>& w, const model::Weights& weights, std::uint8_t max_hops,
-                         const PlannerTuning& tuning, milp::Settings<Scalar> solver, std::uint32_t scoring_budget,
-                         PlannerMemory& mem, LocalSolve& out) noexcept;
+/// mem.problem (settings.weights, max_hops), solved with the start incumbent where w's robots are
+/// and the position search of settings.tuning as the heuristic (into mem.start), within
+/// `solver`'s limits (its start point and heuristic are set here) and at most scoring_budget
+/// scorings. For tools that solve a planner's local_world() again, e.g. with another tuning
+/// (eta_local_vs_cbc --compare-*).
+/// @return the solver's result (x in mem.workspace); InvalidInput without an incumbent when
+/// nothing was solved (out.built: the MILP does not fit mem.problem, or w is invalid).
+milp::Result<Scalar> solve_local_world(const model::WorldView<Scalar>& w, const PlannerSettings& settings,
+                                       milp::Settings<Scalar>& solver, std::uint32_t scoring_budget, PlannerMemory& mem,
+                                       LocalSolve& out) noexcept;
 
 class PlannerCore {
  public:
