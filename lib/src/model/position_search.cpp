@@ -118,7 +118,7 @@ struct SavedRobot {
 };
 
 /// T: targets with enough robots within their polygons; a miss adds alpha times the smallest
-/// excesses still needed to *shortfall.
+/// excesses still needed to *shortfall (shortfall nullptr: the count only; so in each term below).
 template <typename T>
 std::int64_t covered_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T alpha, T* shortfall) noexcept {
   std::int64_t covered = 0;
@@ -130,6 +130,7 @@ std::int64_t covered_term(const WorldView<T>& w, std::size_t n, const RelationVi
       ++covered;
       continue;
     }
+    if (shortfall == nullptr) continue;
     bool used[kMaxRobots] = {};  // the (need - within) smallest finite excesses, by repeated minimum
     for (std::uint32_t q = within; q < need; ++q) {
       std::size_t least = n;
@@ -154,7 +155,7 @@ std::int64_t apart_term(std::size_t n, const RelationView<T>& rel, T gamma, T* s
       const T s = rel.apart[i * rel.max_robots + j];
       if (s <= T(0)) {
         ++apart;
-      } else {
+      } else if (shortfall != nullptr) {
         *shortfall += gamma * s;
       }
     }
@@ -186,7 +187,7 @@ std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<
         const T e = rel.link[i * rel.max_robots + j];
         if (reached) {
           ++connected;
-        } else if (e < milp::infinity<T>()) {
+        } else if (shortfall != nullptr && e < milp::infinity<T>()) {
           *shortfall += beta * e;
         }
       }
@@ -216,7 +217,7 @@ std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<
       const T e = rel.link[i * rel.max_robots + j];
       if ((reached[j / 64] >> (j % 64) & 1u) != 0) {
         ++connected;
-      } else if (e < milp::infinity<T>()) {
+      } else if (shortfall != nullptr && e < milp::infinity<T>()) {
         *shortfall += beta * e;
       }
     }
@@ -234,7 +235,7 @@ std::int64_t outside_term(const WorldView<T>& w, std::size_t n, const RelationVi
       const T d = rel.depth[i * rel.max_explored + r];
       if (d <= T(0)) {
         ++outside;
-      } else {
+      } else if (shortfall != nullptr) {
         *shortfall += delta * d;
       }
     }
@@ -262,7 +263,7 @@ std::int64_t frontier_term(const WorldView<T>& w, std::size_t n, const RelationV
         any = true;
       }
     }
-    if (!in && any) *shortfall += delta * least;
+    if (!in && any && shortfall != nullptr) *shortfall += delta * least;
   }
   return gained;
 }
@@ -281,6 +282,46 @@ PositionScore<T> total(const WorldView<T>& w, const Formulation& f, std::size_t 
   s.weighted = wt.sum(covered, connected, apart, outside);
   s.shortfall = shortfall;
   return s;
+}
+
+/// The most that C, A and E can add to a score of n robots, each term at its largest (weights
+/// >= 0); -1 where a weight is negative (no bound: every position set is scored in full).
+struct TermBounds {
+  std::int64_t c = -1, a = -1, e = -1;
+};
+template <typename T>
+TermBounds term_bounds(const WorldView<T>& w, const Formulation& f, std::size_t n) noexcept {
+  const Weights& wt = f.weights;
+  if (wt.alpha < 0 || wt.beta < 0 || wt.gamma < 0 || wt.delta < 0) return TermBounds{};
+  const auto pairs = static_cast<std::int64_t>(n * (n - (n > 0 ? 1 : 0)) / 2);
+  std::int64_t e = static_cast<std::int64_t>(min_of(w.explorer_count(), n) * w.explored.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int64_t most = 0;  // robot i's most valuable frontier (it is in at most one of them)
+    for (const Frontier<T>& q : w.frontiers) {
+      if (q.robot == i && q.value > most) most = q.value;
+    }
+    e += most;
+  }
+  return TermBounds{wt.beta * pairs, wt.gamma * pairs, wt.delta * e};
+}
+
+/// Whether the position set in rel weighs less than `best` whatever its shortfall (then it cannot
+/// be better(): total() need not run), from the terms' counts in the lexicographic order T, C, A,
+/// E, each with the largest the terms after it can add.
+template <typename T>
+bool below(const WorldView<T>& w, const Formulation& f, std::size_t n, const RelationView<T>& rel, const TermBounds& b,
+           std::int64_t best) noexcept {
+  if (b.c < 0) return false;
+  const Weights& wt = f.weights;
+  std::int64_t sure = wt.alpha * covered_term(w, n, rel, T(0), static_cast<T*>(nullptr));
+  if (sure + b.c + b.a + b.e < best) return true;
+  sure += wt.beta * connected_term(n, f.hops, rel, T(0), static_cast<T*>(nullptr));
+  if (sure + b.a + b.e < best) return true;
+  sure += wt.gamma * apart_term(n, rel, T(0), static_cast<T*>(nullptr));
+  if (sure + b.e < best) return true;
+  sure += wt.delta * (outside_term(w, n, rel, T(0), static_cast<T*>(nullptr)) +
+                      frontier_term(w, n, rel, T(0), static_cast<T*>(nullptr)));
+  return sure < best;
 }
 
 /// The world fits the relation scratch, and no robot has more than kFrontiersPerRobot frontiers
@@ -317,6 +358,15 @@ PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Sp
 }
 
 template <typename T>
+bool weighs_less(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at, const RelationView<T>& rel,
+                 std::int64_t weighted) noexcept {
+  const std::size_t n = min_of(at.size(), w.robots.size());
+  if (!fits_and_index(w, n, rel)) return false;
+  for (std::size_t i = 0; i < n; ++i) fill_robot(w, at.data(), n, rel, i);
+  return below(w, f, n, rel, term_bounds(w, f, n), weighted);
+}
+
+template <typename T>
 void feasible_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, const T* lp_x,
                         Span<Point<T>> at) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
@@ -344,7 +394,8 @@ class PositionDescent {
   PositionDescent(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, Span<Point<T>> at,
                   std::uint32_t max_evaluations, const RelationView<T>& rel, PositionScore<T> start) noexcept
       : w_(w), f_(f), p_(p), at_(at), rel_(rel), n_(min_of(at.size(), w.robots.size())), explorers_(w.explorer_count()),
-        max_evaluations_(max_evaluations), best_(start), saved_{SavedRobot<T>(rel, 0), SavedRobot<T>(rel, 1)} {}
+        max_evaluations_(max_evaluations), best_(start), saved_{SavedRobot<T>(rel, 0), SavedRobot<T>(rel, 1)},
+        bounds_(term_bounds(w, f, n_)) {}
 
   /// Passes of every move until a pass improves nothing (or the budget is spent).
   void run(Descent descent) noexcept;
@@ -388,6 +439,7 @@ class PositionDescent {
   std::uint32_t accepted_ = 0;     ///< moves kept so far
   PositionScore<T> best_;
   SavedRobot<T> saved_[2];  ///< views of rel.undo's two slots
+  TermBounds bounds_;       ///< for rejecting a move from its terms' counts (below())
 };
 
 template <typename T>
@@ -404,9 +456,13 @@ bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t
     at_[j] = qj;
     fill_robot(w_, at_.data(), n_, rel_, j);
   }
-  const PositionScore<T> s = total(w_, f_, n_, rel_);
-  if (better(s, best_)) {
-    best_ = s;
+  bool keep = false;
+  if (!below(w_, f_, n_, rel_, bounds_, best_.weighted)) {  // else it weighs less: not better()
+    const PositionScore<T> s = total(w_, f_, n_, rel_);
+    keep = better(s, best_);
+    if (keep) best_ = s;
+  }
+  if (keep) {
     ++accepted_;
   } else {  // undo in reverse order: j's saved values hold i's moved ones
     if (pair) {
@@ -669,6 +725,10 @@ template PositionScore<float> score_positions(const WorldView<float>&, const For
                                               const RelationView<float>&) noexcept;
 template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&, Span<const Point<double>>,
                                                const RelationView<double>&) noexcept;
+template bool weighs_less(const WorldView<float>&, const Formulation&, Span<const Point<float>>, const RelationView<float>&,
+                          std::int64_t) noexcept;
+template bool weighs_less(const WorldView<double>&, const Formulation&, Span<const Point<double>>,
+                          const RelationView<double>&, std::int64_t) noexcept;
 template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                                 Span<Point<float>>, std::uint32_t, const RelationView<float>&,
                                                 Descent, std::uint32_t*) noexcept;

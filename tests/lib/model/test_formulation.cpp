@@ -27,6 +27,7 @@ constexpr eta::milp::Index kRows = kLargest.rows, kCols = kLargest.cols;
 constexpr std::uint32_t kNnz = kLargest.nnz;
 eta::milp::Problem<double, kRows, kCols, kNnz> g_problem;
 eta::milp::Workspace<double, kRows, kCols, kNnz, 4096> g_workspace;
+eta::model::StartWorkspace<double, kCols, kNnz, 4> g_start;  ///< the position-search cases' (one at a time)
 
 World random_world(eta::sim::SplitMix64& rng, int robots) {
   World w;
@@ -197,7 +198,7 @@ TEST_SUITE("model") {
   }
 
   TEST_CASE("position search: scores as the MILP counts, only improves, stays where robots may end") {
-    static eta::model::StartWorkspace<double, kCols, kNnz, 4> start;
+    auto& start = g_start;
     eta::sim::SplitMix64 rng{77};
     int improved = 0, restarts_gained = 0, restart_calls_gained = 0;
     for (int trial = 0; trial < 60; ++trial) {
@@ -245,6 +246,17 @@ TEST_SUITE("model") {
       };
       const auto before = eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, n), sv.relations);
       CHECK(milp_objective(at) == static_cast<double>(before.weighted));
+      // The search's early rejection says "weighs less" exactly when the score does: each of its
+      // bounds on the terms still to count holds (here and at the descent's end below, where more
+      // robots hold their relations and frontiers).
+      const auto rejects_as_scored = [&](const Point<double>* pos, std::int64_t weighted) {
+        for (const std::int64_t d : {-1000000, -1, 0, 1, 1000000}) {
+          const std::int64_t against = weighted + d;
+          CHECK(eta::model::weighs_less(wv, f, eta::Span<const Point<double>>(pos, n), sv.relations, against) ==
+                (weighted < against));
+        }
+      };
+      rejects_as_scored(at, before.weighted);
       const auto where_robots_may_end = [&](const Point<double>* pos) {
         for (std::size_t i = 0; i < n; ++i) {
           const auto& r = w.robots[i];
@@ -262,6 +274,7 @@ TEST_SUITE("model") {
       CHECK(after.weighted >= before.weighted);
       improved += after.weighted > before.weighted ? 1 : 0;
       CHECK(milp_objective(at) == static_cast<double>(after.weighted));
+      rejects_as_scored(at, after.weighted);
       where_robots_may_end(at);
       // Deterministic: the same start gives the same bits.
       const auto twice = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(again, n), 400, sv.relations);
@@ -413,6 +426,39 @@ TEST_SUITE("model") {
       CHECK(eta::model::apart_shortfall(at[0], at[1], 2.0) <= 0);
       CHECK(s.weighted == eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, 2), relations.view()).weighted);
     }
+  }
+
+  TEST_CASE("position search: its early rejection holds for any weights >= 0, and is off with a negative weight") {
+    auto& start = g_start;
+    eta::sim::SplitMix64 rng{91};
+    int rejected = 0;
+    for (int trial = 0; trial < 40; ++trial) {
+      const int robots = 2 + trial % 3;
+      const World w = random_world(rng, robots);
+      const auto wv = eta::model::view(w);
+      const auto n = static_cast<std::size_t>(robots);
+      // Other orders than the lexicographic one (E above C, weights of one), and one weight < 0.
+      for (const eta::model::Weights weights : {eta::model::Weights{1000000, 1, 1000, 10}, eta::model::Weights{1, 1, 1, 1},
+                                                eta::model::Weights{1000, -1, 10, 1}}) {
+        auto p = g_problem.view();
+        eta::model::Formulation f;
+        REQUIRE(eta::model::build_formulation(wv, weights, p, f) == eta::Status::Ok);
+        auto sv = start.view();
+        REQUIRE(eta::model::index_columns(p, f, wv, sv));
+        Point<double> at[4];
+        for (std::size_t i = 0; i < n; ++i) at[i] = w.robots[i].pos;
+        (void)eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, n), 200, sv.relations);
+        const auto s = eta::model::score_positions(wv, f, eta::Span<const Point<double>>(at, n), sv.relations);
+        CAPTURE(trial);
+        CAPTURE(weights.beta);
+        for (const std::int64_t d : {-5000, -1, 0, 1, 5000}) {
+          const bool less = eta::model::weighs_less(wv, f, eta::Span<const Point<double>>(at, n), sv.relations, s.weighted + d);
+          CHECK(less == (weights.beta >= 0 && d > 0));
+          rejected += less ? 1 : 0;
+        }
+      }
+    }
+    CHECK(rejected > 0);
   }
 
   TEST_CASE("position search: a world larger than the relation scratch is refused, positions untouched") {

@@ -124,6 +124,15 @@ template <typename T>
 PositionScore<T> score_positions(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at,
                                  const RelationView<T>& rel) noexcept;
 
+/// The search's test for rejecting a move before total() (fills rel as score_positions() does):
+/// true only when positions `at` weigh less than `weighted` whatever their shortfall, from the
+/// terms' counts in the order T, C, A, E, each with the most the terms after it can add. With
+/// f's weights all >= 0 that is exactly when score_positions(...).weighted < weighted; with a
+/// negative weight never. False when w does not fit rel.
+template <typename T>
+bool weighs_less(const WorldView<T>& w, const Formulation& f, Span<const Point<T>> at, const RelationView<T>& rel,
+                 std::int64_t weighted) noexcept;
+
 /// Improves `at` in place (robots whose columns p bounds to one point do not move) within at
 /// most max(2, max_evaluations) scorings; adds the scorings spent to *scorings when given.
 /// @pre at holds a position per robot of w, each inside its columns' bounds. @return the score
@@ -160,6 +169,10 @@ extern template PositionScore<float> score_positions(const WorldView<float>&, co
                                                      Span<const Point<float>>, const RelationView<float>&) noexcept;
 extern template PositionScore<double> score_positions(const WorldView<double>&, const Formulation&,
                                                       Span<const Point<double>>, const RelationView<double>&) noexcept;
+extern template bool weighs_less(const WorldView<float>&, const Formulation&, Span<const Point<float>>,
+                                 const RelationView<float>&, std::int64_t) noexcept;
+extern template bool weighs_less(const WorldView<double>&, const Formulation&, Span<const Point<double>>,
+                                 const RelationView<double>&, std::int64_t) noexcept;
 extern template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&,
                                                        const milp::ProblemView<float>&, Span<Point<float>>, std::uint32_t,
                                                        const RelationView<float>&, Descent, std::uint32_t*) noexcept;
