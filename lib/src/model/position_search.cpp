@@ -60,23 +60,41 @@ bool clear_of_obstacles(const WorldView<T>& w, const Point<T>& q) noexcept {
 
 namespace {
 
-/// Recomputes every relation value of robot i (its row and column of the pair tables).
+// A robot's relation values, in the order the search's early rejection reads them (T, C, the
+// rest): its targets, its links, then its apart pairs, explored rectangles and frontiers.
 template <typename T>
-void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel,
-                std::size_t i) noexcept {
+void fill_cover(const WorldView<T>& w, const Point<T>* at, const RelationView<T>& rel, std::size_t i) noexcept {
   const Robot<T>& a = w.robots[i];
   for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = within_excess(at[i], w.targets[k].pos, a.sensing);
+}
+template <typename T>
+void fill_links(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
+  const Robot<T>& a = w.robots[i];
   for (std::size_t j = 0; j < n; ++j) {
     if (j == i) continue;
-    const Robot<T>& b = w.robots[j];
-    rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = within_excess(at[i], at[j], min_of(a.comm, b.comm));
-    rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], a.sensing + b.sensing);
+    rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = within_excess(at[i], at[j], min_of(a.comm, w.robots[j].comm));
+  }
+}
+template <typename T>
+void fill_rest(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
+  const Robot<T>& a = w.robots[i];
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j == i) continue;
+    rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], a.sensing + w.robots[j].sensing);
   }
   for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = outside_depth(at[i], w.explored[r], false);
   const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
   for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) {
     rel.inside[mine[k]] = inside_excess(at[i], w.frontiers[mine[k]].square());
   }
+}
+/// Recomputes every relation value of robot i (its row and column of the pair tables).
+template <typename T>
+void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel,
+                std::size_t i) noexcept {
+  fill_cover(w, at, rel, i);
+  fill_links(w, at, n, rel, i);
+  fill_rest(w, at, n, rel, i);
 }
 
 /// The values fill_robot() writes for robot i, saved to undo a rejected move: a view of one of
@@ -117,10 +135,13 @@ struct SavedRobot {
   }
 };
 
+// The terms below are inlined into their two callers, total() and below()'s steps, so that a
+// scoring stays one frame deep (the M4 stack bound).
+
 /// T: targets with enough robots within their polygons; a miss adds alpha times the smallest
 /// excesses still needed to *shortfall (shortfall nullptr: the count only; so in each term below).
 template <typename T>
-std::int64_t covered_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T alpha, T* shortfall) noexcept {
+__attribute__((always_inline)) inline std::int64_t covered_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T alpha, T* shortfall) noexcept {
   std::int64_t covered = 0;
   for (std::size_t k = 0; k < w.targets.size(); ++k) {
     std::uint32_t within = 0;
@@ -148,7 +169,7 @@ std::int64_t covered_term(const WorldView<T>& w, std::size_t n, const RelationVi
 
 /// A: pairs whose discs are apart; the others add gamma times their shortfall.
 template <typename T>
-std::int64_t apart_term(std::size_t n, const RelationView<T>& rel, T gamma, T* shortfall) noexcept {
+__attribute__((always_inline)) inline std::int64_t apart_term(std::size_t n, const RelationView<T>& rel, T gamma, T* shortfall) noexcept {
   std::int64_t apart = 0;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
@@ -167,7 +188,8 @@ std::int64_t apart_term(std::size_t n, const RelationView<T>& rel, T gamma, T* s
 /// the planner's default: a link or a common neighbour, one AND per pair; else from each robot
 /// `hops` levels of breadth-first search); the others add beta times their link excess.
 template <typename T>
-std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<T>& rel, T beta, T* shortfall) noexcept {
+__attribute__((always_inline)) inline std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<T>& rel, T beta,
+                                                                  T* shortfall) noexcept {
   std::int64_t connected = 0;
   constexpr std::size_t kWords = (kMaxRobots + 63) / 64;
   std::uint64_t adj[kMaxRobots][kWords] = {};
@@ -227,7 +249,7 @@ std::int64_t connected_term(std::size_t n, std::size_t hops, const RelationView<
 
 /// E: explorer-rectangle pairs with the robot outside; the others add delta times their depth.
 template <typename T>
-std::int64_t outside_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T delta, T* shortfall) noexcept {
+__attribute__((always_inline)) inline std::int64_t outside_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T delta, T* shortfall) noexcept {
   std::int64_t outside = 0;
   const std::size_t explorers = min_of(w.explorer_count(), n);
   for (std::size_t i = 0; i < explorers; ++i) {
@@ -246,7 +268,7 @@ std::int64_t outside_term(const WorldView<T>& w, std::size_t n, const RelationVi
 /// E, new ground: the values of the frontiers whose robot ends in them; a robot in none adds
 /// delta times its least excess.
 template <typename T>
-std::int64_t frontier_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T delta, T* shortfall) noexcept {
+__attribute__((always_inline)) inline std::int64_t frontier_term(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, T delta, T* shortfall) noexcept {
   std::int64_t gained = 0;
   for (std::size_t i = 0; i < n; ++i) {
     bool in = false, any = false;
@@ -307,21 +329,43 @@ TermBounds term_bounds(const WorldView<T>& w, const Formulation& f, std::size_t 
 
 /// Whether the position set in rel weighs less than `best` whatever its shortfall (then it cannot
 /// be better(): total() need not run), from the terms' counts in the lexicographic order T, C, A,
-/// E, each with the largest the terms after it can add.
+/// E, each with the largest the terms after it can add; in three steps, each reading only the
+/// relation values fill_cover(), fill_links() and fill_rest() write (a search fills the next ones
+/// only while the answer is no). `sure`: the weight counted so far. Not inlined: their frames and
+/// total()'s are never on the stack together (the M4 stack bound).
+template <typename T>
+__attribute__((noinline)) bool below_after_t(const WorldView<T>& w, const Formulation& f, std::size_t n,
+                                             const RelationView<T>& rel, const TermBounds& b, std::int64_t best,
+                                             std::int64_t* sure) noexcept {
+  if (b.c < 0) return false;
+  *sure = f.weights.alpha * covered_term(w, n, rel, T(0), static_cast<T*>(nullptr));
+  return *sure + b.c + b.a + b.e < best;
+}
+template <typename T>
+__attribute__((noinline)) bool below_after_c(const Formulation& f, std::size_t n, const RelationView<T>& rel,
+                                             const TermBounds& b, std::int64_t best, std::int64_t* sure) noexcept {
+  if (b.c < 0) return false;
+  *sure += f.weights.beta * connected_term(n, f.hops, rel, T(0), static_cast<T*>(nullptr));
+  return *sure + b.a + b.e < best;
+}
+template <typename T>
+__attribute__((noinline)) bool below_after_rest(const WorldView<T>& w, const Formulation& f, std::size_t n,
+                                                const RelationView<T>& rel, const TermBounds& b, std::int64_t best,
+                                                std::int64_t* sure) noexcept {
+  if (b.c < 0) return false;
+  *sure += f.weights.gamma * apart_term(n, rel, T(0), static_cast<T*>(nullptr));
+  if (*sure + b.e < best) return true;
+  *sure += f.weights.delta * (outside_term(w, n, rel, T(0), static_cast<T*>(nullptr)) +
+                              frontier_term(w, n, rel, T(0), static_cast<T*>(nullptr)));
+  return *sure < best;
+}
+/// All three steps on relations filled in full.
 template <typename T>
 bool below(const WorldView<T>& w, const Formulation& f, std::size_t n, const RelationView<T>& rel, const TermBounds& b,
            std::int64_t best) noexcept {
-  if (b.c < 0) return false;
-  const Weights& wt = f.weights;
-  std::int64_t sure = wt.alpha * covered_term(w, n, rel, T(0), static_cast<T*>(nullptr));
-  if (sure + b.c + b.a + b.e < best) return true;
-  sure += wt.beta * connected_term(n, f.hops, rel, T(0), static_cast<T*>(nullptr));
-  if (sure + b.a + b.e < best) return true;
-  sure += wt.gamma * apart_term(n, rel, T(0), static_cast<T*>(nullptr));
-  if (sure + b.e < best) return true;
-  sure += wt.delta * (outside_term(w, n, rel, T(0), static_cast<T*>(nullptr)) +
-                      frontier_term(w, n, rel, T(0), static_cast<T*>(nullptr)));
-  return sure < best;
+  std::int64_t sure = 0;
+  return below_after_t(w, f, n, rel, b, best, &sure) || below_after_c(f, n, rel, b, best, &sure) ||
+         below_after_rest(w, f, n, rel, b, best, &sure);
 }
 
 /// The world fits the relation scratch, and no robot has more than kFrontiersPerRobot frontiers
@@ -449,28 +493,40 @@ bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t
   if (!clear_of_obstacles(w_, qi) || (pair && !clear_of_obstacles(w_, qj))) return true;
   const Point<T> oi = at_[i], oj = pair ? at_[j] : Point<T>{};
   saved_[0].save(w_, n_, rel_, i);
+  if (pair) saved_[1].save(w_, n_, rel_, j);  // before either moves: every saved value is from before
   at_[i] = qi;
-  fill_robot(w_, at_.data(), n_, rel_, i);
-  if (pair) {
-    saved_[1].save(w_, n_, rel_, j);
-    at_[j] = qj;
-    fill_robot(w_, at_.data(), n_, rel_, j);
+  if (pair) at_[j] = qj;
+  // The relation values in below()'s order; a set that must weigh less than the best is rejected
+  // before the next ones are computed.
+  std::int64_t sure = 0;
+  fill_cover(w_, at_.data(), rel_, i);
+  if (pair) fill_cover(w_, at_.data(), rel_, j);
+  bool less = below_after_t(w_, f_, n_, rel_, bounds_, best_.weighted, &sure);
+  if (!less) {
+    fill_links(w_, at_.data(), n_, rel_, i);
+    if (pair) fill_links(w_, at_.data(), n_, rel_, j);
+    less = below_after_c(f_, n_, rel_, bounds_, best_.weighted, &sure);
+  }
+  if (!less) {
+    fill_rest(w_, at_.data(), n_, rel_, i);
+    if (pair) fill_rest(w_, at_.data(), n_, rel_, j);
+    less = below_after_rest(w_, f_, n_, rel_, bounds_, best_.weighted, &sure);
   }
   bool keep = false;
-  if (!below(w_, f_, n_, rel_, bounds_, best_.weighted)) {  // else it weighs less: not better()
+  if (!less) {  // else it weighs less: not better()
     const PositionScore<T> s = total(w_, f_, n_, rel_);
     keep = better(s, best_);
     if (keep) best_ = s;
   }
   if (keep) {
     ++accepted_;
-  } else {  // undo in reverse order: j's saved values hold i's moved ones
+  } else {
+    at_[i] = oi;
+    saved_[0].restore(w_, n_, rel_, i);
     if (pair) {
       at_[j] = oj;
       saved_[1].restore(w_, n_, rel_, j);
     }
-    at_[i] = oi;
-    saved_[0].restore(w_, n_, rel_, i);
   }
   return ++evaluations_ < max_evaluations_;
 }
