@@ -76,7 +76,7 @@ struct Variant {
   std::uint64_t pivots = 0, variant_pivots = 0, scorings = 0, variant_scorings = 0, nodes_run = 0, variant_nodes = 0;
 };
 
-/// The planner's objective a and the variant's b agree (the scale of CBC's check).
+/// Objective b equals reference a: within 1e-6 of |a| (at least 1). Every comparison here uses it.
 bool same_objective(double a, double b) { return std::fabs(a - b) <= 1e-6 * std::max(1.0, std::fabs(a)); }
 
 /// One plan() solve into the variant's tally.
@@ -168,10 +168,9 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
       const double scale = std::max(1.0, std::fabs(c.objective));
       loss = (c.objective - g.objective) / scale;
       t.losses.push_back(loss);
-      const bool same = std::fabs(c.objective - g.objective) <= 1e-6 * scale;
+      const bool same = same_objective(c.objective, g.objective);
       t.optimal += same ? 1 : 0;
-      if (g.compare.solved && eta::milp::has_solution(g.compare.status) &&
-          std::fabs(c.objective - g.compare.objective) <= 1e-6 * scale) {
+      if (g.compare.solved && eta::milp::has_solution(g.compare.status) && same_objective(c.objective, g.compare.objective)) {
         ++t.variant_optimal;
       }
       if (!same && eta_t == cbc_t) {
@@ -183,7 +182,7 @@ std::string compare_one(const eta::sim::GroupSolve& g, const std::filesystem::pa
           ++t.missed_e;
         }
       }
-      if (r.status == eta::milp::MilpStatus::Optimal && std::fabs(r.objective - c.objective) <= 1e-6 * scale) ++t.generic_same;
+      if (r.status == eta::milp::MilpStatus::Optimal && same_objective(c.objective, r.objective)) ++t.generic_same;
       if (r.status == eta::milp::MilpStatus::Optimal) {
         ++t.generic_proven;
         t.generic_total += generic_s;

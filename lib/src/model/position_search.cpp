@@ -315,15 +315,8 @@ template <typename T>
 TermBounds term_bounds(const WorldView<T>& w, const Formulation& f, std::size_t n) noexcept {
   const Weights& wt = f.weights;
   if (wt.alpha < 0 || wt.beta < 0 || wt.gamma < 0 || wt.delta < 0) return TermBounds{};
-  const auto pairs = static_cast<std::int64_t>(n * (n - (n > 0 ? 1 : 0)) / 2);
-  std::int64_t e = static_cast<std::int64_t>(min_of(w.explorer_count(), n) * w.explored.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    std::int64_t most = 0;  // robot i's most valuable frontier (it is in at most one of them)
-    for (const Frontier<T>& q : w.frontiers) {
-      if (q.robot == i && q.value > most) most = q.value;
-    }
-    e += most;
-  }
+  const auto pairs = static_cast<std::int64_t>(n > 1 ? n * (n - 1) / 2 : 0);
+  const auto e = static_cast<std::int64_t>(min_of(w.explorer_count(), n) * w.explored.size() + frontier_most(w));
   return TermBounds{wt.beta * pairs, wt.gamma * pairs, wt.delta * e};
 }
 
