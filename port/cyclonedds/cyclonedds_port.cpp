@@ -30,7 +30,11 @@ Status dds_port_init(void* ctx) noexcept {
   if (pp < 0) return fail(p, pp);
   p.participant = pp;
   dds_qos_t* qos = dds_create_qos();
-  dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  if (p.reliable) {
+    dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  } else {
+    dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+  }
   dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, kHistoryDepth);
   dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);

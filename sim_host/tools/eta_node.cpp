@@ -102,6 +102,7 @@ class NodePort {
 #if ETA_HAVE_CYCLONEDDS
     dds_.self_id = me;
     dds_.domain_id = static_cast<std::uint32_t>(a.flags.dds_domain);
+    dds_.reliable = a.flags.lockstep;  // lock step waits for every frame sent: none may be lost
     radio_ = eta::port::dds_radio(dds_);
     *code = 1;
     if (radio_.ops->init(radio_.ctx) != eta::Status::Ok) {

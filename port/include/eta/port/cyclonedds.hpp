@@ -3,7 +3,8 @@
 // (port/cyclonedds/eta_frame.idl). Every robot writes its own instance (key = its id) and reads
 // every other instance; a frame for another robot (dest neither self nor kBroadcastId) is
 // skipped. Discovery, transport and QoS are DDS's; the QoS (reader and writer alike):
-//   reliability BEST_EFFORT   a lost sample stays lost, as on a radio (the planner expects loss)
+//   reliability BEST_EFFORT   a lost sample stays lost, as on a radio (the planner expects loss);
+//                             RELIABLE with DdsPort::reliable (lock step counts every frame sent)
 //   durability VOLATILE       no history for late joiners: a frame is for its period only
 //   history KEEP_LAST 32      per sender: a reader that falls more than 32 frames of one sender
 //                             behind loses the oldest (a period sends about 6)
@@ -33,6 +34,10 @@ struct DdsStats {
 struct DdsPort {
   std::uint16_t self_id = 0;
   std::uint32_t domain_id = 0;
+  /// RELIABLE instead of BEST_EFFORT, reader and writer (every robot of a team alike): a run that
+  /// must see every frame sent, such as eta_node --lockstep, where a sample lost on a loaded
+  /// machine would stall the phase.
+  bool reliable = false;
   std::int32_t participant = 0, topic = 0, reader = 0, writer = 0;  ///< dds_entity_t handles (0: none)
   DdsStats stats{};
 };
