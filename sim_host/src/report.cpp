@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "eta/sim/truth.hpp"
 #include "eta/wire/codec.hpp"
 
 namespace eta::sim {
@@ -284,6 +285,7 @@ void write_json(const RunReport& r, std::ostream& os) {
       for (const auto& t : r.scenario->targets) periods += t.exists(step) ? 1 : 0;
     }
     j["target_periods"] = periods;
+    j["target_periods_reachable"] = reachable_target_periods(*r.scenario, r.options.steps);
   }
   j["trace_hash"] = hex(r.trace_hash);
   bool partial = false;

@@ -71,6 +71,34 @@ void Truth::sweep(const Rect2d& r) {
   }
 }
 
+double dist_to_l1_disc(const Point2d& p, const Point2d& c, double r) {
+  // By symmetry in the quadrant a, b >= 0: the nearest point is on the edge x + y = r (its
+  // foot when that lies between the corners (r, 0) and (0, r), else the nearer corner).
+  const double a = std::abs(p.x - c.x), b = std::abs(p.y - c.y);
+  if (a + b <= r) return 0.0;
+  if (r <= 0) return std::hypot(a, b);
+  const double fx = (a - b + r) / 2;
+  if (fx >= 0 && fx <= r) return (a + b - r) / std::sqrt(2.0);
+  return fx > r ? std::hypot(a - r, b) : std::hypot(a, b - r);
+}
+
+long reachable_target_periods(const Scenario& s, int steps) {
+  long periods = 0;
+  for (int step = 1; step <= steps; ++step) {
+    for (const ScenarioTarget& t : s.targets) {
+      if (!t.exists(step)) continue;
+      const Point2d at = t.at((step - 1) * s.tau, s.tau);
+      for (const ScenarioRobot& r : s.robots) {
+        if (dist_to_l1_disc(at, r.start, r.speed * s.tau * (step - 1)) <= r.sensing) {
+          ++periods;
+          break;
+        }
+      }
+    }
+  }
+  return periods;
+}
+
 bool Truth::senses(std::size_t i, const ScenarioTarget& t, int step) const {
   return t.exists(step) && dist(pos[i], t.at((step - 1) * s.tau, s.tau)) <= s.robots[i].sensing;
 }

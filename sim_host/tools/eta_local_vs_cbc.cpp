@@ -63,14 +63,17 @@ struct Tally {
 
 /// --compare-*: the tuning changes, and the variant against the run on the plan() solves.
 struct Variant {
-  int restarts = -1, restart_calls = -1, evaluations = -1, nodes = -1, improve = -1;  ///< -1: the run's
-  bool any() const { return restarts >= 0 || restart_calls >= 0 || evaluations >= 0 || nodes >= 0 || improve >= 0; }
+  int restarts = -1, restart_calls = -1, evaluations = -1, nodes = -1, improve = -1, heuristic_period = -1;  ///< -1: the run's
+  bool any() const {
+    return restarts >= 0 || restart_calls >= 0 || evaluations >= 0 || nodes >= 0 || improve >= 0 || heuristic_period >= 0;
+  }
   void apply(eta::planner::PlannerTuning& t) const {
     if (restarts >= 0) t.search_restarts = static_cast<std::uint8_t>(restarts);
     if (restart_calls >= 0) t.search_restart_calls = static_cast<std::uint8_t>(restart_calls);
     if (evaluations >= 0) t.search_evaluations = static_cast<std::uint32_t>(evaluations);
     if (nodes >= 0) t.solver.max_nodes = static_cast<std::uint32_t>(nodes);
     if (improve >= 0) t.solver.improve_incumbent = improve != 0;
+    if (heuristic_period >= 0) t.solver.heuristic_period = static_cast<std::uint32_t>(heuristic_period);
   }
   int paired = 0, better = 0, worse = 0, same = 0, unsolved = 0;
   std::uint64_t pivots = 0, variant_pivots = 0, scorings = 0, variant_scorings = 0, nodes_run = 0, variant_nodes = 0;
@@ -270,6 +273,9 @@ int main(int argc, char** argv) {
   cl.integer("--compare-evaluations", &variant.evaluations, 0, 100000000,
              "paired comparison: the variant's PlannerTuning::search_evaluations");
   cl.integer("--compare-nodes", &variant.nodes, 1, 10000000, "paired comparison: the variant's node limit");
+  cl.integer("--compare-heuristic-period", &variant.heuristic_period, 1, 10000000,
+             "paired comparison: the variant's tuning.solver.heuristic_period (the position search at the root and "
+             "every N-th node)");
   cl.integer("--compare-improve", &variant.improve, 0, 1,
              "paired comparison: the variant's tuning.solver.improve_incumbent (0 or 1)");
   bool no_cbc = false;

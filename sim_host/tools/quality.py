@@ -64,6 +64,7 @@ def run(sim, scenario, method, periods, rounds, out, cgo_nodes=300, reference=Fa
     b = d["box"]
     m = d["methods"][0]
     m["target_periods"] = d["target_periods"]
+    m["target_periods_reachable"] = d["target_periods_reachable"]
     return m, warnings, (b[2] - b[0]) * (b[3] - b[1])
 
 
@@ -95,6 +96,12 @@ def tables(result):
                  % (c["nodes"], c["proven"], c["solves"], c["t_proven"], 100.0 * c["t_proven"] / max(1, c["solves"]), c["no_incumbent"],
                     "%.2g" % c["gap_median"] if c["gap_median"] is not None else "-",
                     "%.2g" % c["gap_max"] if c["gap_max"] is not None else "-"))
+    lines.append("")
+    k = result["known_ceiling"]
+    lines.append("No method can know more than %d of the %d target-periods (%.1f%%): those where the target is within some robot's "
+                 "sensing range of a point the robot could reach from its start at its speed (L1, obstacles ignored), as an oracle "
+                 "that knows where every target goes would (eta_sim's target_periods_reachable)."
+                 % (k["reachable"], k["target_periods"], 100.0 * k["reachable"] / max(1, k["target_periods"])))
     lines.append("")
     lines.append("| exchange rounds (target assignment) | covered | scenarios covering more / fewer than with 1 round | known | team objective (exact evaluator, sum) | scenarios higher / lower than with 1 round | new ground: covered | more / fewer | known | team objective | higher / lower |")
     lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -163,6 +170,7 @@ def main():
     cgo_t_proven = 0     # ... whose covered-target level is proven
     cgo_no_incumbent = 0
     per_scenario = []
+    ceiling = {"target_periods": 0, "reachable": 0}  # the most any method could know (eta_sim's target_periods_reachable)
     for seed in range(1, a.seeds + 1):
         sc = "random:%d" % seed
         row = {"scenario": sc}
@@ -172,6 +180,9 @@ def main():
             t["covered"] += sum(r["covered"])
             t["known"] += sum(r["known"])
             t["target_periods"] += r["target_periods"]
+            if m == METHODS[0]:
+                ceiling["target_periods"] += r["target_periods"]
+                ceiling["reachable"] += r["target_periods_reachable"]
             t["connected"] += sum(r["connected"])
             t["apart"] += sum(r["apart"])
             t["outside"] += sum(r["outside"])
@@ -236,7 +247,7 @@ def main():
         print("quality: rounds %d done (%.0f s)" % (rr, time.monotonic() - t0), file=sys.stderr)
     result = {"seeds": a.seeds, "periods": a.periods, "seconds": round(time.monotonic() - t0, 1), "methods": {}, "rounds": rounds,
               "rounds_new_ground": rounds_new_ground,
-              "convergence": conv, "periods_measured": len(within),
+              "convergence": conv, "periods_measured": len(within), "known_ceiling": ceiling,
               "per_scenario": per_scenario}
     cgo = totals["cgo"]
     cgo_proven = cgo["status"].get("optimal", 0)

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -12,6 +13,7 @@
 #include "eta/sim/report.hpp"
 #include "eta/sim/scenario.hpp"
 #include "eta/sim/simulator.hpp"
+#include "eta/sim/truth.hpp"
 #include "eta/wire/codec.hpp"
 
 using namespace eta::sim;
@@ -195,6 +197,46 @@ TEST_SUITE("sim") {
     REQUIRE(run_method(s, Method::IntDirTgt, cut, c) == "");
     CHECK(c.violations == 0);
     CHECK(c.link_total.delivered == 0);
+  }
+
+  TEST_CASE("the known ceiling: the target-periods some robot could sense, never fewer than a run knows") {
+    // The distance to an L1 disc: inside, off a corner along an axis, off an edge, off a corner.
+    CHECK(dist_to_l1_disc({1, 0.5}, {0, 0}, 2) == 0.0);
+    CHECK(dist_to_l1_disc({5, 0}, {0, 0}, 2) == doctest::Approx(3.0));
+    CHECK(dist_to_l1_disc({3, 3}, {1, 1}, 2) == doctest::Approx(std::sqrt(2.0)));
+    CHECK(dist_to_l1_disc({-5, 1}, {0, 0}, 2) == doctest::Approx(std::hypot(3.0, 1.0)));
+    CHECK(dist_to_l1_disc({0, -4}, {0, 0}, 0) == doctest::Approx(4.0));
+    // One robot 1 m per period from a still target 5 m away, sensing 1 m: it can sense it from
+    // step 5 on (4 periods of motion), so 4 of steps 1..8; a target that leaves before step 5
+    // never counts.
+    Scenario far;
+    REQUIRE(parse_scenario("eta-scenario 1\nbox -10 -10 10 10\ntau 1\nk 4\nrobot 0 0 0 1 1 3\n"
+                           "target 1 1 0 1 - 5 0\ntarget 2 1 0 1 5 0 5\n",
+                           far) == "");
+    CHECK(reachable_target_periods(far, 8) == 4);
+    CHECK(reachable_target_periods(far, 4) == 0);
+    // Generated worlds: no method knows more than the ceiling, which is at most the target-periods.
+    for (const char* spec : {"random:3", "random:7:layout=clustered"}) {
+      CAPTURE(spec);
+      Scenario s;
+      REQUIRE(load_scenario_arg(spec, s) == "");
+      SimOptions o;
+      o.steps = 6;
+      long periods = 0, known = 0;
+      for (int step = 1; step <= o.steps; ++step) {
+        for (const auto& t : s.targets) periods += t.exists(step) ? 1 : 0;
+      }
+      const long ceiling = reachable_target_periods(s, o.steps);
+      CHECK(ceiling <= periods);
+      for (Method m : {Method::IntDirTgt, Method::Cgo}) {
+        MethodResult r;
+        REQUIRE(run_method(s, m, o, r) == "");
+        known = 0;
+        for (const StepRecord& st : r.steps) known += st.known;
+        CHECK(known <= ceiling);
+      }
+      CHECK(ceiling > 0);
+    }
   }
 
   TEST_CASE("CGO: a group of ETA_MAX_ROBOTS robots is one MILP and one that does not fit is a warning and a marked step and a status") {

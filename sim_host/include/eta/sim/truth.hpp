@@ -95,6 +95,15 @@ struct Truth {
   int violations(std::size_t i, const Point2d& before);
 };
 
+/// Euclidean distance [m] from p to the L1 disc of radius r around c (0 inside it).
+double dist_to_l1_disc(const Point2d& p, const Point2d& c, double r);
+/// The most target-periods any planner could know in steps 1..steps: a target counts in a step
+/// when it exists and some robot could sense it there (Truth::senses()) from a point within
+/// (step - 1) motion budgets (L1, Truth::budget()) of its start. Obstacles, the box and the
+/// other targets are ignored and one robot may count for many targets, so no run knows more
+/// (quality.py's "known ceiling").
+long reachable_target_periods(const Scenario& s, int steps);
+
 /// Metrics of the configuration after step `step` (targets at step * tau, the end of the step),
 /// with tr.pos the positions after the move. known[k]: target k sensed by someone this step.
 void score_step(Truth& tr, int step, const std::vector<bool>& known, StepRecord& rec);
