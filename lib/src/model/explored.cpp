@@ -158,13 +158,6 @@ void grid_age(GridView<T> g) noexcept {
 }
 
 template <typename T>
-std::uint8_t grid_age_at(GridView<T> g, std::size_t x, std::size_t y) noexcept {
-  if (g.ages == nullptr || g.n == 0 || x >= g.n || y >= g.n) return kMaxCellAge;
-  const std::size_t k = y * g.n + x;
-  return static_cast<std::uint8_t>((k & 1) != 0 ? g.ages[k >> 1] >> 4 : g.ages[k >> 1] & 0x0Fu);
-}
-
-template <typename T>
 std::size_t grid_extract(GridView<T> g, const Rect<T>& window, std::size_t max, Rect<T>* out) noexcept {
   if (!laid(g) || !finite(window.lo.x) || !finite(window.lo.y) || !finite(window.hi.x) || !finite(window.hi.y)) return 0;
   const Rect<T>& b = *g.box;
@@ -222,7 +215,6 @@ std::size_t grid_extract(GridView<T> g, const Rect<T>& window, std::size_t max, 
   template std::size_t grid_explored_cells(GridView<T>) noexcept;                       \
   template bool grid_explored_at(GridView<T>, const Point<T>&) noexcept;                \
   template void grid_age(GridView<T>) noexcept;                                         \
-  template std::uint8_t grid_age_at(GridView<T>, std::size_t, std::size_t) noexcept;    \
   template std::size_t grid_extract(GridView<T>, const Rect<T>&, std::size_t, Rect<T>*) noexcept;
 ETA_GRID_INSTANTIATE(float)
 ETA_GRID_INSTANTIATE(double)

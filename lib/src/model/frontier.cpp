@@ -49,13 +49,27 @@ T disc_gain(GridView<T> g, const Disc<T>& d, Span<const Disc<T>> claimed) noexce
   const std::size_t x0 = fx0 <= T(0) ? 0 : static_cast<std::size_t>(fx0), y0 = fy0 <= T(0) ? 0 : static_cast<std::size_t>(fy0);
   const std::size_t x1 = fx1 >= top ? g.n : static_cast<std::size_t>(fx1) + 1, y1 = fy1 >= top ? g.n : static_cast<std::size_t>(fy1) + 1;
   const T r2 = d.radius * d.radius;
+  // The claims that can hold a cell centre of this disc (their discs meet its box grown by a
+  // cell): the others are never tested per cell. Claims beyond kNearClaims: all are tested.
+  constexpr std::size_t kNearClaims = 2 * kMaxRobots;
+  Disc<T> near[kNearClaims];
+  std::size_t nn = 0;
+  Span<const Disc<T>> tested = claimed;
+  if (claimed.size() <= kNearClaims) {
+    for (const Disc<T>& c : claimed) {
+      const T reach_x = c.radius + d.radius + cw, reach_y = c.radius + d.radius + ch;
+      const T ox = c.centre.x - d.centre.x, oy = c.centre.y - d.centre.y;
+      if ((ox < T(0) ? -ox : ox) <= reach_x && (oy < T(0) ? -oy : oy) <= reach_y) near[nn++] = c;
+    }
+    tested = Span<const Disc<T>>(near, nn);
+  }
   std::uint32_t sum = 0;
   for (std::size_t y = y0; y < y1; y += stride) {
     const T cy = b.lo.y + (static_cast<T>(y) + T(0.5)) * ch;
     for (std::size_t x = x0; x < x1; x += stride) {
       const Point<T> c{b.lo.x + (static_cast<T>(x) + T(0.5)) * cw, cy};
       const T dx = c.x - d.centre.x, dy = c.y - d.centre.y;
-      if (dx * dx + dy * dy > r2 || claimed_at(c, claimed)) continue;
+      if (dx * dx + dy * dy > r2 || claimed_at(c, tested)) continue;
       sum += grid_age_at(g, x, y);
     }
   }

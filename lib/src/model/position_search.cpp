@@ -64,28 +64,36 @@ namespace {
 // rest): its targets, its links, then its apart pairs, explored rectangles and frontiers.
 template <typename T>
 void fill_cover(const WorldView<T>& w, const Point<T>* at, const RelationView<T>& rel, std::size_t i) noexcept {
-  const Robot<T>& a = w.robots[i];
-  for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = within_excess(at[i], w.targets[k].pos, a.sensing);
+  // Raw pointers in the loops below: the indices are in range by their bounds (Span's checked
+  // operator[] costs a compare per access in the search's innermost loops).
+  const T sensing = w.robots[i].sensing;
+  const Target<T>* targets = w.targets.data();
+  T* cover = rel.cover + i * rel.max_targets;
+  for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = within_excess(at[i], targets[k].pos, sensing);
 }
 template <typename T>
 void fill_links(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
-  const Robot<T>& a = w.robots[i];
+  const Robot<T>* robots = w.robots.data();
+  const T comm = robots[i].comm;
   for (std::size_t j = 0; j < n; ++j) {
     if (j == i) continue;
-    rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = within_excess(at[i], at[j], min_of(a.comm, w.robots[j].comm));
+    rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = within_excess(at[i], at[j], min_of(comm, robots[j].comm));
   }
 }
 template <typename T>
 void fill_rest(const WorldView<T>& w, const Point<T>* at, std::size_t n, const RelationView<T>& rel, std::size_t i) noexcept {
-  const Robot<T>& a = w.robots[i];
+  const Robot<T>* robots = w.robots.data();
+  const T sensing = robots[i].sensing;
   for (std::size_t j = 0; j < n; ++j) {
     if (j == i) continue;
-    rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], a.sensing + w.robots[j].sensing);
+    rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart_shortfall(at[i], at[j], sensing + robots[j].sensing);
   }
-  for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = outside_depth(at[i], w.explored[r], false);
+  const Rect<T>* explored = w.explored.data();
+  for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = outside_depth(at[i], explored[r], false);
   const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
+  const Frontier<T>* frontiers = w.frontiers.data();
   for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) {
-    rel.inside[mine[k]] = inside_excess(at[i], w.frontiers[mine[k]].square());
+    rel.inside[mine[k]] = inside_excess(at[i], frontiers[mine[k]].square());
   }
 }
 /// Recomputes every relation value of robot i (its row and column of the pair tables).
@@ -99,6 +107,8 @@ void fill_robot(const WorldView<T>& w, const Point<T>* at, std::size_t n, const 
 
 /// The values fill_robot() writes for robot i, saved to undo a rejected move: a view of one of
 /// the two slots of rel.undo (cover, link, apart, depth, then inside, at the view's capacities).
+/// In the parts fill_cover(), fill_links() and fill_rest() write (a move rejected after its
+/// targets saves and restores its cover values only).
 template <typename T>
 struct SavedRobot {
   T* cover = nullptr;
@@ -112,22 +122,33 @@ struct SavedRobot {
         apart(link + rel.max_robots),
         depth(apart + rel.max_robots),
         inside(depth + rel.max_explored) {}
-  void save(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
-    for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = rel.cover[i * rel.max_targets + k];
-    for (std::size_t j = 0; j < n; ++j) {
-      link[j] = rel.link[i * rel.max_robots + j];
-      apart[j] = rel.apart[i * rel.max_robots + j];
-    }
+  void save_cover(const WorldView<T>& w, const RelationView<T>& rel, std::size_t i) const noexcept {
+    const T* from = rel.cover + i * rel.max_targets;
+    for (std::size_t k = 0; k < w.targets.size(); ++k) cover[k] = from[k];
+  }
+  void save_links(std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
+    const T* from = rel.link + i * rel.max_robots;
+    for (std::size_t j = 0; j < n; ++j) link[j] = from[j];
+  }
+  void save_rest(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
+    const T* from = rel.apart + i * rel.max_robots;
+    for (std::size_t j = 0; j < n; ++j) apart[j] = from[j];
     for (std::size_t r = 0; r < w.explored.size(); ++r) depth[r] = rel.depth[i * rel.max_explored + r];
     const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
     for (std::size_t k = 0; k < kFrontiersPerRobot && mine[k] < w.frontiers.size(); ++k) inside[k] = rel.inside[mine[k]];
   }
-  void restore(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
-    for (std::size_t k = 0; k < w.targets.size(); ++k) rel.cover[i * rel.max_targets + k] = cover[k];
+  void restore_cover(const WorldView<T>& w, const RelationView<T>& rel, std::size_t i) const noexcept {
+    T* to = rel.cover + i * rel.max_targets;
+    for (std::size_t k = 0; k < w.targets.size(); ++k) to[k] = cover[k];
+  }
+  void restore_links(std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
     for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = link[j];
-      rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart[j];
+      if (j != i) rel.link[i * rel.max_robots + j] = rel.link[j * rel.max_robots + i] = link[j];
+    }
+  }
+  void restore_rest(const WorldView<T>& w, std::size_t n, const RelationView<T>& rel, std::size_t i) const noexcept {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != i) rel.apart[i * rel.max_robots + j] = rel.apart[j * rel.max_robots + i] = apart[j];
     }
     for (std::size_t r = 0; r < w.explored.size(); ++r) rel.depth[i * rel.max_explored + r] = depth[r];
     const std::uint8_t* mine = rel.frontiers_of + i * kFrontiersPerRobot;
@@ -146,7 +167,7 @@ __attribute__((always_inline)) inline std::int64_t covered_term(const WorldView<
   for (std::size_t k = 0; k < w.targets.size(); ++k) {
     std::uint32_t within = 0;
     for (std::size_t i = 0; i < n; ++i) within += rel.cover[i * rel.max_targets + k] <= T(0) ? 1u : 0u;
-    const std::uint32_t need = w.targets[k].required;
+    const std::uint32_t need = w.targets.data()[k].required;  // k < size: unchecked
     if (within >= need) {
       ++covered;
       continue;
@@ -278,7 +299,7 @@ __attribute__((always_inline)) inline std::int64_t frontier_term(const WorldView
       const std::size_t q = mine[k];
       const T e = rel.inside[q];
       if (e <= T(0)) {
-        gained += w.frontiers[q].value;
+        gained += w.frontiers.data()[q].value;  // q < size: unchecked
         in = true;
       } else if (!any || e < least) {
         least = e;
@@ -482,27 +503,36 @@ class PositionDescent {
 template <typename T>
 bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t j, const Point<T>& qj) noexcept {
   const bool pair = j < n_;
-  if ((qi.x == at_[i].x && qi.y == at_[i].y) && (!pair || (qj.x == at_[j].x && qj.y == at_[j].y))) return true;
+  Point<T>* const at = at_.data();  // i, j < n_: unchecked
+  if ((qi.x == at[i].x && qi.y == at[i].y) && (!pair || (qj.x == at[j].x && qj.y == at[j].y))) return true;
   if (!clear_of_obstacles(w_, qi) || (pair && !clear_of_obstacles(w_, qj))) return true;
-  const Point<T> oi = at_[i], oj = pair ? at_[j] : Point<T>{};
-  saved_[0].save(w_, n_, rel_, i);
-  if (pair) saved_[1].save(w_, n_, rel_, j);  // before either moves: every saved value is from before
-  at_[i] = qi;
-  if (pair) at_[j] = qj;
-  // The relation values in below()'s order; a set that must weigh less than the best is rejected
-  // before the next ones are computed.
+  const Point<T> oi = at[i], oj = pair ? at[j] : Point<T>{};
+  at[i] = qi;
+  if (pair) at[j] = qj;
+  // The relation values in below()'s order, each part saved for both robots before either's is
+  // computed (every saved value is from before the move); a set that must weigh less than the
+  // best is rejected before the next part is saved and computed.
   std::int64_t sure = 0;
-  fill_cover(w_, at_.data(), rel_, i);
-  if (pair) fill_cover(w_, at_.data(), rel_, j);
+  saved_[0].save_cover(w_, rel_, i);
+  if (pair) saved_[1].save_cover(w_, rel_, j);
+  fill_cover(w_, at, rel_, i);
+  if (pair) fill_cover(w_, at, rel_, j);
+  int parts = 1;  // parts filled: 1 cover, 2 links, 3 the rest
   bool less = below_after_t(w_, f_, n_, rel_, bounds_, best_.weighted, &sure);
   if (!less) {
-    fill_links(w_, at_.data(), n_, rel_, i);
-    if (pair) fill_links(w_, at_.data(), n_, rel_, j);
+    saved_[0].save_links(n_, rel_, i);
+    if (pair) saved_[1].save_links(n_, rel_, j);
+    fill_links(w_, at, n_, rel_, i);
+    if (pair) fill_links(w_, at, n_, rel_, j);
+    parts = 2;
     less = below_after_c(f_, n_, rel_, bounds_, best_.weighted, &sure);
   }
   if (!less) {
-    fill_rest(w_, at_.data(), n_, rel_, i);
-    if (pair) fill_rest(w_, at_.data(), n_, rel_, j);
+    saved_[0].save_rest(w_, n_, rel_, i);
+    if (pair) saved_[1].save_rest(w_, n_, rel_, j);
+    fill_rest(w_, at, n_, rel_, i);
+    if (pair) fill_rest(w_, at, n_, rel_, j);
+    parts = 3;
     less = below_after_rest(w_, f_, n_, rel_, bounds_, best_.weighted, &sure);
   }
   bool keep = false;
@@ -514,11 +544,13 @@ bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t
   if (keep) {
     ++accepted_;
   } else {
-    at_[i] = oi;
-    saved_[0].restore(w_, n_, rel_, i);
-    if (pair) {
-      at_[j] = oj;
-      saved_[1].restore(w_, n_, rel_, j);
+    at[i] = oi;
+    if (pair) at[j] = oj;
+    for (std::size_t k = 0; k < (pair ? 2u : 1u); ++k) {
+      const std::size_t r = k == 0 ? i : j;
+      saved_[k].restore_cover(w_, rel_, r);
+      if (parts >= 2) saved_[k].restore_links(n_, rel_, r);
+      if (parts >= 3) saved_[k].restore_rest(w_, n_, rel_, r);
     }
   }
   return ++evaluations_ < max_evaluations_;

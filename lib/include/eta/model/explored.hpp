@@ -66,9 +66,14 @@ bool grid_explored_at(GridView<T> g, const Point<T>& p) noexcept;
 /// One period passes: every cell's age grows by one, up to kMaxCellAge.
 template <typename T>
 void grid_age(GridView<T> g) noexcept;
-/// The age of cell (x, y) (kMaxCellAge outside the grid or without ages).
+/// The age of cell (x, y) (kMaxCellAge outside the grid or without ages). Inline: the frontier
+/// values read it per cell.
 template <typename T>
-std::uint8_t grid_age_at(GridView<T> g, std::size_t x, std::size_t y) noexcept;
+inline std::uint8_t grid_age_at(GridView<T> g, std::size_t x, std::size_t y) noexcept {
+  if (g.ages == nullptr || g.n == 0 || x >= g.n || y >= g.n) return kMaxCellAge;
+  const std::size_t k = y * g.n + x;
+  return static_cast<std::uint8_t>((k & 1) != 0 ? g.ages[k >> 1] >> 4 : g.ages[k >> 1] & 0x0Fu);
+}
 /// Up to `max` disjoint rectangles of explored cells inside `window` (cells whose centre lies
 /// in it), each the largest (in cells; the first found on ties, scanning rows upward) among the
 /// cells the earlier ones left. Written to out[0..); @return how many.
@@ -81,7 +86,6 @@ std::size_t grid_extract(GridView<T> g, const Rect<T>& window, std::size_t max, 
   extern template std::size_t grid_explored_cells(GridView<T>) noexcept;                           \
   extern template bool grid_explored_at(GridView<T>, const Point<T>&) noexcept;                    \
   extern template void grid_age(GridView<T>) noexcept;                                             \
-  extern template std::uint8_t grid_age_at(GridView<T>, std::size_t, std::size_t) noexcept;         \
   extern template std::size_t grid_extract(GridView<T>, const Rect<T>&, std::size_t, Rect<T>*) noexcept;
 ETA_GRID_EXTERN(float)
 ETA_GRID_EXTERN(double)
