@@ -68,7 +68,7 @@ test: test-host-release test-mcu test-determinism test-fuzz test-max-config test
 clean:
 	rm -rf build
 
-.PHONY: bench bench-m4 record-m4 loss-sweep quality stress results
+.PHONY: bench bench-m4 record-m4 loss-sweep quality stress tuning-pairs results
 # Every published figure (scripts/results.py): builds the host and the MCU targets, measures them
 # (footprint, stack, replays per capacity rung, the paper run, the solver's instances, host
 # timing, the quality and capacity benchmarks, the loss sweep, the stress worlds) into
@@ -93,6 +93,8 @@ results: deps
 	python3 sim_host/tools/stress.py build/host-release/bin/eta_sim build/host-release/stress --seeds 3
 	cp build/host-release/stress/stress.json docs/results/stress.json
 	python3 scripts/results.py solver-stages build/host-release docs/results/solver-stages.json
+	python3 sim_host/tools/tuning_pairs.py build/host-release/bin/eta_local_vs_cbc build/host-release/tuning_pairs
+	cp build/host-release/tuning_pairs/tuning_pairs.json docs/results/tuning-pairs.json
 	python3 scripts/results.py render
 
 # World stress under the default trap handler: worlds past every capacity, 3 seeds each, and
@@ -101,6 +103,13 @@ stress: deps
 	cmake --preset host-release >/dev/null
 	cmake --build --preset host-release -j $(JOBS) --target eta_sim
 	python3 sim_host/tools/stress.py build/host-release/bin/eta_sim build/host-release/stress --seeds 3
+
+# Paired comparisons of the new-ground tuning against variants on the same local MILPs (table in
+# build/host-release/tuning_pairs; a benchmark, never a test).
+tuning-pairs: deps
+	cmake --preset host-release >/dev/null
+	cmake --build --preset host-release -j $(JOBS) --target eta_local_vs_cbc
+	python3 sim_host/tools/tuning_pairs.py build/host-release/bin/eta_local_vs_cbc build/host-release/tuning_pairs
 
 # The loss sweep of the ETA modes on the paper's scenario (table + SVG in build/host-release/loss_sweep).
 loss-sweep: deps

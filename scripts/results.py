@@ -489,6 +489,11 @@ def block_stress(r):
     return stress.tables(r["stress"])
 
 
+def block_tuning_pairs(r):
+    import tuning_pairs
+    return tuning_pairs.tables(r["tuning-pairs"])
+
+
 def block_firmware_example(r):
     """examples/minimal_firmware/main.cpp from its first #include: the README's firmware example."""
     with open(os.path.join(ROOT, "examples", "minimal_firmware", "main.cpp")) as f:
@@ -499,7 +504,8 @@ def block_firmware_example(r):
 BLOCKS = {"firmware-example": block_firmware_example, "key-figures": block_key_figures, "footprint": block_footprint, "capacity": block_capacity, "budget": block_budget,
           "paper-run": block_paper_run, "solver-instances": block_solver_instances,
           "solver-memory": block_solver_memory, "solver-stages": block_solver_stages, "determinism": block_determinism, "solver-random": block_solver_random, "host-timing": block_host_timing,
-          "quality": block_quality, "loss-sweep": block_loss_sweep, "stress": block_stress}
+          "quality": block_quality, "loss-sweep": block_loss_sweep, "stress": block_stress,
+          "tuning-pairs": block_tuning_pairs}
 BLOCK_RE = re.compile(r"(<!-- results:([\w-]+) -->\n)(.*?)(<!-- /results:\2 -->)", re.S)
 
 
@@ -526,7 +532,8 @@ def render_page(text, r):
 
 
 def all_results():
-    names = list(MCUS) + ["host", "host-timing", "quality", "capacity-quality", "loss-sweep", "stress", "solver-stages"]
+    names = list(MCUS) + ["host", "host-timing", "quality", "capacity-quality", "loss-sweep", "stress", "solver-stages",
+                          "tuning-pairs"]
     return {n: load(n) for n in names}
 
 

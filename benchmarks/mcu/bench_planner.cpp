@@ -175,6 +175,9 @@ int main() {
   settings.mode = static_cast<eta::planner::Mode>(kMode);
   settings.rounds = static_cast<std::uint8_t>(kRounds);
   settings.tuning.solver.max_nodes = kNodes;
+  settings.tuning.solver.heuristic_period = kHeuristicPeriod;
+  settings.tuning.search_evaluations = kSearchEvaluations;
+  settings.tuning.search_stall = kSearchStall;
   settings.explored_view = static_cast<eta::planner::ExploredView>(kExploredView);
   settings.explored_margin_percent = static_cast<std::uint8_t>(kExploredMargin);
   settings.local_explorers = static_cast<std::uint8_t>(kLocalExplorers);

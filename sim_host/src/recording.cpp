@@ -25,7 +25,9 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
   f << "constexpr float kTau = " << hf(s.tau) << ";\nconstexpr int kMode = " << static_cast<int>(m) - 1 << ";\nconstexpr int kRounds = "
     << o.rounds << ";\n";
   const planner::PlannerSettings ps = planner_settings(s, m, o);
-  f << "constexpr unsigned kNodes = " << ps.tuning.solver.max_nodes << ";\n";
+  f << "constexpr unsigned kNodes = " << ps.tuning.solver.max_nodes << ";\nconstexpr unsigned kHeuristicPeriod = "
+    << ps.tuning.solver.heuristic_period << ";\nconstexpr unsigned kSearchEvaluations = " << ps.tuning.search_evaluations
+    << ";\nconstexpr unsigned kSearchStall = " << ps.tuning.search_stall << ";\n";
   f << "constexpr int kExploredView = " << static_cast<int>(ps.explored_view) << ";\nconstexpr int kExploredMargin = "
     << static_cast<int>(ps.explored_margin_percent) << ";\nconstexpr int kLocalExplorers = " << static_cast<int>(ps.local_explorers)
     << ";\nconstexpr int kSearchRestarts = " << static_cast<int>(ps.tuning.search_restarts)

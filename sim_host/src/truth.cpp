@@ -336,6 +336,8 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   if (o.eta_nodes >= 0) ps.tuning.solver.max_nodes = static_cast<std::uint32_t>(o.eta_nodes);
   if (o.search_restarts >= 0) ps.tuning.search_restarts = static_cast<std::uint8_t>(o.search_restarts);
   if (o.search_restart_calls >= 0) ps.tuning.search_restart_calls = static_cast<std::uint8_t>(o.search_restart_calls);
+  if (o.search_stall >= 0) ps.tuning.search_stall = static_cast<std::uint32_t>(o.search_stall);
+  if (o.heuristic_period >= 0) ps.tuning.solver.heuristic_period = static_cast<std::uint32_t>(o.heuristic_period);
   return ps;
 }
 

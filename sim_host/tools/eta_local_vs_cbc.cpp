@@ -63,9 +63,9 @@ struct Tally {
 
 /// --compare-*: the tuning changes, and the variant against the run on the plan() solves.
 struct Variant {
-  int restarts = -1, restart_calls = -1, evaluations = -1, nodes = -1, improve = -1, heuristic_period = -1;  ///< -1: the run's
+  int restarts = -1, restart_calls = -1, evaluations = -1, nodes = -1, improve = -1, heuristic_period = -1, stall = -1;  ///< -1: the run's
   bool any() const {
-    return restarts >= 0 || restart_calls >= 0 || evaluations >= 0 || nodes >= 0 || improve >= 0 || heuristic_period >= 0;
+    return restarts >= 0 || restart_calls >= 0 || evaluations >= 0 || nodes >= 0 || improve >= 0 || heuristic_period >= 0 || stall >= 0;
   }
   void apply(eta::planner::PlannerTuning& t) const {
     if (restarts >= 0) t.search_restarts = static_cast<std::uint8_t>(restarts);
@@ -74,6 +74,7 @@ struct Variant {
     if (nodes >= 0) t.solver.max_nodes = static_cast<std::uint32_t>(nodes);
     if (improve >= 0) t.solver.improve_incumbent = improve != 0;
     if (heuristic_period >= 0) t.solver.heuristic_period = static_cast<std::uint32_t>(heuristic_period);
+    if (stall >= 0) t.search_stall = static_cast<std::uint32_t>(stall);
   }
   int paired = 0, better = 0, worse = 0, same = 0, unsolved = 0;
   std::uint64_t pivots = 0, variant_pivots = 0, scorings = 0, variant_scorings = 0, nodes_run = 0, variant_nodes = 0;
@@ -276,6 +277,9 @@ int main(int argc, char** argv) {
   cl.integer("--compare-heuristic-period", &variant.heuristic_period, 1, 10000000,
              "paired comparison: the variant's tuning.solver.heuristic_period (the position search at the root and "
              "every N-th node)");
+  cl.integer("--compare-stall", &variant.stall, 0, 100000000,
+             "paired comparison: the variant's PlannerTuning::search_stall (a restart's descent ends after this many "
+             "scorings without a kept move; 0: never)");
   cl.integer("--compare-improve", &variant.improve, 0, 1,
              "paired comparison: the variant's tuning.solver.improve_incumbent (0 or 1)");
   bool no_cbc = false;

@@ -36,7 +36,8 @@ inline std::uint64_t monotonic_us() {
 /// The local MILP's explored-rectangle, search and budget flags, shared by eta_sim and
 /// eta_local_vs_cbc: --preset default|exploring (planner::exploring_settings(); the other flags
 /// override it), --capacity, --local-explored, --explored-view, --explored-margin, --local-explorers,
-/// --search-restarts, --search-restart-calls, --budget-pivots, --budget-scorings.
+/// --search-restarts, --search-restart-calls, --search-stall, --heuristic-period, --budget-pivots,
+/// --budget-scorings.
 inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
   const planner::PlannerSettings planner;
   const auto d = [](long v) { return " (default: the planner's, " + std::to_string(v) + ")"; };
@@ -84,6 +85,14 @@ inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
   cl.integer("--search-restart-calls", &opt.search_restart_calls, 0, 255,
              "ETA methods: the first N heuristic calls of a solve may restart (PlannerTuning::search_restart_calls, 255: "
              "every call)" + d(planner.tuning.search_restart_calls));
+  cl.integer("--search-stall", &opt.search_stall, 0, 100000000,
+             "ETA methods: a restart's descent ends after this many scorings without a kept move (PlannerTuning::"
+             "search_stall, 0: at its allowance) (default: the preset's: 0, new ground's " +
+                 std::to_string(planner::new_ground_settings().tuning.search_stall) + ")");
+  cl.integer("--heuristic-period", &opt.heuristic_period, 1, 100000000,
+             "ETA methods: the position search at the root and every N-th node (tuning.solver.heuristic_period) "
+             "(default: the preset's: " + std::to_string(planner.tuning.solver.heuristic_period) + ", new ground's " +
+                 std::to_string(planner::new_ground_settings().tuning.solver.heuristic_period) + ")");
   cl.integer("--budget-pivots", &opt.budget.pivots, 0, 0x7FFFFFFFL,
              "ETA methods: PlanningBudget::pivots, simplex pivots per robot and period (default: 0, unbounded)");
   cl.integer("--budget-scorings", &opt.budget.scorings, 0, 0x7FFFFFFFL,

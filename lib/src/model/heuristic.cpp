@@ -222,7 +222,8 @@ const T* complete_lp_positions(void* ctx, const T* lp_x) noexcept {
         const std::uint32_t seed = 12345u + sv->heuristic_calls * 7919u;
         const std::uint32_t left = sv->scorings < sv->scoring_budget ? sv->scoring_budget - sv->scorings : 0u;
         s = restart_positions(sv->world, f, p, span, s, sv->search_restarts, sv->search_evaluations, seed, sv->relations,
-                              sv->scoring_budget == kNoScoringLimit ? kNoScoringLimit : left, &sv->scorings);
+                              sv->scoring_budget == kNoScoringLimit ? kNoScoringLimit : left, &sv->scorings,
+                              sv->search_stall);
       }
     }
   }

@@ -450,9 +450,10 @@ template <typename T>
 class PositionDescent {
  public:
   PositionDescent(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p, Span<Point<T>> at,
-                  std::uint32_t max_evaluations, const RelationView<T>& rel, PositionScore<T> start) noexcept
+                  std::uint32_t max_evaluations, const RelationView<T>& rel, PositionScore<T> start,
+                  std::uint32_t stall) noexcept
       : w_(w), f_(f), p_(p), at_(at), rel_(rel), n_(min_of(at.size(), w.robots.size())), explorers_(w.explorer_count()),
-        max_evaluations_(max_evaluations), best_(start), saved_{SavedRobot<T>(rel, 0), SavedRobot<T>(rel, 1)},
+        max_evaluations_(max_evaluations), stall_(stall), best_(start), saved_{SavedRobot<T>(rel, 0), SavedRobot<T>(rel, 1)},
         bounds_(term_bounds(w, f, n_)) {}
 
   /// Passes of every move until a pass improves nothing (or the budget is spent).
@@ -493,8 +494,15 @@ class PositionDescent {
   const RelationView<T>& rel_;
   std::size_t n_, explorers_;
   std::uint32_t max_evaluations_;
+  std::uint32_t stall_;            ///< scorings without a kept move that end the descent (0: no such end)
   std::uint32_t evaluations_ = 1;  ///< the start's scoring counts
   std::uint32_t accepted_ = 0;     ///< moves kept so far
+  std::uint32_t last_kept_ = 1;    ///< evaluations_ after the last kept move (the start's scoring)
+  /// The scoring count at which the descent ends unless a move is kept first: the allowance, or
+  /// stall_ scorings after the last kept move.
+  std::uint32_t end() const noexcept {
+    return stall_ != 0 && last_kept_ + stall_ < max_evaluations_ ? last_kept_ + stall_ : max_evaluations_;
+  }
   PositionScore<T> best_;
   SavedRobot<T> saved_[2];  ///< views of rel.undo's two slots
   TermBounds bounds_;       ///< for rejecting a move from its terms' counts (below())
@@ -543,6 +551,7 @@ bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t
   }
   if (keep) {
     ++accepted_;
+    last_kept_ = evaluations_ + 1;
   } else {
     at[i] = oi;
     if (pair) at[j] = oj;
@@ -553,7 +562,7 @@ bool PositionDescent<T>::attempt2(std::size_t i, const Point<T>& qi, std::size_t
       if (parts >= 3) saved_[k].restore_rest(w_, n_, rel_, r);
     }
   }
-  return ++evaluations_ < max_evaluations_;
+  return ++evaluations_ < end();
 }
 
 template <typename T>
@@ -706,8 +715,8 @@ bool PositionDescent<T>::block(std::size_t b, int level, Body&& body) noexcept {
   BlockMemo* memo = rel_.blocks == nullptr ? nullptr : rel_.blocks + b;
   if (memo != nullptr && memo->valid && memo->accepted == accepted_ && memo->level == level) {
     // Every move scored again and rejected: the budget ends the block where it would.
-    if (evaluations_ + memo->scored >= max_evaluations_) {
-      evaluations_ = max_evaluations_;
+    if (evaluations_ + memo->scored >= end()) {
+      evaluations_ = end();
       return false;
     }
     evaluations_ += memo->scored;
@@ -759,11 +768,11 @@ void PositionDescent<T>::run(Descent descent) noexcept {
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
-                                   Descent descent, std::uint32_t* scorings) noexcept {
+                                   Descent descent, std::uint32_t* scorings, std::uint32_t stall) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
   const PositionScore<T> start = score_positions(w, f, Span<const Point<T>>(at.data(), n), rel);
   if (start.weighted == kUnscored) return start;
-  PositionDescent<T> d(w, f, p, at, max_evaluations, rel, start);
+  PositionDescent<T> d(w, f, p, at, max_evaluations, rel, start, stall);
   d.run(descent);
   if (scorings != nullptr) *scorings += d.evaluations();
   return d.best();
@@ -773,7 +782,7 @@ template <typename T>
 PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, PositionScore<T> score, std::uint32_t restarts,
                                    std::uint32_t max_evaluations, std::uint32_t seed, const RelationView<T>& rel,
-                                   std::uint32_t budget, std::uint32_t* scorings) noexcept {
+                                   std::uint32_t budget, std::uint32_t* scorings, std::uint32_t stall) noexcept {
   const std::size_t n = min_of(at.size(), w.robots.size());
   if (n == 0 || n > kMaxRobots || score.weighted == kUnscored) return score;
   std::uint32_t spent = 0;
@@ -792,7 +801,7 @@ PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, 
     const Point<T> q = r.clip(Point<T>{r.x0 + u * (r.x1 - r.x0), r.y0 + v * (r.y1 - r.y0)});
     if (clear_of_obstacles(w, q)) trial[i] = q;
     const PositionScore<T> s =
-        improve_positions(w, f, p, Span<Point<T>>(trial, n), allowance, rel, Descent::Staged, &spent);
+        improve_positions(w, f, p, Span<Point<T>>(trial, n), allowance, rel, Descent::Staged, &spent, stall);
     if (s.weighted != kUnscored && better(s, score)) {
       score = s;
       for (std::size_t j = 0; j < n; ++j) at[j] = trial[j];
@@ -812,17 +821,17 @@ template bool weighs_less(const WorldView<double>&, const Formulation&, Span<con
                           const RelationView<double>&, std::int64_t) noexcept;
 template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                                 Span<Point<float>>, std::uint32_t, const RelationView<float>&,
-                                                Descent, std::uint32_t*) noexcept;
+                                                Descent, std::uint32_t*, std::uint32_t) noexcept;
 template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
                                                  const milp::ProblemView<double>&, Span<Point<double>>, std::uint32_t,
-                                                 const RelationView<double>&, Descent, std::uint32_t*) noexcept;
+                                                 const RelationView<double>&, Descent, std::uint32_t*, std::uint32_t) noexcept;
 template PositionScore<float> restart_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                                 Span<Point<float>>, PositionScore<float>, std::uint32_t, std::uint32_t,
-                                                std::uint32_t, const RelationView<float>&, std::uint32_t, std::uint32_t*) noexcept;
+                                                std::uint32_t, const RelationView<float>&, std::uint32_t, std::uint32_t*, std::uint32_t) noexcept;
 template PositionScore<double> restart_positions(const WorldView<double>&, const Formulation&,
                                                  const milp::ProblemView<double>&, Span<Point<double>>, PositionScore<double>,
                                                  std::uint32_t, std::uint32_t, std::uint32_t, const RelationView<double>&,
-                                                 std::uint32_t, std::uint32_t*) noexcept;
+                                                 std::uint32_t, std::uint32_t*, std::uint32_t) noexcept;
 template void clip_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                              Span<Point<float>>) noexcept;
 template void clip_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

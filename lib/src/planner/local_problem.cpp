@@ -158,6 +158,7 @@ __attribute__((always_inline)) inline milp::Result<T> solve_world(const model::W
   const PlannerTuning& tuning = settings.tuning;
   mem.start.search_evaluations = tuning.search_evaluations;
   mem.start.search_restarts = tuning.search_restarts;
+  mem.start.search_stall = tuning.search_stall;
   mem.start.restart_calls = tuning.search_restart_calls == kEveryCall ? 0xFFFFFFFFu : tuning.search_restart_calls;
   const bool indexed = model::index_columns(mem.problem, out.formulation, w, mem.start);
   mem.start.scoring_budget = scoring_budget;

@@ -282,34 +282,83 @@ TEST_SUITE("model") {
       for (std::size_t i = 0; i < n; ++i) CHECK((again[i].x == at[i].x && again[i].y == at[i].y));
       // A descent skips a block of moves that would repeat with nothing kept since (the relation
       // scratch's block memos): without the memos it ends with the same positions, score and
-      // scorings, for each descent, for restarts, and with budgets that end it within a block.
+      // scorings, for each descent, for restarts, with budgets that end it within a block, and
+      // with a stall (scorings without a kept move) that ends it there.
       {
         auto no_memo = sv.relations;
         no_memo.blocks = nullptr;
         for (const auto descent : {eta::model::Descent::Sweep, eta::model::Descent::Staged}) {
           for (const std::uint32_t budget : {37u, 150u, 400u}) {
-            Point<double> memo_at[4], plain_at[4];
-            for (std::size_t i = 0; i < n; ++i) memo_at[i] = plain_at[i] = again[i];
-            std::uint32_t memo_scorings = 0, plain_scorings = 0;
-            const auto m = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(memo_at, n), budget,
-                                                         sv.relations, descent, &memo_scorings);
-            const auto q = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(plain_at, n), budget, no_memo,
-                                                         descent, &plain_scorings);
-            CHECK(m.weighted == q.weighted);
-            CHECK(m.shortfall == q.shortfall);
-            CHECK(memo_scorings == plain_scorings);
-            for (std::size_t i = 0; i < n; ++i) CHECK((memo_at[i].x == plain_at[i].x && memo_at[i].y == plain_at[i].y));
-            std::uint32_t memo_spent = 0, plain_spent = 0;
-            const auto mr = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(memo_at, n), m, 4, budget / 2,
-                                                          static_cast<std::uint32_t>(trial), sv.relations, budget, &memo_spent);
-            const auto qr = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(plain_at, n), q, 4, budget / 2,
-                                                          static_cast<std::uint32_t>(trial), no_memo, budget, &plain_spent);
-            CHECK(mr.weighted == qr.weighted);
-            CHECK(mr.shortfall == qr.shortfall);
-            CHECK(memo_spent == plain_spent);
-            for (std::size_t i = 0; i < n; ++i) CHECK((memo_at[i].x == plain_at[i].x && memo_at[i].y == plain_at[i].y));
+            for (const std::uint32_t stall : {0u, 13u, 60u}) {
+              CAPTURE(budget);
+              CAPTURE(stall);
+              Point<double> memo_at[4], plain_at[4];
+              for (std::size_t i = 0; i < n; ++i) memo_at[i] = plain_at[i] = again[i];
+              std::uint32_t memo_scorings = 0, plain_scorings = 0;
+              const auto m = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(memo_at, n), budget,
+                                                           sv.relations, descent, &memo_scorings, stall);
+              const auto q = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(plain_at, n), budget,
+                                                           no_memo, descent, &plain_scorings, stall);
+              CHECK(m.weighted == q.weighted);
+              CHECK(m.shortfall == q.shortfall);
+              CHECK(memo_scorings == plain_scorings);
+              for (std::size_t i = 0; i < n; ++i) CHECK((memo_at[i].x == plain_at[i].x && memo_at[i].y == plain_at[i].y));
+              std::uint32_t memo_spent = 0, plain_spent = 0;
+              const auto mr = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(memo_at, n), m, 4,
+                                                            budget / 2, static_cast<std::uint32_t>(trial), sv.relations,
+                                                            budget, &memo_spent, stall);
+              const auto qr = eta::model::restart_positions(wv, f, p, eta::Span<Point<double>>(plain_at, n), q, 4,
+                                                            budget / 2, static_cast<std::uint32_t>(trial), no_memo, budget,
+                                                            &plain_spent, stall);
+              CHECK(mr.weighted == qr.weighted);
+              CHECK(mr.shortfall == qr.shortfall);
+              CHECK(memo_spent == plain_spent);
+              for (std::size_t i = 0; i < n; ++i) CHECK((memo_at[i].x == plain_at[i].x && memo_at[i].y == plain_at[i].y));
+            }
           }
         }
+      }
+      // The stall: from a fixed point of the Staged descent (a point it keeps no move from) a
+      // descent with stall S ends after its start and S more scorings (where the full descent
+      // takes longer), at the same positions; a stall no shorter than the allowance changes nothing.
+      {
+        Point<double> optimum[4], from[4];
+        for (std::size_t i = 0; i < n; ++i) optimum[i] = again[i];
+        auto o = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(optimum, n), 1000000, sv.relations,
+                                               eta::model::Descent::Staged);
+        std::uint32_t full = 0;
+        bool fixed = false;
+        for (int round = 0; round < 50 && !fixed; ++round) {
+          for (std::size_t i = 0; i < n; ++i) from[i] = optimum[i];
+          full = 0;
+          const auto next = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(from, n), 1000000,
+                                                          sv.relations, eta::model::Descent::Staged, &full);
+          fixed = true;
+          for (std::size_t i = 0; i < n; ++i) fixed = fixed && from[i].x == optimum[i].x && from[i].y == optimum[i].y;
+          for (std::size_t i = 0; i < n; ++i) optimum[i] = from[i];
+          o = next;
+        }
+        REQUIRE(fixed);
+        for (const std::uint32_t stall : {1u, 9u, 40u}) {
+          CAPTURE(stall);
+          std::uint32_t spent = 0;
+          for (std::size_t i = 0; i < n; ++i) from[i] = optimum[i];
+          const auto st = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(from, n), 1000000, sv.relations,
+                                                        eta::model::Descent::Staged, &spent, stall);
+          CHECK(st.weighted == o.weighted);
+          CHECK(spent == std::min(full, stall + 1));
+          for (std::size_t i = 0; i < n; ++i) CHECK((from[i].x == optimum[i].x && from[i].y == optimum[i].y));
+        }
+        std::uint32_t long_stall = 0, none = 0;
+        Point<double> a1[4], a2[4];
+        for (std::size_t i = 0; i < n; ++i) a1[i] = a2[i] = at[i];
+        const auto s1 = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(a1, n), 300, sv.relations,
+                                                      eta::model::Descent::Staged, &long_stall, 300);
+        const auto s2 = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(a2, n), 300, sv.relations,
+                                                      eta::model::Descent::Staged, &none);
+        CHECK(s1.weighted == s2.weighted);
+        CHECK(long_stall == none);
+        for (std::size_t i = 0; i < n; ++i) CHECK((a1[i].x == a2[i].x && a1[i].y == a2[i].y));
       }
       // The Staged descent and the restarts after it keep the same contract; restarts never
       // return less than they were given, and repeat bit for bit.

@@ -32,6 +32,8 @@ struct StartView {
   /// Restarts (restart_positions()) per heuristic call whose positions score below the node's
   /// LP bound; > 0 also makes every descent Staged. 0: one Sweep descent (per start).
   std::uint32_t search_restarts = 0;
+  /// A restart's descent ends after this many scorings without a kept move (0: at its allowance).
+  std::uint32_t search_stall = 0;
   /// Heuristic calls of a solve (counted by heuristic_calls) that may restart: the first ones.
   std::uint32_t restart_calls = 0xFFFFFFFFu;
   std::uint32_t heuristic_calls = 0;  ///< reset by index_columns()

@@ -134,18 +134,21 @@ bool weighs_less(const WorldView<T>& w, const Formulation& f, Span<const Point<T
                  std::int64_t weighted) noexcept;
 
 /// Improves `at` in place (robots whose columns p bounds to one point do not move) within at
-/// most max(2, max_evaluations) scorings; adds the scorings spent to *scorings when given.
+/// most max(2, max_evaluations) scorings, and (stall > 0) within `stall` scorings after the
+/// last move it kept (the start counts as kept); adds the scorings spent to *scorings when given.
 /// @pre at holds a position per robot of w, each inside its columns' bounds. @return the score
 /// of the final positions (weighted == kUnscored and `at` unchanged when w does not fit rel).
 template <typename T>
 PositionScore<T> improve_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, std::uint32_t max_evaluations, const RelationView<T>& rel,
-                                   Descent descent = Descent::Sweep, std::uint32_t* scorings = nullptr) noexcept;
+                                   Descent descent = Descent::Sweep, std::uint32_t* scorings = nullptr,
+                                   std::uint32_t stall = 0) noexcept;
 
 /// Iterated local search from a descent's result: `restarts` times, one robot (drawn by a
 /// deterministic generator seeded with `seed`) jumps to a point of its reach (columns' bounds,
 /// L1 budget; a point inside a known obstacle leaves it where it is), a Staged descent of at
-/// most max_evaluations scorings follows, and the better position set is kept. All restarts
+/// most max_evaluations scorings (and `stall` without a kept move, as improve_positions())
+/// follows, and the better position set is kept. All restarts
 /// together spend at most `budget` scorings (they stop when fewer than 2 are left); the
 /// scorings spent are added to *scorings when given.
 /// @pre at holds a position per robot of w, inside its columns' bounds, scored `score`.
@@ -154,7 +157,8 @@ template <typename T>
 PositionScore<T> restart_positions(const WorldView<T>& w, const Formulation& f, const milp::ProblemView<T>& p,
                                    Span<Point<T>> at, PositionScore<T> score, std::uint32_t restarts,
                                    std::uint32_t max_evaluations, std::uint32_t seed, const RelationView<T>& rel,
-                                   std::uint32_t budget = kNoScoringLimit, std::uint32_t* scorings = nullptr) noexcept;
+                                   std::uint32_t budget = kNoScoringLimit, std::uint32_t* scorings = nullptr,
+                                   std::uint32_t stall = 0) noexcept;
 
 /// Moves p's LP positions into the robots' feasible sets (columns' bounds, L1 budget, outside
 /// known obstacles; a robot that cannot be placed so stays where it is). @return at.
@@ -175,19 +179,19 @@ extern template bool weighs_less(const WorldView<double>&, const Formulation&, S
                                  const RelationView<double>&, std::int64_t) noexcept;
 extern template PositionScore<float> improve_positions(const WorldView<float>&, const Formulation&,
                                                        const milp::ProblemView<float>&, Span<Point<float>>, std::uint32_t,
-                                                       const RelationView<float>&, Descent, std::uint32_t*) noexcept;
+                                                       const RelationView<float>&, Descent, std::uint32_t*, std::uint32_t) noexcept;
 extern template PositionScore<double> improve_positions(const WorldView<double>&, const Formulation&,
                                                         const milp::ProblemView<double>&, Span<Point<double>>,
                                                         std::uint32_t, const RelationView<double>&, Descent,
-                                                        std::uint32_t*) noexcept;
+                                                        std::uint32_t*, std::uint32_t) noexcept;
 extern template PositionScore<float> restart_positions(const WorldView<float>&, const Formulation&,
                                                        const milp::ProblemView<float>&, Span<Point<float>>,
                                                        PositionScore<float>, std::uint32_t, std::uint32_t, std::uint32_t,
-                                                       const RelationView<float>&, std::uint32_t, std::uint32_t*) noexcept;
+                                                       const RelationView<float>&, std::uint32_t, std::uint32_t*, std::uint32_t) noexcept;
 extern template PositionScore<double> restart_positions(const WorldView<double>&, const Formulation&,
                                                         const milp::ProblemView<double>&, Span<Point<double>>,
                                                         PositionScore<double>, std::uint32_t, std::uint32_t, std::uint32_t,
-                                                        const RelationView<double>&, std::uint32_t, std::uint32_t*) noexcept;
+                                                        const RelationView<double>&, std::uint32_t, std::uint32_t*, std::uint32_t) noexcept;
 extern template void clip_positions(const WorldView<float>&, const Formulation&, const milp::ProblemView<float>&,
                                     Span<Point<float>>) noexcept;
 extern template void clip_positions(const WorldView<double>&, const Formulation&, const milp::ProblemView<double>&,

@@ -103,6 +103,10 @@ struct PlannerTuning {
   std::uint8_t search_restarts = 8;
   /// How many heuristic calls of a solve (the first ones) may restart; kEveryCall: all of them.
   std::uint8_t search_restart_calls = 2;
+  /// A restart's descent ends after this many scorings without a kept move (0: only at
+  /// search_evaluations). Restarts that improve keep improving; most of a capped descent that
+  /// does not is spent after its last kept move.
+  std::uint32_t search_stall = 0;
 };
 
 /// A bound on the planner's work in one period: every local solve of plan() and of each

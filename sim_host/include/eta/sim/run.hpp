@@ -66,6 +66,8 @@ struct SimOptions {
   Capacity capacity = Capacity::Default;  ///< ETA: the robots' planner capacity (k is the scenario's, at most the rung's)
   int search_restarts = -1;        ///< ETA: PlannerSettings::search_restarts (-1: the planner's default)
   int search_restart_calls = -1;   ///< ETA: PlannerSettings::search_restart_calls (-1: the planner's default)
+  int search_stall = -1;           ///< ETA: PlannerTuning::search_stall (-1: the preset's)
+  int heuristic_period = -1;       ///< ETA: tuning.solver.heuristic_period (-1: the preset's)
   int cgo_hops = 2;                ///< C in the CGO MILP: pairs within this many links (0: any)
   int cgo_explored = 4;            ///< explored rectangles the CGO MILP sees (closest to the group)
   /// ETA runs: also solve CGO on every period's world (the team's state at its start) and record
