@@ -500,8 +500,9 @@ class PositionDescent {
   std::uint32_t last_kept_ = 1;    ///< evaluations_ after the last kept move (the start's scoring)
   /// The scoring count at which the descent ends unless a move is kept first: the allowance, or
   /// stall_ scorings after the last kept move.
-  std::uint32_t end() const noexcept {
-    return stall_ != 0 && last_kept_ + stall_ < max_evaluations_ ? last_kept_ + stall_ : max_evaluations_;
+  std::uint32_t end() const noexcept {  // no sum that can wrap: any stall_ up to 2^32 - 1
+    if (stall_ == 0 || last_kept_ >= max_evaluations_ || stall_ >= max_evaluations_ - last_kept_) return max_evaluations_;
+    return last_kept_ + stall_;
   }
   PositionScore<T> best_;
   SavedRobot<T> saved_[2];  ///< views of rel.undo's two slots

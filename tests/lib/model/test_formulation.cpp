@@ -358,6 +358,14 @@ TEST_SUITE("model") {
                                                       eta::model::Descent::Staged, &none);
         CHECK(s1.weighted == s2.weighted);
         CHECK(long_stall == none);
+        // The largest stall is no stall (its end does not wrap round to an early one).
+        std::uint32_t largest = 0;
+        Point<double> a3[4];
+        for (std::size_t i = 0; i < n; ++i) a3[i] = at[i];
+        const auto s3 = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(a3, n), 300, sv.relations,
+                                                      eta::model::Descent::Staged, &largest, 0xFFFFFFFFu);
+        CHECK(s3.weighted == s2.weighted);
+        CHECK(largest == none);
         for (std::size_t i = 0; i < n; ++i) CHECK((a1[i].x == a2[i].x && a1[i].y == a2[i].y));
       }
       // The Staged descent and the restarts after it keep the same contract; restarts never
