@@ -87,12 +87,10 @@ inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
              "every call)" + d(planner.tuning.search_restart_calls));
   cl.integer("--search-stall", &opt.search_stall, 0, 100000000,
              "ETA methods: a restart's descent ends after this many scorings without a kept move (PlannerTuning::"
-             "search_stall, 0: at its allowance) (default: the preset's: 0, new ground's " +
-                 std::to_string(planner::new_ground_settings().tuning.search_stall) + ")");
+             "search_stall, 0: at its allowance)" + d(planner.tuning.search_stall));
   cl.integer("--heuristic-period", &opt.heuristic_period, 1, 100000000,
-             "ETA methods: the position search at the root and every N-th node (tuning.solver.heuristic_period) "
-             "(default: the preset's: " + std::to_string(planner.tuning.solver.heuristic_period) + ", new ground's " +
-                 std::to_string(planner::new_ground_settings().tuning.solver.heuristic_period) + ")");
+             "ETA methods: the position search at the root and every N-th node (tuning.solver.heuristic_period)" +
+                 d(planner.tuning.solver.heuristic_period));
   cl.integer("--budget-pivots", &opt.budget.pivots, 0, 0x7FFFFFFFL,
              "ETA methods: PlanningBudget::pivots, simplex pivots per robot and period (default: 0, unbounded)");
   cl.integer("--budget-scorings", &opt.budget.scorings, 0, 0x7FFFFFFFL,
