@@ -105,7 +105,7 @@ Status PlannerCore::plan() noexcept {
 
 void PlannerCore::compute_claims(const model::World<T, kMaxLocalRobots>& world) noexcept {
   // The targets still in play in the world the plan was chosen in (with target assignment: not
-  // fully claimed by higher-priority neighbours) that the plan senses.
+  // fully claimed by higher-priority peers) that the plan senses.
   my_claim_count_ = 0;
   for (const model::Target<T>& t : world.targets) {
     const T s = self_.sensing;
@@ -215,7 +215,7 @@ Status PlannerCore::update() noexcept {
   const model::World<T, kMaxLocalRobots>& world = mode == Mode::Directives ? local_ : scoring_;
   if (mode != Mode::Directives) build_local(scoring_, true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
   // With target assignment a claim binds: the targets this robot claimed and no higher-priority
-  // neighbour claims (still in the scoring world after the claims filter) stay covered, so that
+  // peer claims (still in the scoring world after the claims filter) stay covered, so that
   // the robots that yielded them to it can rely on it.
   std::uint8_t kept[kMaxTargets];
   const std::size_t nkept = claims ? binding_claims(kept) : 0;
@@ -238,11 +238,8 @@ Status PlannerCore::update() noexcept {
       best_score = v;
     }
   }
-  bool claimed = false;  // does a higher-priority neighbour claim a target this robot knows?
-  for (std::size_t k = 0; k < nbr_count_ && claims; ++k) {
-    const Peer& p = peers_[nbr_idx_[k]];
-    claimed = claimed || (p.id < self_.id && p.heard.claims && p.claim_count > 0);
-  }
+  bool claimed = false;  // does a higher-priority peer claim a target?
+  for (const Peer& p : peers_) claimed = claimed || (claims && p.used && p.id < self_.id && p.heard.claims && p.claim_count > 0);
   milp::MilpStatus st = milp::MilpStatus::Optimal;  // no re-solve: nothing went wrong
   if (claimed) {
     // Target assignment: also re-solve alone for what the claims leave (spare robots spread out

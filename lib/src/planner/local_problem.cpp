@@ -64,8 +64,10 @@ void PlannerCore::add_local_robots(model::World<T, kMaxLocalRobots>& out, bool f
 }
 
 void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept {
-  // Fresh targets, closest first; with claims, what higher-priority neighbours (lower ids)
-  // claim is subtracted from the requirement and fully claimed targets are left out.
+  // Fresh targets, closest first; with claims, what higher-priority peers (lower ids) claim is
+  // subtracted from the requirement and fully claimed targets are left out. Every peer heard
+  // counts, not only the selected neighbours: a claim is broadcast, and a robot outside the k
+  // closest that claims a target still stands on it (measured: four robots on one target).
   std::uint8_t order[kMaxTargets];
   std::size_t n = 0;
   for (std::size_t i = 0; i < targets_.size(); ++i) {
@@ -81,10 +83,9 @@ void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool 
     model::Target<T> t = targets_[order[q]].target;
     if (claims) {
       std::uint32_t claimed = 0;
-      for (std::size_t k = 0; k < nbr_count_; ++k) {
-        const Peer* p = &peers_[nbr_idx_[k]];
-        if (p->id > self_.id || !p->heard.claims) continue;
-        for (std::size_t c = 0; c < p->claim_count; ++c) claimed += p->claims[c] == t.id ? 1u : 0u;
+      for (const Peer& p : peers_) {
+        if (!p.used || p.id > self_.id || !p.heard.claims) continue;
+        for (std::size_t c = 0; c < p.claim_count; ++c) claimed += p.claims[c] == t.id ? 1u : 0u;
       }
       if (claimed >= t.required) continue;
       t.required = static_cast<std::uint8_t>(t.required - claimed);
@@ -304,10 +305,26 @@ bool PlannerCore::reachable_for_me(const Point<T>& p, const model::World<T, kMax
                                              Span<const Rect<T>>(world.obstacles.data(), world.obstacles.size()), *mem_.paths);
 }
 
+bool PlannerCore::completes(const model::Target<T>& t) const noexcept {
+  // t.required is what the lower-id claimants leave. Lower-priority (higher-id) claimants keep
+  // their claim (it binds) while fewer than the requirement claim before them: in id order, the
+  // first of them up to what is left (less one for self's own claim) stay on t.
+  bool mine = false;
+  for (std::size_t c = 0; c < my_claim_count_; ++c) mine = mine || my_claims_[c] == t.id;
+  std::uint32_t later = 0;
+  for (const Peer& p : peers_) {
+    if (!p.used || p.id < self_.id || !p.heard.claims) continue;
+    for (std::size_t c = 0; c < p.claim_count; ++c) later += p.claims[c] == t.id ? 1u : 0u;
+  }
+  const std::uint32_t room = t.required > (mine ? 1u : 0u) ? t.required - (mine ? 1u : 0u) : 0u;
+  const std::uint32_t staying = later < room ? later : room;
+  return t.required == staying + 1;  // self at t completes it (more: redundant; less: not enough)
+}
+
 std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   // scoring_ holds the robots (neighbours at their intentions) and, with claims, the targets
-  // reduced by what higher-priority neighbours claim; T then counts only my own coverage plus
-  // those claims, C/A/E the whole local configuration.
+  // reduced by what higher-priority peers claim; T then counts the targets my position
+  // completes (completes()), C/A/E the whole local configuration.
   Point<T> at[kMaxLocalRobots];
   at[0] = me;
   for (std::size_t i = 1; i < scoring_.robots.size(); ++i) at[i] = scoring_.robots[i].pos;
@@ -316,7 +333,7 @@ std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   if (!claims) return s.weighted;
   std::uint32_t mine = 0;
   for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
-    if (s.senses(0, k) && scoring_.targets[k].required <= 1) ++mine;
+    if (s.senses(0, k) && completes(scoring_.targets[k])) ++mine;
   }
   return w.sum(mine, s.connected, s.apart, s.explore);
 }

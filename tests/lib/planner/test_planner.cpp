@@ -141,6 +141,81 @@ TEST_SUITE("planner") {
     }
   }
 
+  TEST_CASE("target assignment: a claim counts from every peer heard, not only from the k neighbours") {
+    // k = 1. Robot 2's one neighbour is robot 1; robot 0, farther, senses the target where it is
+    // and claims it. Robot 2 (and robot 1) yield it: nobody but robot 0 holds it after the update.
+    Team team;
+    team.robots[0] = Robot{0, {8, 5}, T(0.2), T(1.5), 8};
+    team.robots[1] = Robot{1, {T(4.6), 5}, 2, 1, 8};
+    team.robots[2] = Robot{2, {5, 5}, 2, 1, 8};
+    team.n = 3;
+    team.targets[0] = Target{0, {7, 5}, 1};
+    team.nt = 1;
+    eta::planner::PlannerSettings s;
+    s.neighbours = 1;
+    start(team, Mode::IntentionsDirectivesTargets, s);
+    sense_and_share(team, 4);
+    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+    REQUIRE(g_planners[2].neighbours().size() == 1);
+    CHECK(g_planners[2].neighbours()[0] == 1);  // robot 0 is not robot 2's neighbour
+    CHECK(claims(0, 0));
+    const bool planned = claims(1, 0) || claims(2, 0);  // some robot of the pair plans onto the target
+    CHECK(planned);
+    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
+    for (std::size_t i = 0; i < 3; ++i) (void)g_planners[i].receive();
+    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+    CHECK(claims(0, 0));
+    CHECK_FALSE(claims(1, 0));
+    CHECK_FALSE(claims(2, 0));
+    check_reachable(team);
+  }
+
+  TEST_CASE("target assignment: a robot joins a target that needs two and that a higher id holds") {
+    // Robot 2 (slow) senses target 0, which needs two robots, and claims it. Robot 2's frames
+    // reach robot 1 only after robot 1 planned (a late link), so robot 1 planned without them.
+    // In the update robot 1 hears robot 2's claim: going to the target completes it (robot 2
+    // keeps its claim: nobody with a lower id claims the target), though the target still needs
+    // two in robot 1's scoring world.
+    Team team;
+    // At the target robot 1 loses its link to robot 0 (C): only the target term takes it there.
+    team.robots[0] = Robot{0, {1, 1}, 2, 1, 9};
+    team.robots[1] = Robot{1, {T(4.5), T(4.5)}, 2, 1, 5};
+    team.robots[2] = Robot{2, {T(6.5), T(3.5)}, T(0.1), 1, 3};
+    team.n = 3;
+    team.targets[0] = Target{0, {T(6.5), 4}, 2};
+    team.targets[1] = Target{1, {1, T(1.5)}, 1};  // robot 0's: its claim makes robot 1 re-solve alone
+    team.nt = 2;
+    start(team, Mode::IntentionsDirectivesTargets);
+    const auto drop_2_to_1 = [](void*, std::size_t from, std::size_t to, const std::uint8_t*, std::size_t) {
+      return !(from == 2 && to == 1);
+    };
+    const auto only_2_to_1 = [](void*, std::size_t from, std::size_t to, const std::uint8_t*, std::size_t) {
+      return from == 2 && to == 1;
+    };
+    g_bus.set_filter(drop_2_to_1, nullptr);
+    sense_and_share(team, 5);
+    REQUIRE(g_planners[1].targets().size() == 1);  // robot 0's target only
+    REQUIRE(g_planners[1].plan() == eta::Status::Ok);
+    CHECK_FALSE(claims(1, 0));
+    g_bus.set_filter(only_2_to_1, nullptr);  // robot 2's State and Observation arrive late
+    REQUIRE(g_planners[2].share() == eta::Status::Ok);
+    (void)g_planners[1].receive();
+    REQUIRE(g_planners[1].targets().size() == 2);
+    g_bus.set_filter(nullptr, nullptr);
+    REQUIRE(g_planners[0].plan() == eta::Status::Ok);
+    REQUIRE(g_planners[2].plan() == eta::Status::Ok);
+    CHECK(claims(2, 0));
+    CHECK(claims(0, 1));
+    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
+    for (std::size_t i = 0; i < 3; ++i) (void)g_planners[i].receive();
+    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+    CHECK(claims(2, 0));
+    CHECK(claims(1, 0));
+    for (std::size_t i = 1; i < 3; ++i) CHECK(dist(g_planners[i].next_position(), team.targets[0].pos) <= team.robots[i].sensing);
+    CHECK(claims(0, 1));
+    check_reachable(team);
+  }
+
   TEST_CASE("directives: a robot takes the better-scored position a neighbour computed for it") {
     // Robot 1 sees a target that robot 0 does not hear about; only robot 0 is fast enough to
     // reach it, so robot 1's solution directs robot 0 there.

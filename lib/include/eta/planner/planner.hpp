@@ -352,7 +352,8 @@ class PlannerCore {
   // build_local()'s parts, in this order.
   /// Self, then up to robots - 1 selected neighbours (those whose report is consistent).
   void add_local_robots(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept;
-  /// Up to `targets` fresh targets, closest first (with claims: less what higher-priority neighbours claim).
+  /// Up to `targets` fresh targets, closest first (with claims: less what the higher-priority
+  /// peers heard this period claim, neighbours or not).
   void add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
   /// Every known obstacle, a neighbour's copy trimmed back to a robot just inside it.
   void add_local_obstacles(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
@@ -371,6 +372,9 @@ class PlannerCore {
   milp::Settings<Scalar> budgeted_solver_settings() noexcept;
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
+  /// Target assignment: self sensing t (of the scoring world, its requirement less the lower-id
+  /// claims) completes it, with the higher-id claimants that keep their claim.
+  bool completes(const model::Target<Scalar>& t) const noexcept;
   /// update() in Mode::Intentions: a re-solve for self alone, the neighbours at their intentions.
   Status resolve_against_intentions() noexcept;
   /// The targets this robot claimed that are still in the scoring world (a claim binds): into
