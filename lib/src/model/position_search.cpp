@@ -56,32 +56,6 @@ bool clear_of_obstacles(const WorldView<T>& w, const Point<T>& q) noexcept {
   return true;
 }
 
-/// A point from which a robot at `a` with sensing range r senses both t and u (1 mm inside both
-/// polygons): the first such point on the segment from a to their midpoint, by bisection; false
-/// when the midpoint itself is not one (the targets too far apart for r).
-template <typename T>
-bool lens_point(const Point<T>& a, const Point<T>& t, const Point<T>& u, T r, Point<T>* out) noexcept {
-  const Point<T> c{(t.x + u.x) * T(0.5), (t.y + u.y) * T(0.5)};
-  const auto worst = [&](const Point<T>& q) { return max_of(within_excess(q, t, r), within_excess(q, u, r)); };
-  if (!(worst(c) <= -kPast<T>)) return false;
-  if (worst(a) <= -kPast<T>) {
-    *out = a;
-    return true;
-  }
-  T lo = 0, hi = 1;
-  for (int k = 0; k < 16; ++k) {
-    const T mid = (lo + hi) * T(0.5);
-    const Point<T> q{a.x + mid * (c.x - a.x), a.y + mid * (c.y - a.y)};
-    if (worst(q) <= -kPast<T>) {
-      hi = mid;
-    } else {
-      lo = mid;
-    }
-  }
-  *out = Point<T>{a.x + hi * (c.x - a.x), a.y + hi * (c.y - a.y)};
-  return true;
-}
-
 }  // namespace
 
 namespace {
@@ -660,13 +634,6 @@ bool PositionDescent<T>::single_moves(std::size_t i, bool staged, int* level, bo
     for (const Target<T>& t : w_.targets) {
       if (!attempt(i, r.clip(t.pos))) return false;
     }
-    // Two targets sensed at once: where their polygons overlap, nearest the robot's way to them.
-    for (std::size_t k = 0; k < w_.targets.size(); ++k) {
-      for (std::size_t l = k + 1; l < w_.targets.size(); ++l) {
-        Point<T> q;
-        if (lens_point(at_[i], w_.targets[k].pos, w_.targets[l].pos, w_.robots[i].sensing, &q) && !attempt(i, r.clip(q))) return false;
-      }
-    }
     for (const Frontier<T>& f : w_.frontiers) {
       if (f.robot == i && !attempt(i, r.clip(f.pos))) return false;
     }
@@ -704,26 +671,16 @@ bool PositionDescent<T>::chains() noexcept {
     if (within >= t.required) continue;
     for (std::size_t i = 0; i < n_; ++i) {
       const Reach<T> ri = reach_of(w_, f_, p_, i);
-      if (!(ri.budget > T(0))) continue;
-      // Robot i to the target (or to where it also senses another target m), robot j to a
-      // target l that i held.
-      for (std::size_t m = 0; m <= w_.targets.size(); ++m) {
-        Point<T> qi = ri.clip(t.pos);
-        if (m < w_.targets.size()) {
-          Point<T> q;
-          if (m == k || !lens_point(at_[i], t.pos, w_.targets[m].pos, w_.robots[i].sensing, &q)) continue;
-          qi = ri.clip(q);
-        }
-        if (within_excess(qi, t.pos, w_.robots[i].sensing) > T(0)) continue;
-        for (std::size_t l = 0; l < w_.targets.size(); ++l) {
-          if (l == k || l == m || rel_.cover[i * rel_.max_targets + l] > T(0)) continue;  // i does not hold target l
-          const Target<T>& u = w_.targets[l];
-          for (std::size_t j = 0; j < n_; ++j) {
-            if (j == i) continue;
-            const Reach<T> rj = reach_of(w_, f_, p_, j);
-            if (!(rj.budget > T(0))) continue;
-            if (!attempt2(i, qi, j, rj.clip(u.pos))) return false;
-          }
+      const Point<T> qi = ri.clip(t.pos);
+      if (!(ri.budget > T(0)) || within_excess(qi, t.pos, w_.robots[i].sensing) > T(0)) continue;
+      for (std::size_t l = 0; l < w_.targets.size(); ++l) {
+        if (l == k || rel_.cover[i * rel_.max_targets + l] > T(0)) continue;  // i does not hold target l
+        const Target<T>& u = w_.targets[l];
+        for (std::size_t j = 0; j < n_; ++j) {
+          if (j == i) continue;
+          const Reach<T> rj = reach_of(w_, f_, p_, j);
+          if (!(rj.budget > T(0))) continue;
+          if (!attempt2(i, qi, j, rj.clip(u.pos))) return false;
         }
       }
     }

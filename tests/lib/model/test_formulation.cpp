@@ -485,59 +485,6 @@ TEST_SUITE("model") {
     }
   }
 
-  TEST_CASE("position search: a robot reaches the one corner where it senses two targets at once") {
-    // Targets 1.6 m apart, a robot of sensing 1 whose reach (L1 2.6) only just enters the lens
-    // where both polygons overlap (its tip at x 2.4): stepping towards either target senses that
-    // one alone; the move to the first point on the way to their midpoint that senses both
-    // covers both.
-    static eta::model::RelationWorkspace<double, 4> relations;
-    World w;
-    w.box = Rect<double>{{-10, -10}, {10, 10}};
-    w.tau = 1;
-    REQUIRE(w.robots.push_back({0, {0, 0}, 3.28, 1, 10}) == eta::Status::Ok);
-    REQUIRE(w.targets.push_back({0, {2.55, 1.78}, 1}) == eta::Status::Ok);
-    REQUIRE(w.targets.push_back({1, {3.09, 0.27}, 1}) == eta::Status::Ok);
-    const auto wv = eta::model::view(w);
-    auto p = g_problem.view();
-    eta::model::Formulation f;
-    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
-    for (const eta::model::Descent d : {eta::model::Descent::Sweep, eta::model::Descent::Staged}) {
-      CAPTURE(static_cast<int>(d));
-      Point<double> at[1] = {w.robots[0].pos};
-      const auto s = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, 1), 500, relations.view(), d);
-      CHECK(s.weighted >= f.weights.sum(2, 0, 0, 0));
-      for (const auto& t : w.targets) CHECK(eta::model::within_excess(at[0], t.pos, 1.0) <= 0);
-      CHECK(std::fabs(at[0].x) + std::fabs(at[0].y) <= 3.28 + 1e-9);
-    }
-  }
-
-  TEST_CASE("position search: three robots cover three targets where one senses two at once (lens in a chain)") {
-    static eta::model::RelationWorkspace<double, 4> relations;
-    World w;
-    w.box = Rect<double>{{0, 0}, {12, 12}};
-    w.tau = 4;
-    REQUIRE(w.robots.push_back({5, {5.75, 4.95}, 2.0, 1.0, 4}) == eta::Status::Ok);
-    REQUIRE(w.robots.push_back({6, {2.52, 3.73}, 1.1, 1.5, 4}) == eta::Status::Ok);
-    REQUIRE(w.robots.push_back({4, {4.68, 1.45}, 1.8, 1.2, 4}) == eta::Status::Ok);
-    REQUIRE(w.targets.push_back({3, {6.5, 3.1}, 2}) == eta::Status::Ok);
-    REQUIRE(w.targets.push_back({2, {3.23, 3.04}, 1}) == eta::Status::Ok);
-    REQUIRE(w.targets.push_back({1, {6.0, 1.0}, 1}) == eta::Status::Ok);
-    REQUIRE(w.obstacles.push_back({{0, 4}, {5, 6}}) == eta::Status::Ok);
-    REQUIRE(w.obstacles.push_back({{4, 8}, {8, 10}}) == eta::Status::Ok);
-    REQUIRE(w.obstacles.push_back({{8, 2}, {10, 6}}) == eta::Status::Ok);
-    const auto wv = eta::model::view(w);
-    auto p = g_problem.view();
-    eta::model::Formulation f;
-    REQUIRE(eta::model::build_formulation(wv, eta::model::Weights{}, p, f) == eta::Status::Ok);
-    for (const eta::model::Descent d : {eta::model::Descent::Sweep, eta::model::Descent::Staged}) {
-      CAPTURE(static_cast<int>(d));
-      Point<double> at[3] = {w.robots[0].pos, w.robots[1].pos, w.robots[2].pos};
-      const auto s = eta::model::improve_positions(wv, f, p, eta::Span<Point<double>>(at, 3), 500, relations.view(), d);
-      MESSAGE(s.weighted, " ", f.weights.sum(3, 0, 0, 0));
-      CHECK(s.weighted >= f.weights.sum(3, 0, 0, 0));
-    }
-  }
-
   TEST_CASE("position search: its early rejection holds for any weights >= 0, and is off with a negative weight") {
     auto& start = g_start;
     eta::sim::SplitMix64 rng{91};
