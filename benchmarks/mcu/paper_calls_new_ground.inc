@@ -20,6 +20,7 @@ constexpr unsigned kNeighbours = 4;
 constexpr unsigned kLocalTargets = 4;
 constexpr unsigned kLocalExplored = 0;
 constexpr int kExploration = 1;  // planner::Exploration: new-ground
+constexpr int kClaims = 1;  // planner::Claims: heard
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},
   {1, 0x1.333334p+0f, 0x1.ccccccp+0f, 0x1p+2f},
@@ -45,7 +46,7 @@ constexpr RecCall kCalls[] = {
   {2, 2, 0x0p+0f, 0x1.7ep+1f, 24, 2, 428, 15, 443, 28, 0x1.48624cp+2f, 0x1.ba0832p+1f},
   {2, 3, 0x1.48624cp+2f, 0x1.ba0832p+1f, 26, 1, 471, 16, 487, 28, 0x1.1b4ac2p+1f, 0x1.d4999ap+1f},
   {2, 4, 0x1.1b4ac2p+1f, 0x1.d4999ap+1f, 27, 2, 515, 16, 531, 24, 0x1.79p+1f, 0x0p+0f},
-  {2, 5, 0x1.79p+1f, 0x0p+0f, 29, 0, 555, 10, 565, 16, 0x1.d04ac2p+1f, 0x1.8bp+1f},
+  {2, 5, 0x1.79p+1f, 0x0p+0f, 29, 0, 555, 10, 565, 16, 0x1.fcp+1f, 0x1.e8p+1f},
   {3, 1, 0x0p+0f, 0x0p+0f, 29, 1, 581, 16, 597, 28, 0x1.c79eb8p+0f, 0x1.2ca45ap+1f},
   {3, 2, 0x1.c79eb8p+0f, 0x1.2ca45ap+1f, 30, 1, 625, 16, 641, 28, 0x1.e3cf5cp+1f, 0x1.f97128p+1f},
   {3, 3, 0x1.e3cf5cp+1f, 0x1.f97128p+1f, 31, 1, 669, 16, 685, 28, 0x1.9e6666p+1f, 0x1.eb1ba6p+1f},

@@ -35,7 +35,7 @@ inline std::uint64_t monotonic_us() {
 
 /// The local MILP's explored-rectangle, search and budget flags, shared by eta_sim and
 /// eta_local_vs_cbc: --preset default|exploring (planner::exploring_settings(); the other flags
-/// override it), --capacity, --local-explored, --explored-view, --explored-margin, --local-explorers,
+/// override it), --capacity, --claims, --local-explored, --explored-view, --explored-margin, --local-explorers,
 /// --search-restarts, --search-restart-calls, --search-stall, --heuristic-period, --budget-pivots,
 /// --budget-scorings.
 inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
@@ -72,6 +72,13 @@ inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
              opt.explored_view = v == "reach" ? 1 : 0;
              return std::string();
            }, "V");
+  cl.value("--claims", "ETA methods: whose target claims target assignment counts: neighbours (the k neighbours', the "
+           "paper's; the default) or heard (every peer heard; new-ground's; docs/planner.md)",
+           "--claims needs neighbours or heard", [&opt](const std::string& v) {
+             if (v != "neighbours" && v != "heard") return std::string("--claims needs neighbours or heard");
+             opt.claims = static_cast<int>(v == "heard" ? planner::Claims::Heard : planner::Claims::Neighbours);
+             return std::string();
+           }, "WHOSE");
   cl.integer("--local-explored", &opt.local_explored, 0, static_cast<long>(kMaxExplored),
              "ETA methods: explored rectangles in each local MILP" + d(planner.local_explored));
   cl.integer("--explored-margin", &opt.explored_margin, 0, 255,

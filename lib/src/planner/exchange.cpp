@@ -213,6 +213,7 @@ Status PlannerCore::update() noexcept {
   // candidate is scored in the scoring world, neighbours at their intentions.
   const model::Weights w = compare_weights(settings_.weights, settings_.exploration);
   const model::World<T, kMaxLocalRobots>& world = mode == Mode::Directives ? local_ : scoring_;
+  cut_by_claims_ = false;
   if (mode != Mode::Directives) build_local(scoring_, true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
   // With target assignment a claim binds: the targets this robot claimed and no higher-priority
   // peer claims (still in the scoring world after the claims filter) stay covered, so that
@@ -238,8 +239,13 @@ Status PlannerCore::update() noexcept {
       best_score = v;
     }
   }
-  bool claimed = false;  // does a higher-priority peer claim a target?
-  for (const Peer& p : peers_) claimed = claimed || (claims && p.used && p.id < self_.id && p.heard.claims && p.claim_count > 0);
+  // Re-solve alone: Claims::Heard where a higher-priority peer's claim cut a target of the
+  // scoring world (build_local above), else where a higher-priority neighbour claims anything.
+  bool claimed = claims && settings_.claims == Claims::Heard && cut_by_claims_;
+  for (std::size_t k = 0; k < nbr_count_ && claims && settings_.claims == Claims::Neighbours; ++k) {
+    const Peer& p = peers_[nbr_idx_[k]];
+    claimed = claimed || (p.id < self_.id && p.heard.claims && p.claim_count > 0);
+  }
   milp::MilpStatus st = milp::MilpStatus::Optimal;  // no re-solve: nothing went wrong
   if (claimed) {
     // Target assignment: also re-solve alone for what the claims leave (spare robots spread out

@@ -65,9 +65,10 @@ void PlannerCore::add_local_robots(model::World<T, kMaxLocalRobots>& out, bool f
 
 void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept {
   // Fresh targets, closest first; with claims, what higher-priority peers (lower ids) claim is
-  // subtracted from the requirement and fully claimed targets are left out. Every peer heard
-  // counts, not only the selected neighbours: a claim is broadcast, and a robot outside the k
-  // closest that claims a target still stands on it (measured: four robots on one target).
+  // subtracted from the requirement and fully claimed targets are left out: the selected
+  // neighbours' claims, or with Claims::Heard every peer's (a claim is broadcast, and a robot
+  // outside the k closest that claims a target still stands on it; measured: four robots at one
+  // target).
   std::uint8_t order[kMaxTargets];
   std::size_t n = 0;
   for (std::size_t i = 0; i < targets_.size(); ++i) {
@@ -83,10 +84,13 @@ void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool 
     model::Target<T> t = targets_[order[q]].target;
     if (claims) {
       std::uint32_t claimed = 0;
-      for (const Peer& p : peers_) {
+      const bool heard = settings_.claims == Claims::Heard;
+      for (std::size_t k = 0; k < (heard ? kMaxRobots : std::size_t{nbr_count_}); ++k) {
+        const Peer& p = heard ? peers_[k] : peers_[nbr_idx_[k]];
         if (!p.used || p.id > self_.id || !p.heard.claims) continue;
         for (std::size_t c = 0; c < p.claim_count; ++c) claimed += p.claims[c] == t.id ? 1u : 0u;
       }
+      cut_by_claims_ = cut_by_claims_ || claimed > 0;
       if (claimed >= t.required) continue;
       t.required = static_cast<std::uint8_t>(t.required - claimed);
     }
@@ -324,7 +328,8 @@ bool PlannerCore::completes(const model::Target<T>& t) const noexcept {
 std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   // scoring_ holds the robots (neighbours at their intentions) and, with claims, the targets
   // reduced by what higher-priority peers claim; T then counts the targets my position
-  // completes (completes()), C/A/E the whole local configuration.
+  // completes (Claims::Heard: completes(); else those that need one robot more), C/A/E the
+  // whole local configuration.
   Point<T> at[kMaxLocalRobots];
   at[0] = me;
   for (std::size_t i = 1; i < scoring_.robots.size(); ++i) at[i] = scoring_.robots[i].pos;
@@ -332,8 +337,9 @@ std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   const model::Score s = model::evaluate(model::view(scoring_), Span<const Point<T>>(at, scoring_.robots.size()), w);
   if (!claims) return s.weighted;
   std::uint32_t mine = 0;
+  const bool heard = settings_.claims == Claims::Heard;
   for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
-    if (s.senses(0, k) && completes(scoring_.targets[k])) ++mine;
+    if (s.senses(0, k) && (heard ? completes(scoring_.targets[k]) : scoring_.targets[k].required <= 1)) ++mine;
   }
   return w.sum(mine, s.connected, s.apart, s.explore);
 }

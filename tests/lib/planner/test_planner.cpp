@@ -141,7 +141,7 @@ TEST_SUITE("planner") {
     }
   }
 
-  TEST_CASE("target assignment: a claim counts from every peer heard, not only from the k neighbours") {
+  TEST_CASE("target assignment, Claims::Heard: a claim counts from every peer heard, not only from the k neighbours") {
     // k = 1. Robot 2's one neighbour is robot 1; robot 0, farther, senses the target where it is
     // and claims it. Robot 2 (and robot 1) yield it: nobody but robot 0 holds it after the update.
     Team team;
@@ -151,26 +151,30 @@ TEST_SUITE("planner") {
     team.n = 3;
     team.targets[0] = Target{0, {7, 5}, 1};
     team.nt = 1;
-    eta::planner::PlannerSettings s;
-    s.neighbours = 1;
-    start(team, Mode::IntentionsDirectivesTargets, s);
-    sense_and_share(team, 4);
-    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
-    REQUIRE(g_planners[2].neighbours().size() == 1);
-    CHECK(g_planners[2].neighbours()[0] == 1);  // robot 0 is not robot 2's neighbour
-    CHECK(claims(0, 0));
-    const bool planned = claims(1, 0) || claims(2, 0);  // some robot of the pair plans onto the target
-    CHECK(planned);
-    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
-    for (std::size_t i = 0; i < 3; ++i) (void)g_planners[i].receive();
-    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
-    CHECK(claims(0, 0));
-    CHECK_FALSE(claims(1, 0));
-    CHECK_FALSE(claims(2, 0));
-    check_reachable(team);
+    for (const eta::planner::Claims protocol : {eta::planner::Claims::Heard, eta::planner::Claims::Neighbours}) {
+      CAPTURE(eta::planner::to_string(protocol));
+      eta::planner::PlannerSettings s;
+      s.neighbours = 1;
+      s.claims = protocol;
+      start(team, Mode::IntentionsDirectivesTargets, s);
+      sense_and_share(team, 4);
+      for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+      REQUIRE(g_planners[2].neighbours().size() == 1);
+      CHECK(g_planners[2].neighbours()[0] == 1);  // robot 0 is not robot 2's neighbour
+      CHECK(claims(0, 0));
+      const bool planned = claims(1, 0) || claims(2, 0);  // some robot of the pair plans onto the target
+      CHECK(planned);
+      for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
+      for (std::size_t i = 0; i < 3; ++i) (void)g_planners[i].receive();
+      for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+      CHECK(claims(0, 0));
+      const bool others = claims(1, 0) || claims(2, 0);
+      CHECK(others == (protocol == eta::planner::Claims::Neighbours));  // the paper's: robot 0's claim unheard
+      check_reachable(team);
+    }
   }
 
-  TEST_CASE("target assignment: a robot joins a target that needs two and that a higher id holds") {
+  TEST_CASE("target assignment, Claims::Heard: a robot joins a target that needs two and that a higher id holds") {
     // Robot 2 (slow) senses target 0, which needs two robots, and claims it. Robot 2's frames
     // reach robot 1 only after robot 1 planned (a late link), so robot 1 planned without them.
     // In the update robot 1 hears robot 2's claim: going to the target completes it (robot 2
@@ -185,7 +189,9 @@ TEST_SUITE("planner") {
     team.targets[0] = Target{0, {T(6.5), 4}, 2};
     team.targets[1] = Target{1, {1, T(1.5)}, 1};  // robot 0's: its claim makes robot 1 re-solve alone
     team.nt = 2;
-    start(team, Mode::IntentionsDirectivesTargets);
+    eta::planner::PlannerSettings settings;
+    settings.claims = eta::planner::Claims::Heard;
+    start(team, Mode::IntentionsDirectivesTargets, settings);
     const auto drop_2_to_1 = [](void*, std::size_t from, std::size_t to, const std::uint8_t*, std::size_t) {
       return !(from == 2 && to == 1);
     };
@@ -214,6 +220,37 @@ TEST_SUITE("planner") {
     for (std::size_t i = 1; i < 3; ++i) CHECK(dist(g_planners[i].next_position(), team.targets[0].pos) <= team.robots[i].sensing);
     CHECK(claims(0, 1));
     check_reachable(team);
+  }
+
+  TEST_CASE("target assignment, Claims::Heard: a robot re-solves alone only where a higher-priority claim cuts a target it sees") {
+    // Robot 0 senses target 0 and claims it. Robot 1 hears the claim either way; it re-solves
+    // alone only when it knows the target (the claim takes it out of its world), not for a claim
+    // of a target it does not know.
+    Team team;
+    team.robots[0] = Robot{0, {2, 2}, 2, 1, 8};
+    team.robots[1] = Robot{1, {5, 2}, 2, 1, 8};
+    team.n = 2;
+    team.targets[0] = Target{0, {2, T(2.5)}, 1};
+    team.nt = 1;
+    const auto drop_obs_0_to_1 = [](void*, std::size_t from, std::size_t to, const std::uint8_t* frame, std::size_t len) {
+      return !(from == 0 && to == 1 && len > 1 && frame[1] == static_cast<std::uint8_t>(eta::wire::MsgType::Observation));
+    };
+    eta::planner::PlannerSettings settings;
+    settings.claims = eta::planner::Claims::Heard;
+    for (const bool knows : {false, true}) {
+      CAPTURE(knows);
+      start(team, Mode::IntentionsDirectivesTargets, settings);
+      g_bus.set_filter(knows ? nullptr : +drop_obs_0_to_1, nullptr);
+      sense_and_share(team, 6);
+      g_bus.set_filter(nullptr, nullptr);
+      REQUIRE(g_planners[1].targets().size() == (knows ? 1u : 0u));
+      const std::uint32_t before = g_planners[1].telemetry().solves;
+      plan_and_exchange(team);
+      CHECK(claims(0, 0));
+      CHECK_FALSE(claims(1, 0));
+      CHECK(g_planners[1].telemetry().solves - before == (knows ? 2u : 1u));  // plan(), and the re-solve
+      check_reachable(team);
+    }
   }
 
   TEST_CASE("directives: a robot takes the better-scored position a neighbour computed for it") {
@@ -650,6 +687,11 @@ TEST_SUITE("planner") {
       s.exploration = eta::planner::Exploration::kCount;
       CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
       s.exploration = eta::planner::Exploration::Rectangles;
+      s.claims = eta::planner::Claims::kCount;
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+      s.claims = eta::planner::Claims::Neighbours;
+      static_assert(eta::planner::new_ground_settings().claims == eta::planner::Claims::Heard &&
+                    eta::planner::PlannerSettings{}.claims == eta::planner::Claims::Neighbours);
       // The exploring preset: the paper's E over the grid's rectangles in reach, grown by the
       // sensing square, E of every robot; the rest of the base kept; a grid Config accepts it.
       static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == 0);

@@ -65,6 +65,23 @@ enum class Exploration : std::uint8_t {
 };
 const char* to_string(Exploration e) noexcept;
 
+/// Whose target claims a robot counts in target assignment's update (Mode::IntentionsDirectivesTargets).
+enum class Claims : std::uint8_t {
+  /// The paper's: the claims of the k neighbours of the local problem with lower ids; a target
+  /// counts for a robot only when it needs one robot more, and a robot re-solves alone whenever
+  /// a lower-id neighbour claims anything. The default.
+  Neighbours = 0,
+  /// Every peer heard this period: the claims of each lower-id peer, neighbour or not, cut the
+  /// requirement (a claim is broadcast; a robot just outside the k closest still stands on its
+  /// target); a target counts for a robot whose position completes it with the higher-id
+  /// claimants that keep their claim (in id order, as many as remain: a robot joins a target
+  /// that needs two and that another holds); a robot re-solves alone only when such a claim cut
+  /// a target of its world. new_ground_settings() uses it.
+  Heard,
+  kCount
+};
+const char* to_string(Claims c) noexcept;
+
 /// The most PlannerTuning::search_restarts.
 inline constexpr std::uint8_t kMaxSearchRestarts = 32;
 /// PlannerTuning::search_restart_calls: every heuristic call of a solve may restart.
@@ -145,6 +162,7 @@ struct PlannerSettings {
   /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
   std::uint8_t local_explorers = 0;
   Exploration exploration = Exploration::Rectangles;
+  Claims claims = Claims::Neighbours;  ///< whose claims target assignment counts
   model::FrontierSettings frontiers{};  ///< how Exploration::NewGround chooses its frontiers
   /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
   /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
@@ -353,7 +371,7 @@ class PlannerCore {
   /// Self, then up to robots - 1 selected neighbours (those whose report is consistent).
   void add_local_robots(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept;
   /// Up to `targets` fresh targets, closest first (with claims: less what the higher-priority
-  /// peers heard this period claim, neighbours or not).
+  /// neighbours claim, with Claims::Heard every higher-priority peer heard this period).
   void add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
   /// Every known obstacle, a neighbour's copy trimmed back to a robot just inside it.
   void add_local_obstacles(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
@@ -372,7 +390,7 @@ class PlannerCore {
   milp::Settings<Scalar> budgeted_solver_settings() noexcept;
   void count_solve(const milp::Result<Scalar>& r) noexcept;
   std::int64_t score(const Point<Scalar>& me, bool claims) noexcept;
-  /// Target assignment: self sensing t (of the scoring world, its requirement less the lower-id
+  /// Claims::Heard: self sensing t (of the scoring world, its requirement less the lower-id
   /// claims) completes it, with the higher-id claimants that keep their claim.
   bool completes(const model::Target<Scalar>& t) const noexcept;
   /// update() in Mode::Intentions: a re-solve for self alone, the neighbours at their intentions.
@@ -429,6 +447,7 @@ class PlannerCore {
   Point<Scalar> plan_{};
   std::uint8_t my_claims_[kMaxTargets] = {};
   std::uint8_t my_claim_count_ = 0;
+  bool cut_by_claims_ = false;  ///< add_local_targets() lowered or left out a target for a lower-id claim
   std::uint8_t updates_ = 0;  ///< update() calls this period (its exchange round)
   /// Plans this robot held earlier this period and gave up in update(): not taken again (a
   /// neighbour's directive from plan() time would lead it back to a plan the exchange left).
@@ -484,12 +503,14 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
 }
 
 /// `base` with E rewarding new ground (Exploration::NewGround; a Config with Grid > 0 such as
-/// NewGroundConfig) instead of explored rectangles (local_explored 0), and without the solver's
+/// NewGroundConfig) instead of explored rectangles (local_explored 0), the claims of every peer
+/// heard (Claims::Heard), and without the solver's
 /// incumbent improvement (tuning.solver.improve_incumbent): its dives never gave a new-ground
 /// solve its answer (the position search did), and they took a sixth of the work (docs/simulator.md,
 /// "Exploration settings"). CGO in the simulator then uses the same E.
 constexpr PlannerSettings new_ground_settings(PlannerSettings base = PlannerSettings{}) noexcept {
   base.exploration = Exploration::NewGround;
+  base.claims = Claims::Heard;
   base.local_explored = 0;
   base.tuning.solver.improve_incumbent = false;
   return base;

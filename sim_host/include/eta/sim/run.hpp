@@ -57,6 +57,7 @@ struct SimOptions {
   planner::PlanningBudget budget{};  ///< ETA: PlannerSettings::budget (pivots, scorings per period; no clock)
   int local_explored = -1;         ///< ETA: PlannerSettings::local_explored (-1: the planner's default)
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
+  int claims = -1;                 ///< ETA: PlannerSettings::claims (-1: the preset's)
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
   /// ETA: the planner settings the fields here override (PlannerSettings{}, new_ground_settings()
