@@ -147,6 +147,7 @@ struct PlannerSettings {
   Mode mode = Mode::IntentionsDirectivesTargets;
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
   std::uint8_t neighbours = kMaxNeighbours;  ///< k: neighbours in the local MILP (1..ETA_MAX_NEIGHBOURS)
+  Claims claims = Claims::Neighbours;        ///< whose claims target assignment counts
   model::Weights weights{};              ///< all zero: lexicographic
   std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
                               ///< (0: any path). Neighbours all link to self, so 2 sees the star.
@@ -162,7 +163,6 @@ struct PlannerSettings {
   /// World::explorers of the local MILP: whose E counts (0: every local robot, 1: self only).
   std::uint8_t local_explorers = 0;
   Exploration exploration = Exploration::Rectangles;
-  Claims claims = Claims::Neighbours;  ///< whose claims target assignment counts
   model::FrontierSettings frontiers{};  ///< how Exploration::NewGround chooses its frontiers
   /// Frame authentication (eta/wire/auth.hpp): every frame sent carries a SipHash-2-4 tag under
   /// `key`, and a frame without a right tag is dropped (Drop::Auth) before anything in it is
