@@ -74,11 +74,16 @@ void sense_and_share(const Team& team, std::uint16_t round) {
   for (std::size_t i = 0; i < team.n; ++i) (void)g_planners[i].receive();
 }
 
-void plan_and_exchange(const Team& team) {
-  for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+/// After every robot planned: exchange, receive, update.
+void exchange_and_update(const Team& team) {
   for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
   for (std::size_t i = 0; i < team.n; ++i) (void)g_planners[i].receive();
   for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+}
+
+void plan_and_exchange(const Team& team) {
+  for (std::size_t i = 0; i < team.n; ++i) REQUIRE(g_planners[i].plan() == eta::Status::Ok);
+  exchange_and_update(team);
 }
 
 void check_reachable(const Team& team) {
@@ -164,9 +169,7 @@ TEST_SUITE("planner") {
       CHECK(claims(0, 0));
       const bool planned = claims(1, 0) || claims(2, 0);  // some robot of the pair plans onto the target
       CHECK(planned);
-      for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
-      for (std::size_t i = 0; i < 3; ++i) (void)g_planners[i].receive();
-      for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+      exchange_and_update(team);
       CHECK(claims(0, 0));
       const bool others = claims(1, 0) || claims(2, 0);
       CHECK(others == (protocol == eta::planner::Claims::Neighbours));  // the paper's: robot 0's claim unheard
@@ -212,9 +215,7 @@ TEST_SUITE("planner") {
     REQUIRE(g_planners[2].plan() == eta::Status::Ok);
     CHECK(claims(2, 0));
     CHECK(claims(0, 1));
-    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].exchange() == eta::Status::Ok);
-    for (std::size_t i = 0; i < 3; ++i) (void)g_planners[i].receive();
-    for (std::size_t i = 0; i < 3; ++i) REQUIRE(g_planners[i].update() == eta::Status::Ok);
+    exchange_and_update(team);
     CHECK(claims(2, 0));
     CHECK(claims(1, 0));
     for (std::size_t i = 1; i < 3; ++i) CHECK(dist(g_planners[i].next_position(), team.targets[0].pos) <= team.robots[i].sensing);
