@@ -189,6 +189,7 @@ int main() {
   settings.local_explored = static_cast<std::uint8_t>(kLocalExplored);
   settings.exploration = static_cast<eta::planner::Exploration>(kExploration);
   settings.claims = static_cast<eta::planner::Claims>(kClaims);
+  settings.occupancy = static_cast<eta::planner::Occupancy>(kOccupancy);
   std::printf("robot step instructions_plan_update instructions_period match\n");
   ReplayResult full;
   if (!replay(settings, true, &full)) return 2;

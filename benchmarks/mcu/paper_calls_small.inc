@@ -21,6 +21,7 @@ constexpr unsigned kLocalTargets = 2;
 constexpr unsigned kLocalExplored = 1;
 constexpr int kExploration = 0;  // planner::Exploration: rectangles
 constexpr int kClaims = 0;  // planner::Claims: neighbours
+constexpr int kOccupancy = 0;  // planner::Occupancy: intentions
 constexpr RecRobot kRobots[] = {
   {0, 0x1p+0f, 0x1p+1f, 0x1p+2f},
   {1, 0x1.333334p+0f, 0x1.ccccccp+0f, 0x1p+2f},

@@ -41,7 +41,8 @@ std::string write_recording(const Recording& rec, const Scenario& s, Method m, c
     << ";\nconstexpr unsigned kLocalExplored = " << static_cast<int>(ps.local_explored)
     << ";\nconstexpr int kExploration = " << static_cast<int>(ps.exploration) << ";  // planner::Exploration: "
     << planner::to_string(ps.exploration) << "\nconstexpr int kClaims = " << static_cast<int>(ps.claims)
-    << ";  // planner::Claims: " << planner::to_string(ps.claims) << "\n";
+    << ";  // planner::Claims: " << planner::to_string(ps.claims) << "\nconstexpr int kOccupancy = "
+    << static_cast<int>(ps.occupancy) << ";  // planner::Occupancy: " << planner::to_string(ps.occupancy) << "\n";
   f << "constexpr RecRobot kRobots[] = {\n";
   for (const auto& r : s.robots) f << "  {" << r.id << ", " << hf(r.speed) << ", " << hf(r.sensing) << ", " << hf(r.comm) << "},\n";
   f << "};\n";

@@ -332,6 +332,7 @@ planner::PlannerSettings planner_settings(const Scenario& s, Method m, const Sim
   if (o.local_explored >= 0) ps.local_explored = static_cast<std::uint8_t>(o.local_explored);
   if (o.explored_view >= 0) ps.explored_view = static_cast<planner::ExploredView>(o.explored_view);
   if (o.claims >= 0) ps.claims = static_cast<planner::Claims>(o.claims);
+  if (o.occupancy >= 0) ps.occupancy = static_cast<planner::Occupancy>(o.occupancy);
   if (o.explored_margin >= 0) ps.explored_margin_percent = static_cast<std::uint8_t>(o.explored_margin);
   if (o.local_explorers >= 0) ps.local_explorers = static_cast<std::uint8_t>(o.local_explorers);
   if (o.eta_nodes >= 0) ps.tuning.solver.max_nodes = static_cast<std::uint32_t>(o.eta_nodes);

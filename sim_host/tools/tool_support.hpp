@@ -79,6 +79,13 @@ inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
              opt.claims = static_cast<int>(v == "heard" ? planner::Claims::Heard : planner::Claims::Neighbours);
              return std::string();
            }, "WHOSE");
+  cl.value("--occupancy", "ETA methods: where update() scores a neighbour: intentions (at its intention only, the "
+           "paper's; the default) or present (a moving neighbour also where it is now; new-ground's; docs/planner.md)",
+           "--occupancy needs intentions or present", [&opt](const std::string& v) {
+             if (v != "intentions" && v != "present") return std::string("--occupancy needs intentions or present");
+             opt.occupancy = static_cast<int>(v == "present" ? planner::Occupancy::Present : planner::Occupancy::Intentions);
+             return std::string();
+           }, "WHERE");
   cl.integer("--local-explored", &opt.local_explored, 0, static_cast<long>(kMaxExplored),
              "ETA methods: explored rectangles in each local MILP" + d(planner.local_explored));
   cl.integer("--explored-margin", &opt.explored_margin, 0, 255,

@@ -36,10 +36,20 @@ const char* to_string(Claims c) noexcept {
   return "unknown";
 }
 
+const char* to_string(Occupancy o) noexcept {
+  switch (o) {
+    case Occupancy::Intentions: return "intentions";
+    case Occupancy::Present: return "present";
+    case Occupancy::kCount: break;
+  }
+  return "unknown";
+}
+
 Status PlannerCore::init(port::Radio radio, const PlannerSettings& settings) noexcept {
   if (radio.ops == nullptr || radio.ops->send == nullptr || radio.ops->recv == nullptr || radio.ops->now_us == nullptr ||
       settings.rounds == 0 || settings.mode >= Mode::kCount || settings.explored_view >= ExploredView::kCount ||
-      settings.exploration >= Exploration::kCount || settings.claims >= Claims::kCount || settings.frontiers.per_robot > model::kFrontiersPerRobot ||
+      settings.exploration >= Exploration::kCount || settings.claims >= Claims::kCount ||
+      settings.occupancy >= Occupancy::kCount || settings.frontiers.per_robot > model::kFrontiersPerRobot ||
       settings.tuning.solver.max_nodes < 1 || settings.neighbours < 1 || settings.neighbours > kMaxNeighbours ||
       settings.tuning.search_restarts > kMaxSearchRestarts || settings.local_targets > kMaxTargets ||
       settings.local_explored > kMaxExplored) {

@@ -329,19 +329,26 @@ std::int64_t PlannerCore::score(const Point<T>& me, bool claims) noexcept {
   // scoring_ holds the robots (neighbours at their intentions) and, with claims, the targets
   // reduced by what higher-priority peers claim; T then counts the targets my position
   // completes (Claims::Heard: completes(); else those that need one robot more), C/A/E the
-  // whole local configuration.
+  // whole local configuration; Occupancy::Present: less one apart pair per moving neighbour
+  // whose sensing square at its present position mine would overlap.
   Point<T> at[kMaxLocalRobots];
   at[0] = me;
   for (std::size_t i = 1; i < scoring_.robots.size(); ++i) at[i] = scoring_.robots[i].pos;
   const model::Weights w = compare_weights(settings_.weights, settings_.exploration);
   const model::Score s = model::evaluate(model::view(scoring_), Span<const Point<T>>(at, scoring_.robots.size()), w);
-  if (!claims) return s.weighted;
+  std::int64_t held = 0;
+  for (std::size_t k = 0; k < nbr_count_ && settings_.occupancy == Occupancy::Present; ++k) {
+    const Peer& p = peers_[nbr_idx_[k]];
+    const bool moves = p.heard.intention && dist2(p.state.pos, p.intention) >= T(1e-6);
+    if (moves && model::apart_shortfall(me, p.state.pos, self_.sensing + p.state.sensing) > T(0)) ++held;
+  }
+  if (!claims) return s.weighted - w.gamma * held;
   std::uint32_t mine = 0;
   const bool heard = settings_.claims == Claims::Heard;
   for (std::size_t k = 0; k < scoring_.targets.size(); ++k) {
     if (s.senses(0, k) && (heard ? completes(scoring_.targets[k]) : scoring_.targets[k].required <= 1)) ++mine;
   }
-  return w.sum(mine, s.connected, s.apart, s.explore);
+  return w.sum(mine, s.connected, s.apart, s.explore) - w.gamma * held;
 }
 
 }  // namespace eta::planner

@@ -1,6 +1,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <cstring>
 #include <initializer_list>
@@ -221,6 +222,58 @@ TEST_SUITE("planner") {
     for (std::size_t i = 1; i < 3; ++i) CHECK(dist(g_planners[i].next_position(), team.targets[0].pos) <= team.robots[i].sensing);
     CHECK(claims(0, 1));
     check_reachable(team);
+  }
+
+  TEST_CASE("update, Occupancy::Present: a directive into the spot a moving neighbour leaves loses the apart pair it breaks there") {
+    // Robot 0 hears a peer (id 1, frames made here) at a; after plan() the peer announces that it
+    // goes where robot 0 planned to go, and directs robot 0 to a, the spot it leaves.
+    const Pt a{T(1.5), T(2)};
+    const Robot me{0, {5, 2}, 4, 1, 4};  // an L1 budget of 4 reaches a
+    std::uint16_t seq = 0;
+    const auto send_from_peer = [&](eta::wire::MsgType type, const Pt& at, bool directive) {
+      std::uint8_t f[eta::kMtu];
+      eta::wire::FrameWriter w(f, sizeof f);
+      w.begin(eta::wire::Header{eta::wire::kVersion, type, 1, seq++, 1});
+      const eta::wire::Pt p{static_cast<float>(at.x), static_cast<float>(at.y)};
+      if (directive) {
+        REQUIRE(w.begin_directives(eta::wire::ScoreTag{}));
+        REQUIRE(w.put_directive(eta::wire::DirectiveEntry{0, p}));
+      } else {
+        REQUIRE(w.put_state(eta::wire::StateMsg{p, 4, 1, 4}));
+      }
+      REQUIRE(g_bus.inject(0, f, w.finish()));
+    };
+    for (const eta::planner::Occupancy occupancy : {eta::planner::Occupancy::Intentions, eta::planner::Occupancy::Present}) {
+      CAPTURE(eta::planner::to_string(occupancy));
+      eta::planner::PlannerSettings s;
+      s.mode = Mode::IntentionsDirectives;
+      s.occupancy = occupancy;
+      s.local_explored = 0;  // no E: robot 0's plan keeps the two where they are (apart, linked)
+      s.tuning.solver.max_nodes = 400;
+      g_bus.place(0, me.id, eta::model::Point<float>{5, 2}, 4);
+      REQUIRE(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+      REQUIRE(g_planners[0].begin_period(1, me, kBox, kTau) == eta::Status::Ok);
+      send_from_peer(eta::wire::MsgType::State, a, false);
+      REQUIRE(g_planners[0].receive() == 1);
+      REQUIRE(g_planners[0].plan() == eta::Status::Ok);
+      const Pt x = g_planners[0].next_position();
+      // x is apart from a (sensing squares of half-width 1) and within radio range of it: at a,
+      // with the peer at x, robot 0 would be apart from it and linked.
+      REQUIRE(std::max(std::fabs(x.x - a.x), std::fabs(x.y - a.y)) > T(2.1));
+      REQUIRE(dist(x, a) < T(3.9));
+      send_from_peer(eta::wire::MsgType::Intention, x, false);
+      send_from_peer(eta::wire::MsgType::Directive, a, true);
+      REQUIRE(g_planners[0].receive() == 2);
+      REQUIRE(g_planners[0].update() == eta::Status::Ok);
+      const Pt now = g_planners[0].next_position();
+      if (occupancy == eta::planner::Occupancy::Intentions) {
+        CHECK(dist(now, a) < T(1e-2));  // the peer's intention alone: a looks free, and apart from it
+        CHECK(g_planners[0].info().chosen_from == 1);
+      } else {
+        CHECK(dist(now, x) < T(1e-6));  // the peer may stay, and another robot may go for a
+        CHECK(g_planners[0].info().chosen_from == 0);
+      }
+    }
   }
 
   TEST_CASE("target assignment, Claims::Heard: a robot re-solves alone only where a higher-priority claim cuts a target it sees") {
@@ -691,8 +744,15 @@ TEST_SUITE("planner") {
       s.claims = eta::planner::Claims::kCount;
       CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
       s.claims = eta::planner::Claims::Neighbours;
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
+      s.occupancy = eta::planner::Occupancy::kCount;
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::InvalidArgument);
+      s.occupancy = eta::planner::Occupancy::Intentions;
+      CHECK(g_planners[0].init(g_bus.radio(0), s) == eta::Status::Ok);
       static_assert(eta::planner::new_ground_settings().claims == eta::planner::Claims::Heard &&
                     eta::planner::PlannerSettings{}.claims == eta::planner::Claims::Neighbours);
+      static_assert(eta::planner::new_ground_settings().occupancy == eta::planner::Occupancy::Present &&
+                    eta::planner::PlannerSettings{}.occupancy == eta::planner::Occupancy::Intentions);
       // The exploring preset: the paper's E over the grid's rectangles in reach, grown by the
       // sensing square, E of every robot; the rest of the base kept; a grid Config accepts it.
       static_assert(eta::planner::ExploringConfig::kGrid == 64 && eta::planner::DefaultConfig::kGrid == 0);

@@ -82,6 +82,21 @@ enum class Claims : std::uint8_t {
 };
 const char* to_string(Claims c) noexcept;
 
+/// Where update() (Mode::IntentionsDirectives and target assignment) places a neighbour when it
+/// scores its candidates.
+enum class Occupancy : std::uint8_t {
+  /// The paper's: at its intention only.
+  Intentions = 0,
+  /// At its intention, and a neighbour that moves also still holds where it is now: a candidate
+  /// whose sensing square overlaps a moving neighbour's there loses one apart pair (A) per such
+  /// neighbour. Every robot updates at once: scored against the intentions alone, the spots the
+  /// neighbours leave look free to all of them, and a team that starts together goes back there
+  /// together (measured: five robots on one corner). new_ground_settings() uses it.
+  Present,
+  kCount
+};
+const char* to_string(Occupancy o) noexcept;
+
 /// The most PlannerTuning::search_restarts.
 inline constexpr std::uint8_t kMaxSearchRestarts = 32;
 /// PlannerTuning::search_restart_calls: every heuristic call of a solve may restart.
@@ -148,6 +163,7 @@ struct PlannerSettings {
   std::uint8_t rounds = 1;               ///< exchange rounds per period (>= 1)
   std::uint8_t neighbours = kMaxNeighbours;  ///< k: neighbours in the local MILP (1..ETA_MAX_NEIGHBOURS)
   Claims claims = Claims::Neighbours;        ///< whose claims target assignment counts
+  Occupancy occupancy = Occupancy::Intentions;  ///< where update() scores the neighbours
   model::Weights weights{};              ///< all zero: lexicographic
   std::uint8_t max_hops = 2;  ///< C in the local MILP: pairs linked directly or through one robot
                               ///< (0: any path). Neighbours all link to self, so 2 sees the star.
@@ -504,13 +520,15 @@ constexpr PlannerSettings settings_for(PlannerSettings base = PlannerSettings{})
 
 /// `base` with E rewarding new ground (Exploration::NewGround; a Config with Grid > 0 such as
 /// NewGroundConfig) instead of explored rectangles (local_explored 0), the claims of every peer
-/// heard (Claims::Heard), and without the solver's
+/// heard (Claims::Heard), a moving neighbour scored where it is now as well (Occupancy::Present),
+/// and without the solver's
 /// incumbent improvement (tuning.solver.improve_incumbent): its dives never gave a new-ground
 /// solve its answer (the position search did), and they took a sixth of the work (docs/simulator.md,
 /// "Exploration settings"). CGO in the simulator then uses the same E.
 constexpr PlannerSettings new_ground_settings(PlannerSettings base = PlannerSettings{}) noexcept {
   base.exploration = Exploration::NewGround;
   base.claims = Claims::Heard;
+  base.occupancy = Occupancy::Present;
   base.local_explored = 0;
   base.tuning.solver.improve_incumbent = false;
   return base;

@@ -58,6 +58,7 @@ struct SimOptions {
   int local_explored = -1;         ///< ETA: PlannerSettings::local_explored (-1: the planner's default)
   int explored_view = -1;          ///< ETA: PlannerSettings::explored_view (-1: the planner's default)
   int claims = -1;                 ///< ETA: PlannerSettings::claims (-1: the preset's)
+  int occupancy = -1;              ///< ETA: PlannerSettings::occupancy (-1: the preset's)
   int explored_margin = -1;        ///< ETA: PlannerSettings::explored_margin_percent (-1: the planner's default)
   int local_explorers = -1;        ///< ETA: PlannerSettings::local_explorers (-1: the planner's default)
   /// ETA: the planner settings the fields here override (PlannerSettings{}, new_ground_settings()
