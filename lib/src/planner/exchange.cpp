@@ -213,8 +213,8 @@ Status PlannerCore::update() noexcept {
   // candidate is scored in the scoring world, neighbours at their intentions.
   const model::Weights w = compare_weights(settings_.weights, settings_.exploration);
   const model::World<T, kMaxLocalRobots>& world = mode == Mode::Directives ? local_ : scoring_;
-  cut_by_claims_ = false;
-  if (mode != Mode::Directives) build_local(scoring_, true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
+  const bool cut_by_claims = mode != Mode::Directives &&
+                             build_local(scoring_, true, claims, std::size_t{nbr_count_} + 1, settings_.local_targets, settings_.local_explored);
   // With target assignment a claim binds: the targets this robot claimed and no higher-priority
   // peer claims (still in the scoring world after the claims filter) stay covered, so that
   // the robots that yielded them to it can rely on it.
@@ -241,7 +241,7 @@ Status PlannerCore::update() noexcept {
   }
   // Re-solve alone: Claims::Heard where a higher-priority peer's claim cut a target of the
   // scoring world (build_local above), else where a higher-priority neighbour claims anything.
-  bool claimed = claims && settings_.claims == Claims::Heard && cut_by_claims_;
+  bool claimed = claims && settings_.claims == Claims::Heard && cut_by_claims;
   for (std::size_t k = 0; k < nbr_count_ && claims && settings_.claims == Claims::Neighbours; ++k) {
     const Peer& p = peers_[nbr_idx_[k]];
     claimed = claimed || (p.id < self_.id && p.heard.claims && p.claim_count > 0);

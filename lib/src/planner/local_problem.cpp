@@ -8,17 +8,18 @@
 namespace eta::planner {
 using namespace internal;
 
-void PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots,
+bool PlannerCore::build_local(model::World<T, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots,
                               std::size_t targets, std::size_t explored, std::size_t frontiers) noexcept {
   out = model::World<T, kMaxLocalRobots>{};
   out.box = box_;
   out.tau = tau_;
   add_local_robots(out, fixed, robots);
-  add_local_targets(out, claims, targets);
+  const bool cut = add_local_targets(out, claims, targets);
   add_local_obstacles(out);
   add_local_explored(out, explored);
   out.explorers = settings_.local_explorers;
   if (settings_.exploration == Exploration::NewGround) add_local_frontiers(out, frontiers);
+  return cut;
 }
 
 void PlannerCore::add_local_frontiers(model::World<T, kMaxLocalRobots>& out, std::size_t most) noexcept {
@@ -63,7 +64,18 @@ void PlannerCore::add_local_robots(model::World<T, kMaxLocalRobots>& out, bool f
   }
 }
 
-void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept {
+std::uint32_t PlannerCore::claims_on(std::uint8_t id, bool lower) const noexcept {
+  const bool every_peer = !lower || settings_.claims == Claims::Heard;
+  std::uint32_t n = 0;
+  for (std::size_t k = 0; k < (every_peer ? kMaxRobots : std::size_t{nbr_count_}); ++k) {
+    const Peer& p = every_peer ? peers_[k] : peers_[nbr_idx_[k]];
+    if (!p.used || !p.heard.claims || (lower ? p.id > self_.id : p.id < self_.id)) continue;
+    for (std::size_t c = 0; c < p.claim_count; ++c) n += p.claims[c] == id ? 1u : 0u;
+  }
+  return n;
+}
+
+bool PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept {
   // Fresh targets, closest first; with claims, what higher-priority peers (lower ids) claim is
   // subtracted from the requirement and fully claimed targets are left out: the selected
   // neighbours' claims, or with Claims::Heard every peer's (a claim is broadcast, and a robot
@@ -80,22 +92,18 @@ void PlannerCore::add_local_targets(model::World<T, kMaxLocalRobots>& out, bool 
     order[at] = static_cast<std::uint8_t>(i);
     ++n;
   }
+  bool cut = false;
   for (std::size_t q = 0; q < n && out.targets.size() < targets; ++q) {
     model::Target<T> t = targets_[order[q]].target;
     if (claims) {
-      std::uint32_t claimed = 0;
-      const bool heard = settings_.claims == Claims::Heard;
-      for (std::size_t k = 0; k < (heard ? kMaxRobots : std::size_t{nbr_count_}); ++k) {
-        const Peer& p = heard ? peers_[k] : peers_[nbr_idx_[k]];
-        if (!p.used || p.id > self_.id || !p.heard.claims) continue;
-        for (std::size_t c = 0; c < p.claim_count; ++c) claimed += p.claims[c] == t.id ? 1u : 0u;
-      }
-      cut_by_claims_ = cut_by_claims_ || claimed > 0;
+      const std::uint32_t claimed = claims_on(t.id, true);
+      cut = cut || claimed > 0;
       if (claimed >= t.required) continue;
       t.required = static_cast<std::uint8_t>(t.required - claimed);
     }
     (void)out.targets.push_back(t);
   }
+  return cut;
 }
 
 void PlannerCore::add_local_obstacles(model::World<T, kMaxLocalRobots>& out) noexcept {
@@ -220,7 +228,7 @@ milp::MilpStatus PlannerCore::build_and_solve_local(bool fixed, bool claims) noe
   bool rebuild = true;  // false: the last shrink dropped the world's last explored rectangle or frontier
   for (std::size_t i = 0; i < kMaxLocalRobots; ++i) sol_[i] = Point<T>{};
   for (;;) {
-    if (rebuild) build_local(local_, fixed, claims, robots, targets, explored, frontiers);
+    if (rebuild) (void)build_local(local_, fixed, claims, robots, targets, explored, frontiers);
     rebuild = true;
     for (std::size_t i = 0; i < local_.robots.size(); ++i) sol_[i] = local_.robots[i].pos;
     const std::uint32_t scorings = settings_.budget.scorings;
@@ -315,11 +323,7 @@ bool PlannerCore::completes(const model::Target<T>& t) const noexcept {
   // first of them up to what is left (less one for self's own claim) stay on t.
   bool mine = false;
   for (std::size_t c = 0; c < my_claim_count_; ++c) mine = mine || my_claims_[c] == t.id;
-  std::uint32_t later = 0;
-  for (const Peer& p : peers_) {
-    if (!p.used || p.id < self_.id || !p.heard.claims) continue;
-    for (std::size_t c = 0; c < p.claim_count; ++c) later += p.claims[c] == t.id ? 1u : 0u;
-  }
+  const std::uint32_t later = claims_on(t.id, false);
   const std::uint32_t room = t.required > (mine ? 1u : 0u) ? t.required - (mine ? 1u : 0u) : 0u;
   const std::uint32_t staying = later < room ? later : room;
   return t.required == staying + 1;  // self at t completes it (more: redundant; less: not enough)

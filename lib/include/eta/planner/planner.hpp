@@ -380,7 +380,8 @@ class PlannerCore {
   /// Local world: self at index 0, then the selected neighbours; `fixed` puts neighbours at
   /// their intentions (or reported positions) with speed 0; `claims` applies target assignment.
   /// `frontiers`: at most this many new-ground frontiers (Exploration::NewGround), self's first.
-  void build_local(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots, std::size_t targets,
+  /// @return a lower-id claim lowered or left out one of out's targets (add_local_targets()).
+  bool build_local(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, bool claims, std::size_t robots, std::size_t targets,
                    std::size_t explored, std::size_t frontiers = kAllFrontiers) noexcept;
   static constexpr std::size_t kAllFrontiers = model::kFrontiersPerRobot * kMaxLocalRobots;
   // build_local()'s parts, in this order.
@@ -388,7 +389,11 @@ class PlannerCore {
   void add_local_robots(model::World<Scalar, kMaxLocalRobots>& out, bool fixed, std::size_t robots) noexcept;
   /// Up to `targets` fresh targets, closest first (with claims: less what the higher-priority
   /// neighbours claim, with Claims::Heard every higher-priority peer heard this period).
-  void add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
+  /// @return such a claim lowered or left out a target.
+  bool add_local_targets(model::World<Scalar, kMaxLocalRobots>& out, bool claims, std::size_t targets) noexcept;
+  /// Claims of target `id` by the peers heard this period: `lower`, those with ids up to self's
+  /// (Claims::Neighbours: of the selected neighbours only), else those with ids from self's on.
+  std::uint32_t claims_on(std::uint8_t id, bool lower) const noexcept;
   /// Every known obstacle, a neighbour's copy trimmed back to a robot just inside it.
   void add_local_obstacles(model::World<Scalar, kMaxLocalRobots>& out) noexcept;
   /// Exploration::NewGround: up to `most` of the local robots' frontiers (self's first), the
@@ -463,7 +468,6 @@ class PlannerCore {
   Point<Scalar> plan_{};
   std::uint8_t my_claims_[kMaxTargets] = {};
   std::uint8_t my_claim_count_ = 0;
-  bool cut_by_claims_ = false;  ///< add_local_targets() lowered or left out a target for a lower-id claim
   std::uint8_t updates_ = 0;  ///< update() calls this period (its exchange round)
   /// Plans this robot held earlier this period and gave up in update(): not taken again (a
   /// neighbour's directive from plan() time would lead it back to a plan the exchange left).
