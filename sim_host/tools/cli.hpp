@@ -76,6 +76,20 @@ class CommandLine {
         },
         "N");
   }
+  /// An option that takes one of two words: *out = 0 for `first`, 1 for `second` (error:
+  /// "NAME needs FIRST or SECOND").
+  CLI::Option* choice(const std::string& name, int* out, const std::string& first, const std::string& second,
+                      const std::string& help, const std::string& type) {
+    const std::string needs = name + " needs " + first + " or " + second;
+    return value(
+        name, help, needs,
+        [out, first, second, needs](const std::string& v) {
+          if (v != first && v != second) return needs;
+          *out = v == second ? 1 : 0;
+          return std::string();
+        },
+        type);
+  }
   /// A flag without a value.
   CLI::Option* flag(const std::string& name, bool* out, const std::string& help) {
     return app_.add_flag(name, *out, wrap(help));

@@ -65,27 +65,18 @@ inline void add_local_milp_options(cli::CommandLine& cl, SimOptions& opt) {
              }
              return std::string("--capacity needs default, medium or small");
            }, "C");
-  cl.value("--explored-view", "ETA methods: closest (the stored rectangles closest to self; the default) or reach (the "
-           "largest explored rectangles within self's reach, from the grid)",
-           "--explored-view needs closest or reach", [&opt](const std::string& v) {
-             if (v != "closest" && v != "reach") return std::string("--explored-view needs closest or reach");
-             opt.explored_view = v == "reach" ? 1 : 0;
-             return std::string();
-           }, "V");
-  cl.value("--claims", "ETA methods: whose target claims target assignment counts: neighbours (the k neighbours', the "
-           "paper's; the default) or heard (every peer heard; new-ground's; docs/planner.md)",
-           "--claims needs neighbours or heard", [&opt](const std::string& v) {
-             if (v != "neighbours" && v != "heard") return std::string("--claims needs neighbours or heard");
-             opt.claims = static_cast<int>(v == "heard" ? planner::Claims::Heard : planner::Claims::Neighbours);
-             return std::string();
-           }, "WHOSE");
-  cl.value("--occupancy", "ETA methods: where update() scores a neighbour: intentions (at its intention only, the "
-           "paper's; the default) or present (a moving neighbour also where it is now; new-ground's; docs/planner.md)",
-           "--occupancy needs intentions or present", [&opt](const std::string& v) {
-             if (v != "intentions" && v != "present") return std::string("--occupancy needs intentions or present");
-             opt.occupancy = static_cast<int>(v == "present" ? planner::Occupancy::Present : planner::Occupancy::Intentions);
-             return std::string();
-           }, "WHERE");
+  // Two-word options: the words in the order of the enum's values (ExploredView, Claims, Occupancy).
+  static_assert(static_cast<int>(planner::ExploredView::Reach) == 1 && static_cast<int>(planner::Claims::Heard) == 1 &&
+                static_cast<int>(planner::Occupancy::Present) == 1);
+  cl.choice("--explored-view", &opt.explored_view, "closest", "reach",
+            "ETA methods: closest (the stored rectangles closest to self; the default) or reach (the largest explored "
+            "rectangles within self's reach, from the grid)", "V");
+  cl.choice("--claims", &opt.claims, "neighbours", "heard",
+            "ETA methods: whose target claims target assignment counts: neighbours (the k neighbours', the paper's; the "
+            "default) or heard (every peer heard; new-ground's; docs/planner.md)", "WHOSE");
+  cl.choice("--occupancy", &opt.occupancy, "intentions", "present",
+            "ETA methods: where update() scores a neighbour: intentions (at its intention only, the paper's; the "
+            "default) or present (a moving neighbour also where it is now; new-ground's; docs/planner.md)", "WHERE");
   cl.integer("--local-explored", &opt.local_explored, 0, static_cast<long>(kMaxExplored),
              "ETA methods: explored rectangles in each local MILP" + d(planner.local_explored));
   cl.integer("--explored-margin", &opt.explored_margin, 0, 255,
